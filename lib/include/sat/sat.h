@@ -1,0 +1,229 @@
+/*
+ * sat.h - tire self-aligning torque (SAT) models in fixed point, C99.
+ *
+ * The analytical model of the paper (13)-(14) with M_tmax from (12), the paper's estimators
+ * (1), (6), (10), (11), (12), the parameter set of a tire in integer units and its validation,
+ * and the two built-in tire sets of CAN protocol v1.
+ *
+ * Contract (every function):
+ *  - no malloc, no libm, no floating point; caller-owned storage only; no hidden globals
+ *    (the built-in sets are const data);
+ *  - every division happens in an init/estimator function; sat_analytic_eval() does none;
+ *  - defined behaviour for every argument value, NULL included: see each function's result.
+ *
+ * Units are in the names: _mdeg = 0.001 deg, _mNm = 0.001 N·m, _e4 = 0.0001 (dimensionless or
+ * in the named SI unit), _N = newton.
+ */
+#ifndef SAT_SAT_H
+#define SAT_SAT_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Result codes. Each function documents which of them it returns and when. */
+typedef enum {
+    SAT_OK = 0,
+    SAT_ERR_NULL = 1,              /**< a required pointer argument is NULL */
+    SAT_ERR_UNKNOWN_PARAM = 2,     /**< a parameter id outside 1..7 */
+    SAT_ERR_C_THETA_RANGE = 3,     /**< C_theta outside 1..100000000 (0.001 N·m/deg) */
+    SAT_ERR_THETA_A_RANGE = 4,     /**< theta_A outside 1..45000 mdeg */
+    SAT_ERR_THETA_B_RANGE = 5,     /**< theta_B outside 1..45000 mdeg */
+    SAT_ERR_K_T_RANGE = 6,         /**< K_t outside 5000..20000 (0.0001) */
+    SAT_ERR_CONTACT_LEN_RANGE = 7, /**< a outside 0..20000 (0.0001 m; 0 = unknown) */
+    SAT_ERR_PHI_RANGE = 8,         /**< phi outside 1..15000 (0.0001) */
+    SAT_ERR_R_N_RANGE = 9,         /**< R_N outside 0..1000000 N (0 = unknown) */
+    SAT_ERR_THETA_ORDER = 10,      /**< theta_A >= theta_B */
+    SAT_ERR_NOT_AVAILABLE = 11,    /**< the model or estimator needs a parameter that is 0 */
+    SAT_ERR_ARG_RANGE = 12         /**< an estimator argument outside its documented range */
+} sat_status_t;
+
+/** Parameter ids; the values are CAN protocol v1's param_id. */
+typedef enum {
+    SAT_PARAM_C_THETA = 1,
+    SAT_PARAM_THETA_A = 2,
+    SAT_PARAM_THETA_B = 3,
+    SAT_PARAM_K_T = 4,
+    SAT_PARAM_CONTACT_LEN = 5,
+    SAT_PARAM_PHI = 6,
+    SAT_PARAM_R_N = 7
+} sat_param_id_t;
+
+#define SAT_PARAM_ID_MIN 1
+#define SAT_PARAM_ID_MAX 7
+
+/* Valid ranges, in the units of sat_params_t (CAN protocol v1, param_id table). */
+#define SAT_C_THETA_MAX_MNM_PER_DEG 100000000L /* 100000 N·m/deg */
+#define SAT_THETA_MAX_MDEG 45000L              /* 45 deg, theta_A and theta_B */
+#define SAT_K_T_MIN_E4 5000L                   /* 0.5 */
+#define SAT_K_T_MAX_E4 20000L                  /* 2.0 */
+#define SAT_CONTACT_LEN_MAX_E4_M 20000L        /* 2 m */
+#define SAT_PHI_MAX_E4 15000L                  /* 1.5 */
+#define SAT_R_N_MAX_N 1000000L                 /* 1 MN */
+
+/**
+ * A tire parameter set in integer units. All fields 0 is the "empty set" (it fails
+ * validation). Fields marked "0 = unknown" may be 0 in a valid set; models that need them
+ * then report SAT_ERR_NOT_AVAILABLE.
+ */
+typedef struct {
+    int32_t c_theta_mNm_per_deg; /**< C_theta, angular stiffness, 0.001 N·m/deg, 1..1e8 */
+    int32_t theta_a_mdeg;        /**< theta_A, 0.001 deg, 1..45000 */
+    int32_t theta_b_mdeg;        /**< theta_B, 0.001 deg, 1..45000, > theta_A */
+    int32_t k_t_e4;              /**< K_t, 0.0001, 5000..20000 */
+    int32_t contact_len_e4_m;    /**< a, contact patch length, 0.0001 m, 0 = unknown, ..20000 */
+    int32_t phi_e4;              /**< phi, road adhesion coefficient, 0.0001, 1..15000 */
+    int32_t r_n_N;               /**< R_N = G_w, normal load, N, 0 = unknown, ..1000000 */
+} sat_params_t;
+
+/**
+ * Checks one value against its own range (the rule applied when a value is staged).
+ * @retval SAT_OK                the value is in range for that parameter
+ * @retval SAT_ERR_UNKNOWN_PARAM id is not 1..7
+ * @retval SAT_ERR_*_RANGE       the range error of that parameter (see sat_status_t)
+ */
+sat_status_t sat_param_check(int32_t id, int32_t value);
+
+/**
+ * Validates a whole set. Rules, checked in this order, the first failure is returned:
+ * every field's range in param_id order (C_theta, theta_A, theta_B, K_t, a, phi, R_N; the
+ * required ones C_theta, theta_A, theta_B, K_t, phi must be > 0), then theta_A < theta_B.
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_*_RANGE, SAT_ERR_THETA_ORDER
+ */
+sat_status_t sat_params_validate(const sat_params_t *p);
+
+/**
+ * Reads one field by parameter id.
+ * @retval SAT_OK, SAT_ERR_NULL (p or value NULL), SAT_ERR_UNKNOWN_PARAM (*value untouched)
+ */
+sat_status_t sat_params_get(const sat_params_t *p, int32_t id, int32_t *value);
+
+/**
+ * Writes one field by parameter id after sat_param_check(); on an error *p is unchanged.
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_UNKNOWN_PARAM, SAT_ERR_*_RANGE
+ */
+sat_status_t sat_params_set(sat_params_t *p, int32_t id, int32_t value);
+
+/* ---------------------------------------------------------------------------------------- */
+/* Estimators of the paper. Results are rounded to the nearest mN·m (half up); all inputs are */
+/* integers in the units named, so each result is the exactly rounded value of the formula.  */
+
+/** Litvinov's coefficient of (1), 0.015..0.0225, in units of 0.00001. */
+#define SAT_LITVINOV_COEF_MIN_E5 1500
+#define SAT_LITVINOV_COEF_MAX_E5 2250
+
+/**
+ * (1) M_tmax = coef * G_w (Litvinov).
+ * @param g_w_N     normal load, N, 1..1000000
+ * @param coef_e5   1500..2250 (0.015..0.0225)
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_ARG_RANGE (either argument out of range)
+ */
+sat_status_t sat_mtmax_eq1_mNm(int32_t g_w_N, int32_t coef_e5, int64_t *mtmax_mNm);
+
+/**
+ * (6) M_tmax = 0.12 * a * phi * R_N (Smiley-Horne).
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_NOT_AVAILABLE (a or R_N is 0),
+ *         SAT_ERR_CONTACT_LEN_RANGE, SAT_ERR_PHI_RANGE, SAT_ERR_R_N_RANGE
+ */
+sat_status_t sat_mtmax_eq6_mNm(int32_t contact_len_e4_m, int32_t phi_e4, int32_t r_n_N,
+                               int64_t *mtmax_mNm);
+
+/**
+ * (11) M_tmax = C_theta * theta_A / 3.
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_C_THETA_RANGE, SAT_ERR_THETA_A_RANGE
+ */
+sat_status_t sat_mtmax_eq11_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg,
+                                int64_t *mtmax_mNm);
+
+/**
+ * (12) M_tmax = K_t * C_theta * theta_A / 3. Up to 3e9 mN·m, hence int64.
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_C_THETA_RANGE, SAT_ERR_THETA_A_RANGE, SAT_ERR_K_T_RANGE
+ */
+sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg,
+                                int32_t k_t_e4, int64_t *mtmax_mNm);
+
+/**
+ * (10) k_s = 2 * C_theta / a, the coefficient of lateral deflection, in mN/deg.
+ * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_NOT_AVAILABLE (a is 0), SAT_ERR_C_THETA_RANGE,
+ *         SAT_ERR_CONTACT_LEN_RANGE
+ */
+sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact_len_e4_m,
+                                    int64_t *ks_mN_per_deg);
+
+/* ---------------------------------------------------------------------------------------- */
+/* Evaluation results                                                                       */
+
+#define SAT_FLAG_OUT_OF_RANGE 0x01u /**< |slip| beyond the model's validity range (clamped) */
+#define SAT_FLAG_SATURATED 0x02u    /**< |torque| exceeded INT32_MAX mN·m and was saturated */
+#define SAT_FLAG_INVALID 0x04u      /**< model pointer NULL or not initialised: torque is 0 */
+
+/** One torque value and the flags that qualify it. */
+typedef struct {
+    int32_t torque_mNm; /**< self-aligning torque, 0.001 N·m, sign of the slip angle */
+    uint8_t flags;      /**< SAT_FLAG_* */
+} sat_torque_t;
+
+/* ---------------------------------------------------------------------------------------- */
+/* The analytical model (13)-(14)                                                           */
+
+/**
+ * Derived constants of (13)-(14) for one parameter set, written by sat_analytic_init().
+ * Inside one zone the model is  M = M_tmax * (L^2 - e^2) / L^2  with
+ *   zone A (13), 0 <= d <= theta_A:       L = theta_A,           e = theta_A - d
+ *   zone B (14), theta_A < d <= theta_B:  L = theta_B - theta_A, e = d - theta_A
+ * (d = |slip| in mdeg), so eval computes u = L^2 - e^2 (an exact integer < 2^31) and
+ * M_mNm = round(u * gain / 2^shift), gain = round(M_tmax_mNm / L^2 * 2^shift) held in
+ * 32 bits with shift chosen so gain >= 2^31 - 1 (or shift = 62).
+ * Treat the fields as private; a zero-filled struct evaluates to 0 with SAT_FLAG_INVALID.
+ */
+typedef struct {
+    int32_t theta_a_mdeg;
+    int32_t theta_b_mdeg;
+    uint32_t gain_a;  /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2 */
+    uint32_t gain_b;  /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
+    uint8_t shift_a;
+    uint8_t shift_b;
+    uint8_t valid;    /**< 1 after a successful init */
+    int64_t mtmax_mNm; /**< M_tmax by (12), rounded, for information */
+} sat_analytic_t;
+
+/**
+ * Validates p (sat_params_validate) and derives every constant eval needs; all divisions of
+ * the analytical model happen here.
+ * @retval SAT_OK            m is ready for sat_analytic_eval()
+ * @retval SAT_ERR_NULL      m or p is NULL (m, if not NULL, is zero-filled)
+ * @retval other             the sat_params_validate() error; m is zero-filled (evaluates to 0
+ *                           with SAT_FLAG_INVALID)
+ */
+sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
+
+/**
+ * Self-aligning torque of the analytical model (13)-(14) at one slip angle.
+ * @param slip_mdeg  slip angle, 0.001 deg, any int32 value
+ * @return torque in mN·m: (13) for 0 < |slip| <= theta_A, (14) for theta_A < |slip| <= theta_B,
+ *         M(-slip) = -M(slip); beyond theta_B the value at theta_B (0) with
+ *         SAT_FLAG_OUT_OF_RANGE (|slip| = theta_B is inside). |M| > INT32_MAX saturates with
+ *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, SAT_FLAG_INVALID}.
+ *         Error against the exact formula: |torque - M| <= 0.5 + 2.4e-10 * M_tmax + 2^-32
+ *         mN·m (unsaturated), i.e. well inside max(1 mN·m, 1e-6 * M_tmax).
+ * No division, no loop; constant time apart from the branch on the zone.
+ */
+sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg);
+
+/* ---------------------------------------------------------------------------------------- */
+/* Built-in tire sets (CAN protocol v1), generated from host_tools/sat_tools/catalogue/      */
+
+#define SAT_BUILTIN_COUNT 2
+#define SAT_BUILTIN_VI3 0 /**< 1300x530-533 mod. VI-3 */
+#define SAT_BUILTIN_RHS 1 /**< Regional Haul Steer II, RHS 315/80 R22.5 */
+
+/** The built-in sets, index = parameter-set slot of the protocol. */
+extern const sat_params_t sat_builtin_params[SAT_BUILTIN_COUNT];
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SAT_SAT_H */

@@ -1,0 +1,86 @@
+/*
+ * sat_analytic.c - the analytical self-aligning torque model of the paper, (13)-(14), with
+ * M_tmax from (12). Init does every division; eval is multiply, add and shift.
+ */
+#include "sat/sat.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "sat_fixed.h"
+
+/* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2, with M_tmax = k * c * theta_A / 3e7. */
+static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint32_t *gain,
+                          uint8_t *shift)
+{
+    uint64_t num = (uint64_t)p->k_t_e4 * (uint64_t)p->c_theta_mNm_per_deg *
+                   (uint64_t)p->theta_a_mdeg;                 /* <= 9e16 < 2^57 */
+    uint64_t den = 30000000u * (uint64_t)len_mdeg * len_mdeg; /* <= 6.1e16 < 2^56 */
+    /* num / den <= 3e9 < 2^32 - 1 for every valid set (see sat_analytic_t), as required */
+    sat_ratio_to_gain(num, den, gain, shift);
+}
+
+sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
+{
+    if (m == NULL) {
+        return SAT_ERR_NULL;
+    }
+    memset(m, 0, sizeof *m);
+    sat_status_t st = sat_params_validate(p);
+    if (st != SAT_OK) {
+        return st;
+    }
+    st = sat_mtmax_eq12_mNm(p->c_theta_mNm_per_deg, p->theta_a_mdeg, p->k_t_e4, &m->mtmax_mNm);
+    if (st != SAT_OK) {
+        return st; /* unreachable after validation; kept so no path returns a half-made m */
+    }
+    m->theta_a_mdeg = p->theta_a_mdeg;
+    m->theta_b_mdeg = p->theta_b_mdeg;
+    sat_zone_gain(p, (uint32_t)p->theta_a_mdeg, &m->gain_a, &m->shift_a);
+    sat_zone_gain(p, (uint32_t)(p->theta_b_mdeg - p->theta_a_mdeg), &m->gain_b, &m->shift_b);
+    m->valid = 1u;
+    return SAT_OK;
+}
+
+sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
+{
+    sat_torque_t out = {0, 0u};
+    if ((m == NULL) || (m->valid == 0u)) {
+        out.flags = SAT_FLAG_INVALID;
+        return out;
+    }
+    /* |slip| without overflow, INT32_MIN included */
+    uint32_t d = (slip_mdeg < 0) ? 0u - (uint32_t)slip_mdeg : (uint32_t)slip_mdeg;
+    const uint32_t ta = (uint32_t)m->theta_a_mdeg;
+    const uint32_t tb = (uint32_t)m->theta_b_mdeg;
+    if (d > tb) {
+        /* beyond the validity range: the value at theta_B, which (14) makes exactly 0 */
+        out.flags = SAT_FLAG_OUT_OF_RANGE;
+        return out;
+    }
+    uint32_t len;
+    uint32_t e;
+    uint32_t gain;
+    uint8_t shift;
+    if (d <= ta) { /* (13): M_tmax * (1 - ((d - theta_A) / theta_A)^2) */
+        len = ta;
+        e = ta - d;
+        gain = m->gain_a;
+        shift = m->shift_a;
+    } else { /* (14): M_tmax * (1 - ((d - theta_A) / (theta_B - theta_A))^2) */
+        len = tb - ta;
+        e = d - ta;
+        gain = m->gain_b;
+        shift = m->shift_b;
+    }
+    /* u = L^2 - e^2 = (L - e)(L + e) <= 45000^2 < 2^31; u * gain < 2^63: no overflow */
+    uint64_t u = (uint64_t)(len - e) * (uint64_t)(len + e);
+    uint64_t prod = u * gain;
+    uint64_t mag = (shift == 0u) ? prod : (prod + (1ull << (shift - 1u))) >> shift;
+    if (mag > (uint64_t)INT32_MAX) {
+        mag = (uint64_t)INT32_MAX;
+        out.flags |= SAT_FLAG_SATURATED;
+    }
+    out.torque_mNm = (slip_mdeg < 0) ? -(int32_t)mag : (int32_t)mag;
+    return out;
+}

@@ -1,0 +1,47 @@
+/*
+ * sat_fixed.h - internal integer helpers shared by the init functions of lib/ (not public).
+ * All of them run at init time; none is called per evaluation.
+ */
+#ifndef SAT_FIXED_H
+#define SAT_FIXED_H
+
+#include <stdint.h>
+
+/** round(num / den), half up; den > 0. */
+static inline uint64_t sat_udiv_round(uint64_t num, uint64_t den)
+{
+    uint64_t q = num / den;
+    uint64_t r = num % den;
+    return (r >= den - r) ? q + 1u : q;
+}
+
+/**
+ * A positive ratio num/den as a 32-bit mantissa and a binary exponent:
+ * *gain = round(num / den * 2^shift) with the largest shift <= 62 that keeps *gain < 2^32,
+ * found by restoring long division (no 128-bit arithmetic). When shift < 62 the mantissa is
+ * >= 2^31 - 1, so its relative error is below 2^-32.
+ * Preconditions: den > 0, den < 2^62, num / den < 2^32 - 1.
+ */
+static inline void sat_ratio_to_gain(uint64_t num, uint64_t den, uint32_t *gain, uint8_t *shift)
+{
+    uint64_t q = num / den;
+    uint64_t r = num % den;
+    uint8_t s = 0u;
+    while (s < 62u) {
+        uint64_t r2 = r << 1;
+        uint64_t q2 = (q << 1) | ((r2 >= den) ? 1u : 0u);
+        if (q2 >= 0xFFFFFFFFu) { /* keep room for the final round-up */
+            break;
+        }
+        q = q2;
+        r = (r2 >= den) ? r2 - den : r2;
+        s++;
+    }
+    if (r >= den - r) {
+        q++;
+    }
+    *gain = (uint32_t)q;
+    *shift = s;
+}
+
+#endif /* SAT_FIXED_H */

@@ -1,0 +1,29 @@
+#!/bin/sh
+# run_bench.sh BENCH_EVAL: the `bench` target. Instructions per eval by callgrind (the
+# difference of two runs of different length, minus the harness loop), ns per eval by the
+# clock (best of 5), for fixed point, double and float.
+set -eu
+bin=$1
+command -v valgrind >/dev/null || { echo "bench: valgrind not found (apt-get install valgrind)"; exit 2; }
+ir() { # total instructions of one run
+    out=$(mktemp -d)
+    valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin" --variant "$1" --iters "$2" \
+        >/dev/null 2>"$out/log"
+    sed -n 's/^summary: *//p' "$out/cg"
+    rm -rf "$out"
+}
+per_eval() { echo $(( ($(ir "$1" 200000) - $(ir "$1" 100000)) )) ; }
+loop=$(per_eval loop)
+echo "## bench: one eval of the analytical model (13)-(14), VI-3 tire, slips over -14..14 deg"
+echo
+echo "| variant | instructions/eval (callgrind, net of loop) | ratio to fixed | ns/eval (host, net of loop) | ratio to fixed |"
+echo "|---|---|---|---|---|"
+timing=$("$bin")
+fixed_ir=$(( $(per_eval fixed) - loop ))
+fixed_ns=$(printf '%s\n' "$timing" | awk '$2 == "fixed" { print $5 }')
+for v in fixed double float; do
+    net=$(( $(per_eval $v) - loop ))
+    ns=$(printf '%s\n' "$timing" | awk -v v=$v '$2 == v { print $5 }')
+    echo "$v $net $fixed_ir $ns $fixed_ns" | awk '{ printf "| %s | %.2f | %.2f | %.2f | %.2f |\n",
+        $1, $2 / 100000, $2 / $3, $4, ($5 > 0 ? $4 / $5 : 0) }'
+done

@@ -1,0 +1,95 @@
+"""The fixed-point C library against the double reference: exhaustive over every slip code,
+for both built-in sets and 1000 random valid sets; plus the paper's numbers through C."""
+import pathlib
+
+import numpy as np
+import pytest
+
+from sat_tools import compare, reference as ref
+from sat_tools.params import PARAMS, Status, TireParams, check_value
+
+REPORT = pathlib.Path(__file__).resolve().parents[2] / "build" / "reports" / "c_vs_reference.md"
+SEED = 20261214
+
+
+def test_exhaustive_builtin_and_random_sets(clib, capsys):
+    builtin, rand = compare.run(clib, 1000, SEED)
+    text = compare.report(builtin, rand, SEED)
+    REPORT.parent.mkdir(parents=True, exist_ok=True)
+    REPORT.write_text(text + "\n")
+    with capsys.disabled():
+        print("\n" + text)
+    assert len(rand) == 1000
+    for r in builtin + rand:
+        assert r.count == 65536
+        assert r.flag_mismatches == 0, r
+        assert r.max_err_mNm <= r.bound_mNm, r          # the issue's contract
+        assert r.max_err_mNm <= r.documented_bound_mNm, r  # the tighter bound sat.h states
+
+
+def test_comparison_catches_a_wrong_torque(clib, vi3):
+    # the comparison itself can fail: a reference off by 2 mN·m at one point is caught
+    res = compare.compare_analytic(clib, vi3)
+    assert res.ok
+    torque, _ = clib.analytic_sweep(vi3, -32768, 65536)
+    ref_nm, _ = ref.model0_analytic(vi3, np.arange(-32768, 32768) / 1000.0)
+    err = np.abs(torque - ref_nm * 1000.0)
+    err[40000] += 2.0
+    assert np.max(err) > compare.bound_mNm(vi3)
+
+
+def test_paper_numbers_through_c(clib, vi3, rhs):
+    assert clib.estimator("sat_mtmax_eq12_mNm", 267000, 5000, 11000) == (Status.OK, 489500)
+    assert clib.estimator("sat_mtmax_eq12_mNm", 534000, 5000, 11000) == (Status.OK, 979000)
+    for p in (vi3, rhs):
+        m = ref.mtmax(p) * 1000.0
+        torque, flags = clib.analytic_sweep(p, 0, 14001)
+        assert torque[5000] == round(m)
+        assert int(np.argmax(torque)) in range(4990, 5011)  # flat top within rounding
+        assert torque[13000] == 0 and flags[13000] == 0
+        assert flags[13001] == compare.FLAG_OUT_OF_RANGE and torque[13001] == 0
+        # (13) and (2) coincide on 0..theta_A: C model 0 against the reference's (2)
+        d = np.arange(0, 5001) / 1000.0
+        two = ref.eq2_parabola(d, ref.mtmax(p), p.theta_a) * 1000.0
+        assert np.max(np.abs(torque[:5001] - two)) <= compare.bound_mNm(p)
+        # the 2.4 % at 6 deg, with the C value of (14)
+        diff = (torque[6000] / 1000.0 - float(ref.eq2_parabola(6.0, ref.mtmax(p), p.theta_a)))
+        assert round(100.0 * diff / ref.mtmax(p), 1) == 2.4
+
+
+def test_estimators_match_reference(clib):
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        c = int(rng.integers(1, 100_000_001)); ta = int(rng.integers(1, 45_001))
+        k = int(rng.integers(5000, 20_001)); a = int(rng.integers(1, 20_001))
+        phi = int(rng.integers(1, 15_001)); rn = int(rng.integers(1, 1_000_001))
+        gw = int(rng.integers(1, 1_000_001)); coef = int(rng.integers(1500, 2251))
+        cases = [
+            ("sat_mtmax_eq12_mNm", (c, ta, k), ref.eq12_mtmax(k * 1e-4, c * 1e-3, ta * 1e-3) * 1e3),
+            ("sat_mtmax_eq11_mNm", (c, ta), ref.eq11_mtmax(c * 1e-3, ta * 1e-3) * 1e3),
+            ("sat_mtmax_eq6_mNm", (a, phi, rn), ref.eq6_mtmax_smiley_horne(a * 1e-4, phi * 1e-4, rn) * 1e3),
+            ("sat_mtmax_eq1_mNm", (gw, coef), ref.eq1_mtmax_litvinov(gw, coef * 1e-5) * 1e3),
+            ("sat_ks_eq10_mN_per_deg", (c, a), ref.eq10_ks(c * 1e-3, a * 1e-4) * 1e3),
+        ]
+        for name, args, want in cases:
+            st, got = clib.estimator(name, *args)
+            assert st == Status.OK
+            assert abs(got - float(want)) <= 0.5 + 1e-12 * abs(float(want)), (name, args)
+
+
+def test_validation_agrees_with_python(clib):
+    rng = np.random.default_rng(3)
+    for _ in range(5000):
+        values = [int(rng.choice([rng.integers(-2, 3), rng.integers(s.minimum - 1, s.maximum + 2),
+                                  s.maximum + 1, s.minimum])) for s in PARAMS]
+        p = TireParams(*values)
+        assert clib.validate(p) == p.validate(), p
+    for s in PARAMS:
+        for v in (s.minimum - 1, s.minimum, s.maximum, s.maximum + 1, -(2**31), 2**31 - 1):
+            assert clib.param_check(s.param_id, v) == check_value(s.param_id, v)
+    for bad_id in (0, 8, -1):
+        assert clib.param_check(bad_id, 1) == check_value(bad_id, 1) == Status.UNKNOWN_PARAM
+
+
+def test_builtin_sets_are_the_catalogue(clib, vi3, rhs):
+    assert clib.builtin == [vi3, rhs]

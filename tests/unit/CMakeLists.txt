@@ -1,0 +1,4 @@
+sat_unit_test(test_sat_params test_sat_params.c)
+target_link_libraries(test_sat_params PRIVATE sat)
+sat_unit_test(test_sat_analytic test_sat_analytic.c)
+target_link_libraries(test_sat_analytic PRIVATE sat)

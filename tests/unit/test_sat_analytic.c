@@ -1,0 +1,174 @@
+/* Unit tests of the analytical model (13)-(14): every branch and edge of sat_analytic_eval(),
+ * init failures, symmetry, saturation and every int32 extreme. Expected torques are the
+ * paper's formulas evaluated by hand for the VI-3 tire (M_tmax = 489.5 N·m by (12)). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sat/sat.h"
+
+static sat_analytic_t vi3;
+
+static int setup(void **state)
+{
+    (void)state;
+    return sat_analytic_init(&vi3, &sat_builtin_params[SAT_BUILTIN_VI3]) == SAT_OK ? 0 : -1;
+}
+
+static void expect(const sat_analytic_t *m, int32_t slip, int32_t torque, uint8_t flags)
+{
+    sat_torque_t t = sat_analytic_eval(m, slip);
+    assert_int_equal(t.torque_mNm, torque);
+    assert_int_equal(t.flags, flags);
+}
+
+static void test_zero_and_peaks(void **state)
+{
+    (void)state;
+    assert_int_equal(vi3.mtmax_mNm, 489500);
+    expect(&vi3, 0, 0, 0u);
+    expect(&vi3, 5000, 489500, 0u);   /* theta_A: M_tmax */
+    expect(&vi3, -5000, -489500, 0u);
+    expect(&vi3, 13000, 0, 0u);       /* theta_B: inside, value 0 */
+    expect(&vi3, -13000, 0, 0u);
+}
+
+static void test_zone_values(void **state)
+{
+    (void)state;
+    /* (13) at 2.5 deg: 489.5 * (1 - 0.25) = 367.125 N·m */
+    expect(&vi3, 2500, 367125, 0u);
+    expect(&vi3, -2500, -367125, 0u);
+    /* (14) at 6 deg: 489.5 * (1 - 1/64) = 481.8515625 N·m -> 481852 (nearest) */
+    expect(&vi3, 6000, 481852, 0u);
+    expect(&vi3, -6000, -481852, 0u);
+    /* (14) at 9 deg: 489.5 * (1 - 1/4) = 367.125 N·m */
+    expect(&vi3, 9000, 367125, 0u);
+    /* 1 mdeg: 489.5 * (1 - (0.9998)^2) = 489.5 * 0.00039996 = 0.195780... N·m -> 196 */
+    expect(&vi3, 1, 196, 0u);
+    expect(&vi3, -1, -196, 0u);
+}
+
+static void test_just_inside_outside(void **state)
+{
+    (void)state;
+    /* theta_A +- 1 mdeg: (13) 489.5*(1-(1/5000)^2) and (14) 489.5*(1-(1/8000)^2), both
+     * round to 489500 */
+    expect(&vi3, 4999, 489500, 0u);
+    expect(&vi3, 5001, 489500, 0u);
+    /* theta_B - 1 mdeg: 489.5 * (1 - (7999/8000)^2) = 489.5 * 2.4998e-4 = 0.12236 N·m */
+    expect(&vi3, 12999, 122, 0u);
+    expect(&vi3, -12999, -122, 0u);
+    /* theta_B + 1: outside, value at theta_B (0), flagged */
+    expect(&vi3, 13001, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&vi3, -13001, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+static void test_int32_extremes(void **state)
+{
+    (void)state;
+    expect(&vi3, INT32_MAX, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&vi3, INT32_MIN, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&vi3, INT32_MIN + 1, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&vi3, INT16_MAX, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&vi3, INT16_MIN, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+static void test_odd_symmetry_and_shape(void **state)
+{
+    (void)state;
+    int32_t prev = -1;
+    for (int32_t d = 0; d <= 14000; d++) {
+        sat_torque_t pos = sat_analytic_eval(&vi3, d);
+        sat_torque_t neg = sat_analytic_eval(&vi3, -d);
+        assert_int_equal(neg.torque_mNm, -pos.torque_mNm);
+        assert_int_equal(neg.flags, pos.flags);
+        assert_int_equal(pos.flags, d > 13000 ? SAT_FLAG_OUT_OF_RANGE : 0u);
+        if (d <= 5000) {
+            assert_true(pos.torque_mNm >= prev); /* rising to M_tmax */
+        } else if (d <= 13000) {
+            assert_true(pos.torque_mNm <= prev); /* falling to 0 */
+        }
+        assert_true(pos.torque_mNm >= 0 && pos.torque_mNm <= 489500);
+        prev = pos.torque_mNm;
+    }
+}
+
+static void test_saturation(void **state)
+{
+    (void)state;
+    /* the largest valid set: M_tmax = 2 * 100000 * 44.999 / 3 N·m = 2.99993e9 mN·m */
+    const sat_params_t big = {100000000, 44999, 45000, 20000, 0, 15000, 0};
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, &big), SAT_OK);
+    assert_int_equal(m.mtmax_mNm, 2999933333LL);
+    expect(&m, 44999, INT32_MAX, SAT_FLAG_SATURATED);
+    expect(&m, -44999, -INT32_MAX, SAT_FLAG_SATURATED);
+    expect(&m, INT32_MIN, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, 45000, 0, 0u);
+    /* 1 mdeg: 2.99993e9 * (1 - (44998/44999)^2) = 133332.3 mN·m, not saturated */
+    expect(&m, 1, 133332, 0u);
+}
+
+static void test_smallest_set(void **state)
+{
+    (void)state;
+    /* M_tmax = 0.5 * 0.001 * 0.001 / 3 N·m = 1.7e-4 mN·m: every torque rounds to 0 */
+    const sat_params_t tiny = {1, 1, 45000, 5000, 0, 1, 0};
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, &tiny), SAT_OK);
+    assert_int_equal(m.mtmax_mNm, 0);
+    expect(&m, 1, 0, 0u);
+    expect(&m, 30000, 0, 0u);
+    expect(&m, 45001, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+static void test_init_failures(void **state)
+{
+    (void)state;
+    sat_analytic_t m;
+    memset(&m, 0xA5, sizeof m);
+    sat_params_t bad = sat_builtin_params[SAT_BUILTIN_VI3];
+    bad.theta_b_mdeg = bad.theta_a_mdeg;
+    assert_int_equal(sat_analytic_init(&m, &bad), SAT_ERR_THETA_ORDER);
+    expect(&m, 1000, 0, SAT_FLAG_INVALID); /* a failed init leaves a model that gives 0 */
+    memset(&m, 0xA5, sizeof m);
+    assert_int_equal(sat_analytic_init(&m, NULL), SAT_ERR_NULL);
+    expect(&m, 1000, 0, SAT_FLAG_INVALID);
+    assert_int_equal(sat_analytic_init(NULL, &sat_builtin_params[0]), SAT_ERR_NULL);
+    expect(NULL, 1000, 0, SAT_FLAG_INVALID);
+    sat_analytic_t zero;
+    memset(&zero, 0, sizeof zero);
+    expect(&zero, 0, 0, SAT_FLAG_INVALID);
+}
+
+static void test_rhs(void **state)
+{
+    (void)state;
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, &sat_builtin_params[SAT_BUILTIN_RHS]), SAT_OK);
+    assert_int_equal(m.mtmax_mNm, 979000); /* the paper's 979 N·m */
+    expect(&m, 5000, 979000, 0u);
+    expect(&m, 6000, 963703, 0u); /* 979 * 63/64 = 963.703125 N·m */
+    expect(&m, 13000, 0, 0u);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_zero_and_peaks),
+        cmocka_unit_test(test_zone_values),
+        cmocka_unit_test(test_just_inside_outside),
+        cmocka_unit_test(test_int32_extremes),
+        cmocka_unit_test(test_odd_symmetry_and_shape),
+        cmocka_unit_test(test_saturation),
+        cmocka_unit_test(test_smallest_set),
+        cmocka_unit_test(test_init_failures),
+        cmocka_unit_test(test_rhs),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
