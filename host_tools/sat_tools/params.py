@@ -29,6 +29,7 @@ class Status(enum.IntEnum):
     THETA_ORDER = 10
     NOT_AVAILABLE = 11
     ARG_RANGE = 12
+    UNKNOWN_MODEL = 13
 
 
 @dataclasses.dataclass(frozen=True)

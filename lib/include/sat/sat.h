@@ -37,7 +37,8 @@ typedef enum {
     SAT_ERR_R_N_RANGE = 9,         /**< R_N outside 0..1000000 N (0 = unknown) */
     SAT_ERR_THETA_ORDER = 10,      /**< theta_A >= theta_B */
     SAT_ERR_NOT_AVAILABLE = 11,    /**< the model or estimator needs a parameter that is 0 */
-    SAT_ERR_ARG_RANGE = 12         /**< an estimator argument outside its documented range */
+    SAT_ERR_ARG_RANGE = 12,        /**< an estimator argument outside its documented range */
+    SAT_ERR_UNKNOWN_MODEL = 13     /**< a model id outside sat_model_id_t */
 } sat_status_t;
 
 /** Parameter ids; the values are CAN protocol v1's param_id. */
@@ -211,6 +212,54 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  * No division, no loop; constant time apart from the branch on the zone.
  */
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg);
+
+/* ---------------------------------------------------------------------------------------- */
+/* All models of one tire: what an EPS loop calls                                           */
+
+/** Model ids; the values are CAN protocol v1's model field. */
+typedef enum {
+    SAT_MODEL_ANALYTIC = 0,     /**< (13)-(14), M_tmax by (12) */
+    SAT_MODEL_PARABOLA = 1,     /**< (2), M_tmax by (12), delta_Mtmax = theta_A (lookup table) */
+    SAT_MODEL_SMILEY_HORNE = 2, /**< (3)-(5), k_bo by (10) (lookup table) */
+    SAT_MODEL_MEASURED = 3      /**< measured bench data attached to the set (lookup table) */
+} sat_model_id_t;
+
+#define SAT_MODEL_COUNT 4
+
+/** A measured-data lookup table (model 3); defined in sat/sat_lut.h. */
+typedef struct sat_lut sat_lut_t;
+
+/**
+ * Every model of one parameter set, derived once by sat_tire_init(). Treat as private.
+ * available has bit (1 << model) set for each model the set supports.
+ */
+typedef struct {
+    sat_analytic_t analytic;
+    uint8_t available;
+} sat_tire_t;
+
+/**
+ * Validates p and derives every model it supports (all divisions happen here).
+ * @param measured  the set's measured-data table for model 3, or NULL for none
+ * @retval SAT_OK    t is ready; models the set lacks data for are marked unavailable
+ * @retval SAT_ERR_NULL (t or p NULL), or the sat_params_validate() error; t is then
+ *         zero-filled (every model unavailable)
+ */
+sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t *measured);
+
+/**
+ * Torque of one model at one slip angle (see sat_analytic_eval() for units and rules; every
+ * model has M(-slip) = -M(slip) and clamps beyond its validity range with
+ * SAT_FLAG_OUT_OF_RANGE).
+ * @param[out] out  written on every return: {0, 0} unless SAT_OK
+ * @retval SAT_OK                 *out holds the torque
+ * @retval SAT_ERR_UNKNOWN_MODEL  model is not a sat_model_id_t
+ * @retval SAT_ERR_NOT_AVAILABLE  the set lacks what the model needs (protocol result 3)
+ * @retval SAT_ERR_NULL           t or out NULL, or t not initialised
+ * Checked in that order after the NULL checks. No division.
+ */
+sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg,
+                           sat_torque_t *out);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Built-in tire sets (CAN protocol v1), generated from host_tools/sat_tools/catalogue/      */
