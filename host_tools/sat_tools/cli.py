@@ -1,0 +1,227 @@
+"""`sat-host`: the host tool of the SAT ECU, on python-can and cantools (CAN protocol v1).
+
+  sat-host [bus options] sweep   [--set N ...] [--model M ...] [--range A B STEP | --slips ... | --csv F]
+  sat-host [bus options] config  read|write|discard --set N [--tire F.toml] [name=value ...]
+  sat-host [bus options] monitor [--duration S]
+
+Bus options: --interface / --channel as python-can names them (default: python-can's
+config file and CAN_INTERFACE / CAN_CHANNEL, else socketcan on vcan0); --log FILE writes
+all traffic (.log = candump -L format, .asc = Vector ASC; python-can reads both).
+Exit status: 0 ok; 1 a mismatch or a missing answer (sweep), a refused request (config);
+2 bad usage or no such CAN interface; 3 the ECU did not answer.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import pathlib
+import sys
+import time
+
+import can
+
+from . import protocol as proto
+from . import sweep as sw
+from .ecu import Ecu, EcuError, NoAnswer, open_bus
+from .params import PARAMS, PARAM_BY_ID, load_tire, TireParams
+
+SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
+              1: "Set 1: RHS 315/80 R22.5, 53.4 kN (paper Fig. 2)"}
+
+
+def _slips(args) -> list[int]:
+    if args.slips:
+        return [round(float(s) * 1000) for s in args.slips]
+    if args.csv:
+        out = []
+        with open(args.csv, newline="") as f:
+            for lineno, row in enumerate(csv.reader(f), 1):
+                if not row or row[0].lstrip().startswith("#"):
+                    continue
+                try:
+                    out.append(round(float(row[0]) * 1000))
+                except ValueError:
+                    if lineno == 1 or not out:
+                        continue  # header row
+                    raise EcuError(f"{args.csv}:{lineno}: not a slip angle: {row[0]!r}") from None
+        return out
+    a, b, step = args.range
+    if step <= 0 or b < a:
+        raise EcuError("--range A B STEP needs A <= B and STEP > 0 (deg)")
+    n = int(round((b - a) / step)) + 1
+    return [round((a + i * step) * 1000) for i in range(n)]
+
+
+def _measured_reference(path: str | None):
+    """Model 3's reference: the bench CSV, linear between points, odd, clamped."""
+    if path is None:
+        return None
+    from . import reference as ref
+    slip, torque = ref.read_measured_csv(pathlib.Path(path))
+    return lambda d: ref.model3_measured(slip, torque, d)
+
+
+def cmd_sweep(ecu: Ecu, args) -> int:
+    slips = _slips(args)
+    if not slips:
+        raise EcuError("no slip angles to sweep")
+    measured = _measured_reference(args.measured_csv)
+    expectations, jobs = {}, []
+    for st in args.set:
+        params = ecu.read_set(st, timeout=args.timeout)
+        for model in args.model:
+            expectations[(st, model)] = sw.expectation(params, model,
+                                                       measured if st in args.measured_set else None)
+            jobs.append(sw.Job(st, model, slips))
+    res = sw.run_sweep(ecu, jobs, expectations, window=args.window, answer_timeout=args.timeout,
+                       progress=args.progress)
+    print(sw.report(res))
+    out = pathlib.Path(args.out)
+    sw.write_csv(res, out / "sweep.csv")
+    pngs = sw.plot(res, expectations, out, SET_TITLES)
+    print(f"wrote {out / 'sweep.csv'}" + "".join(f", {p}" for p in pngs))
+    if res.answers == 0:
+        raise NoAnswer(f"no SAT_TORQUE answer from the ECU within {args.timeout:g} s")
+    return 1 if res.mismatches else 0
+
+
+def _parse_assignments(items: list[str]) -> dict[int, int]:
+    """name=value in SI units (the catalogue's keys, e.g. theta_a_deg=5) or raw=param_id:value."""
+    by_key = {s.toml_key: s for s in PARAMS}
+    out = {}
+    for item in items:
+        key, _, value = item.partition("=")
+        if key in by_key:
+            spec = by_key[key]
+            out[spec.param_id] = round(float(value) / spec.si_per_lsb)
+        elif key == "raw":
+            pid, _, v = value.partition(":")
+            out[int(pid)] = int(v)
+        else:
+            raise EcuError(f"unknown parameter {key!r}; one of {', '.join(by_key)} or raw=ID:VALUE")
+    return out
+
+
+def cmd_config(ecu: Ecu, args) -> int:
+    if args.action == "read":
+        params = ecu.read_set(args.set, timeout=args.timeout)
+        if params is None:
+            print(f"set {args.set}: empty")
+            return 0
+        for spec in PARAMS:
+            v = getattr(params, spec.field)
+            print(f"set {args.set} {spec.param_id} {spec.toml_key:<22} {v * spec.si_per_lsb:g}  (raw {v}, {spec.lsb})")
+        return 0
+    if args.action == "discard":
+        ack = ecu.param(args.set, proto.Op.DISCARD, timeout=args.timeout)
+        print(f"set {args.set}: discard: {proto.AckResult(ack['result']).name}")
+        return 0 if ack["result"] == 0 else 1
+    values: dict[int, int] = {}
+    if args.tire:
+        tire = load_tire(pathlib.Path(args.tire))
+        values.update({s.param_id: getattr(tire.params, s.field) for s in PARAMS})
+    values.update(_parse_assignments(args.assign))
+    if not values and not args.commit_only:
+        raise EcuError("config write: nothing to write (give --tire FILE and/or name=value)")
+    failed = 0
+    for pid, value in sorted(values.items()):
+        ack = ecu.param(args.set, proto.Op.STAGE, pid, value, timeout=args.timeout)
+        name = PARAM_BY_ID[pid].toml_key if pid in PARAM_BY_ID else f"param {pid}"
+        print(f"set {args.set}: stage {name} = {value}: {proto.AckResult(ack['result']).name} (value {ack['value']})")
+        failed += ack["result"] != 0
+    if args.no_commit:
+        return 1 if failed else 0
+    ack = ecu.param(args.set, proto.Op.COMMIT, timeout=args.timeout)
+    print(f"set {args.set}: commit: {proto.AckResult(ack['result']).name}")
+    return 1 if failed or ack["result"] != 0 else 0
+
+
+def cmd_monitor(ecu: Ecu, args) -> int:
+    end = time.monotonic() + args.duration if args.duration else None
+    seen = 0
+    while end is None or time.monotonic() < end:
+        got = ecu.receive(timeout=0.5 if end is None else max(0.0, min(0.5, end - time.monotonic())))
+        if got is None:
+            continue
+        frame_id, s, _ = got
+        seen += 1
+        if frame_id == proto.ID_STATUS:
+            print(f"STATUS  state={proto.State(s['state']).name} max_exec_us={s['max_exec_us']} "
+                  f"overruns={s['overruns']} e2e_errors={s['e2e_errors']} "
+                  f"overload_drops={s['overload_drops']} protocol=v{s['protocol_version']}", flush=True)
+        elif frame_id == proto.ID_TORQUE:
+            print(f"TORQUE  seq={s['seq']} result={s['result']} fl={s['torque_fl'] / 10:.1f} N·m"
+                  f"{' (range)' if s['range_fl'] else ''} fr={s['torque_fr'] / 10:.1f} N·m"
+                  f"{' (range)' if s['range_fr'] else ''}{' degraded' if s['degraded'] else ''}", flush=True)
+        elif frame_id == proto.ID_PARAM_ACK:
+            print(f"ACK     set={s['param_set']} param={s['param_id']} result={s['result']} value={s['value']}", flush=True)
+    dropped = ecu.rx.dropped_total
+    print(f"monitor: {seen} frames accepted, {dropped} dropped by the E2E rules"
+          + (f" {({k.value: v for k, v in ecu.rx.dropped.items()})}" if dropped else ""))
+    if seen == 0:
+        raise NoAnswer(f"no frame from the ECU within {args.duration:g} s")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="sat-host", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--interface", help="python-can interface (default: config, else socketcan)")
+    ap.add_argument("--channel", help="python-can channel (default: config, else vcan0)")
+    ap.add_argument("--log", help="write all traffic to FILE (.log candump, .asc Vector)")
+    ap.add_argument("--timeout", type=float, default=1.0, help="seconds to wait for an answer (1)")
+    sub = ap.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("sweep", help="slip angles to the ECU, answers against the reference")
+    s.add_argument("--set", type=int, nargs="+", default=[0, 1], help="parameter sets (0 1)")
+    s.add_argument("--model", type=int, nargs="+", default=[0, 1, 2, 3], help="models (0 1 2 3)")
+    g = s.add_mutually_exclusive_group()
+    g.add_argument("--range", type=float, nargs=3, metavar=("A", "B", "STEP"), default=[-30.0, 30.0, 0.01],
+                   help="slip angles A..B deg in steps of STEP (default -30 30 0.01)")
+    g.add_argument("--slips", nargs="+", help="a list of slip angles, deg")
+    g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
+    s.add_argument("--measured-csv", help="bench data of the measured table attached to --measured-set")
+    s.add_argument("--measured-set", type=int, nargs="*", default=[], help="sets that carry the measured table")
+    s.add_argument("--window", type=int, default=16, help="commands in flight (<= the ECU's per-tick limit)")
+    s.add_argument("--out", default="build/verify", help="folder for sweep.csv and the plots")
+    s.add_argument("--progress", action="store_true", default=None, help="force the progress bar")
+    c = sub.add_parser("config", help="stage, commit and read parameter sets")
+    c.add_argument("action", choices=["read", "write", "discard"])
+    c.add_argument("--set", type=int, required=True)
+    c.add_argument("--tire", help="a tire TOML file (host_tools/sat_tools/catalogue/ format)")
+    c.add_argument("--no-commit", action="store_true", help="only stage")
+    c.add_argument("--commit-only", action="store_true", help="commit what is staged")
+    c.add_argument("assign", nargs="*", help="name=value in SI units, e.g. k_t=1.36")
+    m = sub.add_parser("monitor", help="decode the ECU's frames live")
+    m.add_argument("--duration", type=float, default=0.0, help="seconds (0 = until Ctrl-C)")
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    bus = logger = None
+    try:
+        bus = open_bus(args.interface, args.channel)
+        if args.log:
+            try:
+                logger = can.Logger(args.log)
+            except (ValueError, OSError) as exc:
+                raise EcuError(f"cannot write log {args.log}: {exc}") from None
+        ecu = Ecu(bus, logger)
+        return {"sweep": cmd_sweep, "config": cmd_config, "monitor": cmd_monitor}[args.command](ecu, args)
+    except NoAnswer as exc:
+        print(f"sat-host: {exc}", file=sys.stderr)
+        return 3
+    except EcuError as exc:
+        print(f"sat-host: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        if logger is not None:
+            logger.stop()
+        if bus is not None:
+            bus.shutdown()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,148 @@
+"""Talking to the SAT ECU over python-can: one `Ecu` object per bus, with the protocol's E2E
+rules applied to every frame both ways, the traffic optionally logged, and the request kinds
+of CAN protocol v1 (slip commands, parameter writes) as methods.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import can
+
+from . import protocol as proto
+from .params import PARAMS, TireParams
+
+
+class EcuError(Exception):
+    """An expected failure (no answer, refused request): reported in one line, exit 2/3."""
+
+
+class NoAnswer(EcuError):
+    pass
+
+
+def open_bus(interface: str | None, channel: str | None, **kwargs) -> can.BusABC:
+    """A python-can bus: --interface/--channel, else python-can's config file and CAN_*
+    environment variables, else socketcan on vcan0. Raises EcuError with a clear message."""
+    config = {}
+    if interface is None and channel is None:
+        try:
+            config = dict(can.util.load_config())
+        except (can.CanInterfaceNotImplementedError, ValueError, KeyError):
+            config = {}
+    interface = interface or config.pop("interface", None) or "socketcan"
+    channel = channel or config.pop("channel", None) or "vcan0"
+    config.pop("context", None)
+    try:
+        return can.Bus(interface=interface, channel=channel, receive_own_messages=False,
+                       **{**config, **kwargs})
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        if exc.errno in (97,):  # EAFNOSUPPORT: the kernel has no CAN
+            reason = "this kernel has no SocketCAN support (address family not supported)"
+        raise EcuError(f"cannot open CAN interface {channel!r} ({interface}): {reason}") from None
+    except (can.CanError, can.CanInterfaceNotImplementedError, ImportError, ValueError) as exc:
+        raise EcuError(f"cannot open CAN interface {channel!r} ({interface}): {exc}") from None
+
+
+class Ecu:
+    """The host end of the protocol on one bus."""
+
+    def __init__(self, bus: can.BusABC, log: can.Listener | None = None):
+        self.bus = bus
+        self.log = log
+        self.tx = proto.Sender()
+        self.rx = proto.Receiver()
+        self.listeners: list[Callable[[int, dict, float], None]] = []
+        try:
+            bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False}
+                             for i in proto.ECU_TX_IDS])
+        except (NotImplementedError, can.CanError):
+            pass  # filtering is an optimisation; receive() ignores other ids anyway
+
+    def send(self, name: str, **signals) -> None:
+        frame_id, data = self.tx.frame(name, **signals)
+        msg = can.Message(arbitration_id=frame_id, data=data, is_extended_id=False)
+        self.send_raw(msg)
+
+    def send_raw(self, msg: can.Message) -> None:
+        try:
+            self.bus.send(msg, timeout=1.0)
+        except can.CanError as exc:
+            raise EcuError(f"cannot send on the CAN bus: {exc}") from None
+        if self.log is not None:
+            msg.timestamp = time.time()
+            self.log(msg)
+
+    def receive(self, timeout: float) -> tuple[int, dict, float] | None:
+        """The next accepted ECU frame as (id, raw signals, host time), or None on timeout.
+        Frames failing the E2E rules are counted in self.rx.dropped and skipped."""
+        deadline = time.monotonic() + timeout
+        while True:
+            left = deadline - time.monotonic()
+            if left < 0:
+                return None
+            msg = self.bus.recv(timeout=left)
+            if msg is None:
+                return None
+            now = time.perf_counter()
+            if self.log is not None:
+                self.log(msg)
+            verdict = self.rx.check(msg.arbitration_id, bytes(msg.data), extended=msg.is_extended_id,
+                                    rtr=msg.is_remote_frame, fd=msg.is_fd)
+            if verdict is not proto.Verdict.ACCEPTED:
+                continue
+            signals = proto.decode(msg.arbitration_id, bytes(msg.data))
+            for fn in self.listeners:
+                fn(msg.arbitration_id, signals, now)
+            return msg.arbitration_id, signals, now
+
+    def wait_for(self, frame_id: int, match: Callable[[dict], bool], timeout: float, what: str) -> dict:
+        deadline = time.monotonic() + timeout
+        while (left := deadline - time.monotonic()) > 0:
+            got = self.receive(left)
+            if got is not None and got[0] == frame_id and match(got[1]):
+                return got[1]
+        raise NoAnswer(f"no {what} from the ECU within {timeout:g} s "
+                       f"(is eps-sim running on {self.bus.channel_info}?)")
+
+    # --- parameter sets (SAT_PARAM_WRITE / SAT_PARAM_ACK) ---------------------------------
+    def param(self, param_set: int, op: proto.Op, param_id: int = 0, value: int = 0,
+              timeout: float = 1.0) -> dict:
+        """One SAT_PARAM_WRITE and its SAT_PARAM_ACK (raw signals)."""
+        self.send("SAT_PARAM_WRITE", param_set=param_set, param_id=param_id, op=int(op),
+                  value=value)
+        return self.wait_for(proto.ID_PARAM_ACK,
+                             lambda s: s["param_set"] == param_set and s["param_id"] == param_id,
+                             timeout, f"SAT_PARAM_ACK for set {param_set} param {param_id}")
+
+    def read_set(self, param_set: int, timeout: float = 1.0) -> TireParams | None:
+        """The active values of a set, or None when it is empty (result 4)."""
+        values = {}
+        for spec in PARAMS:
+            ack = self.param(param_set, proto.Op.READ, spec.param_id, timeout=timeout)
+            if ack["result"] == proto.AckResult.EMPTY_SET:
+                return None
+            if ack["result"] != proto.AckResult.OK:
+                raise EcuError(f"reading set {param_set} param {spec.param_id}: result "
+                               f"{proto.AckResult(ack['result']).name}")
+            values[spec.field] = ack["value"]
+        return TireParams(**values)
+
+    def write_set(self, param_set: int, params: TireParams, commit: bool = True) -> list[dict]:
+        """Stages every value and commits; returns the acks. Raises EcuError on a refusal."""
+        acks = []
+        for spec in PARAMS:
+            ack = self.param(param_set, proto.Op.STAGE, spec.param_id, getattr(params, spec.field))
+            acks.append(ack)
+            if ack["result"] != proto.AckResult.OK:
+                self.param(param_set, proto.Op.DISCARD)
+                raise EcuError(f"set {param_set}: staging {spec.field} = "
+                               f"{getattr(params, spec.field)} refused: "
+                               f"{proto.AckResult(ack['result']).name}")
+        if commit:
+            ack = self.param(param_set, proto.Op.COMMIT)
+            acks.append(ack)
+            if ack["result"] != proto.AckResult.OK:
+                raise EcuError(f"set {param_set}: commit refused: {proto.AckResult(ack['result']).name}")
+        return acks
