@@ -3,7 +3,11 @@ set(SAT_LIB_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_analytic.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_tire.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_lut.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_empirical.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/sat_builtin_params.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/sat_lut_tables.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/sat_lut_measured_example.c
 )
 set(SAT_LIB_SOURCES ${SAT_LIB_SOURCES} PARENT_SCOPE)
 

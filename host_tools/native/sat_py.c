@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "sat/sat.h"
+#include "sat/sat_lut.h"
 
 int32_t sat_py_analytic_sweep(const sat_params_t *p, int32_t first_mdeg, int32_t count,
                               int32_t *torque_mNm, uint8_t *flags);
@@ -25,6 +26,51 @@ int32_t sat_py_analytic_sweep(const sat_params_t *p, int32_t first_mdeg, int32_t
         sat_torque_t t = sat_analytic_eval(&m, slip);
         torque_mNm[i] = t.torque_mNm;
         flags[i] = t.flags;
+    }
+    return (int32_t)SAT_OK;
+}
+
+int32_t sat_py_tire_sweep(const sat_params_t *p, int32_t model, const sat_lut_t *measured,
+                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm,
+                          uint8_t *flags);
+int32_t sat_py_lut_at(const sat_lut_t *lut, const uint32_t *c, int32_t count, int32_t *y);
+
+/* Evaluates one model of sat_tire_t (sat_tire_init(p, measured), then sat_tire_eval) at
+ * first_mdeg, first_mdeg + 1, ... (count points, wrapping as uint32). Returns the status of
+ * sat_tire_init(), else the first status of sat_tire_eval() that is not SAT_OK, else SAT_OK;
+ * outputs are written for every point when init succeeded. */
+int32_t sat_py_tire_sweep(const sat_params_t *p, int32_t model, const sat_lut_t *measured,
+                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm,
+                          uint8_t *flags)
+{
+    sat_tire_t t;
+    sat_status_t st = sat_tire_init(&t, p, measured);
+    if (st != SAT_OK) {
+        return (int32_t)st;
+    }
+    sat_status_t first_bad = SAT_OK;
+    for (int32_t i = 0; i < count; i++) {
+        int32_t slip = (int32_t)((uint32_t)first_mdeg + (uint32_t)i);
+        sat_torque_t out;
+        sat_status_t e = sat_tire_eval(&t, model, slip, &out);
+        if ((e != SAT_OK) && (first_bad == SAT_OK)) {
+            first_bad = e;
+        }
+        torque_mNm[i] = out.torque_mNm;
+        flags[i] = out.flags;
+    }
+    return (int32_t)first_bad;
+}
+
+/* sat_lut_at() at count table coordinates. Returns sat_lut_check(lut); y written on SAT_OK. */
+int32_t sat_py_lut_at(const sat_lut_t *lut, const uint32_t *c, int32_t count, int32_t *y)
+{
+    sat_status_t st = sat_lut_check(lut);
+    if (st != SAT_OK) {
+        return (int32_t)st;
+    }
+    for (int32_t i = 0; i < count; i++) {
+        y[i] = sat_lut_at(lut, c[i]);
     }
     return (int32_t)SAT_OK;
 }

@@ -27,6 +27,16 @@ class CParams(ctypes.Structure):
         return cls(*p.values())
 
 
+class CLut(ctypes.Structure):
+    """struct sat_lut (sat/sat_lut.h)."""
+
+    _fields_ = [("kind", ctypes.c_uint8), ("quantity", ctypes.c_uint8),
+                ("x_frac_bits", ctypes.c_uint8), ("slope_shift", ctypes.c_uint8),
+                ("n", ctypes.c_uint16), ("x_step", ctypes.c_uint32), ("x_end", ctypes.c_uint32),
+                ("y", ctypes.POINTER(ctypes.c_int32)), ("x", ctypes.POINTER(ctypes.c_uint32)),
+                ("slope", ctypes.POINTER(ctypes.c_int32))]
+
+
 class SatLib:
     """The C library: validation, estimators and model sweeps, with numpy outputs."""
 
@@ -50,6 +60,11 @@ class SatLib:
             fn = getattr(lib, name)
             fn.argtypes = [i32] * n + [i64p]
             fn.restype = ctypes.c_int
+        vp = ctypes.c_void_p
+        lib.sat_py_tire_sweep.argtypes = [pp, i32, vp, i32, i32, vp, vp]
+        lib.sat_py_tire_sweep.restype = i32
+        lib.sat_py_lut_at.argtypes = [vp, vp, i32, vp]
+        lib.sat_py_lut_at.restype = i32
         self.builtin = [TireParams(*[getattr(b, s.field) for s in PARAMS])
                         for b in (CParams * 2).in_dll(lib, "sat_builtin_params")]
 
@@ -74,3 +89,27 @@ class SatLib:
         if st != Status.OK:
             raise ValueError(f"sat_analytic_init: {Status(st).name}")
         return torque, flags
+
+    def table(self, name: str) -> int:
+        """Address of a const sat_lut_t of the library (e.g. "sat_lut_measured_example")."""
+        return ctypes.addressof(CLut.in_dll(self._lib, name))
+
+    def table_struct(self, name: str) -> CLut:
+        return CLut.in_dll(self._lib, name)
+
+    def tire_sweep(self, p: TireParams, model: int, first_mdeg: int, count: int,
+                   measured: int | None = None):
+        """sat_tire_init(p, measured) then sat_tire_eval(model) at first_mdeg .. + count - 1
+        -> (status, torque_mNm int32[], flags uint8[]); measured is a table address or None."""
+        torque = np.zeros(count, dtype=np.int32)
+        flags = np.zeros(count, dtype=np.uint8)
+        st = self._lib.sat_py_tire_sweep(ctypes.byref(CParams.of(p)), model, measured,
+                                         first_mdeg, count, torque.ctypes.data, flags.ctypes.data)
+        return Status(st), torque, flags
+
+    def lut_at(self, table: int, coords) -> tuple[Status, np.ndarray]:
+        """sat_lut_at() of a table (address) at uint32 coordinates -> (sat_lut_check status, y)."""
+        c = np.ascontiguousarray(coords, dtype=np.uint32)
+        y = np.zeros(len(c), dtype=np.int32)
+        st = self._lib.sat_py_lut_at(table, c.ctypes.data, len(c), y.ctypes.data)
+        return Status(st), y

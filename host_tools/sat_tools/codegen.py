@@ -1,9 +1,18 @@
 """`sat-gen`: writes the generated C sources of lib/ and checks that the committed ones are fresh.
 
     sat-gen builtins [--check]    lib/src/generated/sat_builtin_params.c from catalogue/*.toml
+    sat-gen tables [--check]      lib/src/generated/sat_lut_tables.c (models 1, 2, from the
+                                  reference) and sat_lut_measured_example.c (from
+                                  host_tools/sat_tools/data/measured_example.csv)
+    sat-gen [all] [--check]       both of the above
+    sat-gen measured CSV --name C_NAME -o OUT.c [--max-error REL | --max-error-Nm ABS] [--check]
+                                  a measured-data table (model 3) from bench points
+    sat-gen synthetic-csv -o OUT.csv [--tire SLOT] [--to-deg D] [--step-deg S] [--noise-Nm N]
+                                  [--seed K]   synthetic bench points (model 0 plus noise)
 
 With --check nothing is written; the exit status is 1 when a committed file differs from
-what would be generated now (the test suite runs this), 0 when it is fresh.
+what would be generated now (the test suite runs this), 0 when it is fresh; 2 on bad input
+(a CSV with bad rows: every one is listed with its line number).
 """
 from __future__ import annotations
 
@@ -11,10 +20,16 @@ import argparse
 import pathlib
 import sys
 
-from . import params
+from . import params, tables
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILTINS_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_builtin_params.c"
+TABLES_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_lut_tables.c"
+EXAMPLE_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_lut_measured_example.c"
+EXAMPLE_CSV = REPO_ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv"
+EXAMPLE_NAME = "sat_lut_measured_example"
+_CHECKOUT = REPO_ROOT
+TABLE_MAX_ERROR = 1e-4  # of the model's scale: M_tmax, 0.12 a phi R_N, max |torque| of the data
 
 
 def render_builtins(tires: list[params.Tire]) -> str:
@@ -46,29 +61,93 @@ def _emit(path: pathlib.Path, text: str, check: bool) -> bool:
     current = path.read_text() if path.exists() else None
     if check:
         if current != text:
-            print(f"sat-gen: {path.relative_to(REPO_ROOT)} is stale: run `sat-gen` to regenerate",
+            print(f"sat-gen: {_rel(path)} is stale: run `sat-gen` to regenerate",
                   file=sys.stderr)
             return False
         return True
     if current != text:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text)
-        print(f"sat-gen: wrote {path.relative_to(REPO_ROOT)}")
+        print(f"sat-gen: wrote {_rel(path)}")
     return True
+
+
+def _rel(path: pathlib.Path) -> str:
+    """path relative to the checkout (the real one, also when a test moves REPO_ROOT)."""
+    for root in (REPO_ROOT, _CHECKOUT):
+        try:
+            return str(path.resolve().relative_to(root))
+        except ValueError:
+            pass
+    return str(path)
+
+
+def render_tables() -> str:
+    gens = [tables.normalized_table(c, TABLE_MAX_ERROR) for c in tables.CURVES]
+    return tables.render_normalized(gens, tables.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
+
+
+def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
+                    max_error_Nm: float | None, command: str) -> str:
+    """A measured table; the target is max_error_Nm, else max_error * max |torque|."""
+    probe = tables.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
+    full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
+    target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
+    m = tables.read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
+    g = tables.measured_table(m, name, target_Nm * 1000.0)
+    return tables.render_measured(g, m, command, _rel(csv_path), target_Nm * 1000.0,
+                                  [f"target: {target_Nm:.6g} N·m"
+                                   + ("" if max_error_Nm is not None else
+                                      f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| "
+                                      f"{full_scale_Nm:.6g} N·m")])
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="sat-gen", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["builtins", "all"], nargs="?", default="all")
+    ap.add_argument("what", choices=["builtins", "tables", "all", "measured", "synthetic-csv"],
+                    nargs="?", default="all")
+    ap.add_argument("csv", nargs="?", help="measured: the CSV of (slip deg, torque N·m) points")
     ap.add_argument("--check", action="store_true", help="only compare with the committed files")
+    ap.add_argument("--name", help="measured: the C name of the table")
+    ap.add_argument("-o", "--output", help="measured / synthetic-csv: the file to write")
+    ap.add_argument("--max-error", type=float, help="measured: bound as a fraction of max |torque|")
+    ap.add_argument("--max-error-Nm", type=float, help="measured: bound in N·m")
+    ap.add_argument("--tire", type=int, default=0, help="synthetic-csv: built-in slot")
+    ap.add_argument("--to-deg", type=float, default=13.0)
+    ap.add_argument("--step-deg", type=float, default=0.25)
+    ap.add_argument("--noise-Nm", type=float, default=2.0)
+    ap.add_argument("--seed", type=int, default=20261214)
     args = ap.parse_args(argv)
     try:
-        tires = params.builtin_tires()
-    except ValueError as exc:
+        if args.what == "measured":
+            if not (args.csv and args.name and args.output):
+                ap.error("measured needs CSV, --name and -o")
+            cmd = (f"sat-gen measured {args.csv} --name {args.name} -o {args.output}"
+                   + (f" --max-error {args.max_error:g}" if args.max_error is not None else "")
+                   + (f" --max-error-Nm {args.max_error_Nm:g}" if args.max_error_Nm is not None else ""))
+            text = render_measured(pathlib.Path(args.csv), args.name, args.max_error,
+                                   args.max_error_Nm, cmd)
+            return 0 if _emit(pathlib.Path(args.output).resolve(), text, args.check) else 1
+        if args.what == "synthetic-csv":
+            if not args.output:
+                ap.error("synthetic-csv needs -o")
+            cmd = (f"sat-gen synthetic-csv -o {args.output} --tire {args.tire} --to-deg {args.to_deg:g} "
+                   f"--step-deg {args.step_deg:g} --noise-Nm {args.noise_Nm:g} --seed {args.seed}")
+            tire = params.builtin_tires()[args.tire]
+            text = tables.synthetic_csv(tire,  args.to_deg, args.step_deg, args.noise_Nm,
+                                        args.seed, cmd)
+            return 0 if _emit(pathlib.Path(args.output).resolve(), text, args.check) else 1
+        ok = True
+        if args.what in ("builtins", "all"):
+            ok &= _emit(BUILTINS_C, render_builtins(params.builtin_tires()), args.check)
+        if args.what in ("tables", "all"):
+            ok &= _emit(TABLES_C, render_tables(), args.check)
+            ok &= _emit(EXAMPLE_C, render_measured(EXAMPLE_CSV, EXAMPLE_NAME, TABLE_MAX_ERROR, None,
+                                                   "sat-gen tables"), args.check)
+    except ValueError as exc:  # a bad catalogue file or CSV (tables.CsvError included)
         print(f"sat-gen: {exc}", file=sys.stderr)
         return 2
-    ok = _emit(BUILTINS_C, render_builtins(tires), args.check)
     return 0 if ok else 1
 
 

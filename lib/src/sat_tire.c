@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "sat/sat_lut.h"
+
 sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t *measured)
 {
     if (t == NULL) {
@@ -14,12 +16,30 @@ sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t
     }
     memset(t, 0, sizeof *t);
     sat_status_t st = sat_analytic_init(&t->analytic, p);
+    if (st == SAT_OK) {
+        st = sat_parabola_init(&t->parabola, p);
+    }
     if (st != SAT_OK) {
         memset(t, 0, sizeof *t);
         return st;
     }
-    (void)measured; /* models 1..3: the lookup-table models (issue 3) */
-    t->available = (uint8_t)(1u << SAT_MODEL_ANALYTIC);
+    uint32_t available = (1u << SAT_MODEL_ANALYTIC) | (1u << SAT_MODEL_PARABOLA);
+    st = sat_smiley_horne_init(&t->smiley_horne, p);
+    if (st == SAT_OK) {
+        available |= 1u << SAT_MODEL_SMILEY_HORNE;
+    } else if (st != SAT_ERR_NOT_AVAILABLE) {
+        memset(t, 0, sizeof *t); /* unreachable for a valid set; no half-made t */
+        return st;
+    }
+    if (measured != NULL) {
+        st = sat_measured_init(&t->measured, measured);
+        if (st != SAT_OK) {
+            memset(t, 0, sizeof *t);
+            return SAT_ERR_ARG_RANGE;
+        }
+        available |= 1u << SAT_MODEL_MEASURED;
+    }
+    t->available = (uint8_t)available;
     return SAT_OK;
 }
 
@@ -43,8 +63,16 @@ sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg
     switch (model) {
     case SAT_MODEL_ANALYTIC:
         *out = sat_analytic_eval(&t->analytic, slip_mdeg);
-        return SAT_OK;
-    default:
-        return SAT_ERR_NOT_AVAILABLE;
+        break;
+    case SAT_MODEL_PARABOLA:
+        *out = sat_lut_model_eval(&t->parabola, slip_mdeg);
+        break;
+    case SAT_MODEL_SMILEY_HORNE:
+        *out = sat_lut_model_eval(&t->smiley_horne, slip_mdeg);
+        break;
+    default: /* SAT_MODEL_MEASURED: the only id left */
+        *out = sat_lut_model_eval(&t->measured, slip_mdeg);
+        break;
     }
+    return SAT_OK;
 }

@@ -1,10 +1,14 @@
 /*
  * bench_eval - cost of one evaluation of the analytical model (13)-(14): the fixed-point
  * sat_analytic_eval() next to the same formula in double and in float C (with its
- * reciprocals precomputed too, so none of the three divides per call).
+ * reciprocals precomputed too, so none of the three divides per call); and of the
+ * lookup-table models 1 (parabola), 2 (Smiley-Horne) and 3 (measured example) through
+ * sat_lut_model_eval(), each on slips spread over 1.1 times its own validity range.
  *
- *   bench_eval [--variant fixed|double|float|loop] [--iters N]
- * Without --variant it times all four and prints ns per eval. run_bench.sh runs it under
+ *   bench_eval [--variant fixed|double|float|loop|lut1|lut2|lut3] [--iters N]
+ *   bench_eval --sizes     table bytes (const arrays, bucket index included, + the sat_lut_t)
+ *                          of each LUT model
+ * Without --variant it times all and prints ns per eval. run_bench.sh runs it under
  * callgrind for instruction counts. `loop` is the harness alone (inputs, sink), subtracted.
  */
 #define _POSIX_C_SOURCE 199309L
@@ -15,6 +19,7 @@
 #include <time.h>
 
 #include "sat/sat.h"
+#include "sat/sat_lut.h"
 
 #define N_SLIPS 1024u
 
@@ -27,6 +32,8 @@ typedef struct {
 } model_float_t;
 
 static int32_t slips_mdeg[N_SLIPS];
+static int32_t slips_lut[3][N_SLIPS]; /* models 1, 2, 3 */
+static sat_lut_model_t lut_models[3];
 static double slips_deg[N_SLIPS];
 static float slips_degf[N_SLIPS];
 static volatile int64_t sink;
@@ -68,6 +75,11 @@ __attribute__((noinline)) static sat_torque_t eval_fixed(const sat_analytic_t *m
     return sat_analytic_eval(m, slip);
 }
 
+__attribute__((noinline)) static sat_torque_t eval_lut(const sat_lut_model_t *m, int32_t slip)
+{
+    return sat_lut_model_eval(m, slip);
+}
+
 __attribute__((noinline)) static void loop_only(uint32_t i)
 {
     sink += slips_mdeg[i % N_SLIPS];
@@ -88,11 +100,24 @@ static void run(const char *variant, uint64_t iters, const sat_analytic_t *mf,
         for (uint64_t i = 0; i < iters; i++) {
             sink += (int64_t)eval_float(mfl, slips_degf[i % N_SLIPS]);
         }
+    } else if (strncmp(variant, "lut", 3) == 0 && variant[3] >= '1' && variant[3] <= '3') {
+        const int k = variant[3] - '1';
+        for (uint64_t i = 0; i < iters; i++) {
+            sink += eval_lut(&lut_models[k], slips_lut[k][i % N_SLIPS]).torque_mNm;
+        }
     } else {
         for (uint64_t i = 0; i < iters; i++) {
             loop_only((uint32_t)i);
         }
     }
+}
+
+static unsigned lut_bytes(const sat_lut_t *t)
+{
+    unsigned n = t->n;
+    unsigned arrays = 4u * n + (t->kind == SAT_LUT_NONUNIFORM ? 4u * n + 4u * (n - 1u) : 0u) +
+                      (t->bucket != NULL ? (unsigned)t->n_buckets : 0u);
+    return arrays + (unsigned)sizeof *t;
 }
 
 static double now_ns(void)
@@ -107,12 +132,25 @@ int main(int argc, char **argv)
     const char *variant = NULL;
     uint64_t iters = 20000000u;
     for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--sizes") == 0) {
+            const sat_lut_t *t[3] = {&sat_lut_parabola_norm, &sat_lut_smiley_horne_norm,
+                                     &sat_lut_measured_example};
+            for (int k = 0; k < 3; k++) {
+                printf("table_bytes lut%d %u %s %u\n", k + 1, lut_bytes(t[k]),
+                       t[k]->kind == SAT_LUT_UNIFORM
+                           ? "uniform"
+                           : (t[k]->bucket != NULL ? "non-uniform+bucket-index" : "non-uniform"),
+                       (unsigned)t[k]->n);
+            }
+            return 0;
+        }
         if (strcmp(argv[i], "--variant") == 0 && i + 1 < argc) {
             variant = argv[++i];
         } else if (strcmp(argv[i], "--iters") == 0 && i + 1 < argc) {
             iters = strtoull(argv[++i], NULL, 10);
         } else {
-            fprintf(stderr, "usage: bench_eval [--variant fixed|double|float|loop] [--iters N]\n");
+            fprintf(stderr, "usage: bench_eval [--variant fixed|double|float|loop|lut1|lut2|lut3] "
+                            "[--iters N] | --sizes\n");
             return 2;
         }
     }
@@ -136,13 +174,24 @@ int main(int argc, char **argv)
         slips_deg[i] = s * 1e-3;
         slips_degf[i] = (float)slips_deg[i];
     }
+    if ((sat_parabola_init(&lut_models[0], p) != SAT_OK) ||
+        (sat_smiley_horne_init(&lut_models[1], p) != SAT_OK) ||
+        (sat_measured_init(&lut_models[2], &sat_lut_measured_example) != SAT_OK)) {
+        return 1;
+    }
+    for (int k = 0; k < 3; k++) { /* over 1.1 times each model's range, same scrambling */
+        uint32_t span = lut_models[k].end_mdeg + lut_models[k].end_mdeg / 10u;
+        for (uint32_t i = 0; i < N_SLIPS; i++) {
+            slips_lut[k][i] = (int32_t)((i * 2654435761u) % (2u * span + 1u)) - (int32_t)span;
+        }
+    }
     if (variant != NULL) {
         run(variant, iters, &mf, &md, &mfl);
         return 0;
     }
-    const char *variants[] = {"loop", "fixed", "double", "float"};
-    double ns[4];
-    for (int v = 0; v < 4; v++) {
+    const char *variants[] = {"loop", "fixed", "double", "float", "lut1", "lut2", "lut3"};
+    double ns[7];
+    for (int v = 0; v < 7; v++) {
         run(variants[v], iters / 10u, &mf, &md, &mfl); /* warm-up */
         double best = 1e300;
         for (int rep = 0; rep < 5; rep++) {
@@ -153,7 +202,7 @@ int main(int argc, char **argv)
         }
         ns[v] = best;
     }
-    for (int v = 1; v < 4; v++) {
+    for (int v = 1; v < 7; v++) {
         printf("ns_per_eval %s %.2f net %.2f\n", variants[v], ns[v], ns[v] - ns[0]);
     }
     return 0;

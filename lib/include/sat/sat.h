@@ -37,7 +37,8 @@ typedef enum {
     SAT_ERR_R_N_RANGE = 9,         /**< R_N outside 0..1000000 N (0 = unknown) */
     SAT_ERR_THETA_ORDER = 10,      /**< theta_A >= theta_B */
     SAT_ERR_NOT_AVAILABLE = 11,    /**< the model or estimator needs a parameter that is 0 */
-    SAT_ERR_ARG_RANGE = 12,        /**< an estimator argument outside its documented range */
+    SAT_ERR_ARG_RANGE = 12,        /**< an estimator argument outside its documented range,
+                                        or a malformed lookup table (sat_lut_check) */
     SAT_ERR_UNKNOWN_MODEL = 13     /**< a model id outside sat_model_id_t */
 } sat_status_t;
 
@@ -230,27 +231,55 @@ typedef enum {
 typedef struct sat_lut sat_lut_t;
 
 /**
+ * One lookup-table model bound to one tire (models 1..3), written by the init functions of
+ * sat/sat_lut.h, evaluated by sat_lut_model_eval(). |slip| in mdeg is mapped to the table's
+ * coordinate c = floor(|slip| * in_gain / 2^in_shift), the table value y to mN·m by
+ * round(|y| * out_gain / 2^out_shift). Every constant is derived at init (all divisions
+ * there). Treat the fields as private; a zero-filled struct evaluates to 0 with
+ * SAT_FLAG_INVALID.
+ */
+typedef struct {
+    const sat_lut_t *lut; /**< the const table (normalized or measured) */
+    uint32_t end_mdeg;    /**< last |slip| inside the validity range (floor of the end) */
+    uint32_t c_end;       /**< table coordinate of the end of the validity range */
+    uint32_t in_gain;     /**< table coordinate per mdeg, times 2^in_shift */
+    uint32_t out_gain;    /**< mN·m per table LSB, times 2^out_shift */
+    uint8_t in_shift;
+    uint8_t out_shift;
+    uint8_t valid;        /**< 1 after a successful init */
+} sat_lut_model_t;
+
+/**
  * Every model of one parameter set, derived once by sat_tire_init(). Treat as private.
  * available has bit (1 << model) set for each model the set supports.
  */
 typedef struct {
     sat_analytic_t analytic;
+    sat_lut_model_t parabola;     /**< model 1, on the normalized table of (2) */
+    sat_lut_model_t smiley_horne; /**< model 2, on the normalized table of (3)-(5) */
+    sat_lut_model_t measured;     /**< model 3, the attached measured-data table */
     uint8_t available;
 } sat_tire_t;
 
 /**
- * Validates p and derives every model it supports (all divisions happen here).
- * @param measured  the set's measured-data table for model 3, or NULL for none
+ * Validates p and derives every model it supports (all divisions happen here): model 0
+ * always; model 1 always; model 2 when a and R_N are known (not 0); model 3 when measured
+ * is not NULL. See sat/sat_lut.h for the lookup-table models and their error bounds.
+ * @param measured  the set's measured-data table for model 3 (slip mdeg -> torque mN·m, see
+ *                  sat_measured_init()), or NULL for none (model 3 then not available)
  * @retval SAT_OK    t is ready; models the set lacks data for are marked unavailable
- * @retval SAT_ERR_NULL (t or p NULL), or the sat_params_validate() error; t is then
- *         zero-filled (every model unavailable)
+ * @retval SAT_ERR_NULL (t or p NULL), or the sat_params_validate() error, or
+ *         SAT_ERR_ARG_RANGE (measured is not a well-formed slip/torque table, see
+ *         sat_lut_check()); t is then zero-filled (every model unavailable)
  */
 sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t *measured);
 
 /**
  * Torque of one model at one slip angle (see sat_analytic_eval() for units and rules; every
  * model has M(-slip) = -M(slip) and clamps beyond its validity range with
- * SAT_FLAG_OUT_OF_RANGE).
+ * SAT_FLAG_OUT_OF_RANGE). Validity ranges (closed): model 0 [0, theta_B]; model 1
+ * [0, 1.2 theta_A]; model 2 [0, the zero of (5)]; model 3 [0, the table's last slip].
+ * Models 1..3 are lookup tables with the error bounds stated in sat/sat_lut.h.
  * @param[out] out  written on every return: {0, 0} unless SAT_OK
  * @retval SAT_OK                 *out holds the torque
  * @retval SAT_ERR_UNKNOWN_MODEL  model is not a sat_model_id_t

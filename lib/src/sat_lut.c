@@ -1,0 +1,282 @@
+/*
+ * sat_lut.c - the lookup-table engine: table check, interpolation at a table coordinate, and
+ * a table bound to one tire (slip mdeg -> coordinate -> mN·m). See sat/sat_lut.h for the
+ * formats. Init does every division; eval is compare, multiply, add and shift. A non-uniform
+ * table with a bucket index (emitted by the generator) finds its segment with one load and
+ * one compare instead of a binary search.
+ */
+#include "sat/sat_lut.h"
+
+#include <stddef.h>
+#include <string.h>
+
+#include "sat_fixed.h"
+
+/* round(v / 2^shift), half away from zero, for |v| < 2^63 and 1 <= shift <= 62; written on
+ * magnitudes because >> of a negative signed value is implementation-defined in C99. */
+static inline int64_t sat_round_shift(int64_t v, uint8_t shift)
+{
+    const uint64_t mag = (v < 0) ? 0u - (uint64_t)v : (uint64_t)v;
+    const int64_t r = (int64_t)((mag + (1ull << (shift - 1u))) >> shift);
+    return (v < 0) ? -r : r; /* selects, no branch */
+}
+
+static int32_t sat_sat32(int64_t v)
+{
+    if (v > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+/* The bucket index of a non-uniform table whose x[] passed the checks (see sat_lut_check):
+ * for every bucket b, bucket[b] is the segment holding lo = b << shift, and the bucket
+ * [lo, hi) (hi = x_end for the last one) holds no interior breakpoint past x[bucket[b] + 1],
+ * so that one compare finds the segment of any c < x_end in it. */
+static sat_status_t sat_lut_check_buckets(const sat_lut_t *lut)
+{
+    const uint32_t n = lut->n;
+    if (lut->bucket == NULL) {
+        return ((lut->n_buckets == 0u) && (lut->bucket_shift == 0u)) ? SAT_OK : SAT_ERR_ARG_RANGE;
+    }
+    const uint32_t shift = lut->bucket_shift;
+    if ((n > SAT_LUT_BUCKET_N_MAX) || (shift > 31u) ||
+        ((uint32_t)lut->n_buckets != (lut->x[n - 2u] >> shift) + 1u)) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    uint32_t seg = 0u; /* the segment holding lo: x[seg] <= lo < x[seg + 1] */
+    for (uint32_t b = 0; b < lut->n_buckets; b++) {
+        const uint64_t lo = (uint64_t)b << shift;
+        while ((seg + 2u < n) && (lut->x[seg + 1u] <= lo)) {
+            seg++;
+        }
+        const uint64_t hi = (b + 1u == lut->n_buckets) ? lut->x_end : (uint64_t)(b + 1u) << shift;
+        if ((lut->bucket[b] != seg) || ((seg + 2u < n) && (lut->x[seg + 2u] < hi))) {
+            return SAT_ERR_ARG_RANGE;
+        }
+    }
+    return SAT_OK;
+}
+
+sat_status_t sat_lut_check(const sat_lut_t *lut)
+{
+    if ((lut == NULL) || (lut->y == NULL)) {
+        return SAT_ERR_NULL;
+    }
+    if ((lut->n < SAT_LUT_N_MIN) || (lut->n > SAT_LUT_N_MAX) || (lut->x_frac_bits > 31u) ||
+        (lut->quantity > SAT_LUT_QTY_SLIP_TORQUE)) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    const uint32_t n = lut->n;
+    for (uint32_t i = 0; i < n; i++) {
+        if ((lut->y[i] > SAT_LUT_Y_ABS_MAX) || (lut->y[i] < -SAT_LUT_Y_ABS_MAX)) {
+            return SAT_ERR_ARG_RANGE;
+        }
+    }
+    if (lut->kind == SAT_LUT_UNIFORM) {
+        if ((lut->x != NULL) || (lut->slope != NULL) || (lut->x_step == 0u) ||
+            ((uint64_t)(n - 1u) * lut->x_step != lut->x_end) || (lut->bucket != NULL) ||
+            (lut->n_buckets != 0u) || (lut->bucket_shift != 0u)) {
+            return SAT_ERR_ARG_RANGE;
+        }
+        return SAT_OK;
+    }
+    if (lut->kind != SAT_LUT_NONUNIFORM) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    if ((lut->x == NULL) || (lut->slope == NULL) || (lut->slope_shift < 1u) ||
+        (lut->slope_shift > 62u) || (lut->x[0] != 0u) || (lut->x[n - 1u] != lut->x_end)) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    for (uint32_t i = 1; i < n; i++) {
+        if (lut->x[i] <= lut->x[i - 1u]) {
+            return SAT_ERR_ARG_RANGE;
+        }
+    }
+    return sat_lut_check_buckets(lut);
+}
+
+/* The table's value at c, for a table that passed sat_lut_check() (see sat_lut_at). */
+static inline int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
+{
+    if (lut->kind == SAT_LUT_UNIFORM) {
+        const uint32_t last = (uint32_t)lut->n - 1u;
+        if (c >= (last << 16)) {
+            return lut->y[last];
+        }
+        const uint32_t i = c >> 16;
+        const uint32_t f = c & 0xFFFFu;
+        const int64_t dy = (int64_t)lut->y[i + 1u] - (int64_t)lut->y[i];
+        /* |dy| <= 2^31, f < 2^16: the product fits; the result lies between y[i], y[i+1] */
+        return (int32_t)((int64_t)lut->y[i] + sat_round_shift(dy * (int64_t)f, 16u));
+    }
+    const uint32_t last = (uint32_t)lut->n - 1u;
+    if (c >= lut->x_end) {
+        return lut->y[last];
+    }
+    const uint32_t *x = lut->x;
+    uint32_t lo;
+    if (lut->bucket != NULL) {
+        /* x[lo] <= c < x[lo + 1] among x[0] = 0 <= c < x_end: the bucket's segment, then
+         * at most one breakpoint further (sat_lut_check verified the index) */
+        uint32_t b = c >> lut->bucket_shift;
+        const uint32_t nb = lut->n_buckets;
+        b = (b < nb) ? b : nb - 1u;
+        lo = lut->bucket[b];
+        lo += (x[lo + 1u] <= c) ? 1u : 0u;
+    } else {
+        /* a branch-free binary search (the select compiles to a conditional move), the same
+         * ceil(log2(last)) steps for every c */
+        const uint32_t *base = x;
+        uint32_t len = last;
+        while (len > 1u) {
+            const uint32_t half = len >> 1;
+            base = (base[half] <= c) ? base + half : base;
+            len -= half;
+        }
+        lo = (uint32_t)(base - x);
+    }
+    /* |slope| <= 2^31, dx < 2^32: |product| < 2^63 */
+    int64_t delta = sat_round_shift((int64_t)lut->slope[lo] * (int64_t)(c - x[lo]),
+                                    lut->slope_shift);
+    return sat_sat32((int64_t)lut->y[lo] + delta);
+}
+
+int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)
+{
+    if (lut == NULL) {
+        return 0;
+    }
+    return sat_lut_value(lut, c);
+}
+
+/* ---------------------------------------------------------------------------------------- */
+
+/* g1 2^-s1 * g2 2^-s2 as a 32-bit gain and a shift <= 63; *shift < 0 is reported as 0 on
+ * failure (ratio >= 2^32). */
+static int sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32_t *gain,
+                        uint8_t *shift)
+{
+    uint64_t g = (uint64_t)g1 * g2;
+    int32_t s = (int32_t)s1 + (int32_t)s2;
+    while (g > 0xFFFFFFFFull) {
+        g = (g + 1u) >> 1; /* round; g stays > 2^31 */
+        s--;
+    }
+    while (s > 63) { /* a tiny ratio: fewer significant bits, still < 1 LSB per int32 slip */
+        g = (g + 1u) >> 1;
+        s--;
+    }
+    if (s < 0) {
+        return 0;
+    }
+    *gain = (uint32_t)g;
+    *shift = (uint8_t)s;
+    return 1;
+}
+
+static unsigned sat_bit_length(uint64_t v)
+{
+    unsigned b = 0u;
+    while (v != 0u) {
+        v >>= 1;
+        b++;
+    }
+    return b;
+}
+
+sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
+                                sat_ratio_t end, sat_ratio_t mNm_per_y)
+{
+    if (m == NULL) {
+        return SAT_ERR_NULL;
+    }
+    memset(m, 0, sizeof *m);
+    if (lut == NULL) {
+        return SAT_ERR_NULL;
+    }
+    if (sat_lut_check(lut) != SAT_OK) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    const int uniform = (lut->kind == SAT_LUT_UNIFORM);
+    const unsigned q = lut->x_frac_bits;
+    const unsigned cq = uniform ? q + 16u : q; /* coordinate = x * 2^cq / (uniform ? step : 1) */
+    const uint64_t step = uniform ? lut->x_step : 1u;
+    const unsigned yq = (lut->quantity == SAT_LUT_QTY_NORMALIZED) ? SAT_LUT_NORM_Y_FRAC_BITS : 0u;
+    if ((x_per_mdeg.num == 0u) || (x_per_mdeg.den == 0u) || (x_per_mdeg.den >= (1ull << 62)) ||
+        (end.num == 0u) || (end.den == 0u) || (end.num >= (1ull << 31)) ||
+        (end.den >= (1ull << 31)) || (sat_bit_length(end.num) + cq > 63u) ||
+        (mNm_per_y.num == 0u) || (mNm_per_y.den == 0u) || (mNm_per_y.den >= (1ull << 32)) ||
+        (mNm_per_y.num / (mNm_per_y.den << yq) >= (1ull << 31)) ||
+        (sat_bit_length(end.num) + sat_bit_length(x_per_mdeg.den) > 64u) ||
+        (sat_bit_length(end.den) + sat_bit_length(x_per_mdeg.num) > 64u)) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    /* the end in table coordinates, rounded; it must lie within the table (1 LSB slack) */
+    const uint64_t last = uniform ? ((uint64_t)lut->n - 1u) << 16 : lut->x_end;
+    uint64_t c_end = sat_udiv_round(end.num << cq, end.den * step);
+    if (c_end > last + 1u) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    m->c_end = (uint32_t)((c_end > last) ? last : c_end);
+    /* the end in mdeg: floor(end / x_per_mdeg), saturated (|slip| <= 2^31) */
+    const uint64_t end_mdeg = (end.num * x_per_mdeg.den) / (end.den * x_per_mdeg.num);
+    m->end_mdeg = (end_mdeg > 0x80000000ull) ? 0x80000000u : (uint32_t)end_mdeg;
+    if (m->end_mdeg > 0u) {
+        /* x per mdeg <= end < 2^31 here, so both ratios meet sat_ratio_to_gain's limits */
+        uint32_t g1, g2;
+        uint8_t s1, s2;
+        sat_ratio_to_gain(x_per_mdeg.num, x_per_mdeg.den, &g1, &s1);
+        if ((1ull << cq) / step >= 0xFFFFFFFFull) {
+            memset(m, 0, sizeof *m);
+            return SAT_ERR_ARG_RANGE;
+        }
+        sat_ratio_to_gain(1ull << cq, step, &g2, &s2);
+        if (!sat_gain_mul(g1, s1, g2, s2, &m->in_gain, &m->in_shift)) {
+            memset(m, 0, sizeof *m);
+            return SAT_ERR_ARG_RANGE;
+        }
+    } /* else only slip 0 is inside: in_gain 0 maps it to coordinate 0 */
+    sat_ratio_to_gain(mNm_per_y.num, mNm_per_y.den << yq, &m->out_gain, &m->out_shift);
+    m->lut = lut;
+    m->valid = 1u;
+    return SAT_OK;
+}
+
+sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
+{
+    sat_torque_t out = {0, 0u};
+    /* init sets lut (with valid) only on success, and zero-fills m on every failure */
+    if ((m == NULL) || (m->lut == NULL)) {
+        out.flags = SAT_FLAG_INVALID;
+        return out;
+    }
+    /* |slip| without overflow, INT32_MIN included */
+    const uint32_t d = (slip_mdeg < 0) ? 0u - (uint32_t)slip_mdeg : (uint32_t)slip_mdeg;
+    uint32_t c = m->c_end;
+    if (d > m->end_mdeg) {
+        out.flags = SAT_FLAG_OUT_OF_RANGE; /* the value at the end of the range */
+    } else {
+        /* d <= 2^31, gain < 2^32: the product fits; the gain's rounding can pass the end */
+        uint64_t pos = ((uint64_t)d * m->in_gain) >> m->in_shift;
+        if (pos < c) {
+            c = (uint32_t)pos;
+        }
+    }
+    const int32_t y = sat_lut_value(m->lut, c);
+    /* |y| <= 2^31, gain < 2^32: |y| * gain + half < 2^63 */
+    const uint64_t ay = (y < 0) ? 0u - (uint64_t)(int64_t)y : (uint64_t)y;
+    const uint64_t prod = ay * m->out_gain;
+    /* + half an LSB of the result: 2^(out_shift - 1), or 0 when out_shift is 0 */
+    uint64_t mag = (prod + ((1ull << m->out_shift) >> 1)) >> m->out_shift;
+    if (mag > (uint64_t)INT32_MAX) {
+        mag = (uint64_t)INT32_MAX;
+        out.flags |= SAT_FLAG_SATURATED;
+    }
+    const int negative = (y < 0) != (slip_mdeg < 0);
+    out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
+    return out;
+}

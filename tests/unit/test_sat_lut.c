@@ -1,0 +1,361 @@
+/* Unit tests of the lookup-table engine (sat_lut.c): table checks, interpolation of both
+ * layouts at every edge, rounding, clamping, and the slip mapping of sat_lut_model_t.
+ * Expected values are worked out by hand from the formulas in sat/sat_lut.h. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sat/sat_lut.h"
+
+/* uniform, 3 breakpoints: y = 0, 100, -101 */
+static const int32_t u_y[3] = {0, 100, -101};
+static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 3u, .x_step = 1000u, .x_end = 2000u, .y = u_y};
+
+/* non-uniform: x = 0, 10, 30; y = 0, 100, -100; slopes 10 and -10 y per x in 2^-1 units */
+static const int32_t n_y[3] = {0, 100, -100};
+static const uint32_t n_x[3] = {0u, 10u, 30u};
+static const int32_t n_slope[2] = {20, -20};
+static const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .slope_shift = 1u, .n = 3u, .x_end = 30u, .y = n_y, .x = n_x,
+                              .slope = n_slope};
+
+static void test_uniform_interpolation(void **state)
+{
+    (void)state;
+    assert_int_equal(sat_lut_check(&uni), SAT_OK);
+    assert_int_equal(sat_lut_at(&uni, 0u), 0);
+    assert_int_equal(sat_lut_at(&uni, 0x8000u), 50);       /* half a step */
+    assert_int_equal(sat_lut_at(&uni, 0xFFFFu), 100);      /* 99.998 -> 100 */
+    assert_int_equal(sat_lut_at(&uni, 0x10000u), 100);     /* breakpoint 1 */
+    assert_int_equal(sat_lut_at(&uni, 0x18000u), -1);      /* 100 - 100.5 = -0.5 -> -1 (away) */
+    assert_int_equal(sat_lut_at(&uni, 0x14000u), 50);      /* 100 - 201/4 = 49.75 -> 50 */
+    assert_int_equal(sat_lut_at(&uni, 0x1C000u), -51);     /* 100 - 150.75 = -50.75 -> -51 */
+    assert_int_equal(sat_lut_at(&uni, 0x1FFFFu), -101);    /* -100.997 -> -101 */
+    assert_int_equal(sat_lut_at(&uni, 0x20000u), -101);    /* the last breakpoint */
+    assert_int_equal(sat_lut_at(&uni, 0x20001u), -101);    /* beyond: clamped */
+    assert_int_equal(sat_lut_at(&uni, UINT32_MAX), -101);
+    assert_int_equal(sat_lut_at(NULL, 5u), 0);
+}
+
+static void test_nonuniform_search(void **state)
+{
+    (void)state;
+    assert_int_equal(sat_lut_check(&non), SAT_OK);
+    const uint32_t c[] = {0u, 1u, 5u, 9u, 10u, 11u, 20u, 29u, 30u, 31u, UINT32_MAX};
+    const int32_t want[] = {0, 10, 50, 90, 100, 90, 0, -90, -100, -100, -100};
+    for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+        assert_int_equal(sat_lut_at(&non, c[i]), want[i]);
+    }
+    /* rounding of the slope term, half away from zero: slope 3 (1.5 per x) */
+    static const int32_t y2[2] = {0, -3};
+    static const uint32_t x2[2] = {0u, 2u};
+    static const int32_t s2[1] = {-3};
+    const sat_lut_t half = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u, .n = 2u, .x_end = 2u, .y = y2, .x = x2,
+                            .slope = s2};
+    assert_int_equal(sat_lut_at(&half, 1u), -2); /* -1.5 -> -2 */
+}
+
+static void test_nonuniform_saturates(void **state)
+{
+    (void)state;
+    /* a slope that overshoots: y[0] = 2^30, slope 2^31 - 1 per x (shift 1), dx up to 2^31 */
+    static const int32_t y[2] = {1 << 30, 1 << 30};
+    static const uint32_t x[2] = {0u, 0x80000000u};
+    static const int32_t s[1] = {INT32_MAX};
+    const sat_lut_t over = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u, .n = 2u, .x_end = 0x80000000u, .y = y, .x = x,
+                            .slope = s};
+    assert_int_equal(sat_lut_check(&over), SAT_OK);
+    assert_int_equal(sat_lut_at(&over, 0x7FFFFFFFu), INT32_MAX);
+    static const int32_t sn[1] = {INT32_MIN};
+    const sat_lut_t under = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                             .slope_shift = 1u, .n = 2u, .x_end = 0x80000000u, .y = y, .x = x,
+                             .slope = sn};
+    assert_int_equal(sat_lut_at(&under, 0x7FFFFFFFu), INT32_MIN);
+}
+
+/* non-uniform with a bucket index: x = 0, 10, 30, 33, 60; buckets of 2^4 x units (the widest
+ * with at most one interior breakpoint past each bucket's segment start): lo = 0, 16, 32 lie in
+ * segments 0, 1, 2; n_buckets = (33 >> 4) + 1 = 3 */
+static const int32_t b_y[5] = {0, 100, -100, -70, 200};
+static const uint32_t b_x[5] = {0u, 10u, 30u, 33u, 60u};
+static const int32_t b_slope[4] = {20, -20, 20, 20}; /* 10, -10, 10, 10 y per x, shift 1 */
+static const uint8_t b_bucket[3] = {0u, 1u, 2u};
+static const sat_lut_t bkt = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .slope_shift = 1u, .n = 5u, .x_end = 60u, .y = b_y, .x = b_x,
+                              .slope = b_slope, .bucket = b_bucket, .n_buckets = 3u,
+                              .bucket_shift = 4u};
+
+static void test_nonuniform_bucket_index(void **state)
+{
+    (void)state;
+    assert_int_equal(sat_lut_check(&bkt), SAT_OK);
+    sat_lut_t bin = bkt; /* the same table searched by bisection */
+    bin.bucket = NULL;
+    bin.n_buckets = 0u;
+    bin.bucket_shift = 0u;
+    assert_int_equal(sat_lut_check(&bin), SAT_OK);
+    for (uint32_t c = 0u; c <= 70u; c++) { /* every coordinate, the end and beyond */
+        assert_int_equal(sat_lut_at(&bkt, c), sat_lut_at(&bin, c));
+    }
+    assert_int_equal(sat_lut_at(&bkt, 15u), 50);   /* bucket 0, one step to segment 1 */
+    assert_int_equal(sat_lut_at(&bkt, 31u), -90);  /* bucket 1, one step to segment 2 */
+    assert_int_equal(sat_lut_at(&bkt, 32u), -80);  /* bucket 2 = the last: segment 2 */
+    assert_int_equal(sat_lut_at(&bkt, 59u), 190);  /* past the last bucket: clamped to it */
+    assert_int_equal(sat_lut_at(&bkt, 60u), 200);
+    assert_int_equal(sat_lut_at(&bkt, UINT32_MAX), 200);
+    /* narrower buckets are valid too: 2^2, lo = 0, 4, .., 32 -> segments 0 0 0 1 1 1 1 1 2 */
+    static const uint8_t b4[9] = {0u, 0u, 0u, 1u, 1u, 1u, 1u, 1u, 2u};
+    sat_lut_t narrow = bkt;
+    narrow.bucket = b4;
+    narrow.n_buckets = 9u;
+    narrow.bucket_shift = 2u;
+    assert_int_equal(sat_lut_check(&narrow), SAT_OK);
+    for (uint32_t c = 0u; c <= 70u; c++) {
+        assert_int_equal(sat_lut_at(&narrow, c), sat_lut_at(&bin, c));
+    }
+    /* the smallest table: one segment, one bucket */
+    static const uint8_t b1[1] = {0u};
+    static const int32_t s2[1] = {-3};
+    static const int32_t y2[2] = {0, -3};
+    static const uint32_t x2[2] = {0u, 2u};
+    const sat_lut_t one = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u, .n = 2u, .x_end = 2u, .y = y2, .x = x2,
+                           .slope = s2, .bucket = b1, .n_buckets = 1u, .bucket_shift = 31u};
+    assert_int_equal(sat_lut_check(&one), SAT_OK);
+    assert_int_equal(sat_lut_at(&one, 1u), -2);
+    assert_int_equal(sat_lut_at(&one, 2u), -3);
+}
+
+static void test_bucket_index_rejects(void **state)
+{
+    (void)state;
+    sat_lut_t t = bkt;
+    static const uint8_t wide[2] = {0u, 2u}; /* 2^5: bucket 0 holds 10 and 30 -> two steps */
+    t.bucket = wide;
+    t.n_buckets = 2u;
+    t.bucket_shift = 5u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = bkt;
+    t.n_buckets = 2u; /* not (x[n-2] >> shift) + 1 */
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = bkt;
+    t.n_buckets = 4u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    static const uint8_t off[3] = {0u, 0u, 2u}; /* bucket 1 starts in segment 1, not 0 */
+    t = bkt;
+    t.bucket = off;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    static const uint8_t past[3] = {0u, 1u, 3u}; /* beyond the segment of its start */
+    t.bucket = past;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = bkt;
+    t.bucket_shift = 32u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = bkt;
+    t.bucket = NULL; /* n_buckets and bucket_shift without an index */
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t.n_buckets = 0u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t.bucket_shift = 0u;
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    sat_lut_t u = uni; /* uniform tables have no index */
+    u.bucket = b_bucket;
+    assert_int_equal(sat_lut_check(&u), SAT_ERR_ARG_RANGE);
+    u = uni;
+    u.n_buckets = 1u;
+    assert_int_equal(sat_lut_check(&u), SAT_ERR_ARG_RANGE);
+    u = uni;
+    u.bucket_shift = 1u;
+    assert_int_equal(sat_lut_check(&u), SAT_ERR_ARG_RANGE);
+    /* more than SAT_LUT_BUCKET_N_MAX entries: a uint8_t segment cannot address them */
+    enum { N = SAT_LUT_BUCKET_N_MAX + 1u };
+    static int32_t ly[N];
+    static uint32_t lx[N];
+    static int32_t ls[N - 1u];
+    static uint8_t lb[N - 1u];
+    for (uint32_t i = 0; i < N; i++) {
+        lx[i] = i;
+    }
+    for (uint32_t i = 0; i + 1u < N; i++) {
+        lb[i] = (uint8_t)i; /* wraps at 256: never a valid index of this table */
+    }
+    sat_lut_t l = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                   .slope_shift = 1u, .n = (uint16_t)N, .x_end = N - 1u, .y = ly, .x = lx,
+                   .slope = ls, .bucket = lb, .n_buckets = (uint16_t)(N - 1u), .bucket_shift = 0u};
+    assert_int_equal(sat_lut_check(&l), SAT_ERR_ARG_RANGE);
+    l.bucket = NULL;
+    l.n_buckets = 0u;
+    assert_int_equal(sat_lut_check(&l), SAT_OK);
+}
+
+static void test_check_rejects(void **state)
+{
+    (void)state;
+    sat_lut_t t = uni;
+    assert_int_equal(sat_lut_check(NULL), SAT_ERR_NULL);
+    t.y = NULL;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_NULL);
+    t = uni;
+    t.n = 1u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.n = (uint16_t)(SAT_LUT_N_MAX + 1u);
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.x_end = 1999u; /* not (n-1) * step */
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.x_step = 0u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.x = n_x; /* uniform tables have no breakpoint array */
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.kind = 2u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.quantity = 2u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    t = uni;
+    t.x_frac_bits = 32u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    static const int32_t big[3] = {0, (1 << 30) + 1, 0};
+    t = uni;
+    t.y = big;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    static const int32_t small[3] = {0, -(1 << 30) - 1, 0};
+    t.y = small;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+
+    sat_lut_t n = non;
+    n.slope_shift = 0u;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    n = non;
+    n.slope_shift = 63u;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    n = non;
+    n.x = NULL;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    n = non;
+    n.slope = NULL;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    n = non;
+    n.x_end = 31u;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    static const uint32_t not_zero[3] = {1u, 10u, 30u};
+    static const uint32_t not_incr[3] = {0u, 30u, 30u};
+    n = non;
+    n.x = not_zero;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+    n.x = not_incr;
+    assert_int_equal(sat_lut_check(&n), SAT_ERR_ARG_RANGE);
+}
+
+static void expect(const sat_lut_model_t *m, int32_t slip, int32_t torque, uint8_t flags)
+{
+    sat_torque_t t = sat_lut_model_eval(m, slip);
+    assert_int_equal(t.torque_mNm, torque);
+    assert_int_equal(t.flags, flags);
+}
+
+static void test_model_mapping_and_clamp(void **state)
+{
+    (void)state;
+    /* the uniform table as a measured one: slip 0..2000 mdeg, y in mN·m, end = 2000 */
+    sat_lut_model_t m;
+    const sat_ratio_t one = {1u, 1u};
+    const sat_ratio_t end = {2000u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, end, one), SAT_OK);
+    expect(&m, 0, 0, 0u);
+    expect(&m, 500, 50, 0u);
+    expect(&m, -500, -50, 0u);
+    expect(&m, 1000, 100, 0u);
+    expect(&m, 1500, -1, 0u);  /* -0.5 -> -1 */
+    expect(&m, -1500, 1, 0u);  /* odd */
+    expect(&m, 2000, -101, 0u); /* the end is inside */
+    expect(&m, 2001, -101, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, -2001, 101, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, INT32_MAX, -101, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, INT32_MIN, 101, SAT_FLAG_OUT_OF_RANGE);
+    /* an end before the table's end: 1500, clamped there */
+    const sat_ratio_t mid = {1500u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, mid, one), SAT_OK);
+    expect(&m, 1500, -1, 0u);
+    expect(&m, 1501, -1, SAT_FLAG_OUT_OF_RANGE);
+    /* x = slip / 2 (ratio 1/2), y scaled by 3 mN·m */
+    const sat_ratio_t halfx = {1u, 2u};
+    const sat_ratio_t three = {3u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &uni, halfx, end, three), SAT_OK);
+    expect(&m, 2000, 300, 0u);
+    expect(&m, 4000, -303, 0u);
+    expect(&m, 4001, -303, SAT_FLAG_OUT_OF_RANGE);
+    /* saturation: 2^30 * 4 mN·m */
+    static const int32_t yb[2] = {0, 1 << 30};
+    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u, .x_step = 10u, .x_end = 10u, .y = yb};
+    const sat_ratio_t four = {4u, 1u};
+    const sat_ratio_t ten = {10u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &big, one, ten, four), SAT_OK);
+    expect(&m, 10, INT32_MAX, SAT_FLAG_SATURATED);
+    expect(&m, -11, -INT32_MAX, SAT_FLAG_SATURATED | SAT_FLAG_OUT_OF_RANGE);
+    /* c = floor(65536 / 10) = 6553 (Q16 steps): 2^30 * 6553 / 65536 * 4 mN·m */
+    expect(&m, 1, 429457408, 0u);
+}
+
+static void test_model_init_failures(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    const sat_ratio_t one = {1u, 1u};
+    const sat_ratio_t zero = {0u, 1u};
+    const sat_ratio_t no_den = {1u, 0u};
+    const sat_ratio_t end = {2000u, 1u};
+    const sat_ratio_t too_far = {2002u, 1u}; /* beyond the table's end (1 unit of slack) */
+    assert_int_equal(sat_lut_model_init(NULL, &uni, one, end, one), SAT_ERR_NULL);
+    memset(&m, 0x5A, sizeof m);
+    assert_int_equal(sat_lut_model_init(&m, NULL, one, end, one), SAT_ERR_NULL);
+    expect(&m, 0, 0, SAT_FLAG_INVALID);
+    sat_lut_t bad = uni;
+    bad.n = 0u;
+    assert_int_equal(sat_lut_model_init(&m, &bad, one, end, one), SAT_ERR_ARG_RANGE);
+    expect(&m, 0, 0, SAT_FLAG_INVALID);
+    assert_int_equal(sat_lut_model_init(&m, &uni, zero, end, one), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, no_den, end, one), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, zero, one), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, no_den, one), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, end, zero), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, end, no_den), SAT_ERR_ARG_RANGE);
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, too_far, one), SAT_ERR_ARG_RANGE);
+    const sat_ratio_t huge_y = {1ull << 31, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &uni, one, end, huge_y), SAT_ERR_ARG_RANGE);
+    expect(&m, 0, 0, SAT_FLAG_INVALID);
+    expect(NULL, 0, 0, SAT_FLAG_INVALID);
+    /* a slope so steep that only slip 0 is inside: 2001 x per mdeg, end 2000 */
+    const sat_ratio_t steep = {2001u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &uni, steep, end, one), SAT_OK);
+    expect(&m, 0, 0, 0u);
+    expect(&m, 1, -101, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, -1, 101, SAT_FLAG_OUT_OF_RANGE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_uniform_interpolation),
+        cmocka_unit_test(test_nonuniform_search),
+        cmocka_unit_test(test_nonuniform_saturates),
+        cmocka_unit_test(test_nonuniform_bucket_index),
+        cmocka_unit_test(test_bucket_index_rejects),
+        cmocka_unit_test(test_check_rejects),
+        cmocka_unit_test(test_model_mapping_and_clamp),
+        cmocka_unit_test(test_model_init_failures),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
