@@ -19,6 +19,7 @@ if(SAT_SANITIZE)
 endif()
 
 add_subdirectory(lib)
+add_subdirectory(firmware)
 
 if(SAT_BUILD_TESTS)
   enable_testing()

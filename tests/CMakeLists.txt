@@ -17,5 +17,7 @@ function(sat_unit_test name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(firmware)
+add_subdirectory(fuzz)
 add_subdirectory(lib_checks)
 add_subdirectory(bench)

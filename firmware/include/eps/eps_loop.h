@@ -1,0 +1,155 @@
+/*
+ * eps_loop.h - the periodic loop of the SAT ECU (CAN protocol v1, "Timing").
+ *
+ * The integrator calls eps_tick() once per period (timer interrupt, RTOS task, or the
+ * absolute-deadline loop of port/linux). A tick: reads the clock; drains the receive queue
+ * through the port (at most cfg.max_rx_per_tick frames), checking and answering every
+ * accepted SAT_SLIP_CMD / SAT_PARAM_WRITE in arrival order, at most cfg.max_per_tick of each
+ * kind (the rest are dropped and counted in overload_drops); updates the state
+ * (INIT / NORMAL / TIMEOUT) and the torque handed to the steering controller; sends
+ * SAT_STATUS when due (first tick, then every 100 ms); makes committed parameter sets active;
+ * measures its own execution time and deadline overruns.
+ *
+ * Time: µs from eps_port_t.now_us, wrapping modulo 2^32; all differences are modular, so
+ * any interval below 2^31 µs (35 minutes) is handled across the wrap.
+ *
+ * Deadlines: the tick's nominal releases form a grid of cfg.period_us from the first tick;
+ * a tick belongs to the grid point nearest to its start. A release without a tick (the loop
+ * stalled and skipped it) and a tick that ends after its release + period are overruns.
+ *
+ * Storage is the caller's eps_loop_t; no malloc, no OS, one instance per CAN bus.
+ */
+#ifndef EPS_LOOP_H
+#define EPS_LOOP_H
+
+#include <stdint.h>
+
+#include "eps/eps_codec.h"
+#include "eps/eps_e2e.h"
+#include "eps/eps_params.h"
+#include "eps_port.h"
+#include "sat/sat.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EPS_STATUS_PERIOD_US 100000u /**< SAT_STATUS period (protocol) */
+
+/* defaults of eps_config_default() */
+#define EPS_DEFAULT_PERIOD_US 1000u
+#define EPS_DEFAULT_TIMEOUT_US 20000u
+#define EPS_DEFAULT_MAX_PER_TICK 16u
+#define EPS_DEFAULT_MAX_RX_PER_TICK 256u
+#define EPS_DEFAULT_RAMP_NM_PER_S 1000u
+
+/* limits checked by eps_init() */
+#define EPS_PERIOD_US_MIN 50u
+#define EPS_PERIOD_US_MAX 1000000u
+#define EPS_TIMEOUT_US_MAX 60000000u
+#define EPS_RAMP_NM_PER_S_MAX 10000000u
+
+/** Loop configuration; start from eps_config_default(). */
+typedef struct {
+    uint32_t period_us;        /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
+    uint32_t timeout_us;       /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
+                                    this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
+    uint16_t max_per_tick;     /**< answers per tick and kind, >= 1, default 16 */
+    uint16_t max_rx_per_tick;  /**< frames read from the port per tick, >= 1, default 256;
+                                    frames beyond stay in the port's queue for the next tick */
+    uint32_t ramp_Nm_per_s;    /**< slew rate of the steering torque while it ramps
+                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000 */
+    const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
+} eps_config_t;
+
+/** Counters since start (uint32, wrapping only after 2^32 events). */
+typedef struct {
+    uint32_t ticks;
+    uint32_t overruns;        /**< SAT_STATUS.overruns (there saturated at 255) */
+    uint32_t e2e_errors;      /**< SAT_STATUS.e2e_errors: E2E and DLC/RTR/FD drops */
+    uint32_t overload_drops;  /**< SAT_STATUS.overload_drops */
+    uint32_t lost_frames;     /**< sum of delta - 1 over accepted frames (not on the bus) */
+    uint32_t rx_errors;       /**< port rx reported EPS_PORT_RX_ERROR (bus errors) */
+    uint32_t tx_full;         /**< port tx refused: queue full */
+    uint32_t tx_errors;       /**< port tx refused: other error */
+    uint32_t cmds_answered;   /**< SAT_TORQUE frames handed to the port */
+    uint32_t acks_answered;   /**< SAT_PARAM_ACK frames handed to the port */
+    uint32_t status_sent;     /**< SAT_STATUS frames handed to the port */
+    uint32_t switch_errors;   /**< committed sets that failed sat_tire_init at the switch */
+    uint32_t max_exec_us;     /**< longest tick since start */
+} eps_stats_t;
+
+/** The torque handed to the steering controller, both front wheels, mN·m. */
+typedef struct {
+    int32_t fl_mNm;
+    int32_t fr_mNm;
+} eps_steer_torque_t;
+
+/** The loop. Treat every field as private. */
+typedef struct {
+    eps_config_t cfg;
+    eps_port_t port;
+    eps_params_t params;
+    eps_e2e_rx_t rx_cmd;
+    eps_e2e_rx_t rx_param;
+    uint8_t tx_counter_torque;
+    uint8_t tx_counter_status;
+    uint8_t tx_counter_ack;
+    uint8_t state;           /**< eps_state_t */
+    uint8_t started;         /**< 0 before the first tick */
+    uint8_t tracking;        /**< 1 = the steering torque follows the target directly */
+    uint16_t n_cmd;          /**< SAT_SLIP_CMD answered in this tick */
+    uint16_t n_param;        /**< SAT_PARAM_WRITE answered in this tick */
+    uint32_t tick_start_us;
+    uint32_t release_us;     /**< nominal release of the current tick */
+    uint32_t last_cmd_us;    /**< tick start of the last accepted SAT_SLIP_CMD */
+    uint32_t next_status_us;
+    uint32_t window_exec_us; /**< longest tick since the previous SAT_STATUS */
+    int32_t ramp_step_mNm;   /**< per period */
+    eps_steer_torque_t target;
+    eps_steer_torque_t out;
+    eps_stats_t stats;
+} eps_loop_t;
+
+/** Results of eps_init(). */
+typedef enum {
+    EPS_OK = 0,
+    EPS_ERR_NULL = 1,   /**< loop, cfg or port (or one of its functions) NULL */
+    EPS_ERR_CONFIG = 2  /**< a configuration value outside its documented range */
+} eps_result_t;
+
+/** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables). */
+void eps_config_default(eps_config_t *cfg);
+
+/**
+ * Prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
+ * state INIT, counters 0. The port's functions are first called by the first eps_tick().
+ * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, or a measured table that
+ *         sat_tire_init() refuses); on an error l is zero-filled and eps_tick() does nothing
+ */
+eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port);
+
+/** One period of the loop (see the file comment). Does nothing on a loop eps_init refused. */
+void eps_tick(eps_loop_t *l);
+
+/** Current state (EPS_STATE_INIT / NORMAL / TIMEOUT). */
+eps_state_t eps_loop_state(const eps_loop_t *l);
+
+/**
+ * The torque handed to the steering controller after the last tick, mN·m per wheel.
+ * NORMAL: the torque of the last answered SAT_SLIP_CMD, unrounded (the bus carries it in
+ * 0.1 N·m). It never steps except while following valid answers: in INIT and TIMEOUT, and
+ * after a degraded answer (result != 0), it moves toward 0 by at most ramp_Nm_per_s (per
+ * tick: ramp * period, times the periods elapsed); when valid answers return it moves toward
+ * the answered torque at the same rate until it reaches it, then follows it directly.
+ */
+eps_steer_torque_t eps_loop_steering_torque(const eps_loop_t *l);
+
+/** Counters since start. */
+const eps_stats_t *eps_loop_stats(const eps_loop_t *l);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EPS_LOOP_H */

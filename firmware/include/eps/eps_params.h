@@ -1,0 +1,79 @@
+/*
+ * eps_params.h - the 16 tire parameter slots of CAN protocol v1 and the SAT_PARAM_WRITE
+ * operations on them (stage, read, commit, discard).
+ *
+ * Each slot has an active set (what SAT_SLIP_CMD uses, with its models derived by
+ * sat_tire_init()), a staging copy, and a committed-but-not-yet-active copy: a commit that
+ * passes sat_params_validate() is acknowledged at once and becomes active only at
+ * eps_params_switch(), which the loop calls at the end of a tick, so every answer of one tick
+ * uses the sets as they were when the tick started. Slots 0 and 1 start as
+ * sat_builtin_params[], 2..15 empty (all 0).
+ */
+#ifndef EPS_PARAMS_H
+#define EPS_PARAMS_H
+
+#include <stdint.h>
+
+#include "eps/eps_codec.h"
+#include "sat/sat.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EPS_PARAM_SLOTS 16u
+
+/** One slot. Treat as private; read through the functions below. */
+typedef struct {
+    sat_params_t active;        /**< all 0 while empty */
+    sat_params_t staging;       /**< starts as, and is reset to, the latest committed values */
+    sat_params_t next;          /**< committed, active from the next eps_params_switch() */
+    sat_tire_t tire;            /**< models of active; zero-filled while empty */
+    const sat_lut_t *measured;  /**< model 3's table for this slot (NULL = none), for every
+                                     set ever committed here */
+    uint8_t active_valid;       /**< 0 = empty slot */
+    uint8_t pending;            /**< 1 = next waits for the switch */
+} eps_param_slot_t;
+
+typedef struct {
+    eps_param_slot_t slot[EPS_PARAM_SLOTS];
+    uint8_t any_pending; /**< 1 = some slot has a pending commit (saves the scan per tick) */
+} eps_params_t;
+
+/**
+ * Slots 0 and 1 from sat_builtin_params[], 2..15 empty; measured[i] (may be NULL as a whole
+ * or per slot) is attached to slot i as its model 3 table, for the built-in set and for every
+ * set committed there later.
+ * @return 1, or 0 if sat_tire_init() refused one of the tables (that slot then has none)
+ */
+int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS]);
+
+/**
+ * Executes one SAT_PARAM_WRITE and fills the answer (every field but crc and counter).
+ * Results, in the protocol's precedence: op > 3: EPS_ACK_UNKNOWN_OP; stage/read with
+ * param_id outside 1..7: EPS_ACK_UNKNOWN_PARAM; stage: EPS_ACK_OUT_OF_RANGE (sat_param_check
+ * fails; staging unchanged) else EPS_ACK_OK; read: EPS_ACK_SET_EMPTY (value 0) else EPS_ACK_OK
+ * with the active value; commit: EPS_ACK_INCONSISTENT (sat_params_validate fails) else
+ * EPS_ACK_OK, staging reset either way; discard: EPS_ACK_OK, staging reset. The value is echoed
+ * as received except for a read (the active value, 0 when the result is not OK).
+ */
+void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
+
+/**
+ * Makes every pending commit active (between two ticks). Returns the number of slots whose
+ * sat_tire_init() failed: those keep their previous active set (cannot happen for a set that
+ * passed sat_params_validate(), counted all the same).
+ */
+uint32_t eps_params_switch(eps_params_t *ps);
+
+/** The models of the active set of slot index, or NULL if index >= 16 or the slot is empty. */
+const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index);
+
+/** The active set of slot index, or NULL if index >= 16 or the slot is empty. */
+const sat_params_t *eps_params_active(const eps_params_t *ps, uint32_t index);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EPS_PARAMS_H */

@@ -1,0 +1,64 @@
+/*
+ * eps_port.h - the only thing a target implements to run the firmware core: non-blocking
+ * receive and send of one classic CAN frame, and a monotonic microsecond clock.
+ *
+ * The core calls these from eps_tick() only, never from an interrupt, and never concurrently.
+ * A port fills an eps_port_t with its three functions and a context pointer that is handed
+ * back to them unchanged. Nothing else crosses the boundary: no allocation, no OS calls.
+ *
+ * Ports in the tree: port/linux/ (SocketCAN, eps-sim), port/fake/ (queues in RAM for the
+ * tests, the fuzzer, the benchmark and the Python bindings).
+ */
+#ifndef EPS_PORT_H
+#define EPS_PORT_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* eps_can_frame_t.flags */
+#define EPS_CAN_FLAG_EXT 0x01u /**< 29-bit (extended) identifier */
+#define EPS_CAN_FLAG_RTR 0x02u /**< remote transmission request */
+#define EPS_CAN_FLAG_FD 0x04u  /**< CAN FD frame (the core drops it; data holds its first 8 bytes) */
+
+/** One CAN frame as the core sees it. */
+typedef struct {
+    uint32_t id;     /**< identifier: 11 bits, or 29 bits with EPS_CAN_FLAG_EXT */
+    uint8_t flags;   /**< EPS_CAN_FLAG_* */
+    uint8_t dlc;     /**< data length code as on the wire, 0..15 (9..15 carry 8 bytes) */
+    uint8_t data[8]; /**< payload; bytes beyond min(dlc, 8) are unspecified */
+} eps_can_frame_t;
+
+/** Result of eps_port_t.rx. */
+typedef enum {
+    EPS_PORT_RX_FRAME = 0, /**< *frame holds the oldest received frame, now removed */
+    EPS_PORT_RX_EMPTY = 1, /**< nothing pending */
+    EPS_PORT_RX_ERROR = 2  /**< a bus or controller error instead of a frame (counted by the
+                                core, which stops draining for this tick) */
+} eps_port_rx_t;
+
+/** Result of eps_port_t.tx. */
+typedef enum {
+    EPS_PORT_TX_OK = 0,    /**< the frame is queued for transmission */
+    EPS_PORT_TX_FULL = 1,  /**< transmit queue full: the frame is dropped (counted) */
+    EPS_PORT_TX_ERROR = 2  /**< bus off / interface down / other: dropped (counted) */
+} eps_port_tx_t;
+
+/** The port: three functions and their context. */
+typedef struct {
+    /** Non-blocking: takes the oldest received frame, if any. Must not block. */
+    eps_port_rx_t (*rx)(void *ctx, eps_can_frame_t *frame);
+    /** Non-blocking: queues one classic CAN frame (11-bit id, dlc 8 for this protocol). */
+    eps_port_tx_t (*tx)(void *ctx, const eps_can_frame_t *frame);
+    /** Monotonic time in µs, free-running, wrapping modulo 2^32 (every 71.6 minutes). */
+    uint32_t (*now_us)(void *ctx);
+    void *ctx;
+} eps_port_t;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EPS_PORT_H */

@@ -1,0 +1,81 @@
+/*
+ * eps_port_fake.c - the RAM port of eps_port_fake.h.
+ */
+#include "eps_port_fake.h"
+
+#include <stddef.h>
+#include <string.h>
+
+static eps_port_rx_t fake_rx(void *ctx, eps_can_frame_t *frame)
+{
+    eps_fake_port_t *f = ctx;
+    if (f->rx_errors_pending > 0u) {
+        f->rx_errors_pending--;
+        return EPS_PORT_RX_ERROR;
+    }
+    if (f->rx_count == 0u) {
+        return EPS_PORT_RX_EMPTY;
+    }
+    *frame = f->rx[f->rx_head];
+    f->rx_head = (f->rx_head + 1u) % EPS_FAKE_QUEUE;
+    f->rx_count--;
+    return EPS_PORT_RX_FRAME;
+}
+
+static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
+{
+    eps_fake_port_t *f = ctx;
+    if (f->tx_result != EPS_PORT_TX_OK) {
+        f->tx_refused++;
+        return f->tx_result;
+    }
+    if (f->tx_count >= EPS_FAKE_QUEUE) {
+        f->tx_refused++;
+        return EPS_PORT_TX_FULL;
+    }
+    f->tx[f->tx_count++] = *frame;
+    return EPS_PORT_TX_OK;
+}
+
+static uint32_t fake_now_us(void *ctx)
+{
+    eps_fake_port_t *f = ctx;
+    uint32_t t = f->now_us;
+    f->now_us += f->advance_per_read_us;
+    return t;
+}
+
+void eps_fake_init(eps_fake_port_t *f, eps_port_t *port)
+{
+    memset(f, 0, sizeof *f);
+    f->tx_result = EPS_PORT_TX_OK;
+    port->rx = fake_rx;
+    port->tx = fake_tx;
+    port->now_us = fake_now_us;
+    port->ctx = f;
+}
+
+int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame)
+{
+    if (f->rx_count >= EPS_FAKE_QUEUE) {
+        return 0;
+    }
+    f->rx[(f->rx_head + f->rx_count) % EPS_FAKE_QUEUE] = *frame;
+    f->rx_count++;
+    return 1;
+}
+
+int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8])
+{
+    eps_can_frame_t fr;
+    fr.id = id;
+    fr.flags = 0u;
+    fr.dlc = 8u;
+    memcpy(fr.data, data, sizeof fr.data);
+    return eps_fake_push(f, &fr);
+}
+
+void eps_fake_clear_tx(eps_fake_port_t *f)
+{
+    f->tx_count = 0u;
+}

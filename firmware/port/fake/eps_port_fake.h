@@ -1,0 +1,48 @@
+/*
+ * eps_port_fake.h - a port in RAM for host tests, the fuzzer, the benchmark and the Python
+ * bindings: a receive queue the test fills, a transmit log the test reads, a clock the test
+ * sets, and knobs to inject receive errors and transmit refusals. Not for targets.
+ */
+#ifndef EPS_PORT_FAKE_H
+#define EPS_PORT_FAKE_H
+
+#include <stdint.h>
+
+#include "eps_port.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define EPS_FAKE_QUEUE 512u
+
+typedef struct {
+    eps_can_frame_t rx[EPS_FAKE_QUEUE]; /**< ring: rx_head is the oldest */
+    uint32_t rx_head;
+    uint32_t rx_count;
+    eps_can_frame_t tx[EPS_FAKE_QUEUE]; /**< frames sent, in order, since eps_fake_clear_tx */
+    uint32_t tx_count;
+    uint32_t now_us;              /**< the clock */
+    uint32_t advance_per_read_us; /**< added to now_us after every now_us() call */
+    uint32_t rx_errors_pending;   /**< so many rx calls return EPS_PORT_RX_ERROR first */
+    eps_port_tx_t tx_result;      /**< EPS_PORT_TX_OK, or the refusal every tx returns */
+    uint32_t tx_refused;          /**< tx calls refused by tx_result or a full log */
+} eps_fake_port_t;
+
+/** Empties *f and points *port at it. */
+void eps_fake_init(eps_fake_port_t *f, eps_port_t *port);
+
+/** Appends one frame to the receive queue; 0 if the queue is full (frame not added), else 1. */
+int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame);
+
+/** Appends a standard data frame with DLC 8 (the common case in tests); as eps_fake_push. */
+int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8]);
+
+/** Forgets the frames sent so far. */
+void eps_fake_clear_tx(eps_fake_port_t *f);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EPS_PORT_FAKE_H */

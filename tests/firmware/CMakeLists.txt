@@ -1,0 +1,15 @@
+# Firmware core tests: cmocka suites through the fake port (one executable each), and the
+# link-level proof that the core needs nothing from an OS.
+foreach(suite e2e codec params loop measured)
+  sat_unit_test(test_eps_${suite} test_eps_${suite}.c)
+  target_link_libraries(test_eps_${suite} PRIVATE eps_core eps_port_fake)
+endforeach()
+
+# The core plus lib/ (their non-PIC objects) need no external symbol but memset/memcpy: no malloc, no stdio, no
+# sockets, no clock, no libm, no 64-bit division helpers (the negative control of the checker
+# is tests/lib_checks). Not in sanitizer builds (their objects call the sanitizer runtime).
+if(NOT SAT_SANITIZE)
+  add_test(NAME eps_core_undefined_symbols
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/lib_checks/check_symbols.sh ${CMAKE_NM}
+            $<TARGET_OBJECTS:eps_core_no_os> $<TARGET_OBJECTS:sat_no_float>)
+endif()

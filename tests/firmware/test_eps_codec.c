@@ -1,0 +1,211 @@
+/* Unit tests of eps_codec.c: byte layout of the five frames (from the spec's tables),
+ * round trips, masking, torque rounding and saturation. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "eps/eps_codec.h"
+#include "eps_test_util.h"
+
+static void test_slip_cmd_layout(void **state)
+{
+    (void)state;
+    eps_slip_cmd_t m = {0xA5, 5, 2, -1234, 32767, 7, 0xAB};
+    uint8_t d[8];
+    eps_pack_slip_cmd(&m, d);
+    /* -1234 = 0xFB2E little-endian; counter low nibble, model high nibble */
+    const uint8_t want[8] = {0xA5, 0x25, 0x2E, 0xFB, 0xFF, 0x7F, 0x07, 0xAB};
+    assert_memory_equal(d, want, 8);
+    eps_slip_cmd_t back;
+    eps_unpack_slip_cmd(d, &back);
+    assert_int_equal(back.crc, 0xA5);
+    assert_int_equal(back.counter, 5);
+    assert_int_equal(back.model, 2);
+    assert_int_equal(back.slip_fl_mdeg, -1234);
+    assert_int_equal(back.slip_fr_mdeg, 32767);
+    assert_int_equal(back.param_set, 7);
+    assert_int_equal(back.seq, 0xAB);
+    /* the test helper builds the same bytes (its CRC aside) */
+    uint8_t h[8];
+    make_cmd(h, 5, 2, -1234, 32767, 7, 0xAB);
+    assert_memory_equal(&h[1], &want[1], 7);
+}
+
+static void test_slip_cmd_masks_nibbles(void **state)
+{
+    (void)state;
+    eps_slip_cmd_t m = {0, 0x1F, 0x13, INT16_MIN, -1, 255, 0};
+    uint8_t d[8];
+    eps_pack_slip_cmd(&m, d);
+    assert_int_equal(d[1], 0x3F);
+    assert_int_equal(d[2], 0x00);
+    assert_int_equal(d[3], 0x80);
+    assert_int_equal(d[4], 0xFF);
+    assert_int_equal(d[5], 0xFF);
+}
+
+static void test_torque_layout(void **state)
+{
+    (void)state;
+    const struct {
+        uint8_t rfl, rfr, deg, res, byte1;
+    } bits[] = {{1, 0, 0, 0, 0x1E}, {0, 1, 0, 0, 0x2E}, {0, 0, 1, 0, 0x4E}, {0, 0, 0, 1, 0x8E},
+                {1, 1, 1, 1, 0xFE}, {0, 0, 0, 0, 0x0E}};
+    for (size_t i = 0; i < sizeof bits / sizeof bits[0]; i++) {
+        eps_torque_t m = {0x11, 14, bits[i].rfl, bits[i].rfr, bits[i].deg, bits[i].res,
+                          4895, -4895, 0x42, 3};
+        uint8_t d[8];
+        eps_pack_torque(&m, d);
+        /* 4895 = 0x131F, -4895 = 0xECE1 */
+        const uint8_t want[8] = {0x11, bits[i].byte1, 0x1F, 0x13, 0xE1, 0xEC, 0x42, 0x03};
+        assert_memory_equal(d, want, 8);
+        eps_torque_t b;
+        eps_unpack_torque(d, &b);
+        assert_int_equal(b.counter, 14);
+        assert_int_equal(b.range_fl, bits[i].rfl);
+        assert_int_equal(b.range_fr, bits[i].rfr);
+        assert_int_equal(b.degraded, bits[i].deg);
+        assert_int_equal(b.reserved, bits[i].res);
+        assert_int_equal(b.torque_fl_dNm, 4895);
+        assert_int_equal(b.torque_fr_dNm, -4895);
+        assert_int_equal(b.seq, 0x42);
+        assert_int_equal(b.result, 3);
+    }
+}
+
+static void test_status_layout(void **state)
+{
+    (void)state;
+    eps_status_t m = {0x77, 9, 2, 0x1234, 255, 17, 3, 1};
+    uint8_t d[8];
+    eps_pack_status(&m, d);
+    const uint8_t want[8] = {0x77, 0x29, 0x34, 0x12, 0xFF, 0x11, 0x03, 0x01};
+    assert_memory_equal(d, want, 8);
+    eps_status_t b;
+    eps_unpack_status(d, &b);
+    assert_int_equal(b.counter, 9);
+    assert_int_equal(b.state, 2);
+    assert_int_equal(b.max_exec_us, 0x1234);
+    assert_int_equal(b.overruns, 255);
+    assert_int_equal(b.e2e_errors, 17);
+    assert_int_equal(b.overload_drops, 3);
+    assert_int_equal(b.protocol_version, 1);
+}
+
+static void test_param_write_and_ack_layout(void **state)
+{
+    (void)state;
+    eps_param_write_t w = {0x01, 3, 15, 7, 2, -2};
+    uint8_t d[8];
+    eps_pack_param_write(&w, d);
+    const uint8_t want[8] = {0x01, 0xF3, 0x07, 0x02, 0xFE, 0xFF, 0xFF, 0xFF};
+    assert_memory_equal(d, want, 8);
+    eps_param_write_t wb;
+    eps_unpack_param_write(d, &wb);
+    assert_int_equal(wb.param_set, 15);
+    assert_int_equal(wb.param_id, 7);
+    assert_int_equal(wb.op, 2);
+    assert_int_equal(wb.value, -2);
+    uint8_t h[8];
+    make_pw(h, 3, 15, 7, 2, -2);
+    assert_memory_equal(&h[1], &want[1], 7);
+
+    eps_param_ack_t a = {0x02, 4, 1, 1, 5, 267000};
+    eps_pack_param_ack(&a, d);
+    /* 267000 = 0x000412F8 */
+    const uint8_t wa[8] = {0x02, 0x14, 0x01, 0x05, 0xF8, 0x12, 0x04, 0x00};
+    assert_memory_equal(d, wa, 8);
+    eps_param_ack_t ab;
+    eps_unpack_param_ack(d, &ab);
+    assert_int_equal(ab.counter, 4);
+    assert_int_equal(ab.param_set, 1);
+    assert_int_equal(ab.param_id, 1);
+    assert_int_equal(ab.result, 5);
+    assert_int_equal(ab.value, 267000);
+    a.value = INT32_MIN;
+    eps_pack_param_ack(&a, d);
+    eps_unpack_param_ack(d, &ab);
+    assert_int_equal(ab.value, INT32_MIN);
+    assert_int_equal(le32(&d[4]), INT32_MIN);
+}
+
+static void test_round_trip_all_bytes(void **state)
+{
+    (void)state;
+    /* unpack then pack is the identity on every byte pattern of the payload bytes */
+    uint32_t r = 1u;
+    for (int i = 0; i < 5000; i++) {
+        uint8_t d[8], e[8];
+        for (int k = 0; k < 8; k++) {
+            r = r * 1664525u + 1013904223u;
+            d[k] = (uint8_t)(r >> 24);
+        }
+        eps_slip_cmd_t c;
+        eps_unpack_slip_cmd(d, &c);
+        eps_pack_slip_cmd(&c, e);
+        assert_memory_equal(d, e, 8);
+        eps_torque_t t;
+        eps_unpack_torque(d, &t);
+        eps_pack_torque(&t, e);
+        assert_memory_equal(d, e, 8);
+        eps_status_t s;
+        eps_unpack_status(d, &s);
+        eps_pack_status(&s, e);
+        assert_memory_equal(d, e, 8);
+        eps_param_write_t w;
+        eps_unpack_param_write(d, &w);
+        eps_pack_param_write(&w, e);
+        assert_memory_equal(d, e, 8);
+        eps_param_ack_t a;
+        eps_unpack_param_ack(d, &a);
+        eps_pack_param_ack(&a, e);
+        assert_memory_equal(d, e, 8);
+    }
+}
+
+static void test_torque_rounding(void **state)
+{
+    (void)state;
+    /* 0.1 N·m = 100 mN·m; half away from zero */
+    const struct {
+        int32_t mNm;
+        int16_t dNm;
+    } v[] = {
+        {0, 0},           {1, 0},           {49, 0},          {50, 1},
+        {51, 1},          {149, 1},         {150, 2},         {-1, 0},
+        {-49, 0},         {-50, -1},        {-149, -1},       {-150, -2},
+        {489500, 4895},   {-489500, -4895}, {367125, 3671},   {3276749, 32767},
+        {3276750, 32767}, {3276850, 32767}, {-3276849, -32768}, {-3276850, -32768},
+        {-3276950, -32768}, {INT32_MAX, 32767}, {INT32_MIN, -32768}, {INT32_MIN + 1, -32768},
+        {3276650, 32767}, {3276649, 32766},
+    };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        assert_int_equal(eps_torque_mNm_to_dNm(v[i].mNm), v[i].dNm);
+    }
+    /* odd symmetry and monotonicity over a range around every rounding edge */
+    int16_t prev = eps_torque_mNm_to_dNm(-10000);
+    for (int32_t t = -10000; t <= 10000; t++) {
+        int16_t q = eps_torque_mNm_to_dNm(t);
+        assert_int_equal(q, -eps_torque_mNm_to_dNm(-t));
+        assert_true(q >= prev);
+        prev = q;
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_slip_cmd_layout),
+        cmocka_unit_test(test_slip_cmd_masks_nibbles),
+        cmocka_unit_test(test_torque_layout),
+        cmocka_unit_test(test_status_layout),
+        cmocka_unit_test(test_param_write_and_ack_layout),
+        cmocka_unit_test(test_round_trip_all_bytes),
+        cmocka_unit_test(test_torque_rounding),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

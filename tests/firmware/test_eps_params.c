@@ -1,0 +1,233 @@
+/* Unit tests of eps_params.c: the 16 slots, stage / read / commit / discard, every ack result
+ * and its precedence, the switch between ticks. Expected values from can-protocol.md. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "eps/eps_params.h"
+
+static eps_params_t ps;
+
+static int setup(void **state)
+{
+    (void)state;
+    assert_int_equal(eps_params_init(&ps, NULL), 1);
+    return 0;
+}
+
+static eps_param_ack_t op(uint8_t set, uint8_t id, uint8_t o, int32_t value)
+{
+    eps_param_write_t w = {0, 0, set, id, o, value};
+    eps_param_ack_t a;
+    memset(&a, 0xEE, sizeof a);
+    eps_params_write(&ps, &w, &a);
+    assert_int_equal(a.param_set, set);
+    assert_int_equal(a.param_id, id);
+    return a;
+}
+
+static void expect(eps_param_ack_t a, uint8_t result, int32_t value)
+{
+    assert_int_equal(a.result, result);
+    assert_int_equal(a.value, value);
+}
+
+/* the built-in sets of the spec's table, in protocol units */
+static const int32_t vi3[8] = {0, 267000, 5000, 13000, 11000, 2250, 7000, 27000};
+static const int32_t rhs[8] = {0, 534000, 5000, 13000, 11000, 0, 7000, 53400};
+
+static void test_builtin_sets_and_empty_slots(void **state)
+{
+    (void)state;
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(0, id, EPS_OP_READ, 0), EPS_ACK_OK, vi3[id]);
+        expect(op(1, id, EPS_OP_READ, 0), EPS_ACK_OK, rhs[id]);
+    }
+    assert_non_null(eps_params_tire(&ps, 0));
+    assert_non_null(eps_params_tire(&ps, 1));
+    for (uint8_t s = 2; s < 16; s++) {
+        assert_null(eps_params_tire(&ps, s));
+        assert_null(eps_params_active(&ps, s));
+        for (uint8_t id = 1; id <= 7; id++) {
+            expect(op(s, id, EPS_OP_READ, 1234), EPS_ACK_SET_EMPTY, 0);
+        }
+    }
+    assert_null(eps_params_tire(&ps, 16));
+    assert_null(eps_params_tire(&ps, 255));
+}
+
+static void test_unknown_op_first(void **state)
+{
+    (void)state;
+    const uint8_t ops[] = {4, 5, 15, 128, 255};
+    for (size_t i = 0; i < sizeof ops; i++) {
+        /* 5 before 1 (unknown param_id) and before 4 (empty set); value echoed */
+        expect(op(9, 0, ops[i], -77), EPS_ACK_UNKNOWN_OP, -77);
+        expect(op(0, 3, ops[i], 5), EPS_ACK_UNKNOWN_OP, 5);
+    }
+}
+
+static void test_unknown_param_id(void **state)
+{
+    (void)state;
+    const uint8_t ids[] = {0, 8, 9, 100, 255};
+    for (size_t i = 0; i < sizeof ids; i++) {
+        expect(op(0, ids[i], EPS_OP_STAGE, 1000), EPS_ACK_UNKNOWN_PARAM, 1000);
+        expect(op(0, ids[i], EPS_OP_READ, 1000), EPS_ACK_UNKNOWN_PARAM, 0);
+        /* before "set empty" of a read */
+        expect(op(7, ids[i], EPS_OP_READ, 0), EPS_ACK_UNKNOWN_PARAM, 0);
+        /* commit and discard ignore param_id */
+        expect(op(0, ids[i], EPS_OP_DISCARD, 5), EPS_ACK_OK, 5);
+        expect(op(0, ids[i], EPS_OP_COMMIT, 6), EPS_ACK_OK, 6);
+    }
+}
+
+static void test_stage_ranges(void **state)
+{
+    (void)state;
+    /* the param_id table: {id, first bad below, lowest good, highest good, first bad above} */
+    const struct {
+        uint8_t id;
+        int32_t bad_lo, lo, hi, bad_hi;
+    } r[] = {
+        {1, 0, 1, 100000000, 100000001},
+        {2, 0, 1, 45000, 45001},
+        {3, 0, 1, 45000, 45001},
+        {4, 4999, 5000, 20000, 20001},
+        {5, -1, 0, 20000, 20001},
+        {6, 0, 1, 15000, 15001},
+        {7, -1, 0, 1000000, 1000001},
+    };
+    for (size_t i = 0; i < sizeof r / sizeof r[0]; i++) {
+        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].bad_lo), EPS_ACK_OUT_OF_RANGE, r[i].bad_lo);
+        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].bad_hi), EPS_ACK_OUT_OF_RANGE, r[i].bad_hi);
+        expect(op(4, r[i].id, EPS_OP_STAGE, INT32_MIN), EPS_ACK_OUT_OF_RANGE, INT32_MIN);
+        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].lo), EPS_ACK_OK, r[i].lo);
+        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].hi), EPS_ACK_OK, r[i].hi);
+    }
+}
+
+static void stage_vi3(uint8_t set)
+{
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(set, id, EPS_OP_STAGE, vi3[id]), EPS_ACK_OK, vi3[id]);
+    }
+}
+
+static void test_commit_into_empty_slot_switches_between_ticks(void **state)
+{
+    (void)state;
+    stage_vi3(5);
+    expect(op(5, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    /* acknowledged, not yet active */
+    expect(op(5, 1, EPS_OP_READ, 0), EPS_ACK_SET_EMPTY, 0);
+    assert_null(eps_params_tire(&ps, 5));
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_non_null(eps_params_tire(&ps, 5));
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(5, id, EPS_OP_READ, 0), EPS_ACK_OK, vi3[id]);
+    }
+    /* the other empty slots are untouched */
+    assert_null(eps_params_tire(&ps, 4));
+    assert_null(eps_params_tire(&ps, 6));
+}
+
+static void test_commit_refused_incomplete_and_reset(void **state)
+{
+    (void)state;
+    /* empty slot, only C_theta staged: phi etc. missing -> 3 */
+    expect(op(3, 1, EPS_OP_STAGE, 267000), EPS_ACK_OK, 267000);
+    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_null(eps_params_tire(&ps, 3));
+    /* staging was reset to the (empty) active set: staging the rest without C_theta fails */
+    for (uint8_t id = 2; id <= 7; id++) {
+        expect(op(3, id, EPS_OP_STAGE, vi3[id]), EPS_ACK_OK, vi3[id]);
+    }
+    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    /* a complete set passes */
+    stage_vi3(3);
+    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    eps_params_switch(&ps);
+    assert_non_null(eps_params_tire(&ps, 3));
+}
+
+static void test_commit_refused_theta_order_keeps_set(void **state)
+{
+    (void)state;
+    expect(op(0, 2, EPS_OP_STAGE, 13000), EPS_ACK_OK, 13000); /* theta_A = theta_B */
+    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    eps_params_switch(&ps);
+    expect(op(0, 2, EPS_OP_READ, 0), EPS_ACK_OK, 5000);
+    /* staging was reset: committing now commits the unchanged set */
+    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    eps_params_switch(&ps);
+    expect(op(0, 2, EPS_OP_READ, 0), EPS_ACK_OK, 5000);
+    expect(op(0, 3, EPS_OP_STAGE, 4000), EPS_ACK_OK, 4000); /* theta_B < theta_A */
+    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+}
+
+static void test_discard(void **state)
+{
+    (void)state;
+    expect(op(1, 1, EPS_OP_STAGE, 1000), EPS_ACK_OK, 1000);
+    expect(op(1, 0, EPS_OP_DISCARD, 42), EPS_ACK_OK, 42);
+    expect(op(1, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    eps_params_switch(&ps);
+    expect(op(1, 1, EPS_OP_READ, 0), EPS_ACK_OK, 534000);
+    /* discard on an empty slot is fine too */
+    expect(op(12, 0, EPS_OP_DISCARD, 0), EPS_ACK_OK, 0);
+}
+
+static void test_overwrite_builtin_and_stage_after_commit(void **state)
+{
+    (void)state;
+    expect(op(0, 1, EPS_OP_STAGE, 300000), EPS_ACK_OK, 300000);
+    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    /* staged after the commit, before the switch: on top of the committed values */
+    expect(op(0, 6, EPS_OP_STAGE, 8000), EPS_ACK_OK, 8000);
+    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 267000); /* old until the switch */
+    eps_params_switch(&ps);
+    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 300000);
+    expect(op(0, 6, EPS_OP_READ, 0), EPS_ACK_OK, 7000);
+    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    eps_params_switch(&ps);
+    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 300000);
+    expect(op(0, 6, EPS_OP_READ, 0), EPS_ACK_OK, 8000);
+    /* a restart (init) restores the built-in values */
+    eps_params_init(&ps, NULL);
+    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 267000);
+}
+
+static void test_param_set_nibble(void **state)
+{
+    (void)state;
+    /* param_set is 4 bits on the bus; a wider value from a caller is masked */
+    eps_param_write_t w = {0, 0, 0x10, 1, EPS_OP_READ, 0};
+    eps_param_ack_t a;
+    eps_params_write(&ps, &w, &a);
+    assert_int_equal(a.param_set, 0);
+    assert_int_equal(a.result, EPS_ACK_OK);
+    assert_int_equal(a.value, 267000);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_builtin_sets_and_empty_slots, setup),
+        cmocka_unit_test_setup(test_unknown_op_first, setup),
+        cmocka_unit_test_setup(test_unknown_param_id, setup),
+        cmocka_unit_test_setup(test_stage_ranges, setup),
+        cmocka_unit_test_setup(test_commit_into_empty_slot_switches_between_ticks, setup),
+        cmocka_unit_test_setup(test_commit_refused_incomplete_and_reset, setup),
+        cmocka_unit_test_setup(test_commit_refused_theta_order_keeps_set, setup),
+        cmocka_unit_test_setup(test_discard, setup),
+        cmocka_unit_test_setup(test_overwrite_builtin_and_stage_after_commit, setup),
+        cmocka_unit_test_setup(test_param_set_nibble, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,107 @@
+"""eps-sim's command line: --help, bad options, a missing interface or a kernel without
+SocketCAN give exit 2 with a one-line message; with a vcan0 (e.g. under tests/hil/vcan-run)
+it runs and stops cleanly on SIGTERM / SIGINT with exit 0."""
+import os
+import pathlib
+import signal
+import socket
+import subprocess
+import time
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+EPS_SIM = pathlib.Path(os.environ.get("EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))
+
+
+def run(*args, timeout=10):
+    if not EPS_SIM.exists():
+        pytest.fail(f"{EPS_SIM} not built (cmake --build --preset host)")
+    return subprocess.run([str(EPS_SIM), *args], capture_output=True, text=True, timeout=timeout)
+
+
+def kernel_has_can() -> bool:
+    try:
+        socket.socket(socket.PF_CAN, socket.SOCK_RAW, socket.CAN_RAW).close()
+        return True
+    except OSError:
+        return False
+
+
+def has_interface(name: str) -> bool:
+    return os.path.exists(f"/sys/class/net/{name}")
+
+
+def one_line_error(r, *words):
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert r.stdout == ""
+    lines = r.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("eps-sim: "), r.stderr
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+
+
+def test_help_documents_every_option():
+    r = run("--help")
+    assert r.returncode == 0
+    for opt in ("--can IFNAME", "--period-us", "--timeout-ms", "--max-per-tick",
+                "--ramp-nm-per-s", "SIGINT", "SIGTERM", "exit status"):
+        assert opt in r.stdout, opt
+    assert run("-h").returncode == 0
+
+
+@pytest.mark.parametrize("args, words", [
+    ((), ["--can IFNAME is required"]),
+    (("--bogus",), ["unknown option '--bogus'"]),
+    (("--can",), ["--can needs a value"]),
+    (("--can", "vcan0", "--period-us", "abc"), ["--period-us", "'abc'"]),
+    (("--can", "vcan0", "--period-us", "10"), ["--period-us", "'10'"]),
+    (("--can", "vcan0", "--period-us=2000000"), ["--period-us", "'2000000'"]),
+    (("--can", "vcan0", "--timeout-ms", "0"), ["--timeout-ms"]),
+    (("--can", "vcan0", "--timeout-ms", "-5"), ["--timeout-ms"]),
+    (("--can", "vcan0", "--max-per-tick", "0"), ["--max-per-tick"]),
+    (("--can", "vcan0", "--max-per-tick", "16x"), ["--max-per-tick"]),
+    (("--can", "vcan0", "--ramp-nm-per-s", ""), ["--ramp-nm-per-s"]),
+    (("--can", "a_name_longer_than_15"), ["interface name"]),
+])
+def test_bad_options(args, words):
+    one_line_error(run(*args), *words)
+
+
+def test_attach_measured_option():
+    if "--attach-measured" not in run("--help").stdout:
+        pytest.skip("lib/ has no sat_lut_measured_example: option not built")
+    one_line_error(run("--can", "vcan0", "--attach-measured", "16"), "--attach-measured")
+    one_line_error(run("--can", "vcan0", "--attach-measured", "x"), "--attach-measured")
+
+
+def test_vcan0_here():
+    """The brief's case: `eps-sim --can vcan0` on a machine without CAN (or without vcan0)."""
+    if kernel_has_can() and has_interface("vcan0"):
+        pytest.skip("vcan0 exists here: see test_runs_and_stops_on_signal")
+    r = run("--can", "vcan0")
+    if kernel_has_can():
+        one_line_error(r, "no network interface 'vcan0'")
+    else:
+        one_line_error(r, "SocketCAN", "PF_CAN")
+
+
+def test_missing_interface():
+    r = run("--can", "nosuchcan7")
+    if kernel_has_can():
+        one_line_error(r, "no network interface 'nosuchcan7'")
+    else:
+        one_line_error(r, "SocketCAN")
+
+
+@pytest.mark.skipif(not (kernel_has_can() and has_interface("vcan0")), reason="needs vcan0")
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_runs_and_stops_on_signal(sig):
+    p = subprocess.Popen([str(EPS_SIM), "--can", "vcan0"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(0.5)
+    assert p.poll() is None, p.stderr.read()
+    p.send_signal(sig)
+    out, err = p.communicate(timeout=5)
+    assert p.returncode == 0, err
+    assert "stopped after" in err
