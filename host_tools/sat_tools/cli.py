@@ -57,8 +57,12 @@ def _measured_reference(path: str | None):
     if path is None:
         return None
     from . import reference as ref
-    slip, torque = ref.read_measured_csv(pathlib.Path(path))
-    return lambda d: ref.model3_measured(slip, torque, d)
+    from .tables import CsvError, read_measured_csv
+    try:
+        m = read_measured_csv(pathlib.Path(path), zero_tol_Nm=float("inf"))
+    except (CsvError, OSError) as exc:
+        raise EcuError(str(exc)) from None
+    return lambda d: ref.model3_measured(m.slip_mdeg, m.torque_mNm, d)
 
 
 def cmd_sweep(ecu: Ecu, args) -> int:
@@ -179,7 +183,8 @@ def parser() -> argparse.ArgumentParser:
                    help="slip angles A..B deg in steps of STEP (default -30 30 0.01)")
     g.add_argument("--slips", nargs="+", help="a list of slip angles, deg")
     g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
-    s.add_argument("--measured-csv", help="bench data of the measured table attached to --measured-set")
+    s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to --measured-set: "
+                   "model 3's reference there")
     s.add_argument("--measured-set", type=int, nargs="*", default=[], help="sets that carry the measured table")
     s.add_argument("--window", type=int, default=16, help="commands in flight (<= the ECU's per-tick limit)")
     s.add_argument("--out", default="build/verify", help="folder for sweep.csv and the plots")

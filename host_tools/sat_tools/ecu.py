@@ -79,10 +79,8 @@ class Ecu:
         Frames failing the E2E rules are counted in self.rx.dropped and skipped."""
         deadline = time.monotonic() + timeout
         while True:
-            left = deadline - time.monotonic()
-            if left < 0:
-                return None
-            msg = self.bus.recv(timeout=left)
+            # timeout 0 still reads what is queued: one recv at least
+            msg = self.bus.recv(timeout=max(0.0, deadline - time.monotonic()))
             if msg is None:
                 return None
             now = time.perf_counter()
@@ -91,6 +89,8 @@ class Ecu:
             verdict = self.rx.check(msg.arbitration_id, bytes(msg.data), extended=msg.is_extended_id,
                                     rtr=msg.is_remote_frame, fd=msg.is_fd)
             if verdict is not proto.Verdict.ACCEPTED:
+                if time.monotonic() >= deadline:
+                    return None
                 continue
             signals = proto.decode(msg.arbitration_id, bytes(msg.data))
             for fn in self.listeners:

@@ -1,0 +1,150 @@
+"""HIL tests that each need an eps-sim of their own (fresh E2E counters, own options). They
+live in their own module so that no other eps-sim is on vcan0 while they run: two ECUs on
+one bus would interleave their counters."""
+from __future__ import annotations
+
+import subprocess
+import time
+
+import can
+import pytest
+
+from sat_tools import protocol as proto
+from sat_tools import reference as ref
+from sat_tools.ecu import EcuError
+
+from hilsim import CHANNEL
+from test_hil import VI3, _slip_cmd
+
+
+def _raw(sim, frame_id, data, dlc=None, **kw):
+    sim.ecu.send_raw(can.Message(arbitration_id=frame_id, data=data[:dlc] if dlc else data,
+                                 is_extended_id=False, **kw))
+
+
+def _e2e_errors(sim) -> int:
+    return sim.status()["e2e_errors"]
+
+
+def _answered(sim, seq, timeout=0.3) -> bool:
+    try:
+        sim.ecu.wait_for(proto.ID_TORQUE, lambda s: s["seq"] == seq, timeout, "answer")
+        return True
+    except EcuError:
+        return False
+
+
+def test_e2e_drops(start_sim):
+    sim = start_sim()
+    db = proto.database().get_message_by_name("SAT_SLIP_CMD")
+
+    def frame(counter, seq, crc_ok=True):
+        data = bytearray(db.encode({"crc": 0, "counter": 0, "model": 0, "slip_fl": 1000,
+                                    "slip_fr": 0, "param_set": 0, "seq": seq}, scaling=False))
+        out = bytearray(proto.e2e_protect(proto.ID_SLIP_CMD, data, counter))
+        if not crc_ok:
+            out[0] ^= 0x5A
+        return bytes(out)
+
+    base = _e2e_errors(sim)
+    _raw(sim, 0x110, frame(3, 1)); assert _answered(sim, 1)            # first frame: accepted
+    _raw(sim, 0x110, frame(3, 2)); assert not _answered(sim, 2)        # repeat
+    _raw(sim, 0x110, frame(6, 3)); assert _answered(sim, 3)            # delta 3: accepted
+    _raw(sim, 0x110, frame(7, 4, crc_ok=False)); assert not _answered(sim, 4)  # bad CRC
+    _raw(sim, 0x110, frame(12, 5)); assert not _answered(sim, 5)       # delta 6 (>3): dropped, resync
+    _raw(sim, 0x110, frame(13, 6)); assert _answered(sim, 6)           # delta 1 from the resync
+    _raw(sim, 0x110, bytes(frame(15, 7)))                              # counter 15: dropped
+    assert not _answered(sim, 7)
+    _raw(sim, 0x110, frame(14, 8), dlc=7); assert not _answered(sim, 8)  # DLC 7
+    _raw(sim, 0x110, frame(14, 9), is_remote_frame=True)               # RTR
+    sim.ecu.send_raw(can.Message(arbitration_id=0x110, data=frame(14, 10), is_extended_id=True))  # 29-bit: ignored, not counted
+    _raw(sim, 0x111, frame(14, 11))                                    # its own tx id: ignored
+    assert not _answered(sim, 9) and not _answered(sim, 10)
+    _raw(sim, 0x110, frame(14, 12)); assert _answered(sim, 12)         # delta 1 from 13
+    time.sleep(0.25)
+    # repeat, bad CRC, sequence, counter 15, DLC 7, RTR: 6 E2E errors
+    assert _e2e_errors(sim) - base == 6
+    # the host side checks the ECU's frames by the same rules: nothing dropped
+    assert sim.ecu.rx.dropped_total == 0
+
+
+def test_timeout_and_recovery(start_sim):
+    sim = start_sim("--timeout-ms", "100")
+    assert sim.status()["state"] == proto.State.INIT
+    assert _slip_cmd(sim, model=0, param_set=0, seq=1)["result"] == 0
+    time.sleep(0.5)  # > 100 ms without an accepted command
+    assert sim.status()["state"] == proto.State.TIMEOUT
+    # the next command is answered as usual, and a stream of them (every 10 ms) is NORMAL
+    assert _slip_cmd(sim, model=0, param_set=0, seq=2)["result"] == 0
+    states = []
+    end = time.monotonic() + 0.5
+    while time.monotonic() < end:
+        sim.ecu.send("SAT_SLIP_CMD", model=0, slip_fl=1000, slip_fr=0, param_set=0, seq=3)
+        got = sim.ecu.receive(timeout=0.01)
+        while got is not None:
+            if got[0] == proto.ID_STATUS:
+                states.append(got[1]["state"])
+            got = sim.ecu.receive(timeout=0.0)
+    assert states and states[-1] == proto.State.NORMAL, states
+
+
+def test_burst_beyond_the_per_tick_limit(start_sim):
+    sim = start_sim("--max-per-tick", "4", "--period-us", "50000")
+    n = 24
+    for i in range(n):
+        sim.ecu.send("SAT_SLIP_CMD", model=0, slip_fl=i * 100, slip_fr=0, param_set=0, seq=i)
+    answered = []
+    end = time.monotonic() + 1.0  # 20 ticks of 50 ms: every answer there is has come
+    while (left := end - time.monotonic()) > 0:
+        got = sim.ecu.receive(timeout=left)
+        if got is not None and got[0] == proto.ID_TORQUE:
+            answered.append(got[1]["seq"])
+    assert answered == sorted(answered)          # arrival order
+    assert 4 <= len(answered) < n                 # the limit bites
+    st = sim.status()
+    assert st["overload_drops"] == n - len(answered)
+
+
+def test_can_utils_interop(start_sim, tmp_path):
+    sim = start_sim()
+    db = proto.database().get_message_by_name("SAT_SLIP_CMD")
+    data = bytearray(db.encode({"crc": 0, "counter": 0, "model": 0, "slip_fl": 2500,
+                                "slip_fr": -6000, "param_set": 0, "seq": 200}, scaling=False))
+    frame = proto.e2e_protect(proto.ID_SLIP_CMD, data, 0)
+    dump = subprocess.Popen(["candump", "-L", "-n", "1", f"{CHANNEL},111:7FF"],
+                            stdout=subprocess.PIPE, text=True)
+    time.sleep(0.3)
+    subprocess.run(["cansend", CHANNEL, f"110#{frame.hex().upper()}"], check=True)
+    out, _ = dump.communicate(timeout=5)
+    # candump -L: "(timestamp) vcan0 111#HEX"
+    frame_id, _, hexdata = out.split()[2].partition("#")
+    answer = bytes.fromhex(hexdata)
+    assert int(frame_id, 16) == proto.ID_TORQUE and len(answer) == 8
+    assert proto.e2e_crc_ok(proto.ID_TORQUE, answer)
+    s = proto.decode(proto.ID_TORQUE, answer)
+    assert (s["seq"], s["result"]) == (200, 0)
+    assert s["torque_fl"] == proto.torque_code(float(ref.model0_analytic(VI3, 2.5)[0]) * 1000)
+    assert s["torque_fr"] == proto.torque_code(float(ref.model0_analytic(VI3, -6.0)[0]) * 1000)
+    phys = proto.database().decode_message(proto.ID_TORQUE, answer)
+    assert phys["torque_fl"] == pytest.approx(float(ref.model0_analytic(VI3, 2.5)[0]), abs=0.05 + 1e-9)
+
+
+
+
+def test_measured_table_attached_by_option(start_sim):
+    """eps-sim --attach-measured 0: model 3 on set 0 answers from the example table, which
+    must match the bench points it was made from (linear between them)."""
+    from sat_tools import sweep as sw
+    from sat_tools.tables import read_measured_csv
+    from hilsim import ROOT
+    sim = start_sim("--attach-measured", "0")
+    m = read_measured_csv(ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv",
+                          zero_tol_Nm=float("inf"))
+    exp = sw.expectation(VI3, 3, lambda d: ref.model3_measured(m.slip_mdeg, m.torque_mNm, d))
+    slips = list(range(-16000, 16001, 25))
+    res = sw.run_sweep(sim.ecu, [sw.Job(0, 3, slips), sw.Job(1, 3, [1000, 2000])],
+                       {(0, 3): exp, (1, 3): sw.expectation(VI3, 3)}, progress=False)
+    assert res.missing == 0 and res.mismatches == [], sw.report(res)
+    assert {p.result for p in res.points if p.param_set == 0} == {0}
+    assert {p.result for p in res.points if p.param_set == 1} == {3}  # set 1 has none attached
+    assert any(p.range_flag for p in res.points if p.param_set == 0)  # beyond the data: flagged
