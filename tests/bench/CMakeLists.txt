@@ -15,3 +15,11 @@ add_custom_target(bench_tick_run
   DEPENDS bench_tick USES_TERMINAL
   COMMENT "bench_tick: cost of one firmware loop tick (instructions by callgrind, ns on the host)")
 add_dependencies(bench bench_tick_run)
+
+# Round trips per second and latency of the sweep against eps-sim on vcan0, next to a
+# python-can echo responder (the transport's ceiling); vcan0 natively or in a VM.
+add_custom_target(bench_vcan
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/hil/vcan-run --timeout 900 --
+          ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/bench_vcan.py
+  DEPENDS eps-sim WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL
+  COMMENT "bench_vcan: sweep against eps-sim vs a python-can echo responder")
