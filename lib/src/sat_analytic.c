@@ -9,13 +9,12 @@
 
 #include "sat_fixed.h"
 
-/* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2, with M_tmax = k * c * theta_A / 3e7. */
+/* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2. */
 static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint32_t *gain,
                           uint8_t *shift)
 {
-    uint64_t num = (uint64_t)p->k_t_e4 * (uint64_t)p->c_theta_mNm_per_deg *
-                   (uint64_t)p->theta_a_mdeg;                 /* <= 9e16 < 2^57 */
-    uint64_t den = 30000000u * (uint64_t)len_mdeg * len_mdeg; /* <= 6.1e16 < 2^56 */
+    uint64_t num = sat_mtmax_num(p->k_t_e4, p->c_theta_mNm_per_deg, p->theta_a_mdeg);
+    uint64_t den = (uint64_t)SAT_MTMAX_DEN * len_mdeg * len_mdeg; /* <= 6.1e16 < 2^56 */
     /* num / den <= 3e9 < 2^32 - 1 for every valid set (see sat_analytic_t), as required */
     sat_ratio_to_gain(num, den, gain, shift);
 }

@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "sat_fixed.h"
+
 sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
 {
     if (m == NULL) {
@@ -18,13 +20,11 @@ sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
     if (st != SAT_OK) {
         return st;
     }
-    /* x = delta / theta_A on [0, 1.2]; M = y * M_tmax, M_tmax = K_t C theta_A / 3 (12) in
-     * mN·m = k * c * theta / 3e7 (< 9e16 / 3e7) */
+    /* x = delta / theta_A on [0, 1.2]; M = y * M_tmax, M_tmax by (12) */
     const sat_ratio_t x_per_mdeg = {1u, (uint64_t)p->theta_a_mdeg};
     const sat_ratio_t end = {6u, 5u};
-    const sat_ratio_t mNm_per_y = {(uint64_t)p->k_t_e4 * (uint64_t)p->c_theta_mNm_per_deg *
-                                       (uint64_t)p->theta_a_mdeg,
-                                   30000000u};
+    const sat_ratio_t mNm_per_y = {
+        sat_mtmax_num(p->k_t_e4, p->c_theta_mNm_per_deg, p->theta_a_mdeg), SAT_MTMAX_DEN};
     return sat_lut_model_init(m, &sat_lut_parabola_norm, x_per_mdeg, end, mNm_per_y);
 }
 

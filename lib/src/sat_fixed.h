@@ -7,6 +7,21 @@
 
 #include <stdint.h>
 
+#include "sat/sat.h"
+
+/*
+ * M_tmax by (12) of a valid set as the exact ratio sat_mtmax_num(p) / SAT_MTMAX_DEN mN·m:
+ * K_t C_theta theta_A / 3 = (k / 1e4) (c / 1e3 N·m/deg) (theta / 1e3 deg) / 3 * 1e3 mN·m
+ * = k * c * theta / 3e7. The numerator is <= 2e4 * 1e8 * 45000 = 9e16 < 2^57.
+ */
+#define SAT_MTMAX_DEN 30000000u
+
+static inline uint64_t sat_mtmax_num(int32_t k_t_e4, int32_t c_theta_mNm_per_deg,
+                                     int32_t theta_a_mdeg)
+{
+    return (uint64_t)k_t_e4 * (uint64_t)c_theta_mNm_per_deg * (uint64_t)theta_a_mdeg;
+}
+
 /** round(num / den), half up; den > 0. */
 static inline uint64_t sat_udiv_round(uint64_t num, uint64_t den)
 {

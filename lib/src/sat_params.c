@@ -172,9 +172,8 @@ sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mde
     if (st != SAT_OK) {
         return st;
     }
-    /* k/1e4 * c * theta / 3000 = k * c * theta / 3e7; numerator < 9e16, fits */
-    uint64_t num = (uint64_t)k_t_e4 * (uint64_t)c_theta_mNm_per_deg * (uint64_t)theta_a_mdeg;
-    *mtmax_mNm = (int64_t)sat_udiv_round(num, 30000000u);
+    *mtmax_mNm = (int64_t)sat_udiv_round(sat_mtmax_num(k_t_e4, c_theta_mNm_per_deg, theta_a_mdeg),
+                                         SAT_MTMAX_DEN);
     return SAT_OK;
 }
 

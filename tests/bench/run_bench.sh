@@ -5,15 +5,8 @@
 # next to the fixed-point analytical model, with their table bytes.
 set -eu
 bin=$1
-command -v valgrind >/dev/null || { echo "bench: valgrind not found (apt-get install valgrind)"; exit 2; }
-ir() { # total instructions of one run
-    out=$(mktemp -d)
-    valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin" --variant "$1" --iters "$2" \
-        >/dev/null 2>"$out/log"
-    sed -n 's/^summary: *//p' "$out/cg"
-    rm -rf "$out"
-}
-per_eval() { echo $(( ($(ir "$1" 200000) - $(ir "$1" 100000)) )) ; }
+. "$(dirname "$0")/callgrind.sh"
+per_eval() { echo $(( ($(ir "$bin" "$1" 200000) - $(ir "$bin" "$1" 100000)) )) ; }
 loop=$(per_eval loop)
 echo "## bench: one eval of the analytical model (13)-(14), VI-3 tire, slips over -14..14 deg"
 echo

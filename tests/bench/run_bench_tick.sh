@@ -6,15 +6,8 @@
 # the MCU issue; host instructions are an indication, not that number.
 set -eu
 bin=$1
-command -v valgrind >/dev/null || { echo "bench: valgrind not found (apt-get install valgrind)"; exit 2; }
-ir() { # total instructions of one run
-    out=$(mktemp -d)
-    valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$bin" --variant "$1" --iters "$2" \
-        >/dev/null 2>"$out/log"
-    sed -n 's/^summary: *//p' "$out/cg"
-    rm -rf "$out"
-}
-per() { echo $(( $(ir "$1" 20000) - $(ir "$1" 10000) )); }
+. "$(dirname "$0")/callgrind.sh"
+per() { echo $(( $(ir "$bin" "$1" 20000) - $(ir "$bin" "$1" 10000) )); }
 tick=$(per tick)
 harness=$(per harness)
 timing=$("$bin")
