@@ -1,7 +1,7 @@
 """`sat-host`: the host tool of the SAT ECU, on python-can and cantools (CAN protocol v1).
 
   sat-host [bus options] sweep   [--set N ...] [--model M ...] [--range A B STEP | --slips ... | --csv F]
-  sat-host [bus options] config  read|write|discard --set N [--tire F.toml] [name=value ...]
+  sat-host [bus options] config  read|write|discard --set N [--tire F.toml] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
 
 Bus options: --interface / --channel as python-can names them (default: python-can's
@@ -82,7 +82,7 @@ def cmd_sweep(ecu: Ecu, args) -> int:
     print(sw.report(res))
     out = pathlib.Path(args.out)
     sw.write_csv(res, out / "sweep.csv")
-    pngs = sw.plot(res, expectations, out, SET_TITLES)
+    pngs = [] if args.no_plot else sw.plot(res, expectations, out, SET_TITLES)
     print(f"wrote {out / 'sweep.csv'}" + "".join(f", {p}" for p in pngs))
     if res.answers == 0:
         raise NoAnswer(f"no SAT_TORQUE answer from the ECU within {args.timeout:g} s")
@@ -126,7 +126,7 @@ def cmd_config(ecu: Ecu, args) -> int:
         values.update({s.param_id: getattr(tire.params, s.field) for s in PARAMS})
     values.update(_parse_assignments(args.assign))
     if not values and not args.commit_only:
-        raise EcuError("config write: nothing to write (give --tire FILE and/or name=value)")
+        raise EcuError("config write: nothing to write (give --tire FILE and/or --param NAME=VALUE)")
     failed = 0
     for pid, value in sorted(values.items()):
         ack = ecu.param(args.set, proto.Op.STAGE, pid, value, timeout=args.timeout)
@@ -189,13 +189,16 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--window", type=int, default=16, help="commands in flight (<= the ECU's per-tick limit)")
     s.add_argument("--out", default="build/verify", help="folder for sweep.csv and the plots")
     s.add_argument("--progress", action="store_true", default=None, help="force the progress bar")
+    s.add_argument("--no-plot", action="store_true", help="skip the PNG plots (CSV and report only)")
     c = sub.add_parser("config", help="stage, commit and read parameter sets")
     c.add_argument("action", choices=["read", "write", "discard"])
     c.add_argument("--set", type=int, required=True)
     c.add_argument("--tire", help="a tire TOML file (host_tools/sat_tools/catalogue/ format)")
     c.add_argument("--no-commit", action="store_true", help="only stage")
     c.add_argument("--commit-only", action="store_true", help="commit what is staged")
-    c.add_argument("assign", nargs="*", help="name=value in SI units, e.g. k_t=1.36")
+    c.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
+                   help="a value in SI units with the catalogue's names (e.g. k_t=1.36, "
+                        "theta_a_deg=5), or raw=ID:VALUE in protocol units; repeatable")
     m = sub.add_parser("monitor", help="decode the ECU's frames live")
     m.add_argument("--duration", type=float, default=0.0, help="seconds (0 = until Ctrl-C)")
     return ap

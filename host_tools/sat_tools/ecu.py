@@ -54,13 +54,41 @@ class Ecu:
         self.tx = proto.Sender()
         self.rx = proto.Receiver()
         self.listeners: list[Callable[[int, dict, float], None]] = []
+        self._synced: set[str] = set()
         try:
             bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False}
                              for i in proto.ECU_TX_IDS])
         except (NotImplementedError, can.CanError):
             pass  # filtering is an optimisation; receive() ignores other ids anyway
 
+    # E2E Profile 1 receivers resynchronise on a frame whose counter jumps (delta > 3) and
+    # drop it, and drop a repeat (delta 0). A host tool starts its counters at 0, so against
+    # an ECU that has heard an earlier host its first frame of each identifier would be lost.
+    # One harmless frame first (answered or dropped: either is fine) makes the next frame
+    # always accepted. The ECU counts a dropped one in e2e_errors.
+    SYNC_SEQ = 255
+    _SYNC = {
+        "SAT_PARAM_WRITE": (dict(param_set=0, param_id=1, op=int(proto.Op.READ)), proto.ID_PARAM_ACK,
+                            lambda s: s["param_set"] == 0 and s["param_id"] == 1),
+        "SAT_SLIP_CMD": (dict(model=0, param_set=0, slip_fl=0, slip_fr=0, seq=SYNC_SEQ), proto.ID_TORQUE,
+                         lambda s: s["seq"] == Ecu.SYNC_SEQ),
+    }
+
+    def sync(self, name: str, timeout: float = 0.25) -> None:
+        """Sends the harmless synchronising frame of one identifier and consumes its answer."""
+        self._synced.add(name)
+        if name not in self._SYNC:
+            return
+        signals, answer_id, match = self._SYNC[name]
+        self.send(name, **signals)
+        try:
+            self.wait_for(answer_id, match, timeout, "synchronising answer")
+        except NoAnswer:
+            pass  # dropped by the ECU's counter rule (it resynchronised), or no ECU yet
+
     def send(self, name: str, **signals) -> None:
+        if name not in self._synced:
+            self.sync(name)
         frame_id, data = self.tx.frame(name, **signals)
         msg = can.Message(arbitration_id=frame_id, data=data, is_extended_id=False)
         self.send_raw(msg)

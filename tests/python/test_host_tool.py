@@ -152,8 +152,9 @@ def test_log_file_is_readable_by_python_can(fake, capsys, tmp_path, suffix):
     assert code == 0
     msgs = list(can.LogReader(str(log)))
     ids = [m.arbitration_id for m in msgs]
-    assert ids.count(proto.ID_PARAM_WRITE) == 7 and ids.count(proto.ID_PARAM_ACK) == 7
-    assert ids.count(proto.ID_SLIP_CMD) == 1 and ids.count(proto.ID_TORQUE) == 1
+    # one synchronising frame per identifier, then 7 reads and 1 command
+    assert ids.count(proto.ID_PARAM_WRITE) == 8 and ids.count(proto.ID_PARAM_ACK) == 8
+    assert ids.count(proto.ID_SLIP_CMD) == 2 and ids.count(proto.ID_TORQUE) == 2
     for m in msgs:
         assert proto.e2e_crc_ok(m.arbitration_id, bytes(m.data))
 
@@ -170,3 +171,12 @@ def test_config_read(fake, capsys):
 def test_bad_usage_is_a_clean_error(capsys):
     code, _, err = run(capsys, "--interface", "virtual", "--channel", "x", "sweep", "--range", "5", "1", "0.1")
     assert code == 2 and "needs A <= B" in err
+
+
+def test_config_write_rejects_unknown_names_and_empty_writes(fake, capsys):
+    ch = fake()
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
+                       "--set", "3", "--param", "stiffness=1")
+    assert code == 2 and "unknown parameter 'stiffness'" in err
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write", "--set", "3")
+    assert code == 2 and "nothing to write" in err
