@@ -90,12 +90,12 @@ def test_timeout_and_recovery(start_sim):
 
 
 def test_burst_beyond_the_per_tick_limit(start_sim):
-    sim = start_sim("--max-per-tick", "4", "--period-us", "50000")
+    sim = start_sim("--max-per-tick", "4", "--period-us", "100000")  # 100 ms ticks: the burst fits in one
     n = 24
     for i in range(n):
         sim.ecu.send("SAT_SLIP_CMD", model=0, slip_fl=i * 100, slip_fr=0, param_set=0, seq=i)
     answered = []
-    end = time.monotonic() + 1.0  # 20 ticks of 50 ms: every answer there is has come
+    end = time.monotonic() + 1.0  # 10 ticks: every answer there is has come
     while (left := end - time.monotonic()) > 0:
         got = sim.ecu.receive(timeout=left)
         if got is not None and got[0] == proto.ID_TORQUE:
