@@ -6,6 +6,12 @@
 #include <stddef.h>
 #include <string.h>
 
+/* Counters "since start, saturating" (protocol v1): they stop at UINT32_MAX, never wrap. */
+static void stat_add(uint32_t *counter, uint32_t n)
+{
+    *counter = (n > UINT32_MAX - *counter) ? UINT32_MAX : *counter + n;
+}
+
 static uint8_t sat8(uint32_t v)
 {
     return (v > 255u) ? 255u : (uint8_t)v;
@@ -65,9 +71,9 @@ static void transmit(eps_loop_t *l, uint32_t id, const uint8_t data[8])
     eps_e2e_p01_protect(f.data, (uint16_t)id);
     eps_port_tx_t r = l->port.tx(l->port.ctx, &f);
     if (r == EPS_PORT_TX_FULL) {
-        l->stats.tx_full++;
+        stat_add(&l->stats.tx_full, 1u);
     } else if (r != EPS_PORT_TX_OK) {
-        l->stats.tx_errors++;
+        stat_add(&l->stats.tx_errors, 1u);
     }
 }
 
@@ -111,7 +117,7 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     uint8_t out[8];
     eps_pack_torque(&a, out);
     transmit(l, EPS_ID_TORQUE, out);
-    l->stats.cmds_answered++;
+    stat_add(&l->stats.cmds_answered, 1u);
 }
 
 static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
@@ -126,7 +132,7 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     uint8_t out[8];
     eps_pack_param_ack(&a, out);
     transmit(l, EPS_ID_PARAM_ACK, out);
-    l->stats.acks_answered++;
+    stat_add(&l->stats.acks_answered, 1u);
 }
 
 static void receive(eps_loop_t *l, const eps_can_frame_t *f)
@@ -139,29 +145,29 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
         return; /* other identifiers, our own included: not counted */
     }
     if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc != EPS_FRAME_DLC)) {
-        l->stats.e2e_errors++;
+        stat_add(&l->stats.e2e_errors, 1u);
         return;
     }
     uint8_t lost = 0u;
     eps_e2e_result_t r = eps_e2e_rx_check(is_cmd ? &l->rx_cmd : &l->rx_param,
                                           (uint16_t)f->id, f->data, &lost);
     if (!EPS_E2E_ACCEPTED(r)) {
-        l->stats.e2e_errors++;
+        stat_add(&l->stats.e2e_errors, 1u);
         return;
     }
-    l->stats.lost_frames += lost;
+    stat_add(&l->stats.lost_frames, lost);
     if (is_cmd) {
         l->last_cmd_us = l->tick_start_us;
         l->state = (uint8_t)EPS_STATE_NORMAL;
         if (l->n_cmd >= l->cfg.max_per_tick) {
-            l->stats.overload_drops++;
+            stat_add(&l->stats.overload_drops, 1u);
             return;
         }
         l->n_cmd++;
         answer_slip_cmd(l, f->data);
     } else {
         if (l->n_param >= l->cfg.max_per_tick) {
-            l->stats.overload_drops++;
+            stat_add(&l->stats.overload_drops, 1u);
             return;
         }
         l->n_param++;
@@ -217,7 +223,7 @@ static void send_status(eps_loop_t *l)
     uint8_t out[8];
     eps_pack_status(&s, out);
     transmit(l, EPS_ID_STATUS, out);
-    l->stats.status_sent++;
+    stat_add(&l->stats.status_sent, 1u);
     l->window_exec_us = 0u;
 }
 
@@ -238,7 +244,7 @@ void eps_tick(eps_loop_t *l)
         int32_t since = (int32_t)(start - l->release_us);
         periods = (since < 0) ? 0u : ((uint32_t)since + period / 2u) / period;
         if (periods > 1u) {
-            l->stats.overruns += periods - 1u; /* releases that got no tick */
+            stat_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
         }
         l->release_us += periods * period;
     }
@@ -253,7 +259,7 @@ void eps_tick(eps_loop_t *l)
             break;
         }
         if (r != EPS_PORT_RX_FRAME) {
-            l->stats.rx_errors++;
+            stat_add(&l->stats.rx_errors, 1u);
             break;
         }
         receive(l, &f);
@@ -273,9 +279,9 @@ void eps_tick(eps_loop_t *l)
         }
     }
 
-    l->stats.switch_errors += eps_params_switch(&l->params);
+    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
 
-    l->stats.ticks++;
+    stat_add(&l->stats.ticks, 1u);
     uint32_t end = l->port.now_us(l->port.ctx);
     uint32_t exec = end - start;
     if (exec > l->window_exec_us) {
@@ -285,7 +291,7 @@ void eps_tick(eps_loop_t *l)
         l->stats.max_exec_us = exec;
     }
     if ((int32_t)(end - l->release_us) > (int32_t)period) {
-        l->stats.overruns++;
+        stat_add(&l->stats.overruns, 1u);
     }
 }
 

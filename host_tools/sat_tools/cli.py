@@ -31,7 +31,10 @@ SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
 
 def _slips(args) -> list[int]:
     if args.slips:
-        return [round(float(s) * 1000) for s in args.slips]
+        try:
+            return [round(float(s) * 1000) for s in args.slips]
+        except ValueError as exc:
+            raise EcuError(f"--slips: {exc}") from None
     if args.csv:
         out = []
         with open(args.csv, newline="") as f:
@@ -72,7 +75,8 @@ def cmd_sweep(ecu: Ecu, args) -> int:
     measured = _measured_reference(args.measured_csv)
     expectations, jobs = {}, []
     for st in args.set:
-        params = ecu.read_set(st, timeout=args.timeout)
+        # sets 16..255 exist only in SAT_SLIP_CMD (uint8): the protocol answers result 2
+        params = ecu.read_set(st, timeout=args.timeout) if st < 16 else None
         for model in args.model:
             expectations[(st, model)] = sw.expectation(params, model,
                                                        measured if st in args.measured_set else None)
@@ -95,12 +99,17 @@ def _parse_assignments(items: list[str]) -> dict[int, int]:
     out = {}
     for item in items:
         key, _, value = item.partition("=")
-        if key in by_key:
-            spec = by_key[key]
-            out[spec.param_id] = round(float(value) / spec.si_per_lsb)
-        elif key == "raw":
-            pid, _, v = value.partition(":")
-            out[int(pid)] = int(v)
+        try:
+            if key in by_key:
+                spec = by_key[key]
+                out[spec.param_id] = round(float(value) / spec.si_per_lsb)
+                continue
+            if key == "raw":
+                pid, _, v = value.partition(":")
+                out[int(pid)] = int(v)
+                continue
+        except (ValueError, OverflowError):
+            raise EcuError(f"--param {item}: not a number") from None
         else:
             raise EcuError(f"unknown parameter {key!r}; one of {', '.join(by_key)} or raw=ID:VALUE")
     return out
@@ -167,6 +176,19 @@ def cmd_monitor(ecu: Ecu, args) -> int:
     return 0
 
 
+def _int_in(lo: int, hi: int, what: str):
+    """argparse type: an integer in lo..hi (the width of its protocol field)."""
+    def parse(text: str) -> int:
+        try:
+            v = int(text, 0)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what}: not an integer: {text!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{what} must be {lo}..{hi}, got {v}")
+        return v
+    return parse
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="sat-host", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -176,8 +198,10 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--timeout", type=float, default=1.0, help="seconds to wait for an answer (1)")
     sub = ap.add_subparsers(dest="command", required=True)
     s = sub.add_parser("sweep", help="slip angles to the ECU, answers against the reference")
-    s.add_argument("--set", type=int, nargs="+", default=[0, 1], help="parameter sets (0 1)")
-    s.add_argument("--model", type=int, nargs="+", default=[0, 1, 2, 3], help="models (0 1 2 3)")
+    s.add_argument("--set", type=_int_in(0, 255, "param_set"), nargs="+", default=[0, 1],
+                   help="parameter sets 0..255 (default 0 1; 2..15 as committed, 16..255 never exist)")
+    s.add_argument("--model", type=_int_in(0, 15, "model"), nargs="+", default=[0, 1, 2, 3],
+                   help="models 0..15 (default 0 1 2 3; 4..15 are unknown models: result 1)")
     g = s.add_mutually_exclusive_group()
     g.add_argument("--range", type=float, nargs=3, metavar=("A", "B", "STEP"), default=[-30.0, 30.0, 0.01],
                    help="slip angles A..B deg in steps of STEP (default -30 30 0.01)")
@@ -185,14 +209,16 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
     s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to --measured-set: "
                    "model 3's reference there")
-    s.add_argument("--measured-set", type=int, nargs="*", default=[], help="sets that carry the measured table")
-    s.add_argument("--window", type=int, default=16, help="commands in flight (<= the ECU's per-tick limit)")
+    s.add_argument("--measured-set", type=_int_in(0, 15, "param_set"), nargs="*", default=[],
+                   help="sets that carry the measured table")
+    s.add_argument("--window", type=_int_in(1, 128, "window"), default=16,
+                   help="commands in flight, 1..128 (<= the ECU's per-tick limit, 16)")
     s.add_argument("--out", default="build/verify", help="folder for sweep.csv and the plots")
     s.add_argument("--progress", action="store_true", default=None, help="force the progress bar")
     s.add_argument("--no-plot", action="store_true", help="skip the PNG plots (CSV and report only)")
     c = sub.add_parser("config", help="stage, commit and read parameter sets")
     c.add_argument("action", choices=["read", "write", "discard"])
-    c.add_argument("--set", type=int, required=True)
+    c.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
     c.add_argument("--tire", help="a tire TOML file (host_tools/sat_tools/catalogue/ format)")
     c.add_argument("--no-commit", action="store_true", help="only stage")
     c.add_argument("--commit-only", action="store_true", help="commit what is staged")

@@ -64,8 +64,10 @@ class Ecu:
     # E2E Profile 1 receivers resynchronise on a frame whose counter jumps (delta > 3) and
     # drop it, and drop a repeat (delta 0). A host tool starts its counters at 0, so against
     # an ECU that has heard an earlier host its first frame of each identifier would be lost.
-    # One harmless frame first (answered or dropped: either is fine) makes the next frame
-    # always accepted. The ECU counts a dropped one in e2e_errors.
+    # One frame first (answered or dropped: either is fine) makes the next frame always
+    # accepted. The ECU counts a dropped one in e2e_errors. The read has no effect; the slip
+    # command (0 deg, set 0) acts like any command (leaves INIT, restarts the timeout, sets
+    # the steering target to 0): there is no accepted SAT_SLIP_CMD without effect.
     SYNC_SEQ = 255
     _SYNC = {
         "SAT_PARAM_WRITE": (dict(param_set=0, param_id=1, op=int(proto.Op.READ)), proto.ID_PARAM_ACK,
@@ -75,7 +77,7 @@ class Ecu:
     }
 
     def sync(self, name: str, timeout: float = 0.25) -> None:
-        """Sends the harmless synchronising frame of one identifier and consumes its answer."""
+        """Sends the synchronising frame of one identifier and consumes its answer."""
         self._synced.add(name)
         if name not in self._SYNC:
             return

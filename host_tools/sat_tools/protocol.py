@@ -70,8 +70,12 @@ def e2e_protect(frame_id: int, data: bytearray, counter: int) -> bytes:
 
 
 def e2e_crc_ok(frame_id: int, data: bytes) -> bool:
-    return e2e.p01.e2e_p01_check(bytearray(data), frame_id,
-                                 data_id_mode=e2e.p01.E2E_P01_DATAID_BOTH)
+    """Byte 0 is the Profile 1 CRC of the frame (the CRC alone: autosar-e2e's own
+    e2e_p01_check also refuses counter 15, which the receiver rule checks separately)."""
+    expected = bytearray(data)
+    e2e.p01.e2e_p01_protect(expected, frame_id, data_id_mode=e2e.p01.E2E_P01_DATAID_BOTH,
+                            increment_counter=False)
+    return expected[0] == data[0]
 
 
 class Sender:
@@ -121,11 +125,11 @@ class Receiver:
     def _verdict(self, frame_id, data, rtr, fd) -> Verdict:
         if len(data) != 8 or rtr or fd:
             return Verdict.BAD_FRAME
+        if not e2e_crc_ok(frame_id, data):  # the firmware's order: CRC, then counter 15
+            return Verdict.BAD_CRC
         counter = data[1] & 0x0F
         if counter == 15:
             return Verdict.BAD_COUNTER
-        if not e2e_crc_ok(frame_id, data):
-            return Verdict.BAD_CRC
         last = self._last.get(frame_id)
         self._last[frame_id] = counter  # accepted, or resynchronise on a sequence error
         if last is None:

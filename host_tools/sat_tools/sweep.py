@@ -93,9 +93,12 @@ class Point:
 
     @property
     def err_codes(self) -> float | None:
+        """|answer - exact reference| in 0.1 N·m codes, the reference saturated to int16 as
+        the protocol saturates the torque."""
         if self.torque_code is None or self.ref_mNm is None:
             return None
-        return abs(self.torque_code - self.ref_mNm / proto.TORQUE_LSB_MNM)
+        exact = min(32767.0, max(-32768.0, self.ref_mNm / proto.TORQUE_LSB_MNM))
+        return abs(self.torque_code - exact)
 
     @property
     def mismatch(self) -> str | None:
@@ -197,7 +200,7 @@ def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 1
             job, pts = requests[next_req]
             while seq in inflight:
                 seq = (seq + 1) % 256
-            ecu.send("SAT_SLIP_CMD", model=job.model & 0x0F, slip_fl=pts[0].slip_mdeg,
+            ecu.send("SAT_SLIP_CMD", model=job.model, slip_fl=pts[0].slip_mdeg,
                      slip_fr=pts[1].slip_mdeg, param_set=job.param_set, seq=seq)
             inflight[seq] = (pts, time.perf_counter())
             seq = (seq + 1) % 256

@@ -526,6 +526,25 @@ static void test_e2e_errors_saturate_in_status(void **state)
     assert_int_equal(status(0).e2e, 255);
 }
 
+static void test_counters_never_wrap(void **state)
+{
+    (void)state;
+    /* "since start, saturating": a counter one below UINT32_MAX stops there, the status
+     * byte stays 255 (a wrap would make it 0 again) */
+    uint8_t d[8];
+    make_cmd(d, 0, 0, 100, 100, 0, 1);
+    d[0] ^= 0xFF;
+    loop.stats.e2e_errors = UINT32_MAX - 1u;
+    for (int i = 0; i < 3; i++) {
+        eps_fake_push8(&fake, 0x110, d);
+    }
+    tick_at(0);
+    assert_int_equal(loop.stats.e2e_errors, UINT32_MAX);
+    fake.tx_count = 0;
+    tick_at(100000);
+    assert_int_equal(status(0).e2e, 255);
+}
+
 static void test_state_timeout_and_recovery(void **state)
 {
     (void)state;
@@ -808,6 +827,7 @@ int main(void)
         cmocka_unit_test_setup(test_max_per_tick_configurable, setup),
         cmocka_unit_test_setup(test_overload_drops_saturate_in_status, setup),
         cmocka_unit_test_setup(test_e2e_errors_saturate_in_status, setup),
+        cmocka_unit_test_setup(test_counters_never_wrap, setup),
         cmocka_unit_test_setup(test_state_timeout_and_recovery, setup),
         cmocka_unit_test_setup(test_timeout_configurable, setup),
         cmocka_unit_test_setup(test_ramp, setup),

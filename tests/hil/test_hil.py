@@ -20,11 +20,12 @@ from hilsim import CHANNEL
 VI3, RHS = (t.params for t in builtin_tires())
 
 
-def sweep(sim, sets, models, slips_mdeg, measured=None, measured_sets=()):
-    """The host tool's sweep, against the reference of each set's read-back parameters."""
+def sweep(sim, sets, models, slips_mdeg, measured=None, measured_sets=(), params_of=None):
+    """The host tool's sweep, against the reference of the given parameters (params_of[set]),
+    else of each set's read-back parameters."""
     exps, jobs = {}, []
     for st in sets:
-        params = sim.ecu.read_set(st)
+        params = params_of[st] if params_of else sim.ecu.read_set(st)
         for m in models:
             exps[(st, m)] = sw.expectation(params, m, measured if st in measured_sets else None)
             jobs.append(sw.Job(st, m, slips_mdeg))
@@ -33,7 +34,10 @@ def sweep(sim, sets, models, slips_mdeg, measured=None, measured_sets=()):
 
 def test_sweep_every_model_both_builtin_sets(sim):
     slips = list(range(-30000, 30001, 50))  # -30..30 deg: every zone, both ends, beyond
-    res, exps = sweep(sim, [0, 1], [0, 1, 2, 3], slips)
+    # the reference of the catalogue's tires, not of what the ECU says it holds...
+    res, exps = sweep(sim, [0, 1], [0, 1, 2, 3], slips, params_of={0: VI3, 1: RHS})
+    # ...and the ECU's built-in sets are the catalogue's
+    assert sim.ecu.read_set(0) == VI3 and sim.ecu.read_set(1) == RHS
     print("\n" + sw.report(res))
     assert res.missing == 0 and res.unexpected_answers == 0
     assert res.mismatches == [], sw.report(res)

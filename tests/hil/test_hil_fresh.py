@@ -101,7 +101,9 @@ def test_burst_beyond_the_per_tick_limit(start_sim):
         if got is not None and got[0] == proto.ID_TORQUE:
             answered.append(got[1]["seq"])
     assert answered == sorted(answered)          # arrival order
-    assert 4 <= len(answered) < n                 # the limit bites
+    # at most 4 per tick: the burst falls into one tick (4 answers) or straddles two (8)
+    assert len(answered) in (4, 8), answered
+    assert answered[:4] == [0, 1, 2, 3]          # the first tick answers the first four
     st = sim.status()
     assert st["overload_drops"] == n - len(answered)
 

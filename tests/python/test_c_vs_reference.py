@@ -27,15 +27,31 @@ def test_exhaustive_builtin_and_random_sets(clib, capsys):
         assert r.max_err_mNm <= r.documented_bound_mNm, r  # the tighter bound sat.h states
 
 
-def test_comparison_catches_a_wrong_torque(clib, vi3):
-    # the comparison itself can fail: a reference off by 2 mN·m at one point is caught
+def test_comparison_catches_a_wrong_torque(clib, vi3, monkeypatch):
+    """compare_analytic itself can fail: a reference 2 mN·m off at one slip code, or with one
+    out-of-range flag flipped, makes the result not ok."""
+    assert compare.compare_analytic(clib, vi3).ok
+    real = ref.model0_analytic
+
+    def off_at_one_code(p, slip_deg):
+        torque, oor = real(p, slip_deg)
+        torque = np.array(torque, dtype=float)
+        torque[40000] += 2e-3  # N·m
+        return torque, oor
+
+    monkeypatch.setattr(ref, "model0_analytic", off_at_one_code)
     res = compare.compare_analytic(clib, vi3)
-    assert res.ok
-    torque, _ = clib.analytic_sweep(vi3, -32768, 65536)
-    ref_nm, _ = ref.model0_analytic(vi3, np.arange(-32768, 32768) / 1000.0)
-    err = np.abs(torque - ref_nm * 1000.0)
-    err[40000] += 2.0
-    assert np.max(err) > compare.bound_mNm(vi3)
+    assert not res.ok and res.max_err_mNm > res.bound_mNm and res.at_code == 40000 - 32768
+
+    def flag_flipped(p, slip_deg):
+        torque, oor = real(p, slip_deg)
+        oor = np.array(oor)
+        oor[0] = not oor[0]
+        return torque, oor
+
+    monkeypatch.setattr(ref, "model0_analytic", flag_flipped)
+    res = compare.compare_analytic(clib, vi3)
+    assert not res.ok and res.flag_mismatches == 1
 
 
 def test_paper_numbers_through_c(clib, vi3, rhs):

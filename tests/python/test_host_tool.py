@@ -180,3 +180,66 @@ def test_config_write_rejects_unknown_names_and_empty_writes(fake, capsys):
     assert code == 2 and "unknown parameter 'stiffness'" in err
     code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write", "--set", "3")
     assert code == 2 and "nothing to write" in err
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["sweep", "--set", "300", "--slips", "1"], "param_set must be 0..255"),
+    (["sweep", "--model", "16", "--slips", "1"], "model must be 0..15"),
+    (["sweep", "--window", "0", "--slips", "1"], "window must be 1..128"),
+    (["sweep", "--slips", "abc"], "--slips"),
+    (["config", "read", "--set", "16"], "param_set must be 0..15"),
+    (["config", "write", "--set", "3", "--param", "k_t=abc"], "not a number"),
+])
+def test_bad_input_is_a_one_line_error_not_a_traceback(fake, capsys, argv, words):
+    ch = fake()
+    try:
+        code = cli.main(["--interface", "virtual", "--channel", ch, *argv])
+    except SystemExit as exc:  # argparse's own usage errors
+        code = exc.code
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and "Traceback" not in err
+
+
+def test_sets_beyond_15_and_unknown_models_expect_the_protocol_results(fake, capsys, tmp_path):
+    ch = fake()
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "20",
+                         "1", "--model", "0", "7", "--slips", "1", "--out", str(tmp_path), "--no-plot")
+    assert code == 0, out + err
+    assert "mismatches: 0" in out
+
+
+def test_mismatch_uses_the_int16_saturated_reference():
+    # a torque beyond int16 codes: the ECU saturates to 32767, which is no mismatch
+    p = sw.Point(0, 0, "fl", 5000, result=0, torque_code=32767, range_flag=0, degraded=0,
+                 expected_result=0, ref_mNm=3_667_000.0, expected_range=0, tolerance_mNm=3.7)
+    assert p.mismatch is None and p.err_codes == 0
+    p.torque_code = 32766
+    assert p.mismatch is not None
+
+
+@pytest.mark.parametrize("model,set_params,result", [
+    # the protocol's order: unknown model, then unknown set, then not available
+    (4, None, 1), (15, TIRES[0], 1), (0, None, 2), (3, None, 2),
+    (0, TIRES[0], 0), (1, TIRES[0], 0), (2, TIRES[0], 0), (3, TIRES[0], 3),
+    (0, TIRES[1], 0), (1, TIRES[1], 0), (2, TIRES[1], 3), (3, TIRES[1], 3),
+])
+def test_expectation_follows_the_protocol_results(model, set_params, result):
+    assert sw.expectation(set_params, model).result == result
+
+
+@pytest.mark.parametrize("model,inside_mdeg,outside_mdeg", [
+    (0, 13000, 13001),   # theta_B
+    (1, 6000, 6001),     # 1.2 theta_A
+    (2, 23293, 23294),   # zero of (5): 2.925 phi R_N a / (2 C_theta) = 23.2931 deg
+])
+def test_expectation_range_flags_at_the_ends(model, inside_mdeg, outside_mdeg):
+    exp = sw.expectation(TIRES[0], model)
+    d = np.array([inside_mdeg, -inside_mdeg, outside_mdeg, -outside_mdeg]) / 1000.0
+    _, oor = exp.curve(d)
+    assert list(oor) == [False, False, True, True]
+
+
+def test_expectation_measured_needs_a_reference():
+    curve = lambda d: (np.zeros_like(d), np.zeros_like(d, dtype=bool))
+    assert sw.expectation(TIRES[0], 3, curve).result == 0
+    assert sw.expectation(None, 3, curve).result == 2

@@ -188,14 +188,22 @@ def test_measured_example_every_code(clib, vi3, rhs):
     assert st == Status.NOT_AVAILABLE
 
 
-def test_comparison_catches_a_wrong_torque(clib, vi3):
-    st, torque, _ = clib.tire_sweep(vi3, 2, -32768, 65536)
-    want, _ = ref.model2_smiley_horne(vi3, CODES / 1000.0)
-    err = np.abs(torque - want * 1000.0)
+def test_comparison_catches_a_wrong_torque(clib, vi3, monkeypatch):
+    """check_model itself can fail: a reference off by twice the bound at one slip code, or
+    with the range end moved by one code, makes it raise."""
+    assert check_model(clib, vi3, 2)[0] <= 1.0
+    real = ref.model2_smiley_horne
     bound = claimed("sat_lut_smiley_horne_norm") * scale_mNm(vi3, 2) + 1.0
-    assert np.max(err) <= bound
-    err[40000] += bound  # one torque off by the bound is caught
-    assert np.max(err) > bound
+
+    def off_at_one_code(p, slip_deg):
+        torque, oor = real(p, slip_deg)
+        torque = np.array(torque, dtype=float)
+        torque[40000] += 2.0 * bound / 1000.0
+        return torque, oor
+
+    monkeypatch.setattr(ref, "model2_smiley_horne", off_at_one_code)
+    with pytest.raises(AssertionError):
+        check_model(clib, vi3, 2)
 
 
 # --- the CSV reader -------------------------------------------------------------------------
