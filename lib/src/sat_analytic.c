@@ -21,11 +21,7 @@ static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint32_t *ga
 
 sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
 {
-    if (m == NULL) {
-        return SAT_ERR_NULL;
-    }
-    memset(m, 0, sizeof *m);
-    sat_status_t st = sat_params_validate(p);
+    sat_status_t st = sat_model_init_begin(m, sizeof *m, p);
     if (st != SAT_OK) {
         return st;
     }

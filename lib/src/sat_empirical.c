@@ -12,11 +12,7 @@
 
 sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
 {
-    if (m == NULL) {
-        return SAT_ERR_NULL;
-    }
-    memset(m, 0, sizeof *m);
-    sat_status_t st = sat_params_validate(p);
+    sat_status_t st = sat_model_init_begin(m, sizeof *m, p);
     if (st != SAT_OK) {
         return st;
     }
@@ -30,11 +26,7 @@ sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
 
 sat_status_t sat_smiley_horne_init(sat_lut_model_t *m, const sat_params_t *p)
 {
-    if (m == NULL) {
-        return SAT_ERR_NULL;
-    }
-    memset(m, 0, sizeof *m);
-    sat_status_t st = sat_params_validate(p);
+    sat_status_t st = sat_model_init_begin(m, sizeof *m, p);
     if (st != SAT_OK) {
         return st;
     }

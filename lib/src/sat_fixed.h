@@ -5,9 +5,25 @@
 #ifndef SAT_FIXED_H
 #define SAT_FIXED_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "sat/sat.h"
+
+/*
+ * The common start of every model init from a parameter set: NULL check, zero-fill of the
+ * model (so that a failed init leaves a model that evaluates to 0 / invalid), whole-set
+ * validation. Returns SAT_ERR_NULL (m NULL), or sat_params_validate()'s result.
+ */
+static inline sat_status_t sat_model_init_begin(void *m, size_t size, const sat_params_t *p)
+{
+    if (m == NULL) {
+        return SAT_ERR_NULL;
+    }
+    memset(m, 0, size);
+    return sat_params_validate(p);
+}
 
 /*
  * M_tmax by (12) of a valid set as the exact ratio sat_mtmax_num(p) / SAT_MTMAX_DEN mN·m:
