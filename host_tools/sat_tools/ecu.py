@@ -55,6 +55,7 @@ class Ecu:
         self.rx = proto.Receiver()
         self.listeners: list[Callable[[int, dict, float], None]] = []
         self._synced: set[str] = set()
+        self.last_bus_timestamp = 0.0
         try:
             bus.set_filters([{"can_id": i, "can_mask": 0x7FF, "extended": False}
                              for i in proto.ECU_TX_IDS])
@@ -106,7 +107,9 @@ class Ecu:
 
     def receive(self, timeout: float) -> tuple[int, dict, float] | None:
         """The next accepted ECU frame as (id, raw signals, host time), or None on timeout.
-        Frames failing the E2E rules are counted in self.rx.dropped and skipped."""
+        Frames failing the E2E rules are counted in self.rx.dropped and skipped. The bus's own
+        receive timestamp of the frame returned (on SocketCAN the kernel's, i.e. when the ECU
+        sent it, free of host scheduling delays) is left in self.last_bus_timestamp."""
         deadline = time.monotonic() + timeout
         while True:
             # timeout 0 still reads what is queued: one recv at least
@@ -123,6 +126,7 @@ class Ecu:
                     return None
                 continue
             signals = proto.decode(msg.arbitration_id, bytes(msg.data))
+            self.last_bus_timestamp = msg.timestamp
             for fn in self.listeners:
                 fn(msg.arbitration_id, signals, now)
             return msg.arbitration_id, signals, now

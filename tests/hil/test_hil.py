@@ -55,7 +55,7 @@ def _slip_cmd(sim, **kw) -> dict:
     kw.setdefault("slip_fl", 1000)
     kw.setdefault("slip_fr", -1000)
     sim.ecu.send("SAT_SLIP_CMD", **kw)
-    return sim.ecu.wait_for(proto.ID_TORQUE, lambda s: s["seq"] == seq, 1.0, "SAT_TORQUE")
+    return sim.ecu.wait_for(proto.ID_TORQUE, lambda s: s["seq"] == seq, 3.0, "SAT_TORQUE")
 
 
 @pytest.mark.parametrize("model,param_set,result", [

@@ -11,7 +11,7 @@ import pytest
 
 from sat_tools import protocol as proto
 from sat_tools import reference as ref
-from sat_tools.ecu import EcuError
+from sat_tools.ecu import Ecu, EcuError
 from sat_tools.params import TireParams
 
 from hilsim import CHANNEL
@@ -28,11 +28,18 @@ def _e2e_errors(sim) -> int:
 
 
 def _answered(sim, seq, timeout=0.3) -> bool:
+    """Whether the answer to seq comes within timeout. A dropped frame is given 0.3 s (a
+    tick is 1 ms); where an answer is expected, use a long timeout: under emulation on a
+    loaded host an answer can take a while, and waiting ends as soon as it comes."""
     try:
         sim.ecu.wait_for(proto.ID_TORQUE, lambda s: s["seq"] == seq, timeout, "answer")
         return True
     except EcuError:
         return False
+
+
+def _accepted(sim, seq) -> bool:
+    return _answered(sim, seq, timeout=3.0)
 
 
 def test_e2e_drops(start_sim):
@@ -48,12 +55,12 @@ def test_e2e_drops(start_sim):
         return bytes(out)
 
     base = _e2e_errors(sim)
-    _raw(sim, 0x110, frame(3, 1)); assert _answered(sim, 1)            # first frame: accepted
+    _raw(sim, 0x110, frame(3, 1)); assert _accepted(sim, 1)            # first frame: accepted
     _raw(sim, 0x110, frame(3, 2)); assert not _answered(sim, 2)        # repeat
-    _raw(sim, 0x110, frame(6, 3)); assert _answered(sim, 3)            # delta 3: accepted
+    _raw(sim, 0x110, frame(6, 3)); assert _accepted(sim, 3)            # delta 3: accepted
     _raw(sim, 0x110, frame(7, 4, crc_ok=False)); assert not _answered(sim, 4)  # bad CRC
     _raw(sim, 0x110, frame(12, 5)); assert not _answered(sim, 5)       # delta 6 (>3): dropped, resync
-    _raw(sim, 0x110, frame(13, 6)); assert _answered(sim, 6)           # delta 1 from the resync
+    _raw(sim, 0x110, frame(13, 6)); assert _accepted(sim, 6)           # delta 1 from the resync
     _raw(sim, 0x110, bytes(frame(15, 7)))                              # counter 15: dropped
     assert not _answered(sim, 7)
     _raw(sim, 0x110, frame(14, 8), dlc=7); assert not _answered(sim, 8)  # DLC 7
@@ -61,7 +68,7 @@ def test_e2e_drops(start_sim):
     sim.ecu.send_raw(can.Message(arbitration_id=0x110, data=frame(14, 10), is_extended_id=True))  # 29-bit: ignored, not counted
     _raw(sim, 0x111, frame(14, 11))                                    # its own tx id: ignored
     assert not _answered(sim, 9) and not _answered(sim, 10)
-    _raw(sim, 0x110, frame(14, 12)); assert _answered(sim, 12)         # delta 1 from 13
+    _raw(sim, 0x110, frame(14, 12)); assert _accepted(sim, 12)         # delta 1 from 13
     time.sleep(0.25)
     # repeat, bad CRC, sequence, counter 15, DLC 7, RTR: 6 E2E errors
     assert _e2e_errors(sim) - base == 6
@@ -70,10 +77,12 @@ def test_e2e_drops(start_sim):
 
 
 def test_timeout_and_recovery(start_sim):
-    sim = start_sim("--timeout-ms", "100")
+    # 300 ms: long enough that a host stall under emulation does not look like a timeout
+    # while the stream below runs, short enough to wait out
+    sim = start_sim("--timeout-ms", "300")
     assert sim.status()["state"] == proto.State.INIT
     assert _slip_cmd(sim, model=0, param_set=0, seq=1)["result"] == 0
-    time.sleep(0.5)  # > 100 ms without an accepted command
+    time.sleep(1.0)  # > 300 ms without an accepted command
     assert sim.status()["state"] == proto.State.TIMEOUT
     # the next command is answered as usual, and a stream of them (every 10 ms) is NORMAL
     assert _slip_cmd(sim, model=0, param_set=0, seq=2)["result"] == 0
@@ -90,22 +99,35 @@ def test_timeout_and_recovery(start_sim):
 
 
 def test_burst_beyond_the_per_tick_limit(start_sim):
-    sim = start_sim("--max-per-tick", "4", "--period-us", "100000")  # 100 ms ticks: the burst fits in one
+    limit, period_s = 4, 0.1
+    sim = start_sim("--max-per-tick", str(limit), "--period-us", str(int(period_s * 1e6)))
     n = 24
     for i in range(n):
         sim.ecu.send("SAT_SLIP_CMD", model=0, slip_fl=i * 100, slip_fr=0, param_set=0, seq=i)
-    answered = []
+    answered = []  # (kernel timestamp = when eps-sim sent it, seq)
     end = time.monotonic() + 1.0  # 10 ticks: every answer there is has come
     while (left := end - time.monotonic()) > 0:
         got = sim.ecu.receive(timeout=left)
-        if got is not None and got[0] == proto.ID_TORQUE:
-            answered.append(got[1]["seq"])
-    assert answered == sorted(answered)          # arrival order
-    # at most 4 per tick: the burst falls into one tick (4 answers) or straddles two (8)
-    assert len(answered) in (4, 8), answered
-    assert answered[:4] == [0, 1, 2, 3]          # the first tick answers the first four
-    st = sim.status()
-    assert st["overload_drops"] == n - len(answered)
+        # (a late answer to the host's synchronising frame is not part of the burst)
+        if got is not None and got[0] == proto.ID_TORQUE and got[1]["seq"] != Ecu.SYNC_SEQ:
+            answered.append((sim.ecu.last_bus_timestamp, got[1]["seq"]))
+    seqs = [q for _, q in answered]
+    assert seqs == sorted(seqs) and seqs[0] == 0, seqs   # arrival order, the first one answered
+    # The burst may fall into one tick or straddle several (where the tick boundary falls is
+    # not ours to choose). Each tick's answers leave eps-sim within microseconds, ticks are
+    # 100 ms apart: split the answers into ticks at gaps > period/2.
+    ticks, last = [], None
+    for stamp, q in answered:
+        if last is None or stamp - last > period_s / 2:
+            ticks.append([])
+        ticks[-1].append(q)
+        last = stamp
+    for t in ticks:
+        assert len(t) <= limit, ticks                     # never more than the limit per tick
+        assert t == list(range(t[0], t[0] + len(t))), ticks  # a tick answers the first it holds
+    # 24 frames in at most 5 ticks: some tick held more than the limit and dropped the rest
+    assert len(seqs) < n, ticks
+    assert sim.status()["overload_drops"] == n - len(seqs)
 
 
 def test_can_utils_interop(start_sim, tmp_path):
@@ -113,12 +135,22 @@ def test_can_utils_interop(start_sim, tmp_path):
     db = proto.database().get_message_by_name("SAT_SLIP_CMD")
     data = bytearray(db.encode({"crc": 0, "counter": 0, "model": 0, "slip_fl": 2500,
                                 "slip_fr": -6000, "param_set": 0, "seq": 200}, scaling=False))
-    frame = proto.e2e_protect(proto.ID_SLIP_CMD, data, 0)
     dump = subprocess.Popen(["candump", "-L", "-n", "1", f"{CHANNEL},111:7FF"],
                             stdout=subprocess.PIPE, text=True)
-    time.sleep(0.3)
-    subprocess.run(["cansend", CHANNEL, f"110#{frame.hex().upper()}"], check=True)
-    out, _ = dump.communicate(timeout=5)
+    # candump gives no sign that it is listening: send (E2E counter 0, 1, 2, ...: each one
+    # accepted) until it has caught an answer
+    out = None
+    for counter in range(14):
+        frame = proto.e2e_protect(proto.ID_SLIP_CMD, data, counter)
+        subprocess.run(["cansend", CHANNEL, f"110#{frame.hex().upper()}"], check=True)
+        try:
+            out, _ = dump.communicate(timeout=0.5)
+            break
+        except subprocess.TimeoutExpired:
+            continue
+    if out is None:
+        dump.kill()
+        pytest.fail("candump caught no SAT_TORQUE answer to 14 cansend commands")
     # candump -L: "(timestamp) vcan0 111#HEX"
     frame_id, _, hexdata = out.split()[2].partition("#")
     answer = bytes.fromhex(hexdata)
