@@ -74,3 +74,24 @@ int32_t sat_py_lut_at(const sat_lut_t *lut, const uint32_t *c, int32_t count, in
     }
     return (int32_t)SAT_OK;
 }
+
+#include <stddef.h>
+
+int32_t sat_py_layout(int32_t what);
+
+/* The layout of the structs that host_tools/sat_tools/clib.py mirrors with ctypes, so a
+ * test can prove the mirrors match: 0 sizeof(sat_params_t), 1 offsetof its last field,
+ * 2 sizeof(sat_lut_t), 3 offsetof(bucket), 4 offsetof(n_buckets), 5 offsetof(bucket_shift);
+ * -1 for any other code. */
+int32_t sat_py_layout(int32_t what)
+{
+    switch (what) {
+    case 0: return (int32_t)sizeof(sat_params_t);
+    case 1: return (int32_t)offsetof(sat_params_t, r_n_N);
+    case 2: return (int32_t)sizeof(sat_lut_t);
+    case 3: return (int32_t)offsetof(sat_lut_t, bucket);
+    case 4: return (int32_t)offsetof(sat_lut_t, n_buckets);
+    case 5: return (int32_t)offsetof(sat_lut_t, bucket_shift);
+    default: return -1;
+    }
+}

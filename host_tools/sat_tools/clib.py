@@ -28,13 +28,33 @@ class CParams(ctypes.Structure):
 
 
 class CLut(ctypes.Structure):
-    """struct sat_lut (sat/sat_lut.h)."""
+    """struct sat_lut (sat/sat_lut.h), every field (SatLib.layout() checks it against C)."""
 
     _fields_ = [("kind", ctypes.c_uint8), ("quantity", ctypes.c_uint8),
                 ("x_frac_bits", ctypes.c_uint8), ("slope_shift", ctypes.c_uint8),
                 ("n", ctypes.c_uint16), ("x_step", ctypes.c_uint32), ("x_end", ctypes.c_uint32),
                 ("y", ctypes.POINTER(ctypes.c_int32)), ("x", ctypes.POINTER(ctypes.c_uint32)),
-                ("slope", ctypes.POINTER(ctypes.c_int32))]
+                ("slope", ctypes.POINTER(ctypes.c_int32)),
+                ("bucket", ctypes.POINTER(ctypes.c_uint8)), ("n_buckets", ctypes.c_uint16),
+                ("bucket_shift", ctypes.c_uint8)]
+
+
+def layout_mismatches(lib: ctypes.CDLL, params_cls=CParams, lut_cls=CLut) -> list[str]:
+    """Where the ctypes mirrors differ from the C layout (sat_py_layout() of sat_py.c):
+    empty when they match."""
+    want = {0: ctypes.sizeof(params_cls), 1: getattr(params_cls, "r_n_N", None),
+            2: ctypes.sizeof(lut_cls), 3: getattr(lut_cls, "bucket", None),
+            4: getattr(lut_cls, "n_buckets", None), 5: getattr(lut_cls, "bucket_shift", None)}
+    names = {0: "sizeof(sat_params_t)", 1: "offsetof(sat_params_t, r_n_N)",
+             2: "sizeof(sat_lut_t)", 3: "offsetof(sat_lut_t, bucket)",
+             4: "offsetof(sat_lut_t, n_buckets)", 5: "offsetof(sat_lut_t, bucket_shift)"}
+    out = []
+    for code, mirror in want.items():
+        mine = mirror if isinstance(mirror, int) or mirror is None else mirror.offset
+        c = lib.sat_py_layout(code)
+        if mine != c:
+            out.append(f"{names[code]} is {c} in C, {mine} in the mirror")
+    return out
 
 
 class SatLib:
@@ -65,6 +85,12 @@ class SatLib:
         lib.sat_py_tire_sweep.restype = i32
         lib.sat_py_lut_at.argtypes = [vp, vp, i32, vp]
         lib.sat_py_lut_at.restype = i32
+        lib.sat_py_layout.argtypes = [i32]
+        lib.sat_py_layout.restype = i32
+        bad = layout_mismatches(lib)
+        if bad:
+            raise RuntimeError(f"{path}: the ctypes mirrors of clib.py do not match the C structs: "
+                               + "; ".join(bad))
         self.builtin = [TireParams(*[getattr(b, s.field) for s in PARAMS])
                         for b in (CParams * 2).in_dll(lib, "sat_builtin_params")]
 

@@ -258,3 +258,22 @@ def test_csv_to_table_and_cli(tmp_path, capsys):
     bad = write(tmp_path, "slip_deg,torque_Nm\n0,0\n1,x\n2,1\n")
     assert codegen.main(["measured", str(bad), "--name", "n", "-o", str(out)]) == 2
     assert "line 3: not a number" in capsys.readouterr().err
+
+
+def test_ctypes_mirrors_match_the_c_structs(clib):
+    """clib.py's CParams and CLut have the C layout (SatLib refuses to load otherwise), and
+    the check notices a mirror that lacks the last fields of sat_lut_t."""
+    import ctypes
+    from sat_tools import clib as clib_mod
+    assert clib_mod.layout_mismatches(clib._lib) == []
+    assert clib._lib.sat_py_layout(99) == -1
+
+    class Truncated(ctypes.Structure):  # what clib.py mirrored before the bucket fields
+        _fields_ = clib_mod.CLut._fields_[:10]
+    bad = clib_mod.layout_mismatches(clib._lib, lut_cls=Truncated)
+    assert any("sizeof(sat_lut_t)" in b for b in bad) and any("bucket_shift" in b for b in bad)
+    # the mirror reads the index the generator emitted into the model 2 table
+    t = clib.table_struct("sat_lut_smiley_horne_norm")
+    sh = tables.normalized_table(tables.CURVES[1], codegen.TABLE_MAX_ERROR).table
+    assert (t.n_buckets, t.bucket_shift) == (len(sh.bucket), sh.bucket_shift)
+    assert [t.bucket[i] for i in range(t.n_buckets)] == list(sh.bucket)
