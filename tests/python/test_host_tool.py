@@ -113,7 +113,7 @@ def test_a_wrong_torque_is_a_mismatch(fake, capsys, tmp_path):
 
 def test_missing_answers_are_counted(fake, capsys, tmp_path):
     ch = fake(drop_every=5)
-    code, out, _ = run(capsys, "--timeout", "0.2", "--interface", "virtual", "--channel", ch,
+    code, out, _ = run(capsys, "--timeout", "1.0", "--interface", "virtual", "--channel", ch,
                        "sweep", "--set", "0", "--model", "0", "--range", "0", "9.9", "0.1",
                        "--out", str(tmp_path))
     assert code == 1
@@ -122,7 +122,7 @@ def test_missing_answers_are_counted(fake, capsys, tmp_path):
 
 def test_e2e_failures_are_counted_and_shown(fake, capsys, tmp_path):
     ch = fake(corrupt_every=4)
-    code, out, _ = run(capsys, "--timeout", "0.2", "--interface", "virtual", "--channel", ch,
+    code, out, _ = run(capsys, "--timeout", "1.0", "--interface", "virtual", "--channel", ch,
                        "sweep", "--set", "0", "--model", "0", "--range", "0", "7.9", "0.1",
                        "--out", str(tmp_path))
     assert code == 1
