@@ -198,6 +198,9 @@ def _sat_host(*args, timeout=120):
     return r
 
 
+# three sat-host processes: each start costs ~12 s of imports in the TCG VM, and under a
+# loaded host up to ~50 s (measured): more than the suite's 120 s per test
+@pytest.mark.timeout(600)
 def test_sat_host_command_line_runs_back_to_back(start_sim, tmp_path):
     """Separate sat-host runs against one ECU (each starts its E2E counters at 0): config
     write, sweep with an .asc log, monitor; none loses a frame. (Plots: tests/python.)"""
