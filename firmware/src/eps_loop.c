@@ -42,7 +42,8 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
     }
     if ((cfg->period_us < EPS_PERIOD_US_MIN) || (cfg->period_us > EPS_PERIOD_US_MAX) ||
         (cfg->timeout_us == 0u) || (cfg->timeout_us > EPS_TIMEOUT_US_MAX) ||
-        (cfg->max_per_tick == 0u) || (cfg->max_rx_per_tick == 0u) ||
+        (cfg->max_per_tick == 0u) || (cfg->max_per_tick > EPS_MAX_PER_TICK_LIMIT) ||
+        (cfg->max_rx_per_tick == 0u) ||
         (cfg->ramp_Nm_per_s == 0u) || (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
         return EPS_ERR_CONFIG;
     }
@@ -159,20 +160,17 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     if (is_cmd) {
         l->last_cmd_us = l->tick_start_us;
         l->state = (uint8_t)EPS_STATE_NORMAL;
-        if (l->n_cmd >= l->cfg.max_per_tick) {
-            stat_add(&l->stats.overload_drops, 1u);
-            return;
-        }
-        l->n_cmd++;
-        answer_slip_cmd(l, f->data);
-    } else {
-        if (l->n_param >= l->cfg.max_per_tick) {
-            stat_add(&l->stats.overload_drops, 1u);
-            return;
-        }
-        l->n_param++;
-        answer_param_write(l, f->data);
     }
+    uint16_t *n = is_cmd ? &l->n_cmd : &l->n_param;
+    if (*n >= l->cfg.max_per_tick) {
+        stat_add(&l->stats.overload_drops, 1u);
+        return;
+    }
+    (*n)++;
+    /* n_cmd, n_param <= max_per_tick <= EPS_MAX_PER_TICK_LIMIT: the index is in kept[] */
+    eps_kept_frame_t *k = &l->kept[l->n_cmd + l->n_param - 1u];
+    k->is_cmd = (uint8_t)is_cmd;
+    memcpy(k->data, f->data, sizeof k->data);
 }
 
 /* moves v toward target by at most step; step >= 1 */
@@ -263,6 +261,14 @@ void eps_tick(eps_loop_t *l)
             break;
         }
         receive(l, &f);
+    }
+    /* answers only now (see eps_loop.h: a host's reaction to them is the next tick's) */
+    for (uint32_t i = 0u; i < (uint32_t)l->n_cmd + l->n_param; i++) {
+        if (l->kept[i].is_cmd != 0u) {
+            answer_slip_cmd(l, l->kept[i].data);
+        } else {
+            answer_param_write(l, l->kept[i].data);
+        }
     }
 
     if ((l->state == (uint8_t)EPS_STATE_NORMAL) &&

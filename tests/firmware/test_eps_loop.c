@@ -159,6 +159,10 @@ static void test_init_rejects_bad_config(void **state)
     b = c;
     b.max_per_tick = 0;
     assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    b.max_per_tick = (uint16_t)(EPS_MAX_PER_TICK_LIMIT + 1u);
+    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    b.max_per_tick = (uint16_t)EPS_MAX_PER_TICK_LIMIT;
+    assert_int_equal(eps_init(&loop, &b, &port), EPS_OK);
     b = c;
     b.ramp_Nm_per_s = 0;
     assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
@@ -490,6 +494,42 @@ static void test_max_per_tick_configurable(void **state)
     tick_at(0);
     assert_int_equal(count_id(0x111), 2);
     assert_int_equal(loop.stats.overload_drops, 3);
+}
+
+/* A host that sends its next command the moment it sees an answer (on_tx of the fake
+ * port), keeping max_per_tick in flight. Since the loop answers only after its drain, each
+ * reaction is the next tick's: nothing is ever dropped, however fast the host. */
+static uint32_t fast_host_sent;
+
+static void fast_host(void *user, const eps_can_frame_t *f)
+{
+    (void)user;
+    if (f->id == 0x111) {
+        push_cmd(0, 1000, 1000, 0, (uint8_t)fast_host_sent++);
+    }
+}
+
+static void test_reactions_to_answers_wait_for_the_next_tick(void **state)
+{
+    (void)state;
+    cfg.max_per_tick = 4;
+    start();
+    fast_host_sent = 0;
+    for (uint32_t i = 0; i < 4u; i++) { /* the window: 4 in flight */
+        push_cmd(0, 1000, 1000, 0, (uint8_t)fast_host_sent++);
+    }
+    fake.on_tx = fast_host;
+    for (uint32_t k = 0; k < 60u; k++) {
+        uint32_t before = count_id(0x111);
+        tick_at(k * 1000u);
+        assert_int_equal(count_id(0x111) - before, 4); /* every tick: the 4 sent before it */
+        assert_int_equal(fake.rx_count, 4);             /* and the 4 reactions wait */
+    }
+    assert_int_equal(loop.stats.overload_drops, 0);
+    for (uint32_t k = 0; k < 240u; k++) {
+        assert_int_equal(torque(k).seq, (uint8_t)k); /* in order, none missing */
+    }
+    fake.on_tx = NULL;
 }
 
 static void test_overload_drops_saturate_in_status(void **state)
@@ -825,6 +865,7 @@ int main(void)
         cmocka_unit_test_setup(test_receivers_are_per_identifier, setup),
         cmocka_unit_test_setup(test_overload_drops, setup),
         cmocka_unit_test_setup(test_max_per_tick_configurable, setup),
+        cmocka_unit_test_setup(test_reactions_to_answers_wait_for_the_next_tick, setup),
         cmocka_unit_test_setup(test_overload_drops_saturate_in_status, setup),
         cmocka_unit_test_setup(test_e2e_errors_saturate_in_status, setup),
         cmocka_unit_test_setup(test_counters_never_wrap, setup),

@@ -94,7 +94,7 @@ def test_loop_never_answers_frames_the_package_rejects(eps):
     """Random SAT_SLIP_CMD payloads, half with a good CRC: an answer exactly for those that
     autosar-e2e accepts (and that pass the counter rule: here every good one is delta 1)."""
     rnd = random.Random(7)
-    sim = eps.sim(max_per_tick=1000)
+    sim = eps.sim()  # one frame per tick
     counter = 0
     seq = 0
     for k in range(2000):

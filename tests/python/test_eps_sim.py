@@ -68,6 +68,16 @@ def test_bad_options(args, words):
     one_line_error(run(*args), *words)
 
 
+def test_max_per_tick_limit_is_the_firmware_s():
+    """--max-per-tick takes 1..EPS_MAX_PER_TICK_LIMIT (eps_loop.h), no more."""
+    import re
+    header = (ROOT / "firmware" / "include" / "eps" / "eps_loop.h").read_text()
+    limit = int(re.search(r"#define EPS_MAX_PER_TICK_LIMIT (\d+)u", header).group(1))
+    assert f"1..{limit};" in run("--help").stdout
+    one_line_error(run("--can", "vcan0", "--max-per-tick", str(limit + 1)),
+                   "--max-per-tick", f"1..{limit}")
+
+
 def test_attach_measured_option():
     if "--attach-measured" not in run("--help").stdout:
         pytest.skip("lib/ has no sat_lut_measured_example: option not built")

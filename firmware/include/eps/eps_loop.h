@@ -3,9 +3,10 @@
  *
  * The integrator calls eps_tick() once per period (timer interrupt, RTOS task, or the
  * absolute-deadline loop of port/linux). A tick: reads the clock; drains the receive queue
- * through the port (at most cfg.max_rx_per_tick frames), checking and answering every
- * accepted SAT_SLIP_CMD / SAT_PARAM_WRITE in arrival order, at most cfg.max_per_tick of each
- * kind (the rest are dropped and counted in overload_drops); updates the state
+ * through the port (at most cfg.max_rx_per_tick frames), checking every frame and keeping
+ * the first cfg.max_per_tick accepted SAT_SLIP_CMD / SAT_PARAM_WRITE of each kind (the rest
+ * are dropped and counted in overload_drops); then, the drain over, answers the kept ones
+ * in arrival order; updates the state
  * (INIT / NORMAL / TIMEOUT) and the torque handed to the steering controller; sends
  * SAT_STATUS when due (first tick, then every 100 ms); makes committed parameter sets active;
  * measures its own execution time and deadline overruns.
@@ -17,7 +18,13 @@
  * a tick belongs to the grid point nearest to its start. A release without a tick (the loop
  * stalled and skipped it) and a tick that ends after its release + period are overruns.
  *
- * Storage is the caller's eps_loop_t; no malloc, no OS, one instance per CAN bus.
+ * Answering only after the drain means no answer of a tick is on the bus while that tick
+ * still reads: a frame a host sends in reaction to an answer is the next tick's. So a host
+ * with at most cfg.max_per_tick requests of a kind outstanding never meets the per-tick
+ * limit, however late or slowly the tick runs (sat-host's sweep window: 16 = the default).
+ *
+ * Storage is the caller's eps_loop_t; no malloc, no OS, one instance per CAN bus. Its size
+ * grows by 18 bytes per unit of EPS_MAX_PER_TICK_LIMIT (the frames kept for answering).
  */
 #ifndef EPS_LOOP_H
 #define EPS_LOOP_H
@@ -43,6 +50,13 @@ extern "C" {
 #define EPS_DEFAULT_MAX_RX_PER_TICK 256u
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
 
+/* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
+ * (2 * EPS_MAX_PER_TICK_LIMIT * 9 bytes in eps_loop_t). Override with -D, 1..32767; a
+ * 1 Mbit/s bus delivers at most ~8 frames per ms. */
+#ifndef EPS_MAX_PER_TICK_LIMIT
+#define EPS_MAX_PER_TICK_LIMIT 32u
+#endif
+
 /* limits checked by eps_init() */
 #define EPS_PERIOD_US_MIN 50u
 #define EPS_PERIOD_US_MAX 1000000u
@@ -54,7 +68,8 @@ typedef struct {
     uint32_t period_us;        /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
     uint32_t timeout_us;       /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
                                     this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
-    uint16_t max_per_tick;     /**< answers per tick and kind, >= 1, default 16 */
+    uint16_t max_per_tick;     /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
+                                    default 16 */
     uint16_t max_rx_per_tick;  /**< frames read from the port per tick, >= 1, default 256;
                                     frames beyond stay in the port's queue for the next tick */
     uint32_t ramp_Nm_per_s;    /**< slew rate of the steering torque while it ramps
@@ -85,6 +100,12 @@ typedef struct {
     int32_t fr_mNm;
 } eps_steer_torque_t;
 
+/** An accepted frame a tick keeps for answering after its drain (private). */
+typedef struct {
+    uint8_t is_cmd;  /**< 1 SAT_SLIP_CMD, 0 SAT_PARAM_WRITE */
+    uint8_t data[8];
+} eps_kept_frame_t;
+
 /** The loop. Treat every field as private. */
 typedef struct {
     eps_config_t cfg;
@@ -98,8 +119,8 @@ typedef struct {
     uint8_t state;           /**< eps_state_t */
     uint8_t started;         /**< 0 before the first tick */
     uint8_t tracking;        /**< 1 = the steering torque follows the target directly */
-    uint16_t n_cmd;          /**< SAT_SLIP_CMD answered in this tick */
-    uint16_t n_param;        /**< SAT_PARAM_WRITE answered in this tick */
+    uint16_t n_cmd;          /**< SAT_SLIP_CMD kept in this tick */
+    uint16_t n_param;        /**< SAT_PARAM_WRITE kept in this tick */
     uint32_t tick_start_us;
     uint32_t release_us;     /**< nominal release of the current tick */
     uint32_t last_cmd_us;    /**< tick start of the last accepted SAT_SLIP_CMD */
@@ -109,6 +130,7 @@ typedef struct {
     eps_steer_torque_t target;
     eps_steer_torque_t out;
     eps_stats_t stats;
+    eps_kept_frame_t kept[2u * EPS_MAX_PER_TICK_LIMIT]; /**< n_cmd + n_param, arrival order */
 } eps_loop_t;
 
 /** Results of eps_init(). */

@@ -34,6 +34,9 @@ static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
         return EPS_PORT_TX_FULL;
     }
     f->tx[f->tx_count++] = *frame;
+    if (f->on_tx != NULL) {
+        f->on_tx(f->on_tx_user, frame);
+    }
     return EPS_PORT_TX_OK;
 }
 

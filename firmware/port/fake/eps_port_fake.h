@@ -27,6 +27,10 @@ typedef struct {
     uint32_t rx_errors_pending;   /**< so many rx calls return EPS_PORT_RX_ERROR first */
     eps_port_tx_t tx_result;      /**< EPS_PORT_TX_OK, or the refusal every tx returns */
     uint32_t tx_refused;          /**< tx calls refused by tx_result or a full log */
+    /** if not NULL, called with every frame tx logs (e.g. a host that answers at once by
+     *  pushing a frame into the receive queue) */
+    void (*on_tx)(void *user, const eps_can_frame_t *frame);
+    void *on_tx_user;
 } eps_fake_port_t;
 
 /** Empties *f and points *port at it. */

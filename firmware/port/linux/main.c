@@ -45,7 +45,7 @@ static void usage(FILE *out)
             "  --timeout-ms N       state TIMEOUT after no accepted SAT_SLIP_CMD for longer\n"
             "                       than N ms, 1..%u (default %u)\n"
             "  --max-per-tick N     answers per tick of each kind (SAT_SLIP_CMD,\n"
-            "                       SAT_PARAM_WRITE), 1..1000; more are dropped and counted\n"
+            "                       SAT_PARAM_WRITE), 1..%u; more are dropped and counted\n"
             "                       in overload_drops (default %u)\n"
             "  --ramp-nm-per-s N    slew rate of the internal steering torque while it ramps\n"
             "                       to 0 (TIMEOUT) and back, N*m/s, 1..%u (default %u)\n"
@@ -60,7 +60,7 @@ static void usage(FILE *out)
             "SocketCAN in the kernel (one-line message on stderr); 1 other failure.\n",
             EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US,
             EPS_TIMEOUT_US_MAX / 1000u, EPS_DEFAULT_TIMEOUT_US / 1000u,
-            EPS_DEFAULT_MAX_PER_TICK, EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
+            (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK, EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
 }
 
 static int fail(const char *fmt, const char *a, const char *b)
@@ -157,8 +157,10 @@ int main(int argc, char **argv)
             }
             cfg.timeout_us = v * 1000u;
         } else if (strcmp(name, "--max-per-tick") == 0) {
-            if (parse_u32(val, 1u, 1000u, &v) != 0) {
-                return fail("bad value '%s' for %s (an integer 1..1000)", val, name);
+            if (parse_u32(val, 1u, EPS_MAX_PER_TICK_LIMIT, &v) != 0) {
+                fprintf(stderr, "eps-sim: bad value '%s' for %s (an integer 1..%u)\n", val, name,
+                        (unsigned)EPS_MAX_PER_TICK_LIMIT);
+                return 2;
             }
             cfg.max_per_tick = (uint16_t)v;
             if (cfg.max_rx_per_tick < 2u * v) {
