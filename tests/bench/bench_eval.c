@@ -18,6 +18,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
+
 #include "sat/sat.h"
 #include "sat/sat_lut.h"
 
@@ -120,13 +122,6 @@ static unsigned lut_bytes(const sat_lut_t *t)
     return arrays + (unsigned)sizeof *t;
 }
 
-static double now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
 int main(int argc, char **argv)
 {
     const char *variant = NULL;
@@ -195,9 +190,9 @@ int main(int argc, char **argv)
         run(variants[v], iters / 10u, &mf, &md, &mfl); /* warm-up */
         double best = 1e300;
         for (int rep = 0; rep < 5; rep++) {
-            double t0 = now_ns();
+            double t0 = bench_now_ns();
             run(variants[v], iters, &mf, &md, &mfl);
-            double t = (now_ns() - t0) / (double)iters;
+            double t = (bench_now_ns() - t0) / (double)iters;
             best = t < best ? t : best;
         }
         ns[v] = best;

@@ -15,6 +15,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
+
 #include "eps/eps_codec.h"
 #include "eps/eps_e2e.h"
 #include "eps/eps_loop.h"
@@ -67,13 +69,6 @@ static void run(int with_tick, uint64_t iters)
     }
 }
 
-static double now_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
 int main(int argc, char **argv)
 {
     const char *variant = NULL;
@@ -102,9 +97,9 @@ int main(int argc, char **argv)
     for (int v = 0; v < 2; v++) {
         run(v, iters / 10u);
         for (int rep = 0; rep < 5; rep++) {
-            double t0 = now_ns();
+            double t0 = bench_now_ns();
             run(v, iters);
-            double t = (now_ns() - t0) / (double)iters;
+            double t = (bench_now_ns() - t0) / (double)iters;
             best[v] = t < best[v] ? t : best[v];
         }
     }
