@@ -51,10 +51,14 @@ extern "C" {
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
 
 /* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
- * (2 * EPS_MAX_PER_TICK_LIMIT * 9 bytes in eps_loop_t). Override with -D, 1..32767; a
+ * (2 * EPS_MAX_PER_TICK_LIMIT * 9 bytes in eps_loop_t). Override with -D, 1..32767, the
+ * same for every file that includes this header (it changes eps_loop_t's layout); a
  * 1 Mbit/s bus delivers at most ~8 frames per ms. */
 #ifndef EPS_MAX_PER_TICK_LIMIT
 #define EPS_MAX_PER_TICK_LIMIT 32u
+#endif
+#if (EPS_MAX_PER_TICK_LIMIT < 1) || (EPS_MAX_PER_TICK_LIMIT > 32767)
+#error "EPS_MAX_PER_TICK_LIMIT must be 1..32767"
 #endif
 
 /* limits checked by eps_init() */
