@@ -4,7 +4,11 @@
 #   1. vcan0 exists in COMMAND's environment and COMMAND's exit status (7)
 #      comes back through the runner;
 #   2. COMMAND's stdout reaches the caller (a marker line);
-#   3. a frame sent with cansend on vcan0 is received by candump there.
+#   3. a frame sent with cansend on vcan0 is received by candump there;
+#   4. in the VM (a real kernel with vcan), the runner's native path: with vcan0
+#      deleted, `vcan-run --mode native` creates it, runs COMMAND (exit status
+#      5 back) and deletes it again. Skipped when the outer run is native: the
+#      vcan0 there may be the machine's own.
 # Usage: tests/hil/test_vcan_runner.sh [vcan-run options, e.g. --mode vm]
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -23,6 +27,7 @@ trap 'rm -f "$out"' EXIT
 # slowly, so resend until it has exited after its one frame (at most ~10 s).
 guest='
 echo VCAN_RUN_MARKER_42
+ip -details link show vcan0 | grep -q vcan && had_vcan=1
 dump=$(mktemp)
 candump -n 1 vcan0 >"$dump" 2>&1 &
 pid=$!
@@ -33,7 +38,18 @@ for i in $(seq 20); do
 done
 kill $pid 2>/dev/null; wait $pid
 echo "DUMP: $(cat "$dump")"; rm -f "$dump"
-ip -details link show vcan0 | grep -q vcan && exit 7
+if [ "$VCAN_RUN_MODE" = vm ]; then
+    PATH="$PATH:/usr/sbin:/sbin"
+    ip link del vcan0
+    tests/hil/vcan-run --mode native -- sh -c "[ \"\$VCAN_RUN_MODE\" = native ] &&
+        ip -details link show vcan0 | grep -q \"vcan\" && ip link show vcan0 | grep -q UP && exit 5"
+    rc=$?
+    ip link show vcan0 >/dev/null 2>&1 && after=present || after=absent
+    echo "NESTED: rc=$rc vcan0 after: $after"
+else
+    echo "NESTED: skipped (outer run is $VCAN_RUN_MODE)"
+fi
+[ -n "$had_vcan" ] && exit 7
 '
 "$here/vcan-run" "$@" -- sh -c "$guest" >"$out"
 rc=$?
@@ -49,5 +65,11 @@ check "vcan0 exists and exit status 7 propagates (got $rc)" test "$rc" -eq 7
 check "COMMAND output reaches the caller" grep -q '^VCAN_RUN_MARKER_42$' "$out"
 check "candump received cansend's 123#DEADBEEF" \
     grep -Eq '^DUMP: .*vcan0 +123 +\[4\] +DE AD BE EF' "$out"
+if grep -q '^NESTED: skipped' "$out"; then
+    echo "skip - native path in the VM (the outer run is native)"
+else
+    check "native path on a kernel with vcan: created, exit 5 back, deleted" \
+        grep -q '^NESTED: rc=5 vcan0 after: absent$' "$out"
+fi
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
