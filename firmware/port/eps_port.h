@@ -31,12 +31,25 @@ typedef struct {
     uint8_t data[8]; /**< payload; bytes beyond min(dlc, 8) are unspecified */
 } eps_can_frame_t;
 
-/** Result of eps_port_t.rx. */
+/**
+ * Result of eps_port_t.rx: a frame, nothing, or one event instead of a frame. The core counts
+ * every event in its stats (eps_stats_t, one counter per kind) and goes on draining, so that
+ * no error burst can starve the frames queued behind it; each call counts toward the tick's
+ * cfg.max_rx_per_tick, which bounds the drain whatever the port reports. A value outside this
+ * enum is counted as EPS_PORT_RX_ERROR.
+ */
 typedef enum {
-    EPS_PORT_RX_FRAME = 0, /**< *frame holds the oldest received frame, now removed */
-    EPS_PORT_RX_EMPTY = 1, /**< nothing pending */
-    EPS_PORT_RX_ERROR = 2  /**< a bus or controller error instead of a frame (counted by the
-                                core, which stops draining for this tick) */
+    EPS_PORT_RX_FRAME = 0,        /**< *frame holds the oldest received frame, now removed */
+    EPS_PORT_RX_EMPTY = 1,        /**< nothing pending: the drain ends for this tick */
+    EPS_PORT_RX_ERROR = 2,        /**< the driver could not read (interface down, short read):
+                                       rx_errors */
+    EPS_PORT_RX_BUS_ERROR = 3,    /**< the controller signalled a bus error (bit, stuff, form,
+                                       ACK or CRC error, error warning/passive): bus_errors */
+    EPS_PORT_RX_OVERFLOW = 4,     /**< the controller or driver lost received frames (receive
+                                       overrun): rx_overflows */
+    EPS_PORT_RX_BUS_OFF = 5,      /**< the controller went bus-off: bus_off_events, bus_off 1 */
+    EPS_PORT_RX_BUS_RESTARTED = 6 /**< the controller is back on the bus after a bus-off:
+                                       bus_restarts, bus_off 0 */
 } eps_port_rx_t;
 
 /** Result of eps_port_t.tx. */

@@ -17,7 +17,7 @@ void eps_py_protect(uint8_t *data, uint32_t data_id);
 int32_t eps_py_crc_ok(const uint8_t *data, uint32_t data_id);
 int32_t eps_py_pack(uint32_t id, const int64_t *sig, uint8_t *data);
 int32_t eps_py_unpack(uint32_t id, const uint8_t *data, int64_t *sig);
-int32_t eps_py_mNm_to_dNm(int32_t torque_mNm);
+int32_t eps_py_trunc_mNm_to_dNm(int32_t trunc_mNm);
 uint32_t eps_py_sim_size(void);
 int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
                         uint32_t ramp_Nm_per_s);
@@ -125,9 +125,9 @@ int32_t eps_py_unpack(uint32_t id, const uint8_t *data, int64_t *s)
     }
 }
 
-int32_t eps_py_mNm_to_dNm(int32_t torque_mNm)
+int32_t eps_py_trunc_mNm_to_dNm(int32_t trunc_mNm)
 {
-    return eps_torque_mNm_to_dNm(torque_mNm);
+    return eps_torque_trunc_mNm_to_dNm(trunc_mNm);
 }
 
 /* ---- a loop on the fake port, in memory the caller allocates (eps_py_sim_size bytes) ---- */

@@ -152,14 +152,11 @@ void eps_unpack_param_ack(const uint8_t data[8], eps_param_ack_t *m)
     m->value = s32(get_u32(&data[4]));
 }
 
-int16_t eps_torque_mNm_to_dNm(int32_t torque_mNm)
+int16_t eps_torque_trunc_mNm_to_dNm(int32_t trunc_mNm)
 {
-    /* magnitude in uint32 (|INT32_MIN| = 2^31 fits); (mag + 50) / 100 rounds half away from
-     * zero and cannot overflow; a 32-bit division by a constant is a multiply on every target */
-    uint32_t mag = (torque_mNm < 0) ? (0u - (uint32_t)torque_mNm) : (uint32_t)torque_mNm;
+    /* magnitude in uint32 (|INT32_MIN| = 2^31 fits); mag + 50 cannot overflow */
+    const uint32_t mag = (trunc_mNm < 0) ? (0u - (uint32_t)trunc_mNm) : (uint32_t)trunc_mNm;
     uint32_t q = (mag + 50u) / 100u;
-    if (torque_mNm < 0) {
-        return (q >= 32768u) ? INT16_MIN : (int16_t)(-(int32_t)q);
-    }
-    return (q >= 32767u) ? INT16_MAX : (int16_t)q;
+    q = (q > (uint32_t)INT16_MAX) ? (uint32_t)INT16_MAX : q; /* symmetric: never -32768 */
+    return (trunc_mNm < 0) ? (int16_t)(-(int32_t)q) : (int16_t)q;
 }

@@ -6,6 +6,9 @@
 #include <stddef.h>
 #include <string.h>
 
+/* The ramp allowance that covers any distance between two int32 torques (< 2^32 mN·m). */
+#define EPS_RAMP_ALLOWANCE_MAX_Q16 (1ull << 48)
+
 /* Counters "since start, saturating" (protocol v1): they stop at UINT32_MAX, never wrap. */
 static void stat_add(uint32_t *counter, uint32_t n)
 {
@@ -53,10 +56,12 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
         memset(l, 0, sizeof *l);
         return EPS_ERR_CONFIG;
     }
-    /* N·m/s = mN·m/ms; per tick: * period_us / 1000; at most 1e7 * 1e6 / 1e3 = 1e10 */
-    uint64_t step = ((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us + 500u) / 1000u;
-    l->ramp_step_mNm = (step == 0u) ? 1 : (step > (uint64_t)INT32_MAX) ? INT32_MAX
-                                                                       : (int32_t)step;
+    /* N·m/s = mN·m/ms; per period ramp * period_us / 1000 mN·m, in 2^-16 mN·m rounded down
+     * so the configured rate is an upper bound: >= 1 * 50 * 65536 / 1000 = 3276 (never 0, so
+     * a ramp always reaches its target), <= 1e7 * 1e5 * 65536 / 1000 < 2^46 */
+    l->ramp_step_q16 = ((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us << 16) / 1000u;
+    /* beyond this many periods the allowance covers any distance of two int32 (< 2^32) */
+    l->ramp_max_periods = (uint32_t)(EPS_RAMP_ALLOWANCE_MAX_Q16 / l->ramp_step_q16);
     l->state = (uint8_t)EPS_STATE_INIT;
     l->started = 0u;
     return EPS_OK;
@@ -85,8 +90,8 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     eps_torque_t a;
     memset(&a, 0, sizeof a);
     a.seq = c.seq;
-    sat_torque_t fl = {0, 0u};
-    sat_torque_t fr = {0, 0u};
+    sat_torque_t fl = {0, 0, 0u};
+    sat_torque_t fr = {0, 0, 0u};
     const sat_tire_t *t = NULL;
     if (c.model >= (uint8_t)SAT_MODEL_COUNT) {
         a.result = (uint8_t)EPS_TORQUE_UNKNOWN_MODEL;
@@ -100,17 +105,20 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
         a.result = (uint8_t)EPS_TORQUE_OK;
     }
     if (a.result == (uint8_t)EPS_TORQUE_OK) {
-        a.torque_fl_dNm = eps_torque_mNm_to_dNm(fl.torque_mNm);
-        a.torque_fr_dNm = eps_torque_mNm_to_dNm(fr.torque_mNm);
+        /* rounded once, from the truncated torque (see sat_torque_t) */
+        a.torque_fl_dNm = eps_torque_trunc_mNm_to_dNm(fl.trunc_mNm);
+        a.torque_fr_dNm = eps_torque_trunc_mNm_to_dNm(fr.trunc_mNm);
         a.range_fl = ((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.range_fr = ((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         l->target.fl_mNm = fl.torque_mNm;
         l->target.fr_mNm = fr.torque_mNm;
+        l->target_valid = 1u;
     } else {
         /* no torque to hand on: like a timeout, ramp to 0 rather than step */
         a.degraded = 1u;
         l->target.fl_mNm = 0;
         l->target.fr_mNm = 0;
+        l->target_valid = 0u;
         l->tracking = 0u;
     }
     a.counter = l->tx_counter_torque;
@@ -134,6 +142,29 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     eps_pack_param_ack(&a, out);
     transmit(l, EPS_ID_PARAM_ACK, out);
     stat_add(&l->stats.acks_answered, 1u);
+}
+
+static void rx_event(eps_loop_t *l, eps_port_rx_t r)
+{
+    switch (r) {
+    case EPS_PORT_RX_BUS_ERROR:
+        stat_add(&l->stats.bus_errors, 1u);
+        break;
+    case EPS_PORT_RX_OVERFLOW:
+        stat_add(&l->stats.rx_overflows, 1u);
+        break;
+    case EPS_PORT_RX_BUS_OFF:
+        stat_add(&l->stats.bus_off_events, 1u);
+        l->stats.bus_off = 1u;
+        break;
+    case EPS_PORT_RX_BUS_RESTARTED:
+        stat_add(&l->stats.bus_restarts, 1u);
+        l->stats.bus_off = 0u;
+        break;
+    default: /* EPS_PORT_RX_ERROR, or a value a faulty port made up */
+        stat_add(&l->stats.rx_errors, 1u);
+        break;
+    }
 }
 
 static void receive(eps_loop_t *l, const eps_can_frame_t *f)
@@ -173,23 +204,28 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     memcpy(k->data, f->data, sizeof k->data);
 }
 
-/* moves v toward target by at most step; step >= 1 */
-static int32_t approach(int32_t v, int32_t target, int64_t step)
+/* Moves v toward target by the whole mN·m of allowance (2^-16 mN·m) = this tick's earned
+ * allowance + *rem_q16, and keeps the fraction left in *rem_q16; reaching the target drops
+ * it (no travel is banked while the output rests). allowance < 2^48 + 2^16. */
+static int32_t approach(int32_t v, int32_t target, uint64_t earned_q16, uint32_t *rem_q16)
 {
-    int64_t d = (int64_t)target - (int64_t)v;
-    if (d > step) {
-        return (int32_t)((int64_t)v + step);
+    const int64_t d = (int64_t)target - (int64_t)v;
+    const uint64_t dist = (d < 0) ? (uint64_t)(-d) : (uint64_t)d; /* < 2^32 */
+    const uint64_t allowance = earned_q16 + *rem_q16;
+    const uint64_t move = allowance >> 16;
+    if (move >= dist) {
+        *rem_q16 = 0u;
+        return target;
     }
-    if (d < -step) {
-        return (int32_t)((int64_t)v - step);
-    }
-    return target;
+    *rem_q16 = (uint32_t)(allowance & 0xFFFFu);
+    return (int32_t)((d < 0) ? (int64_t)v - (int64_t)move : (int64_t)v + (int64_t)move);
 }
 
 static void steer(eps_loop_t *l, uint32_t periods)
 {
     if (l->state != (uint8_t)EPS_STATE_NORMAL) {
         l->tracking = 0u;
+        l->target_valid = 0u;
         l->target.fl_mNm = 0;
         l->target.fr_mNm = 0;
     }
@@ -197,10 +233,13 @@ static void steer(eps_loop_t *l, uint32_t periods)
         l->out = l->target;
         return;
     }
-    int64_t step = (int64_t)l->ramp_step_mNm * (int64_t)periods;
-    l->out.fl_mNm = approach(l->out.fl_mNm, l->target.fl_mNm, step);
-    l->out.fr_mNm = approach(l->out.fr_mNm, l->target.fr_mNm, step);
-    if ((l->state == (uint8_t)EPS_STATE_NORMAL) && (l->out.fl_mNm == l->target.fl_mNm) &&
+    const uint64_t earned = (periods > l->ramp_max_periods)
+                                ? EPS_RAMP_ALLOWANCE_MAX_Q16
+                                : (uint64_t)periods * l->ramp_step_q16;
+    l->out.fl_mNm = approach(l->out.fl_mNm, l->target.fl_mNm, earned, &l->ramp_rem_q16[0]);
+    l->out.fr_mNm = approach(l->out.fr_mNm, l->target.fr_mNm, earned, &l->ramp_rem_q16[1]);
+    /* only the torque of a valid answer may be followed directly */
+    if ((l->target_valid != 0u) && (l->out.fl_mNm == l->target.fl_mNm) &&
         (l->out.fr_mNm == l->target.fr_mNm)) {
         l->tracking = 1u;
     }
@@ -252,15 +291,15 @@ void eps_tick(eps_loop_t *l)
 
     for (uint32_t i = 0u; i < l->cfg.max_rx_per_tick; i++) {
         eps_can_frame_t f;
-        eps_port_rx_t r = l->port.rx(l->port.ctx, &f);
+        const eps_port_rx_t r = l->port.rx(l->port.ctx, &f);
         if (r == EPS_PORT_RX_EMPTY) {
             break;
         }
-        if (r != EPS_PORT_RX_FRAME) {
-            stat_add(&l->stats.rx_errors, 1u);
-            break;
+        if (r == EPS_PORT_RX_FRAME) {
+            receive(l, &f);
+        } else {
+            rx_event(l, r); /* counted; the frames behind it are still read */
         }
-        receive(l, &f);
     }
     /* answers only now (see eps_loop.h: a host's reaction to them is the next tick's) */
     for (uint32_t i = 0u; i < (uint32_t)l->n_cmd + l->n_param; i++) {

@@ -9,14 +9,14 @@
 
 #include "sat_fixed.h"
 
-/* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2. */
-static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint32_t *gain,
+/* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2, rounded up (see sat_analytic_eval). */
+static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint64_t *gain,
                           uint8_t *shift)
 {
     uint64_t num = sat_mtmax_num(p->k_t_e4, p->c_theta_mNm_per_deg, p->theta_a_mdeg);
     uint64_t den = (uint64_t)SAT_MTMAX_DEN * len_mdeg * len_mdeg; /* <= 6.1e16 < 2^56 */
     /* num / den <= 3e9 < 2^32 - 1 for every valid set (see sat_analytic_t), as required */
-    sat_ratio_to_gain(num, den, gain, shift);
+    sat_ratio_to_gain64_ceil(num, den, gain, shift);
 }
 
 sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
@@ -39,7 +39,7 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
 
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
 {
-    sat_torque_t out = {0, 0u};
+    sat_torque_t out = {0, 0, 0u};
     if ((m == NULL) || (m->valid == 0u)) {
         out.flags = SAT_FLAG_INVALID;
         return out;
@@ -55,7 +55,7 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
     }
     uint32_t len;
     uint32_t e;
-    uint32_t gain;
+    uint64_t gain;
     uint8_t shift;
     if (d <= ta) { /* (13): M_tmax * (1 - ((d - theta_A) / theta_A)^2) */
         len = ta;
@@ -68,14 +68,25 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
         gain = m->gain_b;
         shift = m->shift_b;
     }
-    /* u = L^2 - e^2 = (L - e)(L + e) <= 45000^2 < 2^31; u * gain < 2^63: no overflow */
-    uint64_t u = (uint64_t)(len - e) * (uint64_t)(len + e);
-    uint64_t prod = u * gain;
-    uint64_t mag = (shift == 0u) ? prod : (prod + (1ull << (shift - 1u))) >> shift;
+    /* u = L^2 - e^2 = (L - e)(L + e) <= 45000^2 < 2^31 */
+    const uint64_t u = (uint64_t)(len - e) * (uint64_t)(len + e);
+    /* P = u * gain (< 2^95) in two 32 x 32 -> 64 products; p31 = floor(P / 2^31) < 2^64
+     * because u <= 2.03e9 < 0.95 * 2^31 */
+    const uint64_t hi = u * (gain >> 32);          /* < 2^63 */
+    const uint64_t lo = u * (gain & 0xFFFFFFFFu);  /* < 2^63 */
+    const uint64_t p31 = (hi << 1) + (lo >> 31);
+    /* floor(P / 2^(shift - 1)): 32 <= shift <= 94, so the shift is 0..62 */
+    const uint64_t halves = p31 >> (shift - 32u);
+    uint64_t trunc = halves >> 1;        /* floor(P / 2^shift) */
+    uint64_t mag = (halves + 1u) >> 1;   /* floor(P / 2^shift + 1/2) */
     if (mag > (uint64_t)INT32_MAX) {
         mag = (uint64_t)INT32_MAX;
         out.flags |= SAT_FLAG_SATURATED;
     }
+    if (trunc > (uint64_t)INT32_MAX) {
+        trunc = (uint64_t)INT32_MAX;
+    }
     out.torque_mNm = (slip_mdeg < 0) ? -(int32_t)mag : (int32_t)mag;
+    out.trunc_mNm = (slip_mdeg < 0) ? -(int32_t)trunc : (int32_t)trunc;
     return out;
 }

@@ -75,4 +75,39 @@ static inline void sat_ratio_to_gain(uint64_t num, uint64_t den, uint32_t *gain,
     *shift = s;
 }
 
+/** The largest shift of sat_ratio_to_gain64_ceil (see sat_analytic_eval for why 94). */
+#define SAT_GAIN64_SHIFT_MAX 94u
+
+/**
+ * A positive ratio num/den as a 64-bit mantissa rounded up and a binary exponent:
+ * *gain = ceil(num / den * 2^shift) with the largest shift <= SAT_GAIN64_SHIFT_MAX that keeps
+ * *gain < 2^64, by restoring long division. Rounding up makes gain * 2^-shift >= num / den,
+ * never below it (what an exactly truncated result needs, see sat_analytic_eval). When
+ * shift < SAT_GAIN64_SHIFT_MAX the mantissa is >= 2^63, so gain * 2^-shift - num / den <
+ * 2^-63 * num / den. Preconditions: den > 0, den < 2^62, num / den < 2^32 - 1 (then
+ * shift >= 32 on return).
+ */
+static inline void sat_ratio_to_gain64_ceil(uint64_t num, uint64_t den, uint64_t *gain,
+                                            uint8_t *shift)
+{
+    uint64_t q = num / den;
+    uint64_t r = num % den;
+    uint8_t s = 0u;
+    while (s < SAT_GAIN64_SHIFT_MAX) {
+        const uint64_t r2 = r << 1; /* r < den < 2^62 */
+        const uint64_t bit = (r2 >= den) ? 1u : 0u;
+        const uint64_t q2 = (q << 1) | bit;
+        const uint64_t r3 = r2 - bit * den;
+        /* stop where the doubled mantissa, rounded up, would no longer fit in 64 bits */
+        if ((q >= 0x8000000000000000ull) || ((q2 == UINT64_MAX) && (r3 != 0u))) {
+            break;
+        }
+        q = q2;
+        r = r3;
+        s++;
+    }
+    *gain = q + ((r != 0u) ? 1u : 0u);
+    *shift = s;
+}
+
 #endif /* SAT_FIXED_H */

@@ -248,7 +248,7 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
 
 sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
 {
-    sat_torque_t out = {0, 0u};
+    sat_torque_t out = {0, 0, 0u};
     /* init sets lut (with valid) only on success, and zero-fills m on every failure */
     if ((m == NULL) || (m->lut == NULL)) {
         out.flags = SAT_FLAG_INVALID;
@@ -272,11 +272,16 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     const uint64_t prod = ay * m->out_gain;
     /* + half an LSB of the result: 2^(out_shift - 1), or 0 when out_shift is 0 */
     uint64_t mag = (prod + ((1ull << m->out_shift) >> 1)) >> m->out_shift;
+    uint64_t trunc = prod >> m->out_shift; /* the table's value, exactly truncated */
     if (mag > (uint64_t)INT32_MAX) {
         mag = (uint64_t)INT32_MAX;
         out.flags |= SAT_FLAG_SATURATED;
     }
+    if (trunc > (uint64_t)INT32_MAX) {
+        trunc = (uint64_t)INT32_MAX;
+    }
     const int negative = (y < 0) != (slip_mdeg < 0);
     out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
+    out.trunc_mNm = negative ? -(int32_t)trunc : (int32_t)trunc;
     return out;
 }

@@ -179,18 +179,25 @@ static void test_torque_rounding(void **state)
         {51, 1},          {149, 1},         {150, 2},         {-1, 0},
         {-49, 0},         {-50, -1},        {-149, -1},       {-150, -2},
         {489500, 4895},   {-489500, -4895}, {367125, 3671},   {3276749, 32767},
-        {3276750, 32767}, {3276850, 32767}, {-3276849, -32768}, {-3276850, -32768},
-        {-3276950, -32768}, {INT32_MAX, 32767}, {INT32_MIN, -32768}, {INT32_MIN + 1, -32768},
-        {3276650, 32767}, {3276649, 32766},
+        {3276750, 32767}, {3276850, 32767}, {-3276849, -32767}, {-3276850, -32767},
+        {-3276950, -32767}, {INT32_MAX, 32767}, {INT32_MIN, -32767}, {INT32_MIN + 1, -32767},
+        {3276650, 32767}, {3276649, 32766}, {-3276650, -32767}, {-3276649, -32766},
+        /* -24.0497 N·m truncates to -24049 mN·m: code -240, its nearest (not -241) */
+        {-24049, -240},
     };
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-        assert_int_equal(eps_torque_mNm_to_dNm(v[i].mNm), v[i].dNm);
+        assert_int_equal(eps_torque_trunc_mNm_to_dNm(v[i].mNm), v[i].dNm);
     }
-    /* odd symmetry and monotonicity over a range around every rounding edge */
-    int16_t prev = eps_torque_mNm_to_dNm(-10000);
+    /* odd symmetry (saturation included: +-32767) and monotonicity around every edge */
+    const int32_t edges[] = {0, 3276700, 100000000, INT32_MAX - 20000};
+    for (size_t e = 0; e < sizeof edges / sizeof edges[0]; e++) {
+        for (int32_t t = edges[e] - 10000; t <= edges[e] + 10000; t++) {
+            assert_int_equal(eps_torque_trunc_mNm_to_dNm(t), -eps_torque_trunc_mNm_to_dNm(-t));
+        }
+    }
+    int16_t prev = eps_torque_trunc_mNm_to_dNm(-10000);
     for (int32_t t = -10000; t <= 10000; t++) {
-        int16_t q = eps_torque_mNm_to_dNm(t);
-        assert_int_equal(q, -eps_torque_mNm_to_dNm(-t));
+        int16_t q = eps_torque_trunc_mNm_to_dNm(t);
         assert_true(q >= prev);
         prev = q;
     }

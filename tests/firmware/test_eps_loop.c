@@ -819,16 +819,169 @@ static void test_overruns_saturate_in_status(void **state)
     assert_int_equal(status(0).overruns, 255);
 }
 
-static void test_rx_error_counted_and_survived(void **state)
+static void test_rx_errors_do_not_starve_commands(void **state)
+{
+    (void)state;
+    /* two error frames ahead of four commands, every tick: every command is answered */
+    uint32_t t = 0;
+    for (int k = 0; k < 10; k++) {
+        fake.rx_errors_pending = 2;
+        for (uint8_t i = 0; i < 4; i++) {
+            push_cmd(0, 5000, 5000, 0, i);
+        }
+        fake.tx_count = 0;
+        tick_at(t += 1000);
+        assert_int_equal(count_id(0x111), 4);
+    }
+    assert_int_equal(loop.stats.rx_errors, 20);
+    assert_int_equal(loop.stats.cmds_answered, 40);
+}
+
+static void test_rx_events_counted_per_kind(void **state)
 {
     (void)state;
     push_cmd(0, 5000, 5000, 0, 1);
-    fake.rx_errors_pending = 1;
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_OVERFLOW), 1);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_OFF), 1);
+    push_cmd(0, 5000, 5000, 0, 2);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_ERROR), 1);
+    assert_int_equal(eps_fake_push_event(&fake, 0x77u), 1); /* no such result: a read error */
     tick_at(0);
-    assert_int_equal(loop.stats.rx_errors, 1);
-    assert_int_equal(count_id(0x111), 0); /* draining stopped for this tick */
+    assert_int_equal(count_id(0x111), 2);
+    assert_int_equal(loop.stats.bus_errors, 2);
+    assert_int_equal(loop.stats.rx_overflows, 1);
+    assert_int_equal(loop.stats.bus_off_events, 1);
+    assert_int_equal(loop.stats.bus_off, 1);
+    assert_int_equal(loop.stats.bus_restarts, 0);
+    assert_int_equal(loop.stats.rx_errors, 2);
+    assert_int_equal(loop.stats.e2e_errors, 0);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_RESTARTED), 1);
     tick_at(1000);
-    assert_int_equal(count_id(0x111), 1); /* the frame was still queued */
+    assert_int_equal(loop.stats.bus_off, 0);
+    assert_int_equal(loop.stats.bus_restarts, 1);
+    /* the fake refuses to queue a frame or "empty" as an event */
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_FRAME), 0);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_EMPTY), 0);
+}
+
+static void test_rx_drain_bounded_by_max_rx_per_tick(void **state)
+{
+    (void)state;
+    cfg.max_rx_per_tick = 8;
+    start();
+    for (int i = 0; i < 6; i++) {
+        assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
+    }
+    for (uint8_t i = 0; i < 4; i++) {
+        push_cmd(0, 5000, 5000, 0, i);
+    }
+    tick_at(0); /* 6 events + 2 commands read */
+    assert_int_equal(count_id(0x111), 2);
+    assert_int_equal(loop.stats.bus_errors, 6);
+    fake.tx_count = 0;
+    tick_at(1000); /* the other 2, still queued */
+    assert_int_equal(count_id(0x111), 2);
+}
+
+static void test_no_torque_jump_after_degraded_answers(void **state)
+{
+    (void)state;
+    uint32_t t = 0;
+    /* 600 valid commands at 5 deg on set 0: the output reaches M_tmax and follows it */
+    for (int k = 0; k < 600; k++) {
+        push_cmd(0, 5000, -5000, 0, 0);
+        tick_at(t += 1000);
+    }
+    assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, VI3_MTMAX_MNM);
+    assert_int_equal(eps_loop_steering_torque(&loop).fr_mNm, -VI3_MTMAX_MNM);
+    /* 600 on an empty set (degraded): both wheels ramp to 0 at 1 N·m per tick */
+    for (int k = 0; k < 600; k++) {
+        push_cmd(0, 5000, -5000, 9, 0);
+        tick_at(t += 1000);
+        const eps_steer_torque_t s = eps_loop_steering_torque(&loop);
+        const int32_t want = (VI3_MTMAX_MNM - 1000 * (k + 1) > 0) ? VI3_MTMAX_MNM - 1000 * (k + 1)
+                                                                   : 0;
+        assert_int_equal(s.fl_mNm, want);
+        assert_int_equal(s.fr_mNm, -want);
+    }
+    /* valid again: ramps back at 1 N·m per tick, then follows */
+    int32_t prev = 0;
+    for (int k = 0; k < 600; k++) {
+        push_cmd(0, 5000, -5000, 0, 0);
+        tick_at(t += 1000);
+        const eps_steer_torque_t s = eps_loop_steering_torque(&loop);
+        assert_in_range(s.fl_mNm - prev, 0, 1000);
+        assert_int_equal(s.fr_mNm, -s.fl_mNm);
+        prev = s.fl_mNm;
+    }
+    assert_int_equal(prev, VI3_MTMAX_MNM);
+    push_cmd(0, 2500, 0, 0, 0); /* tracking again: follows at once */
+    tick_at(t += 1000);
+    assert_in_range(eps_loop_steering_torque(&loop).fl_mNm, 367124, 367126);
+}
+
+static void test_ramp_never_faster_than_configured(void **state)
+{
+    (void)state;
+    /* 50 us and 1 N·m/s: 0.05 mN·m per period; in 1 s (20000 ticks) at most 1 N·m */
+    cfg.period_us = 50;
+    cfg.ramp_Nm_per_s = 1;
+    start();
+    uint32_t t = 0;
+    int32_t prev = 0;
+    for (int k = 0; k < 20000; k++) {
+        push_cmd(0, 5000, 5000, 0, 0);
+        tick_at(t += 50);
+        const int32_t now = eps_loop_steering_torque(&loop).fl_mNm;
+        assert_in_range(now - prev, 0, 1); /* ceil(0.05) */
+        prev = now;
+    }
+    /* floor(20000 * floor(0.05 * 2^16) / 2^16) = 999: the rate less under 2^-16 per period */
+    assert_int_equal(prev, 999);
+    /* a stall of 20 periods earns 20 periods' travel (here 1 mN·m), not 20 steps */
+    push_cmd(0, 5000, 5000, 0, 0);
+    tick_at(t += 1000);
+    assert_in_range(eps_loop_steering_torque(&loop).fl_mNm - prev, 0, 1);
+}
+
+static void test_period_above_status_period_refused(void **state)
+{
+    (void)state;
+    eps_config_t c;
+    eps_config_default(&c);
+    c.period_us = EPS_STATUS_PERIOD_US + 1u;
+    assert_int_equal(eps_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    c.period_us = 1000000u;
+    assert_int_equal(eps_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    c.period_us = EPS_STATUS_PERIOD_US;
+    assert_int_equal(eps_init(&loop, &c, &port), EPS_OK);
+    /* at the longest period a status frame still goes out every tick = 100 ms */
+    tick_at(0);
+    tick_at(100000);
+    tick_at(200000);
+    assert_int_equal(count_id(0x112), 3);
+}
+
+static void test_saturation_symmetric(void **state)
+{
+    (void)state;
+    /* set 2: C_theta 100000 N·m/deg gives M_tmax = 1.1 * 100000 * 5 / 3 = 183333 N·m, far
+     * beyond the 3276.7 N·m of the signal: +-slip must answer +-32767 */
+    const int32_t v[][2] = {{1, 100000000}, {2, 5000}, {3, 13000}, {4, 11000}, {6, 7000}};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        push_pw(2, (uint8_t)v[i][0], 0, v[i][1]);
+    }
+    push_pw(2, 0, 2, 0);
+    tick_at(0);
+    push_cmd(0, 5000, -5000, 2, 7);
+    fake.tx_count = 0;
+    tick_at(1000);
+    torque_t a = torque(0);
+    assert_int_equal(a.result, 0);
+    assert_int_equal(a.fl, 32767);
+    assert_int_equal(a.fr, -32767);
 }
 
 static void test_tx_refusals_counted_and_survived(void **state)
@@ -877,7 +1030,13 @@ int main(void)
         cmocka_unit_test_setup(test_exec_time_and_overruns, setup),
         cmocka_unit_test_setup(test_jitter_is_not_an_overrun, setup),
         cmocka_unit_test_setup(test_overruns_saturate_in_status, setup),
-        cmocka_unit_test_setup(test_rx_error_counted_and_survived, setup),
+        cmocka_unit_test_setup(test_rx_errors_do_not_starve_commands, setup),
+        cmocka_unit_test_setup(test_rx_events_counted_per_kind, setup),
+        cmocka_unit_test_setup(test_rx_drain_bounded_by_max_rx_per_tick, setup),
+        cmocka_unit_test_setup(test_no_torque_jump_after_degraded_answers, setup),
+        cmocka_unit_test_setup(test_ramp_never_faster_than_configured, setup),
+        cmocka_unit_test_setup(test_period_above_status_period_refused, setup),
+        cmocka_unit_test_setup(test_saturation_symmetric, setup),
         cmocka_unit_test_setup(test_tx_refusals_counted_and_survived, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -41,7 +41,7 @@ class EpsLib:
             "eps_py_crc_ok": ([u8p, u32], i32),
             "eps_py_pack": ([u32, i64p, u8p], i32),
             "eps_py_unpack": ([u32, u8p, i64p], i32),
-            "eps_py_mNm_to_dNm": ([i32], i32),
+            "eps_py_trunc_mNm_to_dNm": ([i32], i32),
             "eps_py_sim_size": ([], u32),
             "eps_py_sim_init": ([vp, u32, u32, u32, u32], i32),
             "eps_py_sim_push": ([vp, u32, u32, u32, u8p], i32),
@@ -88,8 +88,8 @@ class EpsLib:
             raise ValueError(f"unknown frame id {frame_id:#x}")
         return dict(zip(names, arr))
 
-    def mNm_to_dNm(self, torque_mNm: int) -> int:
-        return self._lib.eps_py_mNm_to_dNm(torque_mNm)
+    def trunc_mNm_to_dNm(self, trunc_mNm: int) -> int:
+        return self._lib.eps_py_trunc_mNm_to_dNm(trunc_mNm)
 
     def sim(self, **kw) -> "Sim":
         return Sim(self, **kw)

@@ -145,12 +145,14 @@ def test_physical_values(db, eps):
 
 
 def test_torque_rounding_matches_spec(eps):
-    """0.1 N·m, half away from zero, saturated to int16."""
+    """The code of a torque truncated to whole mN·m: the exact torque's nearest 0.1 N·m code,
+    half away from zero, saturated symmetrically to ±32767 (a truncated value v stands for
+    any torque in [v, v + 1) mN·m, whose nearest code is that of v)."""
     import math
 
     def spec(mNm):
-        q = math.floor(abs(mNm) / 100 + 0.5)
-        return max(-32768, min(32767, q if mNm >= 0 else -q))
+        q = min(32767, math.floor(abs(mNm) / 100 + 0.5))
+        return q if mNm >= 0 else -q
 
     rnd = random.Random(3)
     vals = [0, 49, 50, 51, -49, -50, -51, 149, 150, -150, 3276749, 3276750, -3276849,
@@ -158,4 +160,5 @@ def test_torque_rounding_matches_spec(eps):
     vals += [rnd.randrange(-2**31, 2**31) for _ in range(20000)]
     vals += [rnd.randrange(-5000, 5000) for _ in range(5000)]
     for v in vals:
-        assert eps.mNm_to_dNm(v) == spec(v), v
+        assert eps.trunc_mNm_to_dNm(v) == spec(v), v
+        assert eps.trunc_mNm_to_dNm(v) == spec(v + 0.999), v

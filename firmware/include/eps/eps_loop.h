@@ -61,9 +61,10 @@ extern "C" {
 #error "EPS_MAX_PER_TICK_LIMIT must be 1..32767"
 #endif
 
-/* limits checked by eps_init() */
+/* limits checked by eps_init(); a period above the SAT_STATUS period could not send
+ * SAT_STATUS every 100 ms, so it is refused */
 #define EPS_PERIOD_US_MIN 50u
-#define EPS_PERIOD_US_MAX 1000000u
+#define EPS_PERIOD_US_MAX EPS_STATUS_PERIOD_US
 #define EPS_TIMEOUT_US_MAX 60000000u
 #define EPS_RAMP_NM_PER_S_MAX 10000000u
 
@@ -74,10 +75,12 @@ typedef struct {
                                     this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
     uint16_t max_per_tick;     /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
                                     default 16 */
-    uint16_t max_rx_per_tick;  /**< frames read from the port per tick, >= 1, default 256;
-                                    frames beyond stay in the port's queue for the next tick */
-    uint32_t ramp_Nm_per_s;    /**< slew rate of the steering torque while it ramps
-                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000 */
+    uint16_t max_rx_per_tick;  /**< port rx calls per tick (frames and events), >= 1, default
+                                    256; what is beyond stays in the port's queue */
+    uint32_t ramp_Nm_per_s;    /**< the most the steering torque may move while it ramps
+                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
+                                    an upper bound for every period (see
+                                    eps_loop_steering_torque) */
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
 } eps_config_t;
 
@@ -88,7 +91,12 @@ typedef struct {
     uint32_t e2e_errors;      /**< SAT_STATUS.e2e_errors: E2E and DLC/RTR/FD drops */
     uint32_t overload_drops;  /**< SAT_STATUS.overload_drops */
     uint32_t lost_frames;     /**< sum of delta - 1 over accepted frames (not on the bus) */
-    uint32_t rx_errors;       /**< port rx reported EPS_PORT_RX_ERROR (bus errors) */
+    uint32_t rx_errors;       /**< port rx: EPS_PORT_RX_ERROR (read failed), or a value
+                                   outside eps_port_rx_t */
+    uint32_t bus_errors;      /**< port rx: EPS_PORT_RX_BUS_ERROR (CAN error frames) */
+    uint32_t rx_overflows;    /**< port rx: EPS_PORT_RX_OVERFLOW (frames lost before us) */
+    uint32_t bus_off_events;  /**< port rx: EPS_PORT_RX_BUS_OFF */
+    uint32_t bus_restarts;    /**< port rx: EPS_PORT_RX_BUS_RESTARTED */
     uint32_t tx_full;         /**< port tx refused: queue full */
     uint32_t tx_errors;       /**< port tx refused: other error */
     uint32_t cmds_answered;   /**< SAT_TORQUE frames handed to the port */
@@ -96,6 +104,7 @@ typedef struct {
     uint32_t status_sent;     /**< SAT_STATUS frames handed to the port */
     uint32_t switch_errors;   /**< committed sets that failed sat_tire_init at the switch */
     uint32_t max_exec_us;     /**< longest tick since start */
+    uint32_t bus_off;         /**< not a counter: 1 from a reported bus-off to its restart */
 } eps_stats_t;
 
 /** The torque handed to the steering controller, both front wheels, mN·m. */
@@ -123,6 +132,7 @@ typedef struct {
     uint8_t state;           /**< eps_state_t */
     uint8_t started;         /**< 0 before the first tick */
     uint8_t tracking;        /**< 1 = the steering torque follows the target directly */
+    uint8_t target_valid;    /**< 1 = target is the torque of a valid answer (result 0) */
     uint16_t n_cmd;          /**< SAT_SLIP_CMD kept in this tick */
     uint16_t n_param;        /**< SAT_PARAM_WRITE kept in this tick */
     uint32_t tick_start_us;
@@ -130,7 +140,10 @@ typedef struct {
     uint32_t last_cmd_us;    /**< tick start of the last accepted SAT_SLIP_CMD */
     uint32_t next_status_us;
     uint32_t window_exec_us; /**< longest tick since the previous SAT_STATUS */
-    int32_t ramp_step_mNm;   /**< per period */
+    uint64_t ramp_step_q16;  /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
+    uint32_t ramp_max_periods; /**< periods whose ramp covers any int32 distance */
+    uint32_t ramp_rem_q16[2]; /**< per wheel (FL, FR): ramp allowance below 1 mN·m kept for
+                                   the next tick, 0..65535 */
     eps_steer_torque_t target;
     eps_steer_torque_t out;
     eps_stats_t stats;
@@ -162,12 +175,22 @@ void eps_tick(eps_loop_t *l);
 eps_state_t eps_loop_state(const eps_loop_t *l);
 
 /**
- * The torque handed to the steering controller after the last tick, mN·m per wheel.
- * NORMAL: the torque of the last answered SAT_SLIP_CMD, unrounded (the bus carries it in
- * 0.1 N·m). It never steps except while following valid answers: in INIT and TIMEOUT, and
- * after a degraded answer (result != 0), it moves toward 0 by at most ramp_Nm_per_s (per
- * tick: ramp * period, times the periods elapsed); when valid answers return it moves toward
- * the answered torque at the same rate until it reaches it, then follows it directly.
+ * The torque handed to the steering controller after the last tick, mN·m per wheel (the
+ * library's torque_mNm; the bus carries the same torque in 0.1 N·m).
+ *
+ * The envelope: it steps only while it follows valid answers ("tracking"). Tracking starts
+ * when the output has reached the torque of a valid answer (result 0) and ends with a
+ * degraded answer (result != 0: target 0) and in INIT and TIMEOUT (target 0). Outside
+ * tracking the output ramps toward its target: each tick earns periods * ramp_Nm_per_s *
+ * period_us / 1000 mN·m of travel per wheel (periods = the grid periods elapsed since the
+ * previous tick: 0 for a tick early on its grid point, several after a stall), counted in
+ * 2^-16 mN·m and rounded down once at init, so the configured rate is never exceeded: the
+ * output moves in whole mN·m and keeps the unspent fraction for the next tick, so over any
+ * run of ticks spanning P periods it travels at most ceil(P * ramp * period_us / 1000) mN·m
+ * (per tick at most ceil(ramp * period_us / 1000) when one period elapsed), and on average
+ * at the configured rate less under 2^-16 mN·m per period. The fraction is dropped when the
+ * output reaches its target. A valid answer while ramping back moves the target but not the
+ * output; degraded answers never start tracking, however long the output sits at 0.
  */
 eps_steer_torque_t eps_loop_steering_torque(const eps_loop_t *l);
 

@@ -16,10 +16,13 @@ static eps_port_rx_t fake_rx(void *ctx, eps_can_frame_t *frame)
     if (f->rx_count == 0u) {
         return EPS_PORT_RX_EMPTY;
     }
-    *frame = f->rx[f->rx_head];
+    const uint8_t kind = f->rx_kind[f->rx_head];
+    if (kind == (uint8_t)EPS_PORT_RX_FRAME) {
+        *frame = f->rx[f->rx_head];
+    }
     f->rx_head = (f->rx_head + 1u) % EPS_FAKE_QUEUE;
     f->rx_count--;
-    return EPS_PORT_RX_FRAME;
+    return (eps_port_rx_t)kind;
 }
 
 static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
@@ -63,7 +66,22 @@ int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame)
     if (f->rx_count >= EPS_FAKE_QUEUE) {
         return 0;
     }
-    f->rx[(f->rx_head + f->rx_count) % EPS_FAKE_QUEUE] = *frame;
+    const uint32_t i = (f->rx_head + f->rx_count) % EPS_FAKE_QUEUE;
+    f->rx[i] = *frame;
+    f->rx_kind[i] = (uint8_t)EPS_PORT_RX_FRAME;
+    f->rx_count++;
+    return 1;
+}
+
+int eps_fake_push_event(eps_fake_port_t *f, uint8_t kind)
+{
+    if ((f->rx_count >= EPS_FAKE_QUEUE) || (kind == (uint8_t)EPS_PORT_RX_FRAME) ||
+        (kind == (uint8_t)EPS_PORT_RX_EMPTY)) {
+        return 0;
+    }
+    const uint32_t i = (f->rx_head + f->rx_count) % EPS_FAKE_QUEUE;
+    memset(&f->rx[i], 0, sizeof f->rx[i]);
+    f->rx_kind[i] = kind;
     f->rx_count++;
     return 1;
 }

@@ -18,6 +18,8 @@ extern "C" {
 
 typedef struct {
     eps_can_frame_t rx[EPS_FAKE_QUEUE]; /**< ring: rx_head is the oldest */
+    uint8_t rx_kind[EPS_FAKE_QUEUE];    /**< per entry: EPS_PORT_RX_FRAME, or the event rx
+                                             returns in its place (eps_fake_push_event) */
     uint32_t rx_head;
     uint32_t rx_count;
     eps_can_frame_t tx[EPS_FAKE_QUEUE]; /**< frames sent, in order, since eps_fake_clear_tx */
@@ -38,6 +40,10 @@ void eps_fake_init(eps_fake_port_t *f, eps_port_t *port);
 
 /** Appends one frame to the receive queue; 0 if the queue is full (frame not added), else 1. */
 int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame);
+
+/** Appends an event (any eps_port_rx_t but FRAME and EMPTY, or an out-of-enum value to test
+ *  the core's defence) that rx returns in its turn, between the frames; as eps_fake_push. */
+int eps_fake_push_event(eps_fake_port_t *f, uint8_t kind);
 
 /** Appends a standard data frame with DLC 8 (the common case in tests); as eps_fake_push. */
 int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8]);

@@ -161,9 +161,20 @@ sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact
 #define SAT_FLAG_SATURATED 0x02u    /**< |torque| exceeded INT32_MAX mN·m and was saturated */
 #define SAT_FLAG_INVALID 0x04u      /**< model pointer NULL or not initialised: torque is 0 */
 
-/** One torque value and the flags that qualify it. */
+/**
+ * One torque value and the flags that qualify it.
+ *
+ * trunc_mNm is there to round once to a coarser unit: for any unit of k mN·m with k even
+ * (the 0.1 N·m of a CAN signal: k = 100), the torque M rounded to the nearest k mN·m, half
+ * away from zero, is  sign(M) * floor((|trunc_mNm| + k/2) / k)  exactly, because every
+ * half-way point of that grid is a whole number of mN·m. Rounding torque_mNm instead would
+ * round twice (e.g. M = 24.0497 N·m -> 24050 mN·m -> 240.5 -> 241 instead of 240).
+ */
 typedef struct {
-    int32_t torque_mNm; /**< self-aligning torque, 0.001 N·m, sign of the slip angle */
+    int32_t torque_mNm; /**< self-aligning torque, 0.001 N·m, rounded to nearest (half away
+                             from zero), sign of the slip angle */
+    int32_t trunc_mNm;  /**< the same torque truncated toward zero to whole mN·m, saturated
+                             like torque_mNm (see each model for how exact it is) */
     uint8_t flags;      /**< SAT_FLAG_* */
 } sat_torque_t;
 
@@ -176,15 +187,16 @@ typedef struct {
  *   zone A (13), 0 <= d <= theta_A:       L = theta_A,           e = theta_A - d
  *   zone B (14), theta_A < d <= theta_B:  L = theta_B - theta_A, e = d - theta_A
  * (d = |slip| in mdeg), so eval computes u = L^2 - e^2 (an exact integer < 2^31) and
- * M_mNm = round(u * gain / 2^shift), gain = round(M_tmax_mNm / L^2 * 2^shift) held in
- * 32 bits with shift chosen so gain >= 2^31 - 1 (or shift = 62).
+ * P = u * gain / 2^shift mN·m, gain = ceil(M_tmax_mNm / L^2 * 2^shift) held in 64 bits with
+ * shift (32..94) chosen so gain >= 2^63 (or shift = 94): P - M lies in [0, delta) with
+ * delta = 2^-63 * max(M_tmax_mNm, 1), at most 3.3e-10 mN·m for the largest M_tmax.
  * Treat the fields as private; a zero-filled struct evaluates to 0 with SAT_FLAG_INVALID.
  */
 typedef struct {
     int32_t theta_a_mdeg;
     int32_t theta_b_mdeg;
-    uint32_t gain_a;  /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2 */
-    uint32_t gain_b;  /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
+    uint64_t gain_a;  /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2, rounded up */
+    uint64_t gain_b;  /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
     uint8_t shift_a;
     uint8_t shift_b;
     uint8_t valid;    /**< 1 after a successful init */
@@ -207,9 +219,14 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  * @return torque in mN·m: (13) for 0 < |slip| <= theta_A, (14) for theta_A < |slip| <= theta_B,
  *         M(-slip) = -M(slip); beyond theta_B the value at theta_B (0) with
  *         SAT_FLAG_OUT_OF_RANGE (|slip| = theta_B is inside). |M| > INT32_MAX saturates with
- *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, SAT_FLAG_INVALID}.
- *         Error against the exact formula: |torque - M| <= 0.5 + 2.4e-10 * M_tmax + 2^-32
- *         mN·m (unsaturated), i.e. well inside max(1 mN·m, 1e-6 * M_tmax).
+ *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, 0, SAT_FLAG_INVALID}.
+ *         Error against the exact rational formula M (unsaturated), with
+ *         delta = 2^-63 * max(M_tmax_mNm, 1) mN·m (<= 3.3e-10): torque_mNm is round(|P|)
+ *         with |M| <= |P| < |M| + delta, so |torque_mNm - M| <= 0.5 + delta; trunc_mNm is
+ *         floor(|M|) with the sign of M, exactly, unless |M| lies less than delta below a
+ *         whole mN·m (then it may be one more). So a coarser code rounded once from
+ *         trunc_mNm (see sat_torque_t) is the nearest code of the exact M except where M is
+ *         within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code.
  * No division, no loop; constant time apart from the branch on the zone.
  */
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg);
