@@ -57,6 +57,9 @@ def test_help_documents_every_option():
     (("--can", "vcan0", "--period-us", "abc"), ["--period-us", "'abc'"]),
     (("--can", "vcan0", "--period-us", "10"), ["--period-us", "'10'"]),
     (("--can", "vcan0", "--period-us=2000000"), ["--period-us", "'2000000'"]),
+    # above the 100 ms of SAT_STATUS: refused (accepted before, then no status every 100 ms)
+    (("--can", "vcan0", "--period-us", "100001"), ["--period-us", "'100001'", "100 ms"]),
+    (("--can", "vcan0", "--period-us", "1000000"), ["--period-us", "'1000000'"]),
     (("--can", "vcan0", "--timeout-ms", "0"), ["--timeout-ms"]),
     (("--can", "vcan0", "--timeout-ms", "-5"), ["--timeout-ms"]),
     (("--can", "vcan0", "--max-per-tick", "0"), ["--max-per-tick"]),

@@ -17,6 +17,30 @@
 #include <time.h>
 #include <unistd.h>
 
+/* The error classes the core tells apart (eps_port.h); the socket subscribes to these only
+ * (LOSTARB and TRX are not faults of this node's bus access and are not reported). */
+#define EPS_LINUX_ERR_MASK                                                                   \
+    (CAN_ERR_BUSOFF | CAN_ERR_RESTARTED | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_ACK |        \
+     CAN_ERR_BUSERROR | CAN_ERR_TX_TIMEOUT)
+
+/* One error frame may carry several classes; it is reported as the most severe one: bus-off,
+ * then restart, then a receive overflow (controller status byte 1), then a bus error. */
+static eps_port_rx_t linux_error_event(const struct canfd_frame *cfd)
+{
+    const canid_t cls = cfd->can_id & CAN_ERR_MASK;
+    if ((cls & CAN_ERR_BUSOFF) != 0u) {
+        return EPS_PORT_RX_BUS_OFF;
+    }
+    if ((cls & CAN_ERR_RESTARTED) != 0u) {
+        return EPS_PORT_RX_BUS_RESTARTED;
+    }
+    if (((cls & CAN_ERR_CRTL) != 0u) &&
+        ((cfd->data[1] & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW)) != 0u)) {
+        return EPS_PORT_RX_OVERFLOW;
+    }
+    return EPS_PORT_RX_BUS_ERROR;
+}
+
 static eps_port_rx_t linux_rx(void *ctx, eps_can_frame_t *frame)
 {
     eps_linux_can_t *c = ctx;
@@ -31,7 +55,7 @@ static eps_port_rx_t linux_rx(void *ctx, eps_can_frame_t *frame)
         return EPS_PORT_RX_ERROR;
     }
     if ((cfd.can_id & CAN_ERR_FLAG) != 0u) {
-        return EPS_PORT_RX_ERROR; /* error frame: bus error, bus off, controller problem */
+        return linux_error_event(&cfd);
     }
     frame->flags = 0u;
     if ((cfd.can_id & CAN_EFF_FLAG) != 0u) {
@@ -110,7 +134,7 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
         {0x110u, CAN_EFF_FLAG | CAN_SFF_MASK},
         {0x120u, CAN_EFF_FLAG | CAN_SFF_MASK},
     };
-    can_err_mask_t err_mask = CAN_ERR_MASK;
+    can_err_mask_t err_mask = EPS_LINUX_ERR_MASK;
     int on = 1;
     if ((setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, sizeof filters) != 0) ||
         (setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)) {

@@ -41,14 +41,17 @@ static void usage(FILE *out)
             "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms.\n\n"
             "options:\n"
             "  --can IFNAME         CAN interface, e.g. vcan0 (required)\n"
-            "  --period-us N        loop period in us, %u..%u (default %u)\n"
+            "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
+            "                       100 ms of SAT_STATUS, longer periods are refused\n"
             "  --timeout-ms N       state TIMEOUT after no accepted SAT_SLIP_CMD for longer\n"
             "                       than N ms, 1..%u (default %u)\n"
             "  --max-per-tick N     answers per tick of each kind (SAT_SLIP_CMD,\n"
             "                       SAT_PARAM_WRITE), 1..%u; more are dropped and counted\n"
             "                       in overload_drops (default %u)\n"
-            "  --ramp-nm-per-s N    slew rate of the internal steering torque while it ramps\n"
-            "                       to 0 (TIMEOUT) and back, N*m/s, 1..%u (default %u)\n"
+            "  --ramp-nm-per-s N    the most the internal steering torque moves while it\n"
+            "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
+            "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
+            "                       period: sub-mN*m steps are accumulated, never rounded up\n"
 #if EPS_SIM_HAVE_MEASURED_EXAMPLE
             "  --attach-measured SLOT  attach the example measured-data table\n"
             "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
@@ -148,7 +151,10 @@ int main(int argc, char **argv)
             ifname = val;
         } else if (strcmp(name, "--period-us") == 0) {
             if (parse_u32(val, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, &v) != 0) {
-                return fail("bad value '%s' for %s (an integer 50..1000000)", val, name);
+                fprintf(stderr, "eps-sim: bad value '%s' for %s (an integer %u..%u: SAT_STATUS "
+                        "goes out every 100 ms, so no period may be longer)\n", val, name,
+                        (unsigned)EPS_PERIOD_US_MIN, (unsigned)EPS_PERIOD_US_MAX);
+                return 2;
             }
             cfg.period_us = v;
         } else if (strcmp(name, "--timeout-ms") == 0) {
@@ -232,11 +238,14 @@ int main(int argc, char **argv)
     fprintf(stderr,
             "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
             "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
-            "rx_errors %u, tx_full %u, tx_errors %u\n",
+            "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
+            "bus_off %u, tx_full %u, tx_errors %u\n",
             (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
             (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
             (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
-            (unsigned)s->rx_errors, (unsigned)s->tx_full, (unsigned)s->tx_errors);
+            (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
+            (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
+            (unsigned)s->tx_full, (unsigned)s->tx_errors);
     eps_linux_can_close(&can);
     return 0;
 }
