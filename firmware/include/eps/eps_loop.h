@@ -3,7 +3,8 @@
  *
  * The integrator calls eps_tick() once per period (timer interrupt, RTOS task, or the
  * absolute-deadline loop of port/linux). A tick: reads the clock; drains the receive queue
- * through the port (at most cfg.max_rx_per_tick frames), checking every frame and keeping
+ * through the port (at most cfg.max_rx_per_tick rx calls; receive events such as bus errors
+ * are counted per kind and the drain goes on), checking every frame and keeping
  * the first cfg.max_per_tick accepted SAT_SLIP_CMD / SAT_PARAM_WRITE of each kind (the rest
  * are dropped and counted in overload_drops); then, the drain over, answers the kept ones
  * in arrival order; updates the state
