@@ -29,8 +29,9 @@ def bound_mNm(p: TireParams) -> float:
 
 
 def documented_bound_mNm(p: TireParams) -> float:
-    """The tighter bound sat.h documents for sat_analytic_eval (plus 1e-6 for the double)."""
-    return 0.5 + 2.4e-10 * reference.mtmax(p) * 1e3 + 2.0**-32 + 1e-6
+    """The tighter bound sat.h documents for sat_analytic_eval, 0.5 + 2^-63 max(M_tmax, 1)
+    mN·m (plus 1e-6 for the double)."""
+    return 0.5 + 2.0**-63 * max(reference.mtmax(p) * 1e3, 1.0) + 1e-6
 
 
 @dataclasses.dataclass
