@@ -157,6 +157,46 @@ static void test_rhs(void **state)
     expect(&m, 13000, 0, 0u);
 }
 
+/* Exact (12)-(14) in 128-bit integers: |M| = k c t (L^2 - e^2) / (3e7 L^2) mN·m. */
+__extension__ typedef unsigned __int128 u128_t;
+
+static void exact_mNm(const sat_params_t *p, uint32_t d, u128_t *num, u128_t *den)
+{
+    const uint64_t ta = (uint64_t)p->theta_a_mdeg;
+    const uint64_t tb = (uint64_t)p->theta_b_mdeg;
+    const uint64_t len = (d <= ta) ? ta : tb - ta;
+    const uint64_t e = (d <= ta) ? ta - d : d - ta;
+    *num = (u128_t)((uint64_t)p->k_t_e4 * (uint64_t)p->c_theta_mNm_per_deg) * (u128_t)ta *
+           (u128_t)(len * len - e * e);
+    *den = (u128_t)30000000u * (u128_t)(len * len);
+}
+
+static void test_rounded_and_truncated_exactly(void **state)
+{
+    (void)state;
+    /* both built-in sets, every int16 slip inside the range: torque_mNm is the exact torque
+     * rounded half away from zero and trunc_mNm the exact torque truncated toward zero */
+    for (int set = 0; set < SAT_BUILTIN_COUNT; set++) {
+        const sat_params_t *p = &sat_builtin_params[set];
+        sat_analytic_t m;
+        assert_int_equal(sat_analytic_init(&m, p), SAT_OK);
+        for (int32_t slip = -p->theta_b_mdeg; slip <= p->theta_b_mdeg; slip++) {
+            const uint32_t d = (slip < 0) ? (uint32_t)(-slip) : (uint32_t)slip;
+            u128_t num, den;
+            exact_mNm(p, d, &num, &den);
+            const int32_t fl = (int32_t)(num / den);
+            const int32_t rd = (int32_t)((2u * num + den) / (2u * den));
+            const sat_torque_t t = sat_analytic_eval(&m, slip);
+            assert_int_equal(t.trunc_mNm, (slip < 0) ? -fl : fl);
+            assert_int_equal(t.torque_mNm, (slip < 0) ? -rd : rd);
+        }
+    }
+    /* a whole mN·m exactly: theta_A gives M_tmax = 489500 mN·m, trunc the same (the gain is
+     * rounded up, never down, so an exact integer cannot truncate to one less) */
+    assert_int_equal(sat_analytic_eval(&vi3, 5000).trunc_mNm, 489500);
+    assert_int_equal(sat_analytic_eval(&vi3, -5000).trunc_mNm, -489500);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -169,6 +209,7 @@ int main(void)
         cmocka_unit_test(test_smallest_set),
         cmocka_unit_test(test_init_failures),
         cmocka_unit_test(test_rhs),
+        cmocka_unit_test(test_rounded_and_truncated_exactly),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
