@@ -11,11 +11,22 @@ include(cmake/sat_warnings.cmake)
 
 option(SAT_BUILD_TESTS "Build the unit tests, the Python bindings and the benchmarks" ON)
 option(SAT_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(SAT_COVERAGE "Build everything with gcov instrumentation, unoptimised (tests/coverage/run)" OFF)
 
 if(SAT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# -O0 so that every source line keeps its own counter and branches are those of the source,
+# not of the optimiser (folded, duplicated or turned into conditional moves).
+if(SAT_COVERAGE)
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "GNU")
+    message(FATAL_ERROR "SAT_COVERAGE needs gcc (gcov data for gcovr): cmake --preset host-coverage")
+  endif()
+  add_compile_options(--coverage -O0)
+  add_link_options(--coverage)
 endif()
 
 add_subdirectory(lib)

@@ -7,9 +7,11 @@ endforeach()
 
 # The core plus lib/ (their non-PIC objects) need no external symbol but memset/memcpy: no malloc, no stdio, no
 # sockets, no clock, no libm, no 64-bit division helpers (the negative control of the checker
-# is tests/lib_checks). Not in sanitizer builds (their objects call the sanitizer runtime).
-if(NOT SAT_SANITIZE)
+# is tests/lib_checks). Not in sanitizer or coverage builds (their objects call the sanitizer
+# or gcov runtime).
+if(NOT SAT_SANITIZE AND NOT SAT_COVERAGE)
   add_test(NAME eps_core_undefined_symbols
     COMMAND ${PROJECT_SOURCE_DIR}/tests/lib_checks/check_symbols.sh ${CMAKE_NM}
-            $<TARGET_OBJECTS:eps_core_no_os> $<TARGET_OBJECTS:sat_no_float>)
+            $<TARGET_OBJECTS:eps_core_no_os> $<TARGET_OBJECTS:sat_no_float>
+    COMMAND_EXPAND_LISTS)
 endif()

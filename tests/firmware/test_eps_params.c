@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "eps/eps_params.h"
+#include "sat/sat_lut.h"
 
 static eps_params_t ps;
 
@@ -215,6 +216,75 @@ static void test_param_set_nibble(void **state)
     assert_int_equal(a.value, 267000);
 }
 
+static void expect_set(const sat_params_t *p, const int32_t want[8])
+{
+    assert_non_null(p);
+    for (int32_t id = 1; id <= 7; id++) {
+        int32_t v = 0;
+        assert_int_equal(sat_params_get(p, id, &v), SAT_OK);
+        assert_int_equal(v, want[id]);
+    }
+}
+
+static void test_active_set_read_back(void **state)
+{
+    (void)state;
+    expect_set(eps_params_active(&ps, 0), vi3);
+    expect_set(eps_params_active(&ps, 1), rhs);
+    /* one past the built-in sets is the first empty slot; 16 and beyond are no slot */
+    assert_null(eps_params_active(&ps, SAT_BUILTIN_COUNT));
+    assert_null(eps_params_active(&ps, 16));
+    assert_null(eps_params_active(&ps, UINT32_MAX));
+    assert_null(eps_params_tire(&ps, UINT32_MAX));
+    /* a set committed into an empty slot is its active set from the switch on */
+    stage_vi3(9);
+    expect(op(9, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    assert_null(eps_params_active(&ps, 9));
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect_set(eps_params_active(&ps, 9), vi3);
+    expect_set(eps_params_active(&ps, 0), vi3); /* the built-in slots are untouched */
+}
+
+static sat_status_t model3(uint32_t slot)
+{
+    sat_torque_t out;
+    const sat_tire_t *t = eps_params_tire(&ps, slot);
+    assert_non_null(t);
+    return sat_tire_eval(t, SAT_MODEL_MEASURED, 1000, &out);
+}
+
+static void test_refused_measured_table_leaves_slot_without_one(void **state)
+{
+    (void)state;
+    static sat_lut_t malformed; /* n = 1: fails sat_lut_check() */
+    malformed = sat_lut_measured_example;
+    malformed.n = 1u;
+    const sat_lut_t *measured[EPS_PARAM_SLOTS] = {NULL};
+    measured[0] = &malformed;
+    measured[1] = &sat_lut_measured_example;
+    measured[2] = &malformed;
+    measured[3] = &sat_lut_measured_example;
+    assert_int_equal(eps_params_init(&ps, measured), 0);
+    /* slot 0 keeps its built-in set, without model 3; slot 1 has its table */
+    expect_set(eps_params_active(&ps, 0), vi3);
+    assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
+    assert_int_equal(model3(1), SAT_OK);
+    /* slots 2 and 3 are empty; a set committed later has model 3 only where the table was
+     * accepted */
+    assert_null(eps_params_tire(&ps, 2));
+    stage_vi3(2);
+    expect(op(2, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    stage_vi3(3);
+    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(2), SAT_ERR_NOT_AVAILABLE);
+    assert_int_equal(model3(3), SAT_OK);
+    /* with every table well formed, init reports success */
+    measured[0] = NULL;
+    measured[2] = NULL;
+    assert_int_equal(eps_params_init(&ps, measured), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -228,6 +298,8 @@ int main(void)
         cmocka_unit_test_setup(test_discard, setup),
         cmocka_unit_test_setup(test_overwrite_builtin_and_stage_after_commit, setup),
         cmocka_unit_test_setup(test_param_set_nibble, setup),
+        cmocka_unit_test_setup(test_active_set_read_back, setup),
+        cmocka_unit_test_setup(test_refused_measured_table_leaves_slot_without_one, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -145,9 +145,10 @@ def test_physical_values(db, eps):
 
 
 def test_torque_rounding_matches_spec(eps):
-    """The code of a torque truncated to whole mN·m: the exact torque's nearest 0.1 N·m code,
-    half away from zero, saturated symmetrically to ±32767 (a truncated value v stands for
-    any torque in [v, v + 1) mN·m, whose nearest code is that of v)."""
+    """The code of a torque truncated toward zero to whole mN·m: the exact torque's nearest
+    0.1 N·m code, half away from zero, saturated symmetrically to ±32767 (a truncated value
+    v >= 0 stands for any torque in [v, v + 1) mN·m, v <= 0 for (v - 1, v], and every
+    torque there has the nearest code of v)."""
     import math
 
     def spec(mNm):
@@ -161,4 +162,4 @@ def test_torque_rounding_matches_spec(eps):
     vals += [rnd.randrange(-5000, 5000) for _ in range(5000)]
     for v in vals:
         assert eps.trunc_mNm_to_dNm(v) == spec(v), v
-        assert eps.trunc_mNm_to_dNm(v) == spec(v + 0.999), v
+        assert eps.trunc_mNm_to_dNm(v) == spec(v + math.copysign(0.999, v)), v

@@ -1,0 +1,254 @@
+/* Unit tests of the limits of sat_lut_model_init(): every ratio limit that sat/sat_lut.h
+ * states, refused at the limit and accepted just inside it; the two 32-bit gains of the slip
+ * mapping (coordinate per mdeg, coordinate per x unit) at the point where they no longer
+ * fit; the smallest mappings (every int32 slip below coordinate 1); the end of the range one
+ * x unit past the table's end. Expected values come from the formulas of sat/sat_lut.h:
+ * c = floor(|slip| * coordinate per mdeg) (within 2 units), the interpolation of the table
+ * at c, the scaling by mN·m per y, and the rules of the validity range. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sat/sat_lut.h"
+
+#define Q30 (1 << 30) /* y = 1.0 of a normalized table */
+
+static void expect(const sat_lut_model_t *m, int32_t slip, int32_t torque, uint8_t flags)
+{
+    const sat_torque_t t = sat_lut_model_eval(m, slip);
+    assert_int_equal(t.torque_mNm, torque);
+    assert_int_equal(t.flags, flags);
+}
+
+/* A refused init leaves m zero-filled: it evaluates to 0 with SAT_FLAG_INVALID. */
+static void expect_refused(const sat_lut_t *lut, sat_ratio_t x_per_mdeg, sat_ratio_t end,
+                           sat_ratio_t mNm_per_y)
+{
+    sat_lut_model_t m;
+    memset(&m, 0x5A, sizeof m);
+    assert_int_equal(sat_lut_model_init(&m, lut, x_per_mdeg, end, mNm_per_y), SAT_ERR_ARG_RANGE);
+    expect(&m, 0, 0, SAT_FLAG_INVALID);
+    expect(&m, 1, 0, SAT_FLAG_INVALID);
+}
+
+static void expect_accepted(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
+                            sat_ratio_t end, sat_ratio_t mNm_per_y)
+{
+    assert_int_equal(sat_lut_model_init(m, lut, x_per_mdeg, end, mNm_per_y), SAT_OK);
+}
+
+/* measured layout, uniform, x in mdeg: y = 0, 100, -101 at 0, 1000, 2000 */
+static const int32_t u_y[3] = {0, 100, -101};
+static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 3u, .x_step = 1000u, .x_end = 2000u, .y = u_y};
+
+static const sat_ratio_t one = {1u, 1u};
+
+static void test_denominator_and_numerator_limits(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    const sat_ratio_t end1 = {1u, 1u};
+    /* x_per_mdeg.den < 2^62; end 1 x unit keeps the product end.num * den below 2^64 */
+    const sat_ratio_t den_max = {1u, (1ull << 62) - 1u};
+    const sat_ratio_t den_over = {1u, 1ull << 62};
+    expect_accepted(&m, &uni, den_max, end1, one);
+    /* (2^62 - 1) mdeg per x unit: no int32 slip reaches the end, none is out of range, and
+     * every one maps to coordinate 0, y[0] = 0 */
+    expect(&m, INT32_MAX, 0, 0u);
+    expect(&m, INT32_MIN, 0, 0u);
+    expect_refused(&uni, den_over, end1, one);
+
+    /* end.num < 2^31: a table whose end is 2^31 mdeg (one step of 2^31) */
+    static const int32_t w_y[2] = {0, 1000};
+    const sat_lut_t wide = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .n = 2u, .x_step = 0x80000000u, .x_end = 0x80000000u, .y = w_y};
+    const sat_ratio_t end_max = {0x7FFFFFFFu, 1u};
+    const sat_ratio_t end_over = {0x80000000u, 1u};
+    expect_accepted(&m, &wide, one, end_max, one);
+    /* slip 2^30 mdeg is half a step: 500 mN·m; INT32_MAX = end_max is inside the range */
+    expect(&m, 1 << 30, 500, 0u);
+    expect(&m, INT32_MAX, 1000, 0u);
+    expect(&m, INT32_MIN, -1000, SAT_FLAG_OUT_OF_RANGE);
+    expect_refused(&wide, one, end_over, one);
+
+    /* end.den < 2^31: end = 1 / (2^31 - 1) mdeg, so only slip 0 is inside */
+    const sat_ratio_t tiny_end = {1u, 0x7FFFFFFFu};
+    const sat_ratio_t tiny_end_over = {1u, 0x80000000u};
+    expect_accepted(&m, &uni, one, tiny_end, one);
+    expect(&m, 0, 0, 0u);
+    expect(&m, 1, 0, SAT_FLAG_OUT_OF_RANGE); /* the value at the end, coordinate 0 */
+    expect_refused(&uni, one, tiny_end_over, one);
+
+    /* mNm_per_y.den < 2^32: y = 100 at slip 1000 gives 100 / (2^32 - 1) mN·m, rounds to 0 */
+    const sat_ratio_t small_y = {1u, 0xFFFFFFFFu};
+    const sat_ratio_t small_y_over = {1u, 1ull << 32};
+    const sat_ratio_t end2000 = {2000u, 1u};
+    expect_accepted(&m, &uni, one, end2000, small_y);
+    expect(&m, 1000, 0, 0u);
+    expect_refused(&uni, one, end2000, small_y_over);
+}
+
+/* The end in coordinates, end.num * 2^(x_frac_bits + 16), must stay below 2^63: with
+ * x_frac_bits 31 an end of 2^17 is 2^64, which would wrap to coordinate 0 in 64 bits and so
+ * look like an end inside the table. Refused, not wrapped. */
+static void test_end_coordinate_overflow(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, Q30};
+    const sat_lut_t fine = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
+                            .x_frac_bits = 31u, .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
+    const sat_ratio_t end_wraps = {1u << 17, 1u};
+    expect_refused(&fine, one, end_wraps, one);
+    const sat_ratio_t end_far = {1u << 15, 1u}; /* 2^62: in 64 bits, but past the table's end */
+    expect_refused(&fine, one, end_far, one);
+}
+
+/* end.num * x_per_mdeg.den and end.den * x_per_mdeg.num must be < 2^64: at 2^64 the first
+ * would wrap (an end of 0 mdeg instead of 2^64 mdeg), the second would divide by 0. Below
+ * the limit: products of 2^62. */
+static void test_end_mdeg_products(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    static const int32_t y[2] = {0, 1000};
+    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u, .x_step = 1u << 30, .x_end = 1u << 30, .y = y};
+    const sat_ratio_t end_big = {1u << 30, 1u};
+    const sat_ratio_t x_over = {1u, 1ull << 34};
+    expect_refused(&big, x_over, end_big, one);
+    /* 2^32 mdeg per x unit: the end (2^62 mdeg) saturates at 2^31, so INT32_MIN is inside;
+     * 2^31 / 2^32 x units is below coordinate 1: y[0] */
+    const sat_ratio_t x_ok = {1u, 1ull << 32};
+    expect_accepted(&m, &big, x_ok, end_big, one);
+    expect(&m, INT32_MIN, 0, 0u);
+
+    const sat_ratio_t end_small = {1u, 1u << 30};
+    const sat_ratio_t x_steep_over = {1ull << 34, 1u};
+    expect_refused(&uni, x_steep_over, end_small, one);
+    const sat_ratio_t x_steep = {1ull << 32, 1u}; /* the end is 2^-62 mdeg: only slip 0 */
+    expect_accepted(&m, &uni, x_steep, end_small, one);
+    expect(&m, 0, 0, 0u);
+    expect(&m, -1, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+/* The slip mapping's gain (sat_lut_model_t.in_gain, sat/sat.h) is 32 bits with a shift >= 0:
+ * it holds at most 2^32 - 1 table coordinates per mdeg. A non-uniform normalized table with
+ * x_frac_bits 31 ending at x_end = 2^32 - 1 (input 2 - 2^-31), end 2 (one x unit past it, the
+ * tolerance), and 2 input units per mdeg (end_mdeg = 1) asks for 2 * 2^31 = 2^32 coordinates
+ * per mdeg: refused. At 1 input unit per mdeg (2^31 per mdeg) it is accepted. */
+static void test_coordinate_per_mdeg_gain_limit(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, Q30};
+    static const uint32_t x[2] = {0u, 0xFFFFFFFFu};
+    /* (Q30 - 0) / (2^32 - 1) y per x unit, in 2^-32: round(2^62 / (2^32 - 1)) = 2^30 */
+    static const int32_t slope[1] = {Q30};
+    const sat_lut_t steep = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 31u, .slope_shift = 32u, .n = 2u,
+                             .x_end = 0xFFFFFFFFu, .y = y, .x = x, .slope = slope};
+    assert_int_equal(sat_lut_check(&steep), SAT_OK);
+    const sat_ratio_t end = {2u, 1u};
+    const sat_ratio_t kNm = {1000u, 1u}; /* y = 1.0 is 1000 mN·m */
+    const sat_ratio_t two = {2u, 1u};
+    expect_refused(&steep, two, end, kNm);
+
+    sat_lut_model_t m;
+    expect_accepted(&m, &steep, one, end, kNm);
+    /* slip 1: c = 2^31 (within 2 units), y = 2^31 * 2^30 / 2^32 = 2^29 = 0.5: 500 mN·m */
+    expect(&m, 1, 500, 0u);
+    expect(&m, -1, -500, 0u);
+    /* slip 2 = end_mdeg: c = 2^32 clamps to the table's end, y = 1.0 */
+    expect(&m, 2, 1000, 0u);
+    expect(&m, 3, 1000, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, INT32_MIN, -1000, SAT_FLAG_OUT_OF_RANGE);
+}
+
+/* The mapping of a uniform table is formed from two factors, x per mdeg and coordinates per
+ * x unit (2^(x_frac_bits + 16) / x_step), each a 32-bit gain at init: the second must be
+ * below 2^32 - 1 or the init refuses, even when the product would fit (sat/sat_lut.h does not
+ * list this limit; this test records where it lies). x_frac_bits 16 and x_step 1 give 2^32
+ * coordinates per x unit: refused; x_step 2 gives 2^31: accepted. */
+static void test_coordinate_per_x_unit_gain_limit(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, Q30};
+    const sat_lut_t step1 = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 16u, .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
+    const sat_lut_t step2 = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 16u, .n = 2u, .x_step = 2u, .x_end = 2u, .y = y};
+    const sat_ratio_t x_per_mdeg = {1u, 1u << 16}; /* one x unit per mdeg */
+    const sat_ratio_t kNm = {1000u, 1u};
+    const sat_ratio_t end1 = {1u, 1u << 16};       /* the end of step1: 1 mdeg */
+    expect_refused(&step1, x_per_mdeg, end1, kNm);
+
+    sat_lut_model_t m;
+    const sat_ratio_t end2 = {2u, 1u << 16};       /* the end of step2: 2 mdeg */
+    expect_accepted(&m, &step2, x_per_mdeg, end2, kNm);
+    /* 2^32 / 2 / 2^16 = 2^15 coordinates per mdeg: slip 1 is half the step, y = 0.5 */
+    expect(&m, 1, 500, 0u);
+    expect(&m, 2, 1000, 0u);
+    expect(&m, -3, -1000, SAT_FLAG_OUT_OF_RANGE);
+}
+
+/* A mapping finer than 2^-32 coordinates per mdeg (here 2^-50 x units per mdeg, 2^16
+ * coordinates per x unit: 2^-34) takes every int32 slip below coordinate 1 (|slip| <= 2^31
+ * gives at most 2^-3): accepted, every slip has the value at coordinate 0, y[0] = 0.5, and
+ * no slip is out of range (the end, 2^50 mdeg, saturates at 2^31). */
+static void test_mapping_below_one_coordinate(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {Q30 / 2, Q30};
+    const sat_lut_t t = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
+                         .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
+    const sat_ratio_t x_per_mdeg = {1u, 1ull << 50};
+    const sat_ratio_t kNm = {1000u, 1u};
+    sat_lut_model_t m;
+    expect_accepted(&m, &t, x_per_mdeg, one, kNm);
+    expect(&m, 1, 500, 0u);
+    expect(&m, 1000000, 500, 0u);
+    expect(&m, INT32_MAX, 500, 0u);
+    expect(&m, -1, -500, 0u);
+    expect(&m, INT32_MIN, -500, 0u);
+}
+
+/* An end one x unit past a non-uniform table's end is inside the tolerance: accepted, the
+ * coordinate of the end is the table's end; two units past it is refused. */
+static void test_end_one_unit_past_the_table(void **state)
+{
+    (void)state;
+    static const int32_t y[3] = {0, 100, -100};
+    static const uint32_t x[3] = {0u, 10u, 30u};
+    static const int32_t slope[2] = {20, -20}; /* 10 and -10 y per x, shift 1 */
+    const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u, .n = 3u, .x_end = 30u, .y = y, .x = x,
+                           .slope = slope};
+    sat_lut_model_t m;
+    const sat_ratio_t end31 = {31u, 1u};
+    const sat_ratio_t end32 = {32u, 1u};
+    expect_accepted(&m, &non, one, end31, one);
+    expect(&m, 20, 0, 0u);
+    expect(&m, 30, -100, 0u);
+    expect(&m, 31, -100, 0u); /* inside the range (end_mdeg 31), the table's last value */
+    expect(&m, -31, 100, 0u);
+    expect(&m, 32, -100, SAT_FLAG_OUT_OF_RANGE);
+    expect_refused(&non, one, end32, one);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_denominator_and_numerator_limits),
+        cmocka_unit_test(test_end_coordinate_overflow),
+        cmocka_unit_test(test_end_mdeg_products),
+        cmocka_unit_test(test_coordinate_per_mdeg_gain_limit),
+        cmocka_unit_test(test_coordinate_per_x_unit_gain_limit),
+        cmocka_unit_test(test_mapping_below_one_coordinate),
+        cmocka_unit_test(test_end_one_unit_past_the_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
