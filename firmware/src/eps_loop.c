@@ -7,12 +7,16 @@
 #include <string.h>
 
 /* The ramp allowance that covers any distance between two int32 torques (< 2^32 mN·m). */
-#define EPS_RAMP_ALLOWANCE_MAX_Q16 (1ull << 48)
+#define EPS_RAMP_ALLOWANCE_MAX_Q16 (1ULL << 48)
 
 /* Counters "since start, saturating" (protocol v1): they stop at UINT32_MAX, never wrap. */
 static void stat_add(uint32_t *counter, uint32_t n)
 {
-    *counter = (n > UINT32_MAX - *counter) ? UINT32_MAX : *counter + n;
+    if (n > (UINT32_MAX - *counter)) {
+        *counter = UINT32_MAX;
+    } else {
+        *counter += n;
+    }
 }
 
 static uint8_t sat8(uint32_t v)
@@ -25,7 +29,7 @@ void eps_config_default(eps_config_t *cfg)
     if (cfg == NULL) {
         return;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     cfg->period_us = EPS_DEFAULT_PERIOD_US;
     cfg->timeout_us = EPS_DEFAULT_TIMEOUT_US;
     cfg->max_per_tick = EPS_DEFAULT_MAX_PER_TICK;
@@ -38,7 +42,7 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
     if (l == NULL) {
         return EPS_ERR_NULL;
     }
-    memset(l, 0, sizeof *l);
+    (void)memset(l, 0, sizeof *l);
     if ((cfg == NULL) || (port == NULL) || (port->rx == NULL) || (port->tx == NULL) ||
         (port->now_us == NULL)) {
         return EPS_ERR_NULL;
@@ -53,15 +57,16 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
     l->cfg = *cfg;
     l->port = *port;
     if (eps_params_init(&l->params, cfg->measured) == 0) {
-        memset(l, 0, sizeof *l);
+        (void)memset(l, 0, sizeof *l);
         return EPS_ERR_CONFIG;
     }
     /* N·m/s = mN·m/ms; per period ramp * period_us / 1000 mN·m, in 2^-16 mN·m rounded down
      * so the configured rate is an upper bound: >= 1 * 50 * 65536 / 1000 = 3276 (never 0, so
      * a ramp always reaches its target), <= 1e7 * 1e5 * 65536 / 1000 < 2^46 */
-    l->ramp_step_q16 = ((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us << 16) / 1000u;
+    l->ramp_step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
     /* beyond this many periods the allowance covers any distance of two int32 (< 2^32) */
-    l->ramp_max_periods = (uint32_t)(EPS_RAMP_ALLOWANCE_MAX_Q16 / l->ramp_step_q16);
+    const uint64_t max_periods = EPS_RAMP_ALLOWANCE_MAX_Q16 / l->ramp_step_q16;
+    l->ramp_max_periods = (max_periods > UINT32_MAX) ? UINT32_MAX : (uint32_t)max_periods;
     l->state = (uint8_t)EPS_STATE_INIT;
     l->started = 0u;
     return EPS_OK;
@@ -73,13 +78,15 @@ static void transmit(eps_loop_t *l, uint32_t id, const uint8_t data[8])
     f.id = id;
     f.flags = 0u;
     f.dlc = EPS_FRAME_DLC;
-    memcpy(f.data, data, sizeof f.data);
+    (void)memcpy(f.data, data, sizeof f.data);
     eps_e2e_p01_protect(f.data, (uint16_t)id);
     eps_port_tx_t r = l->port.tx(l->port.ctx, &f);
     if (r == EPS_PORT_TX_FULL) {
         stat_add(&l->stats.tx_full, 1u);
     } else if (r != EPS_PORT_TX_OK) {
         stat_add(&l->stats.tx_errors, 1u);
+    } else {
+        /* handed to the port: the caller counts it (cmds_answered, ...) */
     }
 }
 
@@ -88,14 +95,14 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     eps_slip_cmd_t c;
     eps_unpack_slip_cmd(data, &c);
     eps_torque_t a;
-    memset(&a, 0, sizeof a);
+    (void)memset(&a, 0, sizeof a);
     a.seq = c.seq;
     sat_torque_t fl = {0, 0, 0u};
     sat_torque_t fr = {0, 0, 0u};
-    const sat_tire_t *t = NULL;
+    const sat_tire_t *t = eps_params_tire(&l->params, c.param_set);
     if (c.model >= (uint8_t)SAT_MODEL_COUNT) {
         a.result = (uint8_t)EPS_TORQUE_UNKNOWN_MODEL;
-    } else if ((t = eps_params_tire(&l->params, c.param_set)) == NULL) {
+    } else if (t == NULL) {
         a.result = (uint8_t)EPS_TORQUE_UNKNOWN_SET;
     } else if ((sat_tire_eval(t, c.model, c.slip_fl_mdeg, &fl) != SAT_OK) ||
                (sat_tire_eval(t, c.model, c.slip_fr_mdeg, &fr) != SAT_OK)) {
@@ -134,7 +141,7 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     eps_param_write_t w;
     eps_unpack_param_write(data, &w);
     eps_param_ack_t a;
-    memset(&a, 0, sizeof a);
+    (void)memset(&a, 0, sizeof a);
     eps_params_write(&l->params, &w, &a);
     a.counter = l->tx_counter_ack;
     l->tx_counter_ack = eps_e2e_next_counter(l->tx_counter_ack);
@@ -172,8 +179,8 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     if ((f->flags & EPS_CAN_FLAG_EXT) != 0u) {
         return; /* 29-bit: not ours, not counted */
     }
-    int is_cmd = (f->id == EPS_ID_SLIP_CMD);
-    if ((is_cmd == 0) && (f->id != EPS_ID_PARAM_WRITE)) {
+    const uint8_t is_cmd = (f->id == EPS_ID_SLIP_CMD) ? 1u : 0u;
+    if ((is_cmd == 0u) && (f->id != EPS_ID_PARAM_WRITE)) {
         return; /* other identifiers, our own included: not counted */
     }
     if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc != EPS_FRAME_DLC)) {
@@ -181,18 +188,18 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
         return;
     }
     uint8_t lost = 0u;
-    eps_e2e_result_t r = eps_e2e_rx_check(is_cmd ? &l->rx_cmd : &l->rx_param,
+    eps_e2e_result_t r = eps_e2e_rx_check((is_cmd != 0u) ? &l->rx_cmd : &l->rx_param,
                                           (uint16_t)f->id, f->data, &lost);
     if (!EPS_E2E_ACCEPTED(r)) {
         stat_add(&l->stats.e2e_errors, 1u);
         return;
     }
     stat_add(&l->stats.lost_frames, lost);
-    if (is_cmd) {
+    if (is_cmd != 0u) {
         l->last_cmd_us = l->tick_start_us;
         l->state = (uint8_t)EPS_STATE_NORMAL;
     }
-    uint16_t *n = is_cmd ? &l->n_cmd : &l->n_param;
+    uint16_t *n = (is_cmd != 0u) ? &l->n_cmd : &l->n_param;
     if (*n >= l->cfg.max_per_tick) {
         stat_add(&l->stats.overload_drops, 1u);
         return;
@@ -200,8 +207,8 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     (*n)++;
     /* n_cmd, n_param <= max_per_tick <= EPS_MAX_PER_TICK_LIMIT: the index is in kept[] */
     eps_kept_frame_t *k = &l->kept[l->n_cmd + l->n_param - 1u];
-    k->is_cmd = (uint8_t)is_cmd;
-    memcpy(k->data, f->data, sizeof k->data);
+    k->is_cmd = is_cmd;
+    (void)memcpy(k->data, f->data, sizeof k->data);
 }
 
 /* Moves v toward target by the whole mN·m of allowance (2^-16 mN·m) = this tick's earned
@@ -233,9 +240,10 @@ static void steer(eps_loop_t *l, uint32_t periods)
         l->out = l->target;
         return;
     }
-    const uint64_t earned = (periods > l->ramp_max_periods)
-                                ? EPS_RAMP_ALLOWANCE_MAX_Q16
-                                : (uint64_t)periods * l->ramp_step_q16;
+    uint64_t earned = EPS_RAMP_ALLOWANCE_MAX_Q16;
+    if (periods <= l->ramp_max_periods) {
+        earned = (uint64_t)periods * l->ramp_step_q16;
+    }
     l->out.fl_mNm = approach(l->out.fl_mNm, l->target.fl_mNm, earned, &l->ramp_rem_q16[0]);
     l->out.fr_mNm = approach(l->out.fr_mNm, l->target.fr_mNm, earned, &l->ramp_rem_q16[1]);
     /* only the torque of a valid answer may be followed directly */
@@ -264,31 +272,40 @@ static void send_status(eps_loop_t *l)
     l->window_exec_us = 0u;
 }
 
-void eps_tick(eps_loop_t *l)
+/* 1 when the modular time now is at or after t (their distance below 2^31 µs). */
+static uint8_t time_reached(uint32_t now, uint32_t t)
 {
-    if ((l == NULL) || (l->port.now_us == NULL)) {
-        return;
-    }
+    return ((uint32_t)(now - t) < 0x80000000u) ? 1u : 0u;
+}
+
+/* The grid periods from the previous tick's release to this tick's (see eps_loop.h,
+ * "Deadlines"): 0 for a tick before its grid point, > 1 after a stall (releases without a
+ * tick, counted as overruns). Advances the release to this tick's grid point. */
+static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
+{
     const uint32_t period = l->cfg.period_us;
-    uint32_t start = l->port.now_us(l->port.ctx);
-    uint32_t periods; /* grid points since the previous tick's */
     if (l->started == 0u) {
         l->started = 1u;
         l->release_us = start;
         l->next_status_us = start;
-        periods = 1u;
-    } else {
-        int32_t since = (int32_t)(start - l->release_us);
-        periods = (since < 0) ? 0u : ((uint32_t)since + period / 2u) / period;
-        if (periods > 1u) {
-            stat_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
-        }
-        l->release_us += periods * period;
+        return 1u;
     }
-    l->tick_start_us = start;
+    uint32_t periods = 0u;
+    if (time_reached(start, l->release_us) != 0u) {
+        periods = ((uint32_t)(start - l->release_us) + (period / 2u)) / period;
+    }
+    if (periods > 1u) {
+        stat_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
+    }
+    l->release_us += periods * period;
+    return periods;
+}
+
+/* Reads at most max_rx_per_tick frames and events, keeping the accepted frames to answer. */
+static void drain(eps_loop_t *l)
+{
     l->n_cmd = 0u;
     l->n_param = 0u;
-
     for (uint32_t i = 0u; i < l->cfg.max_rx_per_tick; i++) {
         eps_can_frame_t f;
         const eps_port_rx_t r = l->port.rx(l->port.ctx, &f);
@@ -301,43 +318,70 @@ void eps_tick(eps_loop_t *l)
             rx_event(l, r); /* counted; the frames behind it are still read */
         }
     }
-    /* answers only now (see eps_loop.h: a host's reaction to them is the next tick's) */
-    for (uint32_t i = 0u; i < (uint32_t)l->n_cmd + l->n_param; i++) {
+}
+
+/* Answers the kept frames in arrival order, after the drain (see eps_loop.h: a host's
+ * reaction to an answer is then the next tick's). */
+static void answer_kept(eps_loop_t *l)
+{
+    const uint32_t n = (uint32_t)l->n_cmd + (uint32_t)l->n_param;
+    for (uint32_t i = 0u; i < n; i++) {
         if (l->kept[i].is_cmd != 0u) {
             answer_slip_cmd(l, l->kept[i].data);
         } else {
             answer_param_write(l, l->kept[i].data);
         }
     }
+}
 
-    if ((l->state == (uint8_t)EPS_STATE_NORMAL) &&
-        ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us)) {
-        l->state = (uint8_t)EPS_STATE_TIMEOUT;
-    }
-    steer(l, periods);
-
-    if ((int32_t)(start - l->next_status_us) >= 0) {
+/* SAT_STATUS on its 100 ms grid; after a stall one frame, then the grid restarts. */
+static void status_if_due(eps_loop_t *l, uint32_t start)
+{
+    if (time_reached(start, l->next_status_us) != 0u) {
         send_status(l);
         l->next_status_us += EPS_STATUS_PERIOD_US;
-        if ((int32_t)(start - l->next_status_us) >= 0) {
-            l->next_status_us = start + EPS_STATUS_PERIOD_US; /* after a stall: resynchronise */
+        if (time_reached(start, l->next_status_us) != 0u) {
+            l->next_status_us = start + EPS_STATUS_PERIOD_US;
         }
     }
+}
 
-    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
-
-    stat_add(&l->stats.ticks, 1u);
-    uint32_t end = l->port.now_us(l->port.ctx);
-    uint32_t exec = end - start;
+/* Execution time of this tick, and its deadline: release + period. */
+static void measure(eps_loop_t *l, uint32_t start)
+{
+    const uint32_t end = l->port.now_us(l->port.ctx);
+    const uint32_t exec = end - start;
     if (exec > l->window_exec_us) {
         l->window_exec_us = exec;
     }
     if (exec > l->stats.max_exec_us) {
         l->stats.max_exec_us = exec;
     }
-    if ((int32_t)(end - l->release_us) > (int32_t)period) {
+    const uint32_t late = end - l->release_us;
+    if ((late < 0x80000000u) && (late > l->cfg.period_us)) {
         stat_add(&l->stats.overruns, 1u);
     }
+}
+
+void eps_tick(eps_loop_t *l)
+{
+    if ((l == NULL) || (l->port.now_us == NULL)) {
+        return;
+    }
+    const uint32_t start = l->port.now_us(l->port.ctx);
+    const uint32_t periods = grid_periods(l, start);
+    l->tick_start_us = start;
+    drain(l);
+    answer_kept(l);
+    if ((l->state == (uint8_t)EPS_STATE_NORMAL) &&
+        ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us)) {
+        l->state = (uint8_t)EPS_STATE_TIMEOUT;
+    }
+    steer(l, periods);
+    status_if_due(l, start);
+    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
+    stat_add(&l->stats.ticks, 1u);
+    measure(l, start);
 }
 
 eps_state_t eps_loop_state(const eps_loop_t *l)

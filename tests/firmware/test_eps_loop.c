@@ -946,6 +946,25 @@ static void test_ramp_never_faster_than_configured(void **state)
     assert_in_range(eps_loop_steering_torque(&loop).fl_mNm - prev, 0, 1);
 }
 
+static void test_slow_ramp_at_every_period(void **state)
+{
+    (void)state;
+    /* 1 N·m/s at 1 ms: 1 mN·m per tick, for a minute (the number of periods whose travel
+     * covers any distance is 2^48 / 2^16 = 2^32 here: it must not wrap to 0) */
+    cfg.ramp_Nm_per_s = 1;
+    start();
+    uint32_t t = 0;
+    for (int32_t k = 1; k <= 60000; k++) {
+        push_cmd(0, 5000, 5000, 0, 0);
+        tick_at(t += 1000);
+        assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, k);
+    }
+    /* a stall of 100 s earns 100 s of travel, no more */
+    push_cmd(0, 5000, 5000, 0, 0);
+    tick_at(t += 100000000u);
+    assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, 160000);
+}
+
 static void test_period_above_status_period_refused(void **state)
 {
     (void)state;
@@ -1035,6 +1054,7 @@ int main(void)
         cmocka_unit_test_setup(test_rx_drain_bounded_by_max_rx_per_tick, setup),
         cmocka_unit_test_setup(test_no_torque_jump_after_degraded_answers, setup),
         cmocka_unit_test_setup(test_ramp_never_faster_than_configured, setup),
+        cmocka_unit_test_setup(test_slow_ramp_at_every_period, setup),
         cmocka_unit_test_setup(test_period_above_status_period_refused, setup),
         cmocka_unit_test_setup(test_saturation_symmetric, setup),
         cmocka_unit_test_setup(test_tx_refusals_counted_and_survived, setup),
