@@ -31,7 +31,7 @@ static uint32_t get_u32(const uint8_t *p)
 /* two's complement without implementation-defined conversions */
 static int16_t s16(uint16_t u)
 {
-    return (u < 0x8000u) ? (int16_t)u : (int16_t)((int32_t)u - 65536);
+    return (int16_t)((u < 0x8000u) ? (int32_t)u : ((int32_t)u - 65536));
 }
 
 static int32_t s32(uint32_t u)
@@ -158,5 +158,5 @@ int16_t eps_torque_trunc_mNm_to_dNm(int32_t trunc_mNm)
     const uint32_t mag = (trunc_mNm < 0) ? (0u - (uint32_t)trunc_mNm) : (uint32_t)trunc_mNm;
     uint32_t q = (mag + 50u) / 100u;
     q = (q > (uint32_t)INT16_MAX) ? (uint32_t)INT16_MAX : q; /* symmetric: never -32768 */
-    return (trunc_mNm < 0) ? (int16_t)(-(int32_t)q) : (int16_t)q;
+    return (int16_t)((trunc_mNm < 0) ? -(int32_t)q : (int32_t)q);
 }

@@ -15,7 +15,7 @@ static const sat_params_t *committed(const eps_param_slot_t *s)
 int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS])
 {
     int ok = 1;
-    memset(ps, 0, sizeof *ps);
+    (void)memset(ps, 0, sizeof *ps);
     for (uint32_t i = 0u; i < EPS_PARAM_SLOTS; i++) {
         eps_param_slot_t *s = &ps->slot[i];
         s->measured = (measured != NULL) ? measured[i] : NULL;

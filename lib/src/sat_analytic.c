@@ -32,7 +32,9 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
     m->theta_a_mdeg = p->theta_a_mdeg;
     m->theta_b_mdeg = p->theta_b_mdeg;
     sat_zone_gain(p, (uint32_t)p->theta_a_mdeg, &m->gain_a, &m->shift_a);
-    sat_zone_gain(p, (uint32_t)(p->theta_b_mdeg - p->theta_a_mdeg), &m->gain_b, &m->shift_b);
+    /* theta_A < theta_B (validated): the difference of the two as uint32_t is exact */
+    sat_zone_gain(p, (uint32_t)p->theta_b_mdeg - (uint32_t)p->theta_a_mdeg, &m->gain_b,
+                  &m->shift_b);
     m->valid = 1u;
     return SAT_OK;
 }
@@ -69,14 +71,17 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
         shift = m->shift_b;
     }
     /* u = L^2 - e^2 = (L - e)(L + e) <= 45000^2 < 2^31 */
-    const uint64_t u = (uint64_t)(len - e) * (uint64_t)(len + e);
+    const uint32_t len_minus_e = len - e;
+    const uint32_t len_plus_e = len + e;
+    const uint64_t u = (uint64_t)len_minus_e * (uint64_t)len_plus_e;
     /* P = u * gain (< 2^95) in two 32 x 32 -> 64 products; p31 = floor(P / 2^31) < 2^64
      * because u <= 2.03e9 < 0.95 * 2^31 */
     const uint64_t hi = u * (gain >> 32);          /* < 2^63 */
     const uint64_t lo = u * (gain & 0xFFFFFFFFu);  /* < 2^63 */
     const uint64_t p31 = (hi << 1) + (lo >> 31);
     /* floor(P / 2^(shift - 1)): 32 <= shift <= 94, so the shift is 0..62 */
-    const uint64_t halves = p31 >> (shift - 32u);
+    const uint32_t halves_shift = (uint32_t)shift - 32u;
+    const uint64_t halves = p31 >> halves_shift;
     uint64_t trunc = halves >> 1;        /* floor(P / 2^shift) */
     uint64_t mag = (halves + 1u) >> 1;   /* floor(P / 2^shift + 1/2) */
     if (mag > (uint64_t)INT32_MAX) {

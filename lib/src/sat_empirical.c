@@ -49,7 +49,7 @@ sat_status_t sat_measured_init(sat_lut_model_t *m, const sat_lut_t *table)
     if (m == NULL) {
         return SAT_ERR_NULL;
     }
-    memset(m, 0, sizeof *m);
+    (void)memset(m, 0, sizeof *m);
     sat_status_t st = sat_lut_check(table);
     if (st != SAT_OK) {
         return st;

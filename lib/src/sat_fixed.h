@@ -21,7 +21,7 @@ static inline sat_status_t sat_model_init_begin(void *m, size_t size, const sat_
     if (m == NULL) {
         return SAT_ERR_NULL;
     }
-    memset(m, 0, size);
+    (void)memset(m, 0, size);
     return sat_params_validate(p);
 }
 
@@ -42,8 +42,11 @@ static inline uint64_t sat_mtmax_num(int32_t k_t_e4, int32_t c_theta_mNm_per_deg
 static inline uint64_t sat_udiv_round(uint64_t num, uint64_t den)
 {
     uint64_t q = num / den;
-    uint64_t r = num % den;
-    return (r >= den - r) ? q + 1u : q;
+    const uint64_t r = num % den;
+    if (r >= (den - r)) {
+        q++;
+    }
+    return q;
 }
 
 /**
@@ -65,10 +68,10 @@ static inline void sat_ratio_to_gain(uint64_t num, uint64_t den, uint32_t *gain,
             break;
         }
         q = q2;
-        r = (r2 >= den) ? r2 - den : r2;
+        r = (r2 < den) ? r2 : (r2 - den);
         s++;
     }
-    if (r >= den - r) {
+    if (r >= (den - r)) {
         q++;
     }
     *gain = (uint32_t)q;
@@ -95,11 +98,11 @@ static inline void sat_ratio_to_gain64_ceil(uint64_t num, uint64_t den, uint64_t
     uint8_t s = 0u;
     while (s < SAT_GAIN64_SHIFT_MAX) {
         const uint64_t r2 = r << 1; /* r < den < 2^62 */
-        const uint64_t bit = (r2 >= den) ? 1u : 0u;
+        const uint64_t bit = (r2 >= den) ? (uint64_t)1u : (uint64_t)0u;
         const uint64_t q2 = (q << 1) | bit;
-        const uint64_t r3 = r2 - bit * den;
+        const uint64_t r3 = r2 - (bit * den);
         /* stop where the doubled mantissa, rounded up, would no longer fit in 64 bits */
-        if ((q >= 0x8000000000000000ull) || ((q2 == UINT64_MAX) && (r3 != 0u))) {
+        if ((q >= 0x8000000000000000ULL) || ((q2 == UINT64_MAX) && (r3 != 0u))) {
             break;
         }
         q = q2;

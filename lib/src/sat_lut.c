@@ -7,6 +7,7 @@
  */
 #include "sat/sat_lut.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -17,7 +18,9 @@
 static inline int64_t sat_round_shift(int64_t v, uint8_t shift)
 {
     const uint64_t mag = (v < 0) ? 0u - (uint64_t)v : (uint64_t)v;
-    const int64_t r = (int64_t)((mag + (1ull << (shift - 1u))) >> shift);
+    const uint32_t half_shift = (uint32_t)shift - 1u;
+    const uint64_t rmag = (mag + (1ULL << half_shift)) >> shift;
+    const int64_t r = (int64_t)rmag;
     return (v < 0) ? -r : r; /* selects, no branch */
 }
 
@@ -50,11 +53,12 @@ static sat_status_t sat_lut_check_buckets(const sat_lut_t *lut)
     uint32_t seg = 0u; /* the segment holding lo: x[seg] <= lo < x[seg + 1] */
     for (uint32_t b = 0; b < lut->n_buckets; b++) {
         const uint64_t lo = (uint64_t)b << shift;
-        while ((seg + 2u < n) && (lut->x[seg + 1u] <= lo)) {
+        while (((seg + 2u) < n) && (lut->x[seg + 1u] <= lo)) {
             seg++;
         }
-        const uint64_t hi = (b + 1u == lut->n_buckets) ? lut->x_end : (uint64_t)(b + 1u) << shift;
-        if ((lut->bucket[b] != seg) || ((seg + 2u < n) && (lut->x[seg + 2u] < hi))) {
+        const uint64_t hi =
+            ((b + 1u) == lut->n_buckets) ? lut->x_end : (((uint64_t)b + 1u) << shift);
+        if ((lut->bucket[b] != seg) || (((seg + 2u) < n) && (lut->x[seg + 2u] < hi))) {
             return SAT_ERR_ARG_RANGE;
         }
     }
@@ -78,7 +82,7 @@ sat_status_t sat_lut_check(const sat_lut_t *lut)
     }
     if (lut->kind == SAT_LUT_UNIFORM) {
         if ((lut->x != NULL) || (lut->slope != NULL) || (lut->x_step == 0u) ||
-            ((uint64_t)(n - 1u) * lut->x_step != lut->x_end) || (lut->bucket != NULL) ||
+            ((((uint64_t)n - 1u) * lut->x_step) != lut->x_end) || (lut->bucket != NULL) ||
             (lut->n_buckets != 0u) || (lut->bucket_shift != 0u)) {
             return SAT_ERR_ARG_RANGE;
         }
@@ -124,24 +128,25 @@ static inline int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
          * at most one breakpoint further (sat_lut_check verified the index) */
         uint32_t b = c >> lut->bucket_shift;
         const uint32_t nb = lut->n_buckets;
-        b = (b < nb) ? b : nb - 1u;
+        b = (b < nb) ? b : (nb - 1u);
         lo = lut->bucket[b];
         lo += (x[lo + 1u] <= c) ? 1u : 0u;
     } else {
         /* a branch-free binary search (the select compiles to a conditional move), the same
-         * ceil(log2(last)) steps for every c */
-        const uint32_t *base = x;
+         * ceil(log2(last)) steps for every c; the index is a size_t, of the address width */
+        size_t base = 0u;
         uint32_t len = last;
         while (len > 1u) {
             const uint32_t half = len >> 1;
-            base = (base[half] <= c) ? base + half : base;
+            const size_t mid = base + half;
+            base = (x[mid] <= c) ? mid : base;
             len -= half;
         }
-        lo = (uint32_t)(base - x);
+        lo = (uint32_t)base;
     }
     /* |slope| <= 2^31, dx < 2^32: |product| < 2^63 */
-    int64_t delta = sat_round_shift((int64_t)lut->slope[lo] * (int64_t)(c - x[lo]),
-                                    lut->slope_shift);
+    const uint32_t dx = c - x[lo];
+    int64_t delta = sat_round_shift((int64_t)lut->slope[lo] * (int64_t)dx, lut->slope_shift);
     return sat_sat32((int64_t)lut->y[lo] + delta);
 }
 
@@ -162,7 +167,7 @@ static int sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32
 {
     uint64_t g = (uint64_t)g1 * g2;
     int32_t s = (int32_t)s1 + (int32_t)s2;
-    while (g > 0xFFFFFFFFull) {
+    while (g > 0xFFFFFFFFULL) {
         g = (g + 1u) >> 1; /* round; g stays > 2^31 */
         s--;
     }
@@ -180,9 +185,10 @@ static int sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32
 
 static unsigned sat_bit_length(uint64_t v)
 {
+    uint64_t rest = v;
     unsigned b = 0u;
-    while (v != 0u) {
-        v >>= 1;
+    while (rest != 0u) {
+        rest >>= 1;
         b++;
     }
     return b;
@@ -194,49 +200,56 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
     if (m == NULL) {
         return SAT_ERR_NULL;
     }
-    memset(m, 0, sizeof *m);
+    (void)memset(m, 0, sizeof *m);
     if (lut == NULL) {
         return SAT_ERR_NULL;
     }
     if (sat_lut_check(lut) != SAT_OK) {
         return SAT_ERR_ARG_RANGE;
     }
-    const int uniform = (lut->kind == SAT_LUT_UNIFORM);
+    const bool uniform = (lut->kind == SAT_LUT_UNIFORM);
     const unsigned q = lut->x_frac_bits;
-    const unsigned cq = uniform ? q + 16u : q; /* coordinate = x * 2^cq / (uniform ? step : 1) */
+    /* coordinate = x * 2^cq / (uniform ? step : 1) */
+    const unsigned cq = q + (uniform ? 16u : 0u);
     const uint64_t step = uniform ? lut->x_step : 1u;
-    const unsigned yq = (lut->quantity == SAT_LUT_QTY_NORMALIZED) ? SAT_LUT_NORM_Y_FRAC_BITS : 0u;
-    if ((x_per_mdeg.num == 0u) || (x_per_mdeg.den == 0u) || (x_per_mdeg.den >= (1ull << 62)) ||
-        (end.num == 0u) || (end.den == 0u) || (end.num >= (1ull << 31)) ||
-        (end.den >= (1ull << 31)) || (sat_bit_length(end.num) + cq > 63u) ||
-        (mNm_per_y.num == 0u) || (mNm_per_y.den == 0u) || (mNm_per_y.den >= (1ull << 32)) ||
-        (mNm_per_y.num / (mNm_per_y.den << yq) >= (1ull << 31)) ||
-        (sat_bit_length(end.num) + sat_bit_length(x_per_mdeg.den) > 64u) ||
-        (sat_bit_length(end.den) + sat_bit_length(x_per_mdeg.num) > 64u)) {
+    const unsigned yq =
+        (lut->quantity == SAT_LUT_QTY_NORMALIZED) ? (unsigned)SAT_LUT_NORM_Y_FRAC_BITS : 0u;
+    if ((x_per_mdeg.num == 0u) || (x_per_mdeg.den == 0u) || (x_per_mdeg.den >= (1ULL << 62)) ||
+        (end.num == 0u) || (end.den == 0u) || (end.num >= (1ULL << 31)) ||
+        (end.den >= (1ULL << 31)) || ((sat_bit_length(end.num) + cq) > 63u) ||
+        (mNm_per_y.num == 0u) || (mNm_per_y.den == 0u) || (mNm_per_y.den >= (1ULL << 32)) ||
+        ((mNm_per_y.num / (mNm_per_y.den << yq)) >= (1ULL << 31)) ||
+        ((sat_bit_length(end.num) + sat_bit_length(x_per_mdeg.den)) > 64u) ||
+        ((sat_bit_length(end.den) + sat_bit_length(x_per_mdeg.num)) > 64u)) {
         return SAT_ERR_ARG_RANGE;
     }
     /* the end in table coordinates, rounded; it must lie within the table (1 LSB slack) */
-    const uint64_t last = uniform ? ((uint64_t)lut->n - 1u) << 16 : lut->x_end;
+    uint64_t last = lut->x_end;
+    if (uniform) {
+        last = ((uint64_t)lut->n - 1u) << 16;
+    }
     uint64_t c_end = sat_udiv_round(end.num << cq, end.den * step);
-    if (c_end > last + 1u) {
+    if (c_end > (last + 1u)) {
         return SAT_ERR_ARG_RANGE;
     }
     m->c_end = (uint32_t)((c_end > last) ? last : c_end);
     /* the end in mdeg: floor(end / x_per_mdeg), saturated (|slip| <= 2^31) */
     const uint64_t end_mdeg = (end.num * x_per_mdeg.den) / (end.den * x_per_mdeg.num);
-    m->end_mdeg = (end_mdeg > 0x80000000ull) ? 0x80000000u : (uint32_t)end_mdeg;
+    m->end_mdeg = (end_mdeg > 0x80000000ULL) ? 0x80000000u : (uint32_t)end_mdeg;
     if (m->end_mdeg > 0u) {
         /* x per mdeg <= end < 2^31 here, so both ratios meet sat_ratio_to_gain's limits */
-        uint32_t g1, g2;
-        uint8_t s1, s2;
+        uint32_t g1;
+        uint32_t g2;
+        uint8_t s1;
+        uint8_t s2;
         sat_ratio_to_gain(x_per_mdeg.num, x_per_mdeg.den, &g1, &s1);
-        if ((1ull << cq) / step >= 0xFFFFFFFFull) {
-            memset(m, 0, sizeof *m);
+        if (((1ULL << cq) / step) >= 0xFFFFFFFFULL) {
+            (void)memset(m, 0, sizeof *m);
             return SAT_ERR_ARG_RANGE;
         }
-        sat_ratio_to_gain(1ull << cq, step, &g2, &s2);
+        sat_ratio_to_gain(1ULL << cq, step, &g2, &s2);
         if (!sat_gain_mul(g1, s1, g2, s2, &m->in_gain, &m->in_shift)) {
-            memset(m, 0, sizeof *m);
+            (void)memset(m, 0, sizeof *m);
             return SAT_ERR_ARG_RANGE;
         }
     } /* else only slip 0 is inside: in_gain 0 maps it to coordinate 0 */
@@ -271,7 +284,7 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     const uint64_t ay = (y < 0) ? 0u - (uint64_t)(int64_t)y : (uint64_t)y;
     const uint64_t prod = ay * m->out_gain;
     /* + half an LSB of the result: 2^(out_shift - 1), or 0 when out_shift is 0 */
-    uint64_t mag = (prod + ((1ull << m->out_shift) >> 1)) >> m->out_shift;
+    uint64_t mag = (prod + ((1ULL << m->out_shift) >> 1)) >> m->out_shift;
     uint64_t trunc = prod >> m->out_shift; /* the table's value, exactly truncated */
     if (mag > (uint64_t)INT32_MAX) {
         mag = (uint64_t)INT32_MAX;
@@ -280,7 +293,7 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     if (trunc > (uint64_t)INT32_MAX) {
         trunc = (uint64_t)INT32_MAX;
     }
-    const int negative = (y < 0) != (slip_mdeg < 0);
+    const bool negative = (y < 0) != (slip_mdeg < 0);
     out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
     out.trunc_mNm = negative ? -(int32_t)trunc : (int32_t)trunc;
     return out;

@@ -17,19 +17,20 @@ typedef struct {
     sat_status_t range_error;
 } sat_param_rule_t;
 
-#define SAT_FIELD(f) offsetof(sat_params_t, f)
 static const sat_param_rule_t sat_param_rules[SAT_PARAM_ID_MAX + 1] = {
-    [SAT_PARAM_C_THETA] = {SAT_FIELD(c_theta_mNm_per_deg), 1, SAT_C_THETA_MAX_MNM_PER_DEG,
-                           SAT_ERR_C_THETA_RANGE},
-    [SAT_PARAM_THETA_A] = {SAT_FIELD(theta_a_mdeg), 1, SAT_THETA_MAX_MDEG, SAT_ERR_THETA_A_RANGE},
-    [SAT_PARAM_THETA_B] = {SAT_FIELD(theta_b_mdeg), 1, SAT_THETA_MAX_MDEG, SAT_ERR_THETA_B_RANGE},
-    [SAT_PARAM_K_T] = {SAT_FIELD(k_t_e4), SAT_K_T_MIN_E4, SAT_K_T_MAX_E4, SAT_ERR_K_T_RANGE},
-    [SAT_PARAM_CONTACT_LEN] = {SAT_FIELD(contact_len_e4_m), 0, SAT_CONTACT_LEN_MAX_E4_M,
-                               SAT_ERR_CONTACT_LEN_RANGE},
-    [SAT_PARAM_PHI] = {SAT_FIELD(phi_e4), 1, SAT_PHI_MAX_E4, SAT_ERR_PHI_RANGE},
-    [SAT_PARAM_R_N] = {SAT_FIELD(r_n_N), 0, SAT_R_N_MAX_N, SAT_ERR_R_N_RANGE},
+    [SAT_PARAM_C_THETA] = {offsetof(sat_params_t, c_theta_mNm_per_deg), 1,
+                           SAT_C_THETA_MAX_MNM_PER_DEG, SAT_ERR_C_THETA_RANGE},
+    [SAT_PARAM_THETA_A] = {offsetof(sat_params_t, theta_a_mdeg), 1, SAT_THETA_MAX_MDEG,
+                           SAT_ERR_THETA_A_RANGE},
+    [SAT_PARAM_THETA_B] = {offsetof(sat_params_t, theta_b_mdeg), 1, SAT_THETA_MAX_MDEG,
+                           SAT_ERR_THETA_B_RANGE},
+    [SAT_PARAM_K_T] = {offsetof(sat_params_t, k_t_e4), SAT_K_T_MIN_E4, SAT_K_T_MAX_E4,
+                       SAT_ERR_K_T_RANGE},
+    [SAT_PARAM_CONTACT_LEN] = {offsetof(sat_params_t, contact_len_e4_m), 0,
+                               SAT_CONTACT_LEN_MAX_E4_M, SAT_ERR_CONTACT_LEN_RANGE},
+    [SAT_PARAM_PHI] = {offsetof(sat_params_t, phi_e4), 1, SAT_PHI_MAX_E4, SAT_ERR_PHI_RANGE},
+    [SAT_PARAM_R_N] = {offsetof(sat_params_t, r_n_N), 0, SAT_R_N_MAX_N, SAT_ERR_R_N_RANGE},
 };
-#undef SAT_FIELD
 
 static int sat_param_id_known(int32_t id)
 {
@@ -51,7 +52,8 @@ sat_status_t sat_param_check(int32_t id, int32_t value)
 /* The field of p that a known parameter id names. */
 static const int32_t *sat_param_field(const sat_params_t *p, int32_t id)
 {
-    return (const int32_t *)(const void *)((const char *)p + sat_param_rules[id].offset);
+    const unsigned char *bytes = (const unsigned char *)p;
+    return (const int32_t *)(const void *)&bytes[sat_param_rules[id].offset];
 }
 
 sat_status_t sat_params_validate(const sat_params_t *p)
@@ -92,7 +94,8 @@ sat_status_t sat_params_set(sat_params_t *p, int32_t id, int32_t value)
     if (st != SAT_OK) {
         return st;
     }
-    *(int32_t *)(void *)((char *)p + sat_param_rules[id].offset) = value;
+    unsigned char *bytes = (unsigned char *)p;
+    *(int32_t *)(void *)&bytes[sat_param_rules[id].offset] = value;
     return SAT_OK;
 }
 

@@ -14,30 +14,33 @@ sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t
     if (t == NULL) {
         return SAT_ERR_NULL;
     }
-    memset(t, 0, sizeof *t);
+    (void)memset(t, 0, sizeof *t);
     sat_status_t st = sat_analytic_init(&t->analytic, p);
     if (st == SAT_OK) {
         st = sat_parabola_init(&t->parabola, p);
     }
     if (st != SAT_OK) {
-        memset(t, 0, sizeof *t);
+        (void)memset(t, 0, sizeof *t);
         return st;
     }
-    uint32_t available = (1u << SAT_MODEL_ANALYTIC) | (1u << SAT_MODEL_PARABOLA);
+    uint32_t available =
+        (1u << (uint32_t)SAT_MODEL_ANALYTIC) | (1u << (uint32_t)SAT_MODEL_PARABOLA);
     st = sat_smiley_horne_init(&t->smiley_horne, p);
     if (st == SAT_OK) {
-        available |= 1u << SAT_MODEL_SMILEY_HORNE;
+        available |= 1u << (uint32_t)SAT_MODEL_SMILEY_HORNE;
     } else if (st != SAT_ERR_NOT_AVAILABLE) {
-        memset(t, 0, sizeof *t); /* unreachable for a valid set; no half-made t */
+        (void)memset(t, 0, sizeof *t); /* unreachable for a valid set; no half-made t */
         return st;
+    } else {
+        /* SAT_ERR_NOT_AVAILABLE: the set has no Smiley-Horne model; the others stand */
     }
     if (measured != NULL) {
         st = sat_measured_init(&t->measured, measured);
         if (st != SAT_OK) {
-            memset(t, 0, sizeof *t);
+            (void)memset(t, 0, sizeof *t);
             return SAT_ERR_ARG_RANGE;
         }
-        available |= 1u << SAT_MODEL_MEASURED;
+        available |= 1u << (uint32_t)SAT_MODEL_MEASURED;
     }
     t->available = (uint8_t)available;
     return SAT_OK;

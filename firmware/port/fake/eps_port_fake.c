@@ -28,6 +28,12 @@ static eps_port_rx_t fake_rx(void *ctx, eps_can_frame_t *frame)
 static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
 {
     eps_fake_port_t *f = ctx;
+    if (f->tx_refuse_next > 0u) {
+        f->tx_refuse_next--;
+        f->tx_refused++;
+        return (f->tx_refuse_next_result == EPS_PORT_TX_OK) ? EPS_PORT_TX_FULL
+                                                            : f->tx_refuse_next_result;
+    }
     if (f->tx_result != EPS_PORT_TX_OK) {
         f->tx_refused++;
         return f->tx_result;
@@ -36,7 +42,8 @@ static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
         f->tx_refused++;
         return EPS_PORT_TX_FULL;
     }
-    f->tx[f->tx_count++] = *frame;
+    f->tx[f->tx_count] = *frame;
+    f->tx_count++;
     if (f->on_tx != NULL) {
         f->on_tx(f->on_tx_user, frame);
     }
@@ -53,7 +60,7 @@ static uint32_t fake_now_us(void *ctx)
 
 void eps_fake_init(eps_fake_port_t *f, eps_port_t *port)
 {
-    memset(f, 0, sizeof *f);
+    (void)memset(f, 0, sizeof *f);
     f->tx_result = EPS_PORT_TX_OK;
     port->rx = fake_rx;
     port->tx = fake_tx;
@@ -80,7 +87,7 @@ int eps_fake_push_event(eps_fake_port_t *f, uint8_t kind)
         return 0;
     }
     const uint32_t i = (f->rx_head + f->rx_count) % EPS_FAKE_QUEUE;
-    memset(&f->rx[i], 0, sizeof f->rx[i]);
+    (void)memset(&f->rx[i], 0, sizeof f->rx[i]);
     f->rx_kind[i] = kind;
     f->rx_count++;
     return 1;
@@ -92,7 +99,7 @@ int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8])
     fr.id = id;
     fr.flags = 0u;
     fr.dlc = 8u;
-    memcpy(fr.data, data, sizeof fr.data);
+    (void)memcpy(fr.data, data, sizeof fr.data);
     return eps_fake_push(f, &fr);
 }
 

@@ -33,6 +33,12 @@ typedef struct {
      *  pushing a frame into the receive queue) */
     void (*on_tx)(void *user, const eps_can_frame_t *frame);
     void *on_tx_user;
+    /** so many tx calls are refused next (before tx_result is looked at), each with
+     *  tx_refuse_next_result and counted in tx_refused: a transmit queue that is full, or a
+     *  controller that is bus-off, for a few frames only */
+    uint32_t tx_refuse_next;
+    eps_port_tx_t tx_refuse_next_result; /**< EPS_PORT_TX_FULL or _ERROR; the zero default
+                                              (EPS_PORT_TX_OK) refuses with EPS_PORT_TX_FULL */
 } eps_fake_port_t;
 
 /** Empties *f and points *port at it. */

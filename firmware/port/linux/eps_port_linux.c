@@ -78,7 +78,7 @@ static eps_port_rx_t linux_rx(void *ctx, eps_can_frame_t *frame)
             frame->dlc = cf->len8_dlc; /* DLC 9..15 on the wire */
         }
     }
-    memcpy(frame->data, cfd.data, sizeof frame->data);
+    (void)memcpy(frame->data, cfd.data, sizeof frame->data);
     return EPS_PORT_RX_FRAME;
 }
 
@@ -86,11 +86,11 @@ static eps_port_tx_t linux_tx(void *ctx, const eps_can_frame_t *frame)
 {
     eps_linux_can_t *c = ctx;
     struct can_frame cf;
-    memset(&cf, 0, sizeof cf);
+    (void)memset(&cf, 0, sizeof cf);
     cf.can_id = ((frame->flags & EPS_CAN_FLAG_EXT) != 0u) ? ((frame->id & CAN_EFF_MASK) | CAN_EFF_FLAG)
                                                           : (frame->id & CAN_SFF_MASK);
     cf.len = (frame->dlc > CAN_MAX_DLEN) ? CAN_MAX_DLEN : frame->dlc;
-    memcpy(cf.data, frame->data, sizeof cf.data);
+    (void)memcpy(cf.data, frame->data, sizeof cf.data);
     ssize_t n = write(c->fd, &cf, sizeof cf);
     if (n == (ssize_t)sizeof cf) {
         return EPS_PORT_TX_OK;
@@ -105,9 +105,9 @@ static uint32_t linux_now_us(void *ctx)
 {
     (void)ctx;
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts); /* cannot fail: a valid clock and buffer */
     /* modulo 2^32 by design (eps_port.h) */
-    return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
+    return (uint32_t)(((uint64_t)ts.tv_sec * 1000000u) + ((uint64_t)ts.tv_nsec / 1000u));
 }
 
 eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, eps_port_t *port,
@@ -115,17 +115,18 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
 {
     c->fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
     if (c->fd < 0) {
-        snprintf(err, err_len,
-                 "cannot open a CAN socket: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s "
-                 "(this kernel has no SocketCAN; load can, can_raw, vcan)",
-                 strerror(errno));
+        (void)snprintf(err, err_len,
+                       "cannot open a CAN socket: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s "
+                       "(this kernel has no SocketCAN; load can, can_raw, vcan)",
+                       strerror(errno));
         return EPS_LINUX_NO_CAN;
     }
     unsigned idx = if_nametoindex(ifname);
     if (idx == 0u) {
-        snprintf(err, err_len, "no network interface '%s': %s (create it, e.g. "
-                 "`ip link add dev %s type vcan && ip link set up %s`)",
-                 ifname, strerror(errno), ifname, ifname);
+        (void)snprintf(err, err_len,
+                       "no network interface '%s': %s (create it, e.g. "
+                       "`ip link add dev %s type vcan && ip link set up %s`)",
+                       ifname, strerror(errno), ifname, ifname);
         eps_linux_can_close(c);
         return EPS_LINUX_NO_INTERFACE;
     }
@@ -138,19 +139,20 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
     int on = 1;
     if ((setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, sizeof filters) != 0) ||
         (setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)) {
-        snprintf(err, err_len, "setsockopt(CAN_RAW_FILTER): %s", strerror(errno));
+        (void)snprintf(err, err_len, "setsockopt(CAN_RAW_FILTER): %s", strerror(errno));
         eps_linux_can_close(c);
         return EPS_LINUX_SOCKET;
     }
     /* FD frames to 0x110/0x120 must be seen to be counted; an old kernel may refuse: fine */
     (void)setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on);
     struct sockaddr_can addr;
-    memset(&addr, 0, sizeof addr);
+    (void)memset(&addr, 0, sizeof addr);
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)idx;
     if (bind(c->fd, (struct sockaddr *)(void *)&addr, sizeof addr) != 0) {
-        snprintf(err, err_len, "cannot bind a CAN socket to '%s': %s (not a CAN interface?)",
-                 ifname, strerror(errno));
+        (void)snprintf(err, err_len,
+                       "cannot bind a CAN socket to '%s': %s (not a CAN interface?)", ifname,
+                       strerror(errno));
         eps_linux_can_close(c);
         return EPS_LINUX_NOT_CAN;
     }

@@ -7,6 +7,7 @@
 
 #include <errno.h>
 #include <signal.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,48 +30,50 @@ static void on_signal(int sig)
 
 static void usage(FILE *out)
 {
-    fprintf(out,
-            "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
-            "               [--ramp-nm-per-s N]"
+    (void)fprintf(
+        out,
+        "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
+        "               [--ramp-nm-per-s N]"
 #if EPS_SIM_HAVE_MEASURED_EXAMPLE
-            " [--attach-measured SLOT]"
+        " [--attach-measured SLOT]"
 #endif
-            "\n\n"
-            "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
-            "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
-            "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms.\n\n"
-            "options:\n"
-            "  --can IFNAME         CAN interface, e.g. vcan0 (required)\n"
-            "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
-            "                       100 ms of SAT_STATUS, longer periods are refused\n"
-            "  --timeout-ms N       state TIMEOUT after no accepted SAT_SLIP_CMD for longer\n"
-            "                       than N ms, 1..%u (default %u)\n"
-            "  --max-per-tick N     answers per tick of each kind (SAT_SLIP_CMD,\n"
-            "                       SAT_PARAM_WRITE), 1..%u; more are dropped and counted\n"
-            "                       in overload_drops (default %u)\n"
-            "  --ramp-nm-per-s N    the most the internal steering torque moves while it\n"
-            "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
-            "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
-            "                       period: sub-mN*m steps are accumulated, never rounded up\n"
+        "\n\n"
+        "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
+        "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
+        "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms.\n\n"
+        "options:\n"
+        "  --can IFNAME         CAN interface, e.g. vcan0 (required)\n"
+        "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
+        "                       100 ms of SAT_STATUS, longer periods are refused\n"
+        "  --timeout-ms N       state TIMEOUT after no accepted SAT_SLIP_CMD for longer\n"
+        "                       than N ms, 1..%u (default %u)\n"
+        "  --max-per-tick N     answers per tick of each kind (SAT_SLIP_CMD,\n"
+        "                       SAT_PARAM_WRITE), 1..%u; more are dropped and counted\n"
+        "                       in overload_drops (default %u)\n"
+        "  --ramp-nm-per-s N    the most the internal steering torque moves while it\n"
+        "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
+        "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
+        "                       period: sub-mN*m steps are accumulated, never rounded up\n"
 #if EPS_SIM_HAVE_MEASURED_EXAMPLE
-            "  --attach-measured SLOT  attach the example measured-data table\n"
-            "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
-            "                       as its model 3 (slots 2..15 still need a committed set)\n"
+        "  --attach-measured SLOT  attach the example measured-data table\n"
+        "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
+        "                       as its model 3 (slots 2..15 still need a committed set)\n"
 #endif
-            "  -h, --help           this text\n\n"
-            "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
-            "exit status: 0 stopped by a signal; 2 bad option, no such interface, or no\n"
-            "SocketCAN in the kernel (one-line message on stderr); 1 other failure.\n",
-            EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US,
-            EPS_TIMEOUT_US_MAX / 1000u, EPS_DEFAULT_TIMEOUT_US / 1000u,
-            (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK, EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
+        "  -h, --help           this text\n\n"
+        "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
+        "exit status: 0 stopped by a signal; 2 bad option, no such interface, or no\n"
+        "SocketCAN in the kernel (one-line message on stderr); 1 other failure.\n",
+        EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US,
+        EPS_TIMEOUT_US_MAX / 1000u, EPS_DEFAULT_TIMEOUT_US / 1000u,
+        (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK, EPS_RAMP_NM_PER_S_MAX,
+        EPS_DEFAULT_RAMP_NM_PER_S);
 }
 
 static int fail(const char *fmt, const char *a, const char *b)
 {
-    fprintf(stderr, "eps-sim: ");
-    fprintf(stderr, fmt, a, b);
-    fputc('\n', stderr);
+    (void)fprintf(stderr, "eps-sim: ");
+    (void)fprintf(stderr, fmt, a, b);
+    (void)fputc('\n', stderr);
     return 2;
 }
 
@@ -92,15 +95,150 @@ static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
 
 static void ts_add_ns(struct timespec *t, uint64_t ns)
 {
-    uint64_t total = (uint64_t)t->tv_nsec + ns;
-    t->tv_sec += (time_t)(total / 1000000000u);
-    t->tv_nsec = (long)(total % 1000000000u);
+    const uint64_t total = (uint64_t)t->tv_nsec + ns;
+    const uint64_t sec = total / 1000000000u;
+    const uint64_t nsec = total % 1000000000u;
+    t->tv_sec += (time_t)sec;
+    t->tv_nsec = (long)nsec;
 }
 
 static int64_t ts_diff_ns(const struct timespec *a, const struct timespec *b)
 {
-    return ((int64_t)a->tv_sec - (int64_t)b->tv_sec) * 1000000000 +
+    return (((int64_t)a->tv_sec - (int64_t)b->tv_sec) * 1000000000) +
            ((int64_t)a->tv_nsec - (int64_t)b->tv_nsec);
+}
+
+/* The size of an option's name buffer: the longest name (--attach-measured) and room. */
+#define OPT_NAME_SIZE 32u
+
+/* parse_args' result when eps-sim is to run (any other is the exit status) */
+#define PARSE_RUN (-1)
+
+/* Splits opt into its name and, for "--opt=VALUE", its value (*val; NULL otherwise).
+ * 0 on success, else the exit status (a name too long to be an option's). */
+static int split_option(const char *opt, char name[OPT_NAME_SIZE], const char **val)
+{
+    const size_t len = strlen(opt);
+    const size_t eq = strcspn(opt, "="); /* the first '=', or len without one */
+    *val = NULL;
+    if ((strncmp(opt, "--", 2) == 0) && (eq < len) && (eq < OPT_NAME_SIZE)) {
+        (void)memcpy(name, opt, eq);
+        name[eq] = '\0';
+        *val = &opt[eq + 1u];
+    } else if (len < OPT_NAME_SIZE) {
+        (void)memcpy(name, opt, len + 1u); /* with its '\0' */
+    } else {
+        return fail("unknown option '%s'%s (see --help)", opt, "");
+    }
+    return 0;
+}
+
+/* true for the name of an option that takes a value */
+static bool option_known(const char *name)
+{
+    return (strcmp(name, "--can") == 0) || (strcmp(name, "--period-us") == 0) ||
+           (strcmp(name, "--timeout-ms") == 0) || (strcmp(name, "--max-per-tick") == 0) ||
+           (strcmp(name, "--ramp-nm-per-s") == 0)
+#if EPS_SIM_HAVE_MEASURED_EXAMPLE
+           || (strcmp(name, "--attach-measured") == 0)
+#endif
+        ;
+}
+
+/* Applies the value val of the option name (option_known) to cfg or *ifname. 0 on success,
+ * else the exit status (a bad value, with its message on stderr). */
+static int apply_option(const char *name, const char *val, eps_config_t *cfg,
+                        const char **ifname)
+{
+    uint32_t v = 0u;
+    if (strcmp(name, "--can") == 0) {
+        if ((*val == '\0') || (strlen(val) >= 16u)) {
+            return fail("bad interface name '%s'%s (1..15 characters)", val, "");
+        }
+        *ifname = val;
+    } else if (strcmp(name, "--period-us") == 0) {
+        if (parse_u32(val, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, &v) != 0) {
+            (void)fprintf(stderr,
+                          "eps-sim: bad value '%s' for %s (an integer %u..%u: SAT_STATUS "
+                          "goes out every 100 ms, so no period may be longer)\n",
+                          val, name, (unsigned)EPS_PERIOD_US_MIN, (unsigned)EPS_PERIOD_US_MAX);
+            return 2;
+        }
+        cfg->period_us = v;
+    } else if (strcmp(name, "--timeout-ms") == 0) {
+        if (parse_u32(val, 1u, EPS_TIMEOUT_US_MAX / 1000u, &v) != 0) {
+            return fail("bad value '%s' for %s (an integer 1..60000)", val, name);
+        }
+        cfg->timeout_us = v * 1000u;
+    } else if (strcmp(name, "--max-per-tick") == 0) {
+        if (parse_u32(val, 1u, EPS_MAX_PER_TICK_LIMIT, &v) != 0) {
+            (void)fprintf(stderr, "eps-sim: bad value '%s' for %s (an integer 1..%u)\n", val,
+                          name, (unsigned)EPS_MAX_PER_TICK_LIMIT);
+            return 2;
+        }
+        cfg->max_per_tick = (uint16_t)v;
+        if (cfg->max_rx_per_tick < (2u * v)) {
+            cfg->max_rx_per_tick = (uint16_t)(2u * v);
+        }
+    } else if (strcmp(name, "--ramp-nm-per-s") == 0) {
+        if (parse_u32(val, 1u, EPS_RAMP_NM_PER_S_MAX, &v) != 0) {
+            return fail("bad value '%s' for %s (an integer 1..10000000)", val, name);
+        }
+        cfg->ramp_Nm_per_s = v;
+    }
+#if EPS_SIM_HAVE_MEASURED_EXAMPLE
+    else if (strcmp(name, "--attach-measured") == 0) {
+        if (parse_u32(val, 0u, EPS_PARAM_SLOTS - 1u, &v) != 0) {
+            return fail("bad value '%s' for %s (a parameter slot 0..15)", val, name);
+        }
+        cfg->measured[v] = &sat_lut_measured_example;
+    }
+#endif
+    else {
+        /* not reached: option_known() admits only the names above */
+        return fail("unknown option '%s'%s (see --help)", name, "");
+    }
+    return 0;
+}
+
+/* Reads the options into cfg and *ifname: PARSE_RUN, or the exit status (0 after --help,
+ * 2 for a bad option with its message on stderr). */
+static int parse_args(int argc, char **argv, eps_config_t *cfg, const char **ifname)
+{
+    int i = 1;
+    while (i < argc) {
+        const char *opt = argv[i];
+        if ((strcmp(opt, "--help") == 0) || (strcmp(opt, "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
+        /* every other option takes a value: "--opt VALUE" or "--opt=VALUE" */
+        char name[OPT_NAME_SIZE];
+        const char *val = NULL;
+        int rc = split_option(opt, name, &val);
+        if (rc != 0) {
+            return rc;
+        }
+        if (!option_known(name)) {
+            return fail("unknown option '%s'%s (see --help)", opt, "");
+        }
+        if (val == NULL) {
+            if ((i + 1) >= argc) {
+                return fail("option %s needs a value%s (see --help)", name, "");
+            }
+            i++;
+            val = argv[i];
+        }
+        rc = apply_option(name, val, cfg, ifname);
+        if (rc != 0) {
+            return rc;
+        }
+        i++;
+    }
+    if (*ifname == NULL) {
+        return fail("--can IFNAME is required%s%s (see --help)", "", "");
+    }
+    return PARSE_RUN;
 }
 
 int main(int argc, char **argv)
@@ -108,87 +246,9 @@ int main(int argc, char **argv)
     eps_config_t cfg;
     eps_config_default(&cfg);
     const char *ifname = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char *opt = argv[i];
-        if ((strcmp(opt, "--help") == 0) || (strcmp(opt, "-h") == 0)) {
-            usage(stdout);
-            return 0;
-        }
-        /* every other option takes a value: "--opt VALUE" or "--opt=VALUE" */
-        char name[32];
-        const char *val = NULL;
-        const char *eq = strchr(opt, '=');
-        if ((strncmp(opt, "--", 2) == 0) && (eq != NULL) && ((size_t)(eq - opt) < sizeof name)) {
-            memcpy(name, opt, (size_t)(eq - opt));
-            name[eq - opt] = '\0';
-            val = eq + 1;
-        } else if (strlen(opt) < sizeof name) {
-            strcpy(name, opt);
-        } else {
-            return fail("unknown option '%s'%s (see --help)", opt, "");
-        }
-        int known = (strcmp(name, "--can") == 0) || (strcmp(name, "--period-us") == 0) ||
-                    (strcmp(name, "--timeout-ms") == 0) || (strcmp(name, "--max-per-tick") == 0) ||
-                    (strcmp(name, "--ramp-nm-per-s") == 0)
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
-                    || (strcmp(name, "--attach-measured") == 0)
-#endif
-            ;
-        if (!known) {
-            return fail("unknown option '%s'%s (see --help)", opt, "");
-        }
-        if (val == NULL) {
-            if (i + 1 >= argc) {
-                return fail("option %s needs a value%s (see --help)", name, "");
-            }
-            val = argv[++i];
-        }
-        uint32_t v = 0u;
-        if (strcmp(name, "--can") == 0) {
-            if ((*val == '\0') || (strlen(val) >= 16u)) {
-                return fail("bad interface name '%s'%s (1..15 characters)", val, "");
-            }
-            ifname = val;
-        } else if (strcmp(name, "--period-us") == 0) {
-            if (parse_u32(val, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, &v) != 0) {
-                fprintf(stderr, "eps-sim: bad value '%s' for %s (an integer %u..%u: SAT_STATUS "
-                        "goes out every 100 ms, so no period may be longer)\n", val, name,
-                        (unsigned)EPS_PERIOD_US_MIN, (unsigned)EPS_PERIOD_US_MAX);
-                return 2;
-            }
-            cfg.period_us = v;
-        } else if (strcmp(name, "--timeout-ms") == 0) {
-            if (parse_u32(val, 1u, EPS_TIMEOUT_US_MAX / 1000u, &v) != 0) {
-                return fail("bad value '%s' for %s (an integer 1..60000)", val, name);
-            }
-            cfg.timeout_us = v * 1000u;
-        } else if (strcmp(name, "--max-per-tick") == 0) {
-            if (parse_u32(val, 1u, EPS_MAX_PER_TICK_LIMIT, &v) != 0) {
-                fprintf(stderr, "eps-sim: bad value '%s' for %s (an integer 1..%u)\n", val, name,
-                        (unsigned)EPS_MAX_PER_TICK_LIMIT);
-                return 2;
-            }
-            cfg.max_per_tick = (uint16_t)v;
-            if (cfg.max_rx_per_tick < 2u * v) {
-                cfg.max_rx_per_tick = (uint16_t)(2u * v);
-            }
-        } else if (strcmp(name, "--ramp-nm-per-s") == 0) {
-            if (parse_u32(val, 1u, EPS_RAMP_NM_PER_S_MAX, &v) != 0) {
-                return fail("bad value '%s' for %s (an integer 1..10000000)", val, name);
-            }
-            cfg.ramp_Nm_per_s = v;
-        }
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
-        else if (strcmp(name, "--attach-measured") == 0) {
-            if (parse_u32(val, 0u, EPS_PARAM_SLOTS - 1u, &v) != 0) {
-                return fail("bad value '%s' for %s (a parameter slot 0..15)", val, name);
-            }
-            cfg.measured[v] = &sat_lut_measured_example;
-        }
-#endif
-    }
-    if (ifname == NULL) {
-        return fail("--can IFNAME is required%s%s (see --help)", "", "");
+    const int parsed = parse_args(argc, argv, &cfg, &ifname);
+    if (parsed != PARSE_RUN) {
+        return parsed;
     }
 
     eps_linux_can_t can;
@@ -204,29 +264,30 @@ int main(int argc, char **argv)
     }
 
     struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
+    (void)memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
+    (void)sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0; /* no SA_RESTART: clock_nanosleep returns EINTR */
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    (void)sigaction(SIGINT, &sa, NULL);
+    (void)sigaction(SIGTERM, &sa, NULL);
 
-    fprintf(stderr, "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick\n",
-            ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
-            (unsigned)cfg.max_per_tick);
+    (void)fprintf(stderr,
+                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick\n",
+                  ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
+                  (unsigned)cfg.max_per_tick);
 
     const uint64_t period_ns = (uint64_t)cfg.period_us * 1000u;
     struct timespec next;
-    clock_gettime(CLOCK_MONOTONIC, &next);
+    (void)clock_gettime(CLOCK_MONOTONIC, &next);
     while (!stop_requested) {
         eps_tick(&loop);
         ts_add_ns(&next, period_ns);
         struct timespec now;
-        clock_gettime(CLOCK_MONOTONIC, &now);
+        (void)clock_gettime(CLOCK_MONOTONIC, &now);
         int64_t late = ts_diff_ns(&now, &next);
         if (late >= 0) {
             /* missed releases: skip to the next grid point (the core counts the overruns) */
-            ts_add_ns(&next, ((uint64_t)late / period_ns + 1u) * period_ns);
+            ts_add_ns(&next, (((uint64_t)late / period_ns) + 1u) * period_ns);
         }
         int r;
         do {
@@ -235,17 +296,18 @@ int main(int argc, char **argv)
     }
 
     const eps_stats_t *s = eps_loop_stats(&loop);
-    fprintf(stderr,
-            "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
-            "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
-            "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
-            "bus_off %u, tx_full %u, tx_errors %u\n",
-            (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
-            (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
-            (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
-            (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
-            (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
-            (unsigned)s->tx_full, (unsigned)s->tx_errors);
+    (void)fprintf(
+        stderr,
+        "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
+        "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
+        "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
+        "bus_off %u, tx_full %u, tx_errors %u\n",
+        (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
+        (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
+        (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
+        (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
+        (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
+        (unsigned)s->tx_full, (unsigned)s->tx_errors);
     eps_linux_can_close(&can);
     return 0;
 }

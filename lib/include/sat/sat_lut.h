@@ -65,7 +65,7 @@ extern "C" {
 #define SAT_LUT_QTY_SLIP_TORQUE 1u  /**< x: mdeg of slip, y: mN·m (measured, model 3) */
 
 #define SAT_LUT_NORM_Y_FRAC_BITS 30 /**< y of a normalized table is Q30 (1.0 = 2^30) */
-#define SAT_LUT_Y_ABS_MAX (1L << 30) /**< |y[i]| limit of every table (headroom for the interpolation) */
+#define SAT_LUT_Y_ABS_MAX 0x40000000L /**< 2^30: |y[i]| limit of every table (headroom for the interpolation) */
 #define SAT_LUT_N_MIN 2u
 #define SAT_LUT_N_MAX 4096u
 #define SAT_LUT_BUCKET_N_MAX 256u /**< n limit of a table with a bucket index (uint8_t segments) */
