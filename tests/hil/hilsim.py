@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import os
 import pathlib
+import re
 import subprocess
 import time
+
+import can
 
 from sat_tools import protocol as proto
 from sat_tools.ecu import Ecu, open_bus
@@ -14,6 +17,51 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 EPS_SIM = pathlib.Path(os.environ.get("SAT_EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))
 CHANNEL = os.environ.get("SAT_HIL_CHANNEL", "vcan0")
 
+# eps-sim's last line on stderr (firmware/port/linux/main.c), e.g.
+#   eps-sim: stopped after 812 ticks: 5 SAT_TORQUE, 0 SAT_PARAM_ACK, 9 SAT_STATUS sent;
+#   e2e_errors 0, overload_drops 0, lost 0, ..., tx_full 0, tx_errors 0
+STOP_PREFIX = "eps-sim: stopped after "
+STOP_COUNTERS = ("ticks", "SAT_TORQUE", "SAT_PARAM_ACK", "SAT_STATUS", "e2e_errors",
+                 "overload_drops", "lost", "overruns", "max_exec_us", "rx_errors", "bus_errors",
+                 "rx_overflows", "bus_off_events", "bus_restarts", "bus_off", "tx_full",
+                 "tx_errors")
+_STOP_HEAD = re.compile(r"eps-sim: stopped after (\d+) ticks: (.*)")
+_SENT_ITEM = re.compile(r"(\d+) (SAT_[A-Z_]+)(?: sent)?")
+_NAMED_ITEM = re.compile(r"([a-z][a-z0-9_]*) (\d+)")
+
+
+def parse_stop_line(stderr: str) -> dict[str, int]:
+    """eps-sim's counters from its stop line on stderr, as {name: value}: "ticks", the frames
+    sent by name ("SAT_TORQUE", "SAT_PARAM_ACK", "SAT_STATUS") and every "name value" item
+    after the ';' (e2e_errors, ..., tx_errors). Other lines are ignored (the last stop line
+    counts); counters it does not know yet are kept. Raises ValueError, quoting the line (or
+    all of stderr when there is none), when there is no stop line, an item does not parse, a
+    name repeats or one of STOP_COUNTERS is missing, so that a changed format fails loudly
+    instead of reading as zeros."""
+    lines = [ln.strip() for ln in stderr.splitlines() if ln.strip().startswith(STOP_PREFIX)]
+    if not lines:
+        raise ValueError(f"no '{STOP_PREFIX}...' line in eps-sim's stderr:\n{stderr}")
+    line = lines[-1]
+    head = _STOP_HEAD.fullmatch(line)
+    if head is None:
+        raise ValueError(f"eps-sim's stop line does not parse: {line!r}")
+    out = {"ticks": int(head.group(1))}
+    sent, sep, named = head.group(2).partition(";")
+    items = [(_SENT_ITEM, i) for i in sent.split(",")] + \
+            ([(_NAMED_ITEM, i) for i in named.split(",")] if sep else [])
+    for pattern, item in items:
+        m = pattern.fullmatch(item.strip())
+        if m is None:
+            raise ValueError(f"item {item.strip()!r} of eps-sim's stop line does not parse: {line!r}")
+        name, value = (m.group(2), m.group(1)) if pattern is _SENT_ITEM else m.groups()
+        if name in out:
+            raise ValueError(f"{name} twice in eps-sim's stop line: {line!r}")
+        out[name] = int(value)
+    missing = [k for k in STOP_COUNTERS if k not in out]
+    if missing:
+        raise ValueError(f"eps-sim's stop line lacks {', '.join(missing)}: {line!r}")
+    return out
+
 
 class Sim:
     """One eps-sim process and an Ecu (one set of E2E counters) talking to it."""
@@ -21,6 +69,7 @@ class Sim:
     def __init__(self, *options: str):
         self.proc = subprocess.Popen([str(EPS_SIM), "--can", CHANNEL, *options],
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self._stopped: tuple[int, str] | None = None
         self.bus = open_bus("socketcan", CHANNEL)
         self.ecu = Ecu(self.bus)
         # ready when its first SAT_STATUS arrives (sent from start, every 100 ms)
@@ -40,13 +89,34 @@ class Sim:
         self.drain()
         return self.ecu.wait_for(proto.ID_STATUS, lambda s: True, timeout, "SAT_STATUS")
 
+    def clear_socket_error(self, tries: int = 5) -> None:
+        """Takes the error a socket is left with when its interface went down: the kernel
+        reports ENETDOWN once, to the socket's next read or write (python-can raises
+        CanOperationError), even after the interface is up again."""
+        for _ in range(tries):
+            try:
+                self.bus.recv(timeout=0.0)
+                return
+            except can.CanOperationError:
+                continue
+
     def stop(self) -> tuple[int, str]:
-        self.bus.shutdown()
-        if self.proc.poll() is None:
-            self.proc.terminate()
-        try:
-            _, err = self.proc.communicate(timeout=5)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            _, err = self.proc.communicate()
-        return self.proc.returncode, err
+        """Stops eps-sim (SIGTERM) once: (exit status, stderr); later calls return the same."""
+        if self._stopped is None:
+            self.bus.shutdown()
+            if self.proc.poll() is None:
+                self.proc.terminate()
+            try:
+                _, err = self.proc.communicate(timeout=5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                _, err = self.proc.communicate()
+            self._stopped = (self.proc.returncode, err)
+        return self._stopped
+
+    def stop_counters(self) -> dict[str, int]:
+        """Stops eps-sim and returns the counters of its stop line (parse_stop_line)."""
+        code, err = self.stop()
+        if code != 0:
+            raise AssertionError(f"eps-sim exited {code}: {err}")
+        return parse_stop_line(err)
