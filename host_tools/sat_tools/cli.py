@@ -55,24 +55,26 @@ def _slips(args) -> list[int]:
     return [round((a + i * step) * 1000) for i in range(n)]
 
 
-def _measured_reference(path: str | None):
-    """Model 3's reference: the bench CSV, linear between points, odd, clamped."""
+def _measured_reference(path: str | None, e3_mNm: float | None) -> sw.MeasuredReference | None:
+    """Model 3's reference: the bench CSV, linear between points, odd, clamped, with the
+    table's bound E3 (default: what `sat-gen measured` is held to by default)."""
     if path is None:
+        if e3_mNm is not None:
+            raise EcuError("--measured-e3-mNm needs --measured-csv")
         return None
-    from . import reference as ref
     from .tables import CsvError, read_measured_csv
     try:
         m = read_measured_csv(pathlib.Path(path), zero_tol_Nm=float("inf"))
-    except (CsvError, OSError) as exc:
+        return sw.measured_reference(m, e3_mNm)
+    except (CsvError, OSError, ValueError) as exc:
         raise EcuError(str(exc)) from None
-    return lambda d: ref.model3_measured(m.slip_mdeg, m.torque_mNm, d)
 
 
 def cmd_sweep(ecu: Ecu, args) -> int:
     slips = _slips(args)
     if not slips:
         raise EcuError("no slip angles to sweep")
-    measured = _measured_reference(args.measured_csv)
+    measured = _measured_reference(args.measured_csv, args.measured_e3_mNm)
     expectations, jobs = {}, []
     for st in args.set:
         # sets 16..255 exist only in SAT_SLIP_CMD (uint8): the protocol answers result 2
@@ -211,6 +213,11 @@ def parser() -> argparse.ArgumentParser:
                    "model 3's reference there")
     s.add_argument("--measured-set", type=_int_in(0, 15, "param_set"), nargs="*", default=[],
                    help="sets that carry the measured table")
+    s.add_argument("--measured-e3-mNm", type=float, metavar="E3",
+                   help="the measured table's bound in mN·m, as its generated header states it "
+                        "('|error| <= E3 mN·m'); model 3 passes within 0.5 code + E3 + 1 mN·m "
+                        "(default: 1e-4 * max |torque| of --measured-csv, the generator's "
+                        "default target)")
     s.add_argument("--window", type=_int_in(1, 128, "window"), default=16,
                    help="commands in flight, 1..128 (<= the ECU's per-tick limit, 16)")
     s.add_argument("--out", default="build/verify", help="folder for sweep.csv and the plots")

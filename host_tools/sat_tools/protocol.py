@@ -152,16 +152,16 @@ def decode(frame_id: int, data: bytes) -> dict:
     return database().decode_message(frame_id, data, scaling=False, decode_choices=False)
 
 
-# SAT_TORQUE: torque in 0.1 N·m/bit, rounded to nearest, half away from zero, int16-saturated
+# SAT_TORQUE: torque in 0.1 N·m/bit, the exact torque rounded once to the nearest code, half
+# away from zero, saturated symmetrically to ±32767 (-32768 is never sent)
 TORQUE_LSB_MNM = 100
+TORQUE_CODE_MAX = 32767
 
 
 def torque_code(torque_mNm: float) -> int:
     """The code the protocol puts on the bus for an exact torque (mN·m)."""
-    q = abs(torque_mNm) / TORQUE_LSB_MNM
-    code = math.floor(q + 0.5)
-    code = code if torque_mNm >= 0 else -code
-    return max(-32768, min(32767, code))
+    q = min(TORQUE_CODE_MAX, math.floor(abs(torque_mNm) / TORQUE_LSB_MNM + 0.5))
+    return q if torque_mNm >= 0 else -q
 
 
 @dataclasses.dataclass(frozen=True)

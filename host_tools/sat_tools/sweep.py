@@ -3,13 +3,25 @@ reference; the report, the CSV of every point and the plots in the style of the 
 Fig. 1 and Fig. 2.
 
 A point is a mismatch when the ECU's answer differs from what the protocol and the reference
-say: another result code or degraded flag, another range flag, or a torque code farther than
-0.5 code + the model's error bound from the exact reference torque (in 0.1 N·m codes).
+say: another result code or degraded flag, another range flag, or a torque code that breaks
+the acceptance rule (ACCEPTANCE_RULE, printed in every report). Torques are compared in
+0.1 N·m codes, the reference (reference.py) being the exact torque:
+- model 0 (analytical; exact rational arithmetic in the ECU): the code must be the nearest
+  code of the reference, rounded half away from zero and saturated to ±32767, as the
+  protocol quantises the exact torque once. Only where the reference lies within
+  TIE_MARGIN_CODES (1e-9 code) of a half code, where the double reference cannot tell the
+  side of the tie, is either neighbour accepted. Anything else is a mismatch.
+- lookup-table models 1, 2, 3: |code - reference| <= 0.5 code (the bus's rounding) + the
+  table's full bound documented in lib/include/sat/sat_lut.h (and stated by tables.py in the
+  header of every generated table): model 1 E1 M_tmax + 1 mN·m, model 2 E2 0.12 a phi R_N (6)
+  + 1 mN·m, model 3 E3 + 1 mN·m, with E1, E2 <= 1e-4 (codegen.TABLE_MAX_ERROR) and E3 from
+  the measured table's header (MeasuredReference); the reference saturated to ±32767.
 """
 from __future__ import annotations
 
 import csv
 import dataclasses
+import math
 import pathlib
 import sys
 import time
@@ -19,8 +31,21 @@ import numpy as np
 
 from . import protocol as proto
 from . import reference as ref
+from .codegen import TABLE_MAX_ERROR
 from .ecu import Ecu, EcuError
 from .params import TireParams
+
+# model 0: where the reference is this close to a half code (in codes), both neighbours pass
+TIE_MARGIN_CODES = 1e-9
+# the "+ 1 mN·m" of every table bound (sat_lut.h): the rounding to mN·m and of the slip mapping
+TABLE_ROUNDING_MNM = 1.0
+_E = lambda x: f"{x:.0e}".replace("e-0", "e-")  # 1e-4, not 0.0001 or 1e-04
+ACCEPTANCE_RULE = (
+    "acceptance rule (torque in 0.1 N·m codes against the exact reference): model 0: the "
+    "nearest code of the reference (half away from zero, saturated to ±32767), either "
+    f"neighbour only within {_E(TIE_MARGIN_CODES)} code of a half code; table models 1, 2, 3: "
+    f"|code - reference| <= 0.5 code + the table's bound (1: {_E(TABLE_MAX_ERROR)} M_tmax "
+    f"+ 1 mN·m, 2: {_E(TABLE_MAX_ERROR)} 0.12 a phi R_N + 1 mN·m, 3: E3 + 1 mN·m)")
 
 MODEL_NAMES = {0: "analytical (13)-(14)", 1: "empirical (2)", 2: "Smiley-Horne (3)-(5)",
                3: "measured table"}
@@ -39,21 +64,74 @@ class Expectation:
 
     result: proto.TorqueResult
     curve: Callable | None = None  # slip_deg array -> (torque N·m array, out_of_range array)
-    tolerance_mNm: float = 0.0
+    tolerance_mNm: float = 0.0  # table models: the table's bound; model 0: 0 (nearest code)
 
 
-def tolerance_mNm(p: TireParams, model: int) -> float:
-    """The accuracy contract of each model: model 0 max(1 mN·m, 1e-6 M_tmax) (issue 2); the
-    lookup-table models 1e-4 of their scale (M_tmax, or (6) for Smiley-Horne; issue 3)."""
+@dataclasses.dataclass(eq=False)
+class MeasuredReference:
+    """Model 3's reference: the bench points the table was made from (slip mdeg from 0,
+    torque mN·m, as tables.read_measured_csv reads them), linear between them, odd, clamped;
+    and E3, the bound the table's generated header states against them
+    (`bound NAME: |error| <= E3 mN·m`). Called like a model curve."""
+
+    slip_mdeg: np.ndarray
+    torque_mNm: np.ndarray
+    e3_mNm: float
+
+    def __call__(self, slip_deg):
+        return ref.model3_measured(self.slip_mdeg, self.torque_mNm, slip_deg)
+
+
+def measured_reference(m, e3_mNm: float | None = None) -> MeasuredReference:
+    """A MeasuredReference of bench data m (tables.Measured). Without e3_mNm: the target
+    `sat-gen measured` holds a table to by default, TABLE_MAX_ERROR * max |torque| of the
+    points, which the E3 it proves and states never exceeds."""
+    if e3_mNm is None:
+        e3_mNm = TABLE_MAX_ERROR * float(np.max(np.abs(m.torque_mNm)))
+    if not (math.isfinite(e3_mNm) and e3_mNm >= 0):
+        raise ValueError(f"E3 must be a finite bound >= 0 mN·m, got {e3_mNm}")
+    return MeasuredReference(np.asarray(m.slip_mdeg), np.asarray(m.torque_mNm, dtype=float),
+                             float(e3_mNm))
+
+
+def tolerance_mNm(p: TireParams, model: int, measured: MeasuredReference | None = None) -> float:
+    """The error bound a torque may have beyond the bus's 0.5 code, in mN·m: 0 for model 0
+    (its code must be the nearest one); for the lookup-table models the full bound of
+    sat_lut.h, + 1 mN·m included: model 1 E1 M_tmax + 1, model 2 E2 0.12 a phi R_N (6) + 1
+    (E1, E2 <= TABLE_MAX_ERROR = 1e-4, what every committed table is held to), model 3
+    E3 + 1 (E3 of the measured table's header, from `measured`)."""
     if model == 0:
-        return max(1.0, 1e-6 * ref.mtmax(p) * 1e3)
+        return 0.0
+    if model == 1:
+        return TABLE_MAX_ERROR * ref.mtmax(p) * 1e3 + TABLE_ROUNDING_MNM
     if model == 2:
-        return 1e-4 * float(ref.eq6_mtmax_smiley_horne(p.a, p.phi, p.r_n)) * 1e3
-    return 1e-4 * ref.mtmax(p) * 1e3
+        return TABLE_MAX_ERROR * float(ref.eq6_mtmax_smiley_horne(p.a, p.phi, p.r_n)) * 1e3 + TABLE_ROUNDING_MNM
+    if model == 3:
+        if not isinstance(measured, MeasuredReference):
+            raise TypeError("model 3's bound needs a MeasuredReference (its E3)")
+        return measured.e3_mNm + TABLE_ROUNDING_MNM
+    raise ValueError(f"model {model} has no error bound")
 
 
-def expectation(p: TireParams | None, model: int, measured: Callable | None = None) -> Expectation:
-    """The protocol's result precedence (unknown model, unknown set, not available)."""
+def nearest_codes(ref_mNm: float) -> tuple[int, ...]:
+    """The codes model 0 may answer for a reference torque (mN·m): its nearest code, half
+    away from zero, saturated to ±32767; both neighbours (each saturated) where the
+    reference lies within TIE_MARGIN_CODES of a half code."""
+    q = abs(ref_mNm) / proto.TORQUE_LSB_MNM
+    low = math.floor(q)
+    frac = q - low
+    if abs(frac - 0.5) <= TIE_MARGIN_CODES:
+        mags = {low, low + 1}
+    else:
+        mags = {low + 1 if frac > 0.5 else low}
+    sign = -1 if ref_mNm < 0 else 1
+    return tuple(sorted({sign * min(proto.TORQUE_CODE_MAX, m) for m in mags}))
+
+
+def expectation(p: TireParams | None, model: int,
+                measured: MeasuredReference | None = None) -> Expectation:
+    """The protocol's result precedence (unknown model, unknown set, not available), and for
+    result 0 the reference and the tolerance of the acceptance rule."""
     if model not in MODEL_NAMES:
         return Expectation(proto.TorqueResult.UNKNOWN_MODEL)
     if p is None:
@@ -70,7 +148,7 @@ def expectation(p: TireParams | None, model: int, measured: Callable | None = No
         return Expectation(proto.TorqueResult.OK, lambda d: ref.model2_smiley_horne(p, d), tolerance_mNm(p, 2))
     if measured is None:
         return Expectation(proto.TorqueResult.NOT_AVAILABLE)
-    return Expectation(proto.TorqueResult.OK, measured, tolerance_mNm(p, 3))
+    return Expectation(proto.TorqueResult.OK, measured, tolerance_mNm(p, 3, measured))
 
 
 @dataclasses.dataclass
@@ -93,11 +171,12 @@ class Point:
 
     @property
     def err_codes(self) -> float | None:
-        """|answer - exact reference| in 0.1 N·m codes, the reference saturated to int16 as
+        """|answer - exact reference| in 0.1 N·m codes, the reference saturated to ±32767 as
         the protocol saturates the torque."""
         if self.torque_code is None or self.ref_mNm is None:
             return None
-        exact = min(32767.0, max(-32768.0, self.ref_mNm / proto.TORQUE_LSB_MNM))
+        lim = float(proto.TORQUE_CODE_MAX)
+        exact = min(lim, max(-lim, self.ref_mNm / proto.TORQUE_LSB_MNM))
         return abs(self.torque_code - exact)
 
     @property
@@ -114,8 +193,18 @@ class Point:
             return "degraded set with result 0"
         if self.range_flag != self.expected_range:
             return f"range flag {self.range_flag}, expected {self.expected_range}"
-        if self.err_codes > 0.5 + self.tolerance_mNm / proto.TORQUE_LSB_MNM + 1e-9:
-            return f"torque code {self.torque_code}, reference {self.ref_mNm / 100:.3f}"
+        if self.model == 0:  # exact arithmetic: the nearest code, either one only at a tie
+            allowed = nearest_codes(self.ref_mNm)
+            if self.torque_code not in allowed:
+                return (f"torque code {self.torque_code}, reference "
+                        f"{self.ref_mNm / proto.TORQUE_LSB_MNM:.6f} codes: nearest code "
+                        f"{' or '.join(map(str, allowed))}")
+            return None
+        limit = 0.5 + self.tolerance_mNm / proto.TORQUE_LSB_MNM
+        if self.err_codes > limit + 1e-9:
+            return (f"torque code {self.torque_code}, reference "
+                    f"{self.ref_mNm / proto.TORQUE_LSB_MNM:.3f} codes: off by "
+                    f"{self.err_codes:.3f} > {limit:.4f}")
         return None
 
 
@@ -187,7 +276,10 @@ def build_requests(jobs: Sequence[Job], expectations: dict) -> list[tuple[Job, l
 def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 16,
               answer_timeout: float = 0.5, progress: bool | None = None) -> SweepResult:
     """Pipelined: up to `window` commands in flight, matched by seq (0..255). window must not
-    exceed the ECU's per-tick limit (16 by default) or it drops the excess by design."""
+    exceed the ECU's per-tick limit (16 by default) or it drops the excess by design.
+    The ECU answers in order: a request is lost when answers to later ones overtake it by
+    answer_timeout, or when no SAT_TORQUE at all arrives for answer_timeout (other frames,
+    such as the SAT_STATUS an ECU sends every 100 ms, do not count as answers)."""
     if not 1 <= window <= 128:
         raise ValueError("window must be 1..128")
     requests = build_requests(jobs, expectations)
@@ -195,6 +287,7 @@ def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 1
     inflight: dict[int, tuple[list[Point], float]] = {}
     next_req, seq, answers, unexpected = 0, 0, 0, 0
     t0 = time.perf_counter()
+    quiet_since = t0  # the last command sent or SAT_TORQUE received
     while next_req < len(requests) or inflight:
         while next_req < len(requests) and len(inflight) < window:
             job, pts = requests[next_req]
@@ -203,17 +296,24 @@ def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 1
             ecu.send("SAT_SLIP_CMD", model=job.model, slip_fl=pts[0].slip_mdeg,
                      slip_fr=pts[1].slip_mdeg, param_set=job.param_set, seq=seq)
             inflight[seq] = (pts, time.perf_counter())
+            quiet_since = time.perf_counter()
             seq = (seq + 1) % 256
             next_req += 1
         got = ecu.receive(timeout=answer_timeout)
+        if (got is not None and got[0] != proto.ID_TORQUE
+                and time.perf_counter() - quiet_since < answer_timeout):
+            continue  # another frame (SAT_STATUS): keep waiting
+        # no SAT_TORQUE for answer_timeout, unless one is queued already (this process may
+        # have been descheduled): read what has arrived
+        while got is not None and got[0] != proto.ID_TORQUE:
+            got = ecu.receive(timeout=0.0)
         now = time.perf_counter()
         if got is None:  # everything still in flight has timed out
             bar.step(len(inflight))
             inflight.clear()
             continue
+        quiet_since = now
         frame_id, s, t_rx = got
-        if frame_id != proto.ID_TORQUE:
-            continue
         entry = inflight.pop(s["seq"], None)
         if entry is None:
             unexpected += 1
@@ -263,6 +363,7 @@ def report(res: SweepResult, max_listed: int = 20) -> str:
                      f"{np.percentile(lat, 99) * 1e3:.3f} ms, max {lat.max() * 1e3:.3f} ms; "
                      f"throughput {res.answers / res.elapsed_s:.0f} round trips/s "
                      f"({res.elapsed_s:.2f} s)")
+    lines.append(ACCEPTANCE_RULE)
     mism = res.mismatches
     lines.append(f"mismatches: {len(mism)}")
     for p in mism[:max_listed]:

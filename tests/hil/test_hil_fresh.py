@@ -175,7 +175,7 @@ def test_measured_table_attached_by_option(start_sim):
     sim = start_sim("--attach-measured", "0")
     m = read_measured_csv(ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv",
                           zero_tol_Nm=float("inf"))
-    exp = sw.expectation(VI3, 3, lambda d: ref.model3_measured(m.slip_mdeg, m.torque_mNm, d))
+    exp = sw.expectation(VI3, 3, sw.measured_reference(m))  # E3: the generator's default target
     slips = list(range(-16000, 16001, 25))
     res = sw.run_sweep(sim.ecu, [sw.Job(0, 3, slips), sw.Job(1, 3, [1000, 2000])],
                        {(0, 3): exp, (1, 3): sw.expectation(VI3, 3)}, progress=False)

@@ -23,7 +23,7 @@ def test_exhaustive_builtin_and_random_sets(clib, capsys):
     for r in builtin + rand:
         assert r.count == 65536
         assert r.flag_mismatches == 0, r
-        assert r.max_err_mNm <= r.bound_mNm, r          # the contract
+        assert r.max_err_mNm <= r.bound_mNm, r          # the contract: max(1 mN·m, 1e-6 M_tmax)
         assert r.max_err_mNm <= r.documented_bound_mNm, r  # the tighter bound sat.h states
 
 
@@ -54,23 +54,34 @@ def test_comparison_catches_a_wrong_torque(clib, vi3, monkeypatch):
     assert not res.ok and res.flag_mismatches == 1
 
 
-def test_paper_numbers_through_c(clib, vi3, rhs):
-    assert clib.estimator("sat_mtmax_eq12_mNm", 267000, 5000, 11000) == (Status.OK, 489500)
-    assert clib.estimator("sat_mtmax_eq12_mNm", 534000, 5000, 11000) == (Status.OK, 979000)
-    for p in (vi3, rhs):
-        m = ref.mtmax(p) * 1000.0
-        torque, flags = clib.analytic_sweep(p, 0, 14001)
-        assert torque[5000] == round(m)
-        assert int(np.argmax(torque)) in range(4990, 5011)  # flat top within rounding
-        assert torque[13000] == 0 and flags[13000] == 0
-        assert flags[13001] == compare.FLAG_OUT_OF_RANGE and torque[13001] == 0
-        # (13) and (2) coincide on 0..theta_A: C model 0 against the reference's (2)
-        d = np.arange(0, 5001) / 1000.0
-        two = ref.eq2_parabola(d, ref.mtmax(p), p.theta_a) * 1000.0
-        assert np.max(np.abs(torque[:5001] - two)) <= compare.bound_mNm(p)
-        # the 2.4 % at 6 deg, with the C value of (14)
-        diff = (torque[6000] / 1000.0 - float(ref.eq2_parabola(6.0, ref.mtmax(p), p.theta_a)))
-        assert round(100.0 * diff / ref.mtmax(p), 1) == 2.4
+@pytest.mark.parametrize("tire,m_tmax_mNm,first_max_mdeg,at_6_deg_mNm", [
+    # VI-3: M_tmax (12) = 1.1 * 267 * 5 / 3 = 489.5 N·m. Near theta_A, (13) is
+    # M_tmax (1 - (e/5000)^2) = 489500 - 0.01958 e^2 mN·m (e = 5000 - slip mdeg): 489499.51 at
+    # e = 5 rounds to 489500, 489499.30 at e = 6 to 489499, so the first maximum is at 4995
+    # mdeg. (14) at 6 deg: 489.5 * (1 - (1/8)^2) = 481.8515625 N·m, 481852 mN·m rounded.
+    ("vi3", 489_500, 4995, 481_852),
+    # RHS: 1.1 * 534 * 5 / 3 = 979 N·m; 979000 - 0.03916 e^2: 978999.65 at e = 3 (979000),
+    # 978999.37 at e = 4 (978999): first maximum at 4997 mdeg. (14) at 6 deg:
+    # 979 * 63/64 = 963.703125 N·m, 963703 mN·m.
+    ("rhs", 979_000, 4997, 963_703),
+])
+def test_paper_numbers_through_c(clib, tire, m_tmax_mNm, first_max_mdeg, at_6_deg_mNm, request):
+    p = request.getfixturevalue(tire)
+    # (12) in C: K_t 1.1 = 11000e-4, C_theta in mN·m/deg, theta_A in mdeg
+    assert clib.estimator("sat_mtmax_eq12_mNm", p.c_theta_mNm_per_deg, 5000, 11000) == (Status.OK, m_tmax_mNm)
+    torque, flags = clib.analytic_sweep(p, 0, 14001)
+    assert torque[5000] == m_tmax_mNm
+    assert int(np.argmax(torque)) == first_max_mdeg  # the first of the flat top's rounded values
+    assert torque[13000] == 0 and flags[13000] == 0
+    assert flags[13001] == compare.FLAG_OUT_OF_RANGE and torque[13001] == 0
+    assert torque[6000] == at_6_deg_mNm
+    # (13) and (2) coincide on 0..theta_A: C model 0 against the reference's (2)
+    d = np.arange(0, 5001) / 1000.0
+    two = ref.eq2_parabola(d, m_tmax_mNm / 1000.0, 5.0) * 1000.0
+    assert np.max(np.abs(torque[:5001] - two)) <= compare.bound_mNm(p)
+    # the paper's 2.4 % at 6 deg, with the C value of (14): (2) there is 0.96 M_tmax
+    diff = (torque[6000] - 0.96 * m_tmax_mNm) / m_tmax_mNm
+    assert round(100.0 * diff, 1) == 2.4
 
 
 def test_estimators_match_reference(clib):

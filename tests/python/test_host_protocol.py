@@ -44,6 +44,9 @@ def test_receiver_rules():
 
 @pytest.mark.parametrize("mNm,code", [(0, 0), (49.999, 0), (50, 1), (-50, -1), (-49.9, 0),
                                       (149.99, 1), (150, 2), (489500, 4895), (-250, -3),
-                                      (3_276_750, 32767), (1e12, 32767), (-1e12, -32768)])
+                                      (3_276_750, 32767), (1e12, 32767),
+                                      # saturated symmetrically: -32768 is never the code
+                                      (-3_276_649.9, -32766), (-3_276_650, -32767),
+                                      (-3_276_850, -32767), (-1e12, -32767)])
 def test_torque_code_half_away_from_zero_saturated(mNm, code):
     assert proto.torque_code(mNm) == code

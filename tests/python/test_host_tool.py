@@ -1,80 +1,114 @@
-"""sat-host against a scripted fake ECU on python-can's in-process `virtual` bus: the tool's
-matching, comparison, reports, logs and error paths (the real ECU is tested in tests/hil/).
-The fake answers from the double reference, with faults injected where a test asks."""
+"""sat-host against a fake ECU on python-can's in-process `virtual` bus: the tool's matching,
+comparison, reports, logs and error paths (the real ECU on SocketCAN is tested in tests/hil/).
+The fake ECU is the firmware core itself (libeps_py.so through eps_ctypes.py: the loop on its
+fake port), so its answers come from the C code, never from the reference sat-host judges
+with; faults are injected between the core and the bus where a test asks."""
 from __future__ import annotations
 
 import itertools
+import re
 import threading
+import time
 
 import can
 import numpy as np
 import pytest
 
-from sat_tools import cli, protocol as proto, sweep as sw
-from sat_tools.params import PARAMS, builtin_tires
+from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR, EpsLib
+from sat_tools import cli, codegen, protocol as proto, reference as ref, sweep as sw, tables
+from sat_tools.params import builtin_tires
 
 TIRES = [t.params for t in builtin_tires()]
+VI3, RHS = TIRES
 _channels = itertools.count()
 
 
+@pytest.fixture(scope="module")
+def eps():
+    """The firmware core as a library (build/host/firmware/libeps_py.so, or $EPS_PY_LIB)."""
+    return EpsLib()
+
+
 class FakeEcu(threading.Thread):
-    def __init__(self, channel, wrong_at=None, drop_every=0, corrupt_every=0):
+    """The firmware core on a virtual bus. Every frame from the bus goes into the core's
+    receive queue as it arrived (identifier, flags, DLC, bytes), the core ticks (its clock:
+    microseconds since start, so SAT_STATUS and the timeout run as on eps-sim), and every
+    frame the core transmits goes onto the bus. The core does its own E2E checks, counters,
+    codec, parameter sets, models and rounding.
+
+    Faults, injected between the core and the bus:
+      wrong_at (slip mdeg): the answer's torque of a wheel commanded with that slip gets
+        wrong_by codes added (CRC recomputed: a well-formed wrong answer);
+      drop_every=k: every k-th SAT_SLIP_CMD never reaches the core (no answer);
+      corrupt_every=k: the answer to every k-th SAT_SLIP_CMD gets a broken CRC.
+    SAT_SLIP_CMD frames are counted from 1 as they arrive, sat-host's synchronising one
+    included."""
+
+    def __init__(self, eps, channel, wrong_at=None, wrong_by=2, drop_every=0, corrupt_every=0):
         super().__init__(daemon=True)
+        self.eps = eps
+        self.core = eps.sim()
         self.bus = can.Bus(interface="virtual", channel=channel)
-        self.tx = proto.Sender()
-        self.wrong_at, self.drop_every, self.corrupt_every = wrong_at, drop_every, corrupt_every
+        self.wrong_at, self.wrong_by = wrong_at, wrong_by
+        self.drop_every, self.corrupt_every = drop_every, corrupt_every
         self.stop = threading.Event()
         self.n = 0
-
-    def send(self, name, corrupt=False, **sig):
-        fid, data = self.tx.frame(name, **sig)
-        if corrupt:
-            data = bytes([data[0] ^ 0xFF]) + data[1:]
-        self.bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
+        self.pending: dict[int, tuple[int, int, int]] = {}  # seq -> (n, slip_fl, slip_fr)
+        self.error: BaseException | None = None
+        self.t0 = time.monotonic()
 
     def run(self):
-        while not self.stop.is_set():
-            msg = self.bus.recv(0.05)
-            if msg is None:
-                continue
-            s = proto.decode(msg.arbitration_id, bytes(msg.data))
-            if msg.arbitration_id == proto.ID_PARAM_WRITE:
-                p = TIRES[s["param_set"]] if s["param_set"] < 2 else None
-                if p is None:
-                    self.send("SAT_PARAM_ACK", param_set=s["param_set"], param_id=s["param_id"], result=4)
-                else:
-                    field = next(x.field for x in PARAMS if x.param_id == s["param_id"])
-                    self.send("SAT_PARAM_ACK", param_set=s["param_set"], param_id=s["param_id"],
-                              result=0, value=getattr(p, field))
-            elif msg.arbitration_id == proto.ID_SLIP_CMD:
-                self.n += 1
-                if self.drop_every and self.n % self.drop_every == 0:
-                    continue
-                p = TIRES[s["param_set"]] if s["param_set"] < 2 else None
-                exp = sw.expectation(p, s["model"])
-                sig = dict(seq=s["seq"], result=int(exp.result), degraded=int(exp.result != 0))
-                if exp.result == 0:
-                    for w in ("fl", "fr"):
-                        t, oor = exp.curve(np.array([s[f"slip_{w}"] / 1000.0]))
-                        code = proto.torque_code(float(t[0]) * 1000)
-                        if s[f"slip_{w}"] == self.wrong_at:
-                            code += 2
-                        sig[f"torque_{w}"], sig[f"range_{w}"] = code, int(oor[0])
-                self.send("SAT_TORQUE", corrupt=bool(self.corrupt_every and self.n % self.corrupt_every == 0), **sig)
+        try:
+            while not self.stop.is_set():
+                msg = self.bus.recv(0.01)
+                if msg is not None:
+                    self.receive(msg)
+                for frame_id, data in self.core.tick(int((time.monotonic() - self.t0) * 1e6)):
+                    self.transmit(frame_id, data)
+        except BaseException as exc:  # re-raised by close(): the test fails, not hangs
+            self.error = exc
+
+    def receive(self, msg: can.Message) -> None:
+        data = bytes(msg.data)
+        if msg.arbitration_id == proto.ID_SLIP_CMD and not msg.is_extended_id:
+            self.n += 1
+            if self.drop_every and self.n % self.drop_every == 0:
+                return
+            if len(data) == 8:
+                c = self.eps.unpack(proto.ID_SLIP_CMD, data)
+                self.pending[c["seq"]] = (self.n, c["slip_fl"], c["slip_fr"])
+        flags = ((FLAG_EXT if msg.is_extended_id else 0) | (FLAG_RTR if msg.is_remote_frame else 0)
+                 | (FLAG_FD if msg.is_fd else 0))
+        self.core.push(msg.arbitration_id, data, flags, msg.dlc)
+
+    def transmit(self, frame_id: int, data: bytes) -> None:
+        if frame_id == proto.ID_TORQUE:
+            a = self.eps.unpack(frame_id, data)
+            n, fl, fr = self.pending.pop(a["seq"], (0, None, None))
+            if self.wrong_at is not None and a["result"] == 0 and self.wrong_at in (fl, fr):
+                for wheel, slip in (("fl", fl), ("fr", fr)):
+                    if slip == self.wrong_at:
+                        a[f"torque_{wheel}"] += self.wrong_by
+                data = self.eps.protect(self.eps.pack(frame_id, a), frame_id)
+            if self.corrupt_every and n and n % self.corrupt_every == 0:
+                data = bytes([data[0] ^ 0xFF]) + data[1:]
+        self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False))
 
     def close(self):
         self.stop.set()
         self.join()
         self.bus.shutdown()
+        if self.error is not None:
+            raise self.error
 
 
 @pytest.fixture
-def fake(request):
+def fake(request, eps):
     made = []
 
     def make(**kw):
         ch = f"sat-test-{next(_channels)}"
-        f = FakeEcu(ch, **kw)
+        f = FakeEcu(eps, ch, **kw)
         f.start()
         made.append(f)
         return ch
@@ -240,6 +274,270 @@ def test_expectation_range_flags_at_the_ends(model, inside_mdeg, outside_mdeg):
 
 
 def test_expectation_measured_needs_a_reference():
-    curve = lambda d: (np.zeros_like(d), np.zeros_like(d, dtype=bool))
-    assert sw.expectation(TIRES[0], 3, curve).result == 0
-    assert sw.expectation(None, 3, curve).result == 2
+    m = tables.Measured(np.array([0, 1000, 2000]), np.array([0.0, 100_000.0, 150_000.0]), [])
+    measured = sw.measured_reference(m, e3_mNm=3.0)
+    assert sw.expectation(VI3, 3, measured).result == 0
+    assert sw.expectation(VI3, 3).result == 3
+    assert sw.expectation(None, 3, measured).result == 2
+    torque, oor = measured(np.array([0.5, -1.5, 2.0, 2.001]))  # linear between the points
+    assert list(torque) == [50.0, -125.0, 150.0, 150.0] and list(oor) == [False, False, False, True]
+    with pytest.raises(TypeError):  # a bare curve has no E3: no bound to judge model 3 by
+        sw.expectation(VI3, 3, lambda d: (np.zeros_like(d), np.zeros_like(d, dtype=bool)))
+
+
+# --- the acceptance rule ------------------------------------------------------------------
+# Expected codes come from the paper's formulas with the built-in sets' values (the numbers
+# in the comments) and from sat_tools.reference, never from the C code.
+
+def point(p, model, slip_mdeg, code, measured=None):
+    """A point of a sweep of (p, model) at one slip, answered with `code` (result 0)."""
+    exp = sw.expectation(p, model, measured)
+    (job, [pt, _]), = sw.build_requests([sw.Job(0, model, [slip_mdeg, slip_mdeg])], {(0, model): exp})
+    pt.result, pt.torque_code, pt.range_flag, pt.degraded = 0, code, pt.expected_range, 0
+    return pt
+
+
+def old_rule_passes(pt, p) -> bool:
+    """The rule before: |code - reference| <= 0.5 + max(1 mN·m, 1e-6 M_tmax) / 100 mN·m."""
+    return pt.err_codes <= 0.5 + max(1.0, 1e-6 * ref.mtmax(p) * 1e3) / 100 + 1e-9
+
+
+def test_model0_one_code_off_the_nearest_is_a_mismatch():
+    # RHS, (13) at 1.15 deg: M = 979 * (1 - (1.15/5 - 1)^2) = 979 * (1 - 0.5929) = 979 * 0.4071
+    # = 398.5509 N·m = 3985.509 codes: the nearest code is 3986; 3985 is 0.509 code away
+    exact = 979.0 * (1 - (1.15 / 5 - 1) ** 2) * 10
+    assert exact == pytest.approx(3985.509, abs=1e-9)
+    good, off = point(RHS, 0, 1150, 3986), point(RHS, 0, 1150, 3985)
+    assert good.ref_mNm / 100 == pytest.approx(exact, abs=1e-9)  # the reference agrees
+    assert good.expected_code == 3986 and good.mismatch is None
+    assert off.err_codes == pytest.approx(0.509, abs=1e-9)
+    assert old_rule_passes(off, RHS)  # 0.509 <= 0.5 + 1 mN·m: the old rule let it pass
+    assert off.mismatch is not None and "nearest code 3986" in off.mismatch
+    # and mirrored (M(-d) = -M(d)); two codes off never passed
+    assert point(RHS, 0, -1150, -3986).mismatch is None
+    assert point(RHS, 0, -1150, -3985).mismatch is not None
+    assert point(RHS, 0, 1150, 3987).mismatch is not None
+
+
+@pytest.mark.parametrize("slip_mdeg", [2500, 9000, -2500, -9000])
+def test_model0_a_tie_within_the_margin_accepts_both_neighbours(slip_mdeg):
+    # RHS: M_tmax (12) = 1.1 * 534 * 5 / 3 = 979 N·m. (13) at 2.5 deg: 979 * (1 - (2.5/5 - 1)^2)
+    # = 979 * 0.75 = 734.25 N·m; (14) at 9 deg: 979 * (1 - ((9 - 5)/(13 - 5))^2) = 734.25 N·m:
+    # 7342.5 codes, exactly half-way, which the double reference gives within 1e-9 code
+    sign = 1 if slip_mdeg > 0 else -1
+    pt = point(RHS, 0, slip_mdeg, sign * 7342)
+    q = abs(pt.ref_mNm) / 100
+    assert abs(q - 7342.5) <= sw.TIE_MARGIN_CODES
+    assert sw.nearest_codes(pt.ref_mNm) == tuple(sorted((sign * 7342, sign * 7343)))
+    for code, ok in ((7342, True), (7343, True), (7341, False), (7344, False)):
+        pt.torque_code = sign * code
+        assert (pt.mismatch is None) == ok, (code, pt.mismatch)
+
+
+def test_model0_tie_margin_is_1e9_code():
+    half = 7342.5 * 100  # mN·m
+    assert sw.nearest_codes(half) == (7342, 7343)
+    assert sw.nearest_codes(half + 0.9e-7) == (7342, 7343)   # 0.9e-9 code above the half
+    assert sw.nearest_codes(half - 0.9e-7) == (7342, 7343)
+    assert sw.nearest_codes(half + 1.1e-7) == (7343,)        # 1.1e-9 code: no longer a tie
+    assert sw.nearest_codes(half - 1.1e-7) == (7342,)
+    assert sw.nearest_codes(-half - 1.1e-7) == (-7343,)
+    assert sw.nearest_codes(0.0) == (0,) and sw.nearest_codes(-49.0) == (0,)
+    # saturated symmetrically to ±32767, ties at the limit included
+    assert sw.nearest_codes(3_276_650.0) == (32766, 32767)
+    assert sw.nearest_codes(3_276_750.0) == (32767,) and sw.nearest_codes(-1e9) == (-32767,)
+
+
+def test_table_tolerance_includes_the_1_mNm_term():
+    # sat_lut.h: model 1 E1 M_tmax + 1 mN·m, model 2 E2 0.12 a phi R_N + 1 mN·m, model 3
+    # E3 + 1 mN·m, E1, E2 <= 1e-4. VI-3: M_tmax = 1.1 * 267 * 5 / 3 = 489.5 N·m;
+    # (6) = 0.12 * 0.225 * 0.7 * 27000 = 510.3 N·m. RHS: M_tmax = 979 N·m.
+    assert sw.tolerance_mNm(VI3, 1) == pytest.approx(1e-4 * 489_500 + 1)   # 49.95 mN·m
+    assert sw.tolerance_mNm(VI3, 2) == pytest.approx(1e-4 * 510_300 + 1)   # 52.03 mN·m
+    assert sw.tolerance_mNm(RHS, 1) == pytest.approx(1e-4 * 979_000 + 1)   # 98.9 mN·m
+    assert sw.tolerance_mNm(VI3, 0) == 0.0  # model 0: the nearest code, no tolerance
+    m = tables.read_measured_csv(codegen.EXAMPLE_CSV, zero_tol_Nm=float("inf"))
+    assert sw.tolerance_mNm(VI3, 3, sw.measured_reference(m, 2.954)) == pytest.approx(3.954)
+    # without E3: the generator's default target, 1e-4 of the largest |torque| of the data
+    assert sw.measured_reference(m).e3_mNm == pytest.approx(1e-4 * np.max(np.abs(m.torque_mNm)))
+    assert sw.expectation(VI3, 1).tolerance_mNm == sw.tolerance_mNm(VI3, 1)
+    assert sw.expectation(VI3, 2).tolerance_mNm == sw.tolerance_mNm(VI3, 2)
+
+
+def test_the_tool_uses_the_bounds_sat_lut_h_and_the_tables_document():
+    """The bound terms of the tool are the ones lib/include/sat/sat_lut.h documents and the
+    generator (tables.py) states in every generated header."""
+    doc = (codegen.REPO_ROOT / "lib" / "include" / "sat" / "sat_lut.h").read_text()
+    assert re.search(r"model 1: \|M_lut - M_\(2\)\| <= E1 \* M_tmax \+ 1 mN·m, E1 <= 1e-4", doc)
+    assert re.search(r"model 2: \|M_lut - M_\(3\)-\(5\)\| <= E2 \* 0\.12 a phi R_N \+ 1 mN·m, E2 <= 1e-4", doc)
+    assert re.search(r"model 3: \|M_lut - M_data\| <= E3 \+ 1 mN·m", doc)
+    assert sw.TABLE_MAX_ERROR == 1e-4 and sw.TABLE_ROUNDING_MNM == 1.0
+    gen = codegen.TABLES_C.read_text()
+    for name, scale in (("sat_lut_parabola_norm", "M_tmax"),
+                        ("sat_lut_smiley_horne_norm", r"0\.12 a phi R_N \(6\)")):
+        e = float(re.search(rf"bound {name}: \|error\| <= ([0-9.e+-]+) \* {scale} \+ 1 mN·m",
+                            gen).group(1))
+        assert e <= sw.TABLE_MAX_ERROR, name
+    assert [c.scale for c in tables.CURVES] == [1.0, 0.12]  # M_tmax and 0.12 a phi R_N
+
+
+@pytest.mark.parametrize("model,slip_mdeg,exact_codes,code", [
+    # VI-3, (2) at 1.8 deg: x = 1.8/5 = 0.36, 489.5 * (2 * 0.36 - 0.36^2) = 489.5 * 0.5904
+    # = 289.0008 N·m = 2890.008 codes; 2891 is 0.992 code away: <= 0.5 + 0.4995 (49.95 mN·m),
+    # > 0.5 + 0.4895 (the bound without its + 1 mN·m)
+    (1, 1800, 2890.008, 2891),
+    # VI-3, (4) at 1.9 deg: k = 2 * 267 / 0.225 = 2373.333 N/deg, k delta = 4509.333 N,
+    # phi R_N = 0.7 * 27000 = 18900 N: 0.225/2 * (4509.333 * (1 - 4509.333/18900) - 0.01 * 18900)
+    # = 0.1125 * 3244.4557 = 365.00127 N·m = 3650.0127 codes; 3649 is 1.0127 code away:
+    # <= 0.5 + 0.5203 (52.03 mN·m), > 0.5 + 0.5103 (the bound without its + 1 mN·m)
+    (2, 1900, 3650.0127, 3649),
+])
+def test_a_table_answer_within_the_full_bound_passes(model, slip_mdeg, exact_codes, code):
+    pt = point(VI3, model, slip_mdeg, code)
+    assert pt.ref_mNm / 100 == pytest.approx(exact_codes, abs=5e-4)
+    without_1mNm = 0.5 + (sw.tolerance_mNm(VI3, model) - 1.0) / 100
+    assert without_1mNm < pt.err_codes <= 0.5 + sw.tolerance_mNm(VI3, model) / 100
+    assert pt.mismatch is None
+    pt.torque_code += 1 if code > exact_codes else -1  # one more code: beyond the bound
+    assert pt.mismatch is not None
+
+
+def test_the_report_states_the_rule(fake, capsys, tmp_path):
+    ch = fake()
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                       "--model", "0", "1", "--slips", "1", "--out", str(tmp_path), "--no-plot")
+    assert code == 0
+    assert sw.ACCEPTANCE_RULE in out
+    assert "model 0: the nearest code of the reference" in out and "1e-9 code" in out
+    assert "0.5 code + the table's bound" in out and "+ 1 mN·m" in out
+
+
+def test_measured_e3_option(fake, capsys, tmp_path):
+    ch = fake()
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                       "--model", "3", "--slips", "1", "--measured-e3-mNm", "3", "--out", str(tmp_path))
+    assert code == 2 and "--measured-e3-mNm needs --measured-csv" in err
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                       "--model", "3", "--slips", "1", "--measured-csv", str(codegen.EXAMPLE_CSV),
+                       "--measured-set", "0", "--measured-e3-mNm", "-1", "--out", str(tmp_path))
+    assert code == 2 and "E3 must be" in err and "Traceback" not in err
+
+
+# --- run_sweep's loss rules, against a scripted ECU ---------------------------------------
+
+class ScriptedEcu:
+    """What run_sweep sees of an ECU, on a script and by the clock: SAT_STATUS every 0.1 s
+    for status_for_s, the answer to the k-th command `latency_s` after it was sent unless k
+    is in `lose`, every frame queued until read in the order the ECU sent it; the first
+    receive() starts `stall_s` late (this process descheduled)."""
+
+    def __init__(self, latency_s, lose=(), stall_s=0.0, status_for_s=5.0):
+        self.t0 = time.perf_counter()
+        self.rx = proto.Receiver()
+        self.latency_s, self.lose, self.stall_s = latency_s, set(lose), stall_s
+        self.queue = [(0.1 * i, proto.ID_STATUS, {}) for i in range(1, int(status_for_s / 0.1) + 1)]
+        self.sent = 0
+
+    def send(self, name, **sig):
+        if self.sent not in self.lose:
+            answer = dict(seq=sig["seq"], result=0, torque_fl=0, torque_fr=0, range_fl=0,
+                          range_fr=0, degraded=0)
+            due = time.perf_counter() - self.t0 + self.latency_s
+            self.queue = sorted(self.queue + [(due, proto.ID_TORQUE, answer)], key=lambda f: f[0])
+        self.sent += 1
+
+    def receive(self, timeout):
+        time.sleep(self.stall_s)
+        self.stall_s = 0.0
+        deadline = time.perf_counter() + timeout
+        while True:
+            if self.queue and self.queue[0][0] <= time.perf_counter() - self.t0:
+                _, frame_id, sig = self.queue.pop(0)
+                return frame_id, sig, time.perf_counter()
+            if time.perf_counter() >= deadline:
+                return None
+            time.sleep(0.002)
+
+
+def scripted_sweep(ecu, commands, answer_timeout):
+    slips = [1000] * (2 * commands)
+    return sw.run_sweep(ecu, [sw.Job(0, 0, slips)], {(0, 0): sw.expectation(VI3, 0)},
+                        answer_timeout=answer_timeout, progress=False)
+
+
+def test_a_lost_last_answer_ends_the_sweep_while_status_frames_flow():
+    """SAT_STATUS every 0.1 s, shorter than the answer timeout, never lets receive() time
+    out: the sweep still ends answer_timeout after the last answer, not when the ECU stops."""
+    t0 = time.perf_counter()
+    res = scripted_sweep(ScriptedEcu(latency_s=0.02, lose={2}), commands=3, answer_timeout=0.3)
+    assert (res.answers, res.missing, res.unexpected_answers) == (2, 1, 0)
+    assert time.perf_counter() - t0 < 2.0  # the script's SAT_STATUS run for 5 s
+
+
+def test_an_answer_queued_behind_a_status_frame_is_not_lost():
+    """This process descheduled longer than the answer timeout: the first frame it reads is a
+    SAT_STATUS the ECU sent before its answer, which waits right behind it in the queue."""
+    res = scripted_sweep(ScriptedEcu(latency_s=0.15, stall_s=0.35), commands=1, answer_timeout=0.2)
+    assert (res.answers, res.missing, res.unexpected_answers) == (1, 0, 0)
+
+
+# --- the fake ECU is the firmware core: it can disagree with the tool ------------------------
+
+def test_the_fake_ecu_does_not_answer_from_the_tools_reference(fake, capsys, tmp_path, monkeypatch):
+    """A reference 0.3 N·m off makes every model-0 answer a mismatch: the answers come from
+    the C code, not from the reference sat-host judges with (an ECU answering with
+    sw.expectation would agree with any reference, however wrong)."""
+    ch = fake()
+    real = ref.model0_analytic
+    monkeypatch.setattr(ref, "model0_analytic", lambda p, d: (real(p, d)[0] + 0.3, real(p, d)[1]))
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                       "--model", "0", "--slips", "1", "2.5", "3", "--out", str(tmp_path), "--no-plot")
+    assert code == 1 and "mismatches: 3" in out
+
+
+def test_the_fake_ecu_answers_with_the_cores_parameter_sets(fake, capsys, tmp_path):
+    """A set committed over CAN is the core's: the sweep of it needs the core's own models."""
+    ch = fake()
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
+                         "--set", "4", "--tire", str(builtin_tires()[0].source),
+                         "--param", "k_t=1.36", "--param", "theta_b_deg=12")
+    assert code == 0, out + err
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "4",
+                         "--model", "1", "2", "--range", "-14", "14", "0.5", "--out",
+                         str(tmp_path), "--no-plot")
+    assert code == 0, out + err
+    assert "mismatches: 0" in out and "missing 0" in out
+
+
+def test_one_code_off_over_can_is_a_mismatch(fake, capsys, tmp_path):
+    # RHS at 1.15 deg: 3985.509 codes (see above): the core's answer moved by one code to
+    # 3985 is 0.509 code from the reference, within the old rule's 0.51, not the nearest code
+    ch = fake(wrong_at=1150, wrong_by=-1)
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "1",
+                       "--model", "0", "--slips", "1.15", "-1.15", "--out", str(tmp_path), "--no-plot")
+    assert code == 1 and "mismatches: 1" in out
+    assert "slip 1150 mdeg: torque code 3985" in out and "nearest code 3986" in out
+
+
+@pytest.mark.parametrize("wrong_by,mismatches", [(-1, 0), (1, 1)])
+def test_a_tie_over_can_accepts_either_neighbour(fake, capsys, tmp_path, wrong_by, mismatches):
+    # RHS at 2.5 deg: 7342.5 codes exactly (see above). The core rounds the half away from
+    # zero (7343); one code less (7342) is the other neighbour of the tie, one more is not.
+    ch = fake(wrong_at=2500, wrong_by=wrong_by)
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "1",
+                       "--model", "0", "--slips", "2.5", "--out", str(tmp_path), "--no-plot")
+    assert f"mismatches: {mismatches}" in out
+    assert code == (1 if mismatches else 0)
+
+
+def test_model0_answers_are_the_nearest_code_at_every_slip(fake, capsys, tmp_path):
+    """Every slip code 0..±13.5 deg of both built-in sets: the core's model-0 code must be the
+    nearest code of the reference. This needs the ECU to round the exact torque once to
+    0.1 N·m; a core that rounds to mN·m first and then to 0.1 N·m is one code off at about
+    0.2 % of the slip codes (those within 0.005 code below a half code)."""
+    ch = fake()
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                         "1", "--model", "0", "--range", "-13.5", "13.5", "0.001", "--out",
+                         str(tmp_path), "--no-plot")
+    assert "missing 0" in out, out + err
+    assert "mismatches: 0" in out and code == 0, out
