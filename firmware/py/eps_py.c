@@ -40,7 +40,7 @@ int32_t eps_py_crc_ok(const uint8_t *data, uint32_t data_id)
     return eps_e2e_p01_crc_ok((uint16_t)data_id, data);
 }
 
-/* Signals in the order of the DBC (and of the brief): values as the C fields hold them. */
+/* Signals in the order of the DBC: values as the C fields hold them. */
 int32_t eps_py_pack(uint32_t id, const int64_t *s, uint8_t *data)
 {
     switch (id) {

@@ -24,7 +24,7 @@ FLAG_OUT_OF_RANGE, FLAG_SATURATED = 0x01, 0x02
 
 
 def bound_mNm(p: TireParams) -> float:
-    """The accuracy contract of issue 2: max(1 mN·m, 1e-6 M_tmax)."""
+    """The accuracy contract of the analytical model: max(1 mN·m, 1e-6 M_tmax)."""
     return max(1.0, 1e-6 * reference.mtmax(p) * 1e3)
 
 

@@ -1,6 +1,7 @@
 /*
  * fuzz_replay - runs the fuzz_rx harness without libFuzzer (any compiler): every file given
- * (directories are walked one level), then --random N pseudo-random inputs with a fixed seed.
+ * (directories are walked one level), then --random N pseudo-random inputs with a fixed seed
+ * (--save PATH before it keeps each random input in PATH while it runs: a reproducer).
  * The ctest `fuzz_rx_replay` runs tests/fuzz/corpus/ and 3000 random inputs this way.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -28,10 +29,30 @@ static int run_file(const char *path)
     return 0;
 }
 
+/* --save PATH: every random input is written there before it runs, so the one that aborts
+ * stays behind as a reproducer (for fuzz_rx or this program) */
+static const char *save_path = NULL;
+
+static void save(const uint8_t *data, size_t len)
+{
+    if (save_path == NULL) {
+        return;
+    }
+    FILE *f = fopen(save_path, "wb");
+    if (f != NULL) {
+        (void)fwrite(data, 1, len, f);
+        fclose(f);
+    }
+}
+
 int main(int argc, char **argv)
 {
     unsigned files = 0;
     for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--save") == 0 && i + 1 < argc) {
+            save_path = argv[++i];
+            continue;
+        }
         if (strcmp(argv[i], "--random") == 0 && i + 1 < argc) {
             unsigned long n = strtoul(argv[++i], NULL, 10);
             uint32_t r = 0x12345678u;
@@ -42,9 +63,11 @@ int main(int argc, char **argv)
                     r ^= r >> 17;
                     r ^= r << 5;
                     buf[j] = (uint8_t)r;
-                    /* bias toward our ids, DLC 8, good CRCs so the deep paths run */
+                    /* bias toward our ids, DLC 8, good CRCs, actions so the deep paths run */
                     if (j % 12 == 1 && (r & 0x100u)) {
                         buf[j] &= 0xFCu | (uint8_t)((r >> 9) & 1u);
+                    } else if (j % 12 == 1 && (r & 0x3000u) == 0x3000u) {
+                        buf[j] = 0x1Eu; /* an action record (fuzz_rx.c) */
                     }
                     if (j % 12 == 3 && (r & 0x200u)) {
                         buf[j] = 8;
@@ -53,6 +76,7 @@ int main(int argc, char **argv)
                         buf[j] = (uint8_t)((buf[j] & 0xF0u) | 0x08u);
                     }
                 }
+                save(buf, len);
                 LLVMFuzzerTestOneInput(buf, len);
             }
             printf("fuzz_replay: %lu random inputs\n", n);

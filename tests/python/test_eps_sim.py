@@ -89,7 +89,7 @@ def test_attach_measured_option():
 
 
 def test_vcan0_here():
-    """The brief's case: `eps-sim --can vcan0` on a machine without CAN (or without vcan0)."""
+    """`eps-sim --can vcan0` on a machine without CAN (or without vcan0): one line, exit 2."""
     if kernel_has_can() and has_interface("vcan0"):
         pytest.skip("vcan0 exists here: see test_runs_and_stops_on_signal")
     r = run("--can", "vcan0")

@@ -61,7 +61,7 @@ def check_model(clib, p, model: int) -> tuple[float, float]:
     return float(np.max(err) / bound), float(np.max(err) / max(scale_mNm(p, model), 1e-300))
 
 
-def test_committed_bounds_meet_the_issue():
+def test_committed_bounds_meet_the_goal():
     assert claimed("sat_lut_parabola_norm") <= 1e-4
     assert claimed("sat_lut_smiley_horne_norm") <= 1e-4
 

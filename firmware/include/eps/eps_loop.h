@@ -85,7 +85,7 @@ typedef struct {
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
 } eps_config_t;
 
-/** Counters since start (uint32, wrapping only after 2^32 events). */
+/** Counters since start, uint32, saturating at UINT32_MAX (never wrapping). */
 typedef struct {
     uint32_t ticks;
     uint32_t overruns;        /**< SAT_STATUS.overruns (there saturated at 255) */

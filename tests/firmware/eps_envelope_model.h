@@ -1,0 +1,960 @@
+/*
+ * eps_envelope_model.h - an independent model of the SAT ECU loop and the checks of its
+ * envelope, shared by the property tests (test_eps_envelope.c), the fault-injection tests
+ * (test_eps_faults.c) and the fuzz target (tests/fuzz/fuzz_rx.c).
+ *
+ * Written from the documents, not from eps_loop.c: eps_loop.h (tick, grid, envelope of
+ * eps_loop_steering_torque), eps_port.h (rx events, tx refusals), eps_params.h and
+ * PROTOCOL-NOTES.md (receive rule, result codes, commit timing, status grid, timeout), the
+ * DBC (byte layout) and eps_test_util.h (bit-by-bit CRC). The tire torques are the library's
+ * (sat_tire_init / sat_tire_eval on the same parameter sets): the library, not the loop.
+ *
+ * em_t holds the loop under test, the fake port, a spy port between them (it logs every
+ * frame the loop hands to tx, whatever the fake answers, so refused frames are seen and
+ * counted too) and the model. A test pushes frames and events with em_push* (into the fake
+ * and the model's mirror of its queue), runs em_tick(h, now) and gets NULL or the first
+ * violated rule. Every tick checks:
+ *  - every frame handed to tx, byte for byte and in order (answers of the accepted frames
+ *    within the per-tick limit in arrival order, then SAT_STATUS when due), counters and CRC;
+ *  - the drain: the loop read exactly the rx entries the model did (at most max_rx_per_tick
+ *    calls, EMPTY ends the drain, the rest stays queued);
+ *  - the state and every counter of eps_stats_t (tx_full / tx_errors against what the port
+ *    returned, cmds_answered / acks_answered / status_sent against the frames handed to tx);
+ *  - the output against the model (exact), and on its own, from the loop's output alone and
+ *    the model's notion of tracking, the envelope of eps_loop_steering_torque():
+ *    (a) outside tracking a tick moves each wheel by at most ceil(ramp * period_us * periods
+ *        / 1000) mN·m (periods: grid points elapsed), toward the target, never beyond it;
+ *    (b) over any run of non-tracking ticks (every window of up to EM_HIST ticks ending at
+ *        this one, and the whole run) the travelled |delta| sum per wheel is at most
+ *        ceil(ramp * P * period_us / 1000), P the periods of the window;
+ *    (c) a tick follows directly (any step) only while tracking is legitimate: a valid answer
+ *        (result 0) was reached by the ramp and no degraded answer, INIT or TIMEOUT came since;
+ *        then the output is that last valid answer's library torque.
+ * Tracking as eps_loop.h defines it: it begins when the output reaches the torque of a valid
+ * answer (the last one) and ends with a degraded answer (result != 0) or in INIT / TIMEOUT.
+ *
+ * Readings where the documents leave a detail open (each is also what the loop's own unit
+ * tests assert): the first tick earns one period; a tick exactly half-way between two grid
+ * points belongs to the later one; a tick before its grid point (clock early or backward)
+ * earns 0 periods and leaves the grid where it was. The counters saturate at UINT32_MAX
+ * (protocol v1, "since start, saturating"; eps_loop.h's "wrapping only after 2^32 events"
+ * would say otherwise, the loop and test_eps_loop saturate).
+ */
+#ifndef EPS_ENVELOPE_MODEL_H
+#define EPS_ENVELOPE_MODEL_H
+
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "eps/eps_loop.h"
+#include "eps_port_fake.h"
+#include "eps_test_util.h"
+#include "sat/sat.h"
+
+#define EM_SLOTS 16u
+#define EM_HIST 64u                                  /* windows checked for (b) */
+#define EM_TX_MAX (2u * EPS_MAX_PER_TICK_LIMIT + 1u) /* frames one tick can hand to tx */
+#define EM_QUEUE EPS_FAKE_QUEUE
+
+/* frames handed to tx by id */
+#define EM_TX_TORQUE 0u
+#define EM_TX_STATUS 1u
+#define EM_TX_ACK 2u
+#define EM_TX_OTHER 3u
+
+typedef struct {
+    uint32_t id;
+    uint8_t flags;
+    uint8_t dlc;
+    uint8_t d[8];
+    eps_port_tx_t result; /* what the port answered (spy log only) */
+} em_tx_t;
+
+typedef struct {
+    uint8_t kind; /* EPS_PORT_RX_FRAME, or the event */
+    eps_can_frame_t f;
+} em_rx_t;
+
+typedef struct {
+    sat_params_t active;
+    sat_params_t staging;
+    sat_params_t latest; /* the latest committed set: next while pending, else active */
+    sat_params_t next;
+    uint8_t pending;
+    uint8_t valid;
+    sat_tire_t tire;
+} em_slot_t;
+
+typedef struct {
+    uint8_t synced;
+    uint8_t last;
+} em_e2e_t;
+
+/* what the last tick did, for the tests' own assertions and coverage counts */
+typedef struct {
+    uint32_t periods;
+    int follow;             /* the output followed a valid answer directly (tracking) */
+    int reached;            /* tracking began in this tick */
+    uint32_t accepted_cmd;  /* accepted SAT_SLIP_CMD, dropped by the limit included */
+    uint32_t accepted_pw;
+    uint32_t answered_cmd;
+    uint32_t answered_pw;
+    uint32_t valid_answers;
+    uint32_t degraded_answers;
+    uint32_t commits_ok;    /* passed commits in this tick */
+    uint32_t refused_tx;    /* frames the port refused in this tick */
+    uint32_t events;        /* rx events read in this tick (rx_errors_pending included) */
+    int status;             /* a SAT_STATUS was due */
+    uint32_t step[2];       /* |delta| of the loop's output per wheel in this tick */
+} em_last_t;
+
+typedef struct {
+    /* the system under test */
+    eps_config_t cfg;
+    eps_fake_port_t fake;
+    eps_port_t fake_port; /* the fake's own functions */
+    eps_port_t port;      /* the spy in front of them: what the loop is given */
+    eps_loop_t loop;
+    /* spy: the frames handed to tx in the current tick, and totals since start */
+    em_tx_t tx[EM_TX_MAX + 8u];
+    uint32_t n_tx;
+    uint32_t tx_lost_log; /* frames beyond tx[] (a loop sending too much) */
+    uint32_t tx_total[4]; /* EM_TX_* */
+    uint32_t tx_full;
+    uint32_t tx_errors;
+
+    /* the model */
+    uint64_t step_q16; /* ramp per period, 2^-16 mN·m, rounded down once */
+    em_rx_t q[EM_QUEUE];
+    uint32_t q_head;
+    uint32_t q_count;
+    uint32_t rx_err_pending;
+    em_e2e_t e2e_cmd;
+    em_e2e_t e2e_pw;
+    em_slot_t slot[EM_SLOTS];
+    int started;
+    uint32_t release;
+    uint32_t last_cmd;
+    uint32_t next_status;
+    uint32_t window_exec;
+    uint8_t state;
+    int tracking;
+    int target_valid;
+    int32_t target[2];
+    int32_t out[2];
+    uint32_t rem[2];
+    int have_valid;         /* a valid answer since start */
+    int32_t last_valid[2];  /* the library torques of the last valid answer */
+    uint8_t ctr_torque, ctr_status, ctr_ack;
+    eps_stats_t st;
+    em_tx_t want[EM_TX_MAX];
+    uint32_t n_want;
+    em_last_t last;
+
+    /* the envelope, on the loop's own output */
+    int32_t prev_out[2];
+    struct {
+        uint8_t ramp;
+        uint32_t periods;
+        uint32_t d[2];
+    } hist[EM_HIST];
+    uint32_t hist_pos;
+    uint64_t seg_periods; /* the current run of non-tracking ticks */
+    uint64_t seg_travel[2];
+
+    /* host side */
+    uint8_t host_cmd_ctr;
+    uint8_t host_pw_ctr;
+    uint32_t now;
+    uint32_t ticks_run;
+    char why[320];
+} em_t;
+
+/* the counters of eps_stats_t are "since start, saturating" (protocol v1): they stop at
+ * UINT32_MAX (test_eps_loop's test_counters_never_wrap); overruns gets there after a few
+ * hundred clock jumps of 2^31 us at a 50 us period */
+static inline void em_add(uint32_t *c, uint32_t n)
+{
+    *c = (n > UINT32_MAX - *c) ? UINT32_MAX : *c + n;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* spy port                                                                              */
+
+static inline eps_port_rx_t em_spy_rx(void *ctx, eps_can_frame_t *frame)
+{
+    em_t *h = ctx;
+    return h->fake_port.rx(h->fake_port.ctx, frame);
+}
+
+static inline uint32_t em_spy_now(void *ctx)
+{
+    em_t *h = ctx;
+    return h->fake_port.now_us(h->fake_port.ctx);
+}
+
+static inline eps_port_tx_t em_spy_tx(void *ctx, const eps_can_frame_t *frame)
+{
+    em_t *h = ctx;
+    const eps_port_tx_t r = h->fake_port.tx(h->fake_port.ctx, frame);
+    const uint32_t k = (frame->id == EPS_ID_TORQUE)       ? EM_TX_TORQUE
+                       : (frame->id == EPS_ID_STATUS)     ? EM_TX_STATUS
+                       : (frame->id == EPS_ID_PARAM_ACK) ? EM_TX_ACK
+                                                          : EM_TX_OTHER;
+    em_add(&h->tx_total[k], 1u);
+    if (r == EPS_PORT_TX_FULL) {
+        em_add(&h->tx_full, 1u);
+    } else if (r != EPS_PORT_TX_OK) {
+        em_add(&h->tx_errors, 1u);
+    }
+    if (h->n_tx < sizeof h->tx / sizeof h->tx[0]) {
+        em_tx_t *t = &h->tx[h->n_tx++];
+        t->id = frame->id;
+        t->flags = frame->flags;
+        t->dlc = frame->dlc;
+        memcpy(t->d, frame->data, 8);
+        t->result = r;
+    } else {
+        h->tx_lost_log++;
+    }
+    return r;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* setup and input                                                                       */
+
+/** Starts loop and model with cfg; the clock at t0. 0 if eps_init refused cfg. */
+static inline int em_start(em_t *h, const eps_config_t *cfg, uint32_t t0)
+{
+    memset(h, 0, sizeof *h);
+    h->cfg = *cfg;
+    eps_fake_init(&h->fake, &h->fake_port);
+    h->fake.now_us = t0;
+    h->port.rx = em_spy_rx;
+    h->port.tx = em_spy_tx;
+    h->port.now_us = em_spy_now;
+    h->port.ctx = h;
+    if (eps_init(&h->loop, cfg, &h->port) != EPS_OK) {
+        return 0;
+    }
+    h->step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
+    for (uint32_t i = 0; i < EM_SLOTS; i++) {
+        em_slot_t *s = &h->slot[i];
+        if (i < (uint32_t)SAT_BUILTIN_COUNT) {
+            s->active = sat_builtin_params[i];
+            s->valid = (sat_tire_init(&s->tire, &s->active, NULL) == SAT_OK) ? 1u : 0u;
+        }
+        s->staging = s->active;
+        s->latest = s->active;
+    }
+    h->state = (uint8_t)EPS_STATE_INIT;
+    h->now = t0;
+    return 1;
+}
+
+static inline int em_queue_room(const em_t *h)
+{
+    return (int)(EM_QUEUE - h->q_count);
+}
+
+static inline void em_mirror(em_t *h, uint8_t kind, const eps_can_frame_t *f)
+{
+    em_rx_t *e = &h->q[(h->q_head + h->q_count) % EM_QUEUE];
+    e->kind = kind;
+    if (f != NULL) {
+        e->f = *f;
+    } else {
+        memset(&e->f, 0, sizeof e->f);
+    }
+    h->q_count++;
+}
+
+/** Queues one frame (fake and model); 0 if the queue is full. */
+static inline int em_push(em_t *h, const eps_can_frame_t *f)
+{
+    if (eps_fake_push(&h->fake, f) == 0) {
+        return 0;
+    }
+    em_mirror(h, (uint8_t)EPS_PORT_RX_FRAME, f);
+    return 1;
+}
+
+static inline int em_push8(em_t *h, uint32_t id, const uint8_t d[8])
+{
+    eps_can_frame_t f;
+    f.id = id;
+    f.flags = 0u;
+    f.dlc = 8u;
+    memcpy(f.data, d, 8);
+    return em_push(h, &f);
+}
+
+/** Queues an rx event (EPS_PORT_RX_ERROR .. _BUS_RESTARTED, or a value beyond the enum). */
+static inline int em_push_event(em_t *h, uint8_t kind)
+{
+    if (eps_fake_push_event(&h->fake, kind) == 0) {
+        return 0;
+    }
+    em_mirror(h, kind, NULL);
+    return 1;
+}
+
+/** So many rx calls return EPS_PORT_RX_ERROR before the queue (the fake's rx_errors_pending). */
+static inline void em_rx_errors(em_t *h, uint32_t n)
+{
+    h->fake.rx_errors_pending += n;
+    h->rx_err_pending += n;
+}
+
+/** A valid SAT_SLIP_CMD with the host's next counter. */
+static inline int em_cmd(em_t *h, uint8_t model, int16_t fl, int16_t fr, uint8_t set, uint8_t seq)
+{
+    uint8_t d[8];
+    make_cmd(d, h->host_cmd_ctr, model, fl, fr, set, seq);
+    if (em_push8(h, EPS_ID_SLIP_CMD, d) == 0) {
+        return 0;
+    }
+    h->host_cmd_ctr = (uint8_t)((h->host_cmd_ctr + 1u) % 15u);
+    return 1;
+}
+
+/** A valid SAT_PARAM_WRITE with the host's next counter. */
+static inline int em_pw(em_t *h, uint8_t set, uint8_t id, uint8_t op, int32_t value)
+{
+    uint8_t d[8];
+    make_pw(d, h->host_pw_ctr, set, id, op, value);
+    if (em_push8(h, EPS_ID_PARAM_WRITE, d) == 0) {
+        return 0;
+    }
+    h->host_pw_ctr = (uint8_t)((h->host_pw_ctr + 1u) % 15u);
+    return 1;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* the model of one tick                                                                 */
+
+/* ref_crc() of eps_test_util.h (the spec's bit-by-bit CRC-8, polynomial 0x1D) through a
+ * table that the same bit-by-bit rule fills on first use: the same function, 8x faster */
+static inline uint8_t em_crc(uint16_t id, const uint8_t d[8])
+{
+    static uint8_t table[256];
+    static int ready = 0;
+    if (!ready) {
+        for (unsigned i = 0; i < 256u; i++) {
+            uint8_t c = (uint8_t)i;
+            for (int b = 0; b < 8; b++) {
+                c = (c & 0x80u) ? (uint8_t)(((unsigned)c << 1) ^ 0x1Du) : (uint8_t)((unsigned)c << 1);
+            }
+            table[i] = c;
+        }
+        ready = 1;
+    }
+    uint8_t c = table[(uint8_t)(id & 0xFFu)];
+    c = table[(uint8_t)(c ^ (uint8_t)(id >> 8))];
+    for (unsigned i = 1u; i < 8u; i++) {
+        c = table[(uint8_t)(c ^ d[i])];
+    }
+    return c;
+}
+
+/* the receiver rule of PROTOCOL-NOTES 1-5: 1 = accepted, *lost = frames lost before it */
+static inline int em_e2e_accept(em_e2e_t *m, uint16_t id, const uint8_t d[8], uint32_t *lost)
+{
+    *lost = 0u;
+    if (d[0] != em_crc(id, d)) {
+        return 0;
+    }
+    const uint8_t c = (uint8_t)(d[1] & 0x0Fu);
+    if (c == 15u) {
+        return 0;
+    }
+    if (m->synced == 0u) {
+        m->synced = 1u;
+        m->last = c;
+        return 1;
+    }
+    const uint32_t delta = ((uint32_t)c + 15u - m->last) % 15u;
+    if (delta == 0u) {
+        return 0;
+    }
+    m->last = c;
+    if (delta > 3u) {
+        return 0;
+    }
+    *lost = delta - 1u;
+    return 1;
+}
+
+static inline uint8_t em_sat8(uint32_t v)
+{
+    return (v > 255u) ? 255u : (uint8_t)v;
+}
+
+/* the SAT_TORQUE code of PROTOCOL-NOTES 10: rounded once from the truncated torque */
+static inline int16_t em_dnm(int32_t trunc_mNm)
+{
+    const int64_t a = (trunc_mNm < 0) ? -(int64_t)trunc_mNm : (int64_t)trunc_mNm;
+    int64_t q = (a + 50) / 100;
+    if (q > 32767) {
+        q = 32767;
+    }
+    return (int16_t)((trunc_mNm < 0) ? -q : q);
+}
+
+static inline void em_put16(uint8_t *p, int16_t v)
+{
+    p[0] = (uint8_t)((uint16_t)v & 0xFFu);
+    p[1] = (uint8_t)((uint16_t)v >> 8);
+}
+
+static inline void em_put32(uint8_t *p, int32_t v)
+{
+    const uint32_t u = (uint32_t)v;
+    p[0] = (uint8_t)(u & 0xFFu);
+    p[1] = (uint8_t)((u >> 8) & 0xFFu);
+    p[2] = (uint8_t)((u >> 16) & 0xFFu);
+    p[3] = (uint8_t)(u >> 24);
+}
+
+static inline em_tx_t *em_want(em_t *h, uint32_t id)
+{
+    em_tx_t *w = &h->want[h->n_want++];
+    memset(w, 0, sizeof *w);
+    w->id = id;
+    w->dlc = 8u;
+    return w;
+}
+
+static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
+{
+    const uint8_t model = (uint8_t)(d[1] >> 4);
+    const int16_t slip_fl = le16(&d[2]);
+    const int16_t slip_fr = le16(&d[4]);
+    const uint8_t set = d[6];
+    uint8_t result;
+    sat_torque_t fl, fr;
+    memset(&fl, 0, sizeof fl);
+    memset(&fr, 0, sizeof fr);
+    if (model > 3u) {
+        result = 1u;
+    } else if ((set >= EM_SLOTS) || (h->slot[set].valid == 0u)) {
+        result = 2u;
+    } else if ((sat_tire_eval(&h->slot[set].tire, model, slip_fl, &fl) != SAT_OK) ||
+               (sat_tire_eval(&h->slot[set].tire, model, slip_fr, &fr) != SAT_OK)) {
+        result = 3u;
+    } else {
+        result = 0u;
+    }
+    em_tx_t *w = em_want(h, EPS_ID_TORQUE);
+    uint8_t b1 = (uint8_t)(h->ctr_torque & 0x0Fu);
+    h->ctr_torque = (uint8_t)((h->ctr_torque + 1u) % 15u);
+    if (result == 0u) {
+        b1 = (uint8_t)(b1 | (((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 0x10u : 0u) |
+                       (((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 0x20u : 0u));
+        em_put16(&w->d[2], em_dnm(fl.trunc_mNm));
+        em_put16(&w->d[4], em_dnm(fr.trunc_mNm));
+        h->target[0] = fl.torque_mNm;
+        h->target[1] = fr.torque_mNm;
+        h->target_valid = 1;
+        h->have_valid = 1;
+        h->last_valid[0] = fl.torque_mNm;
+        h->last_valid[1] = fr.torque_mNm;
+        h->last.valid_answers++;
+    } else {
+        b1 = (uint8_t)(b1 | 0x40u); /* degraded: target 0, tracking ends */
+        h->target[0] = 0;
+        h->target[1] = 0;
+        h->target_valid = 0;
+        h->tracking = 0;
+        h->last.degraded_answers++;
+    }
+    w->d[1] = b1;
+    w->d[6] = d[7];
+    w->d[7] = result;
+    em_add(&h->st.cmds_answered, 1u);
+    h->last.answered_cmd++;
+}
+
+static inline void em_answer_pw(em_t *h, const uint8_t d[8])
+{
+    const uint8_t set = (uint8_t)(d[1] >> 4);
+    const uint8_t pid = d[2];
+    const uint8_t op = d[3];
+    int32_t value = le32(&d[4]);
+    em_slot_t *s = &h->slot[set];
+    uint8_t result;
+    if (op > 3u) {
+        result = 5u;
+    } else if ((op <= 1u) && ((pid < 1u) || (pid > 7u))) {
+        result = 1u;
+        if (op == 1u) {
+            value = 0;
+        }
+    } else if (op == 0u) {
+        result = (sat_params_set(&s->staging, pid, value) == SAT_OK) ? 0u : 2u;
+    } else if (op == 1u) {
+        value = 0;
+        if (s->valid == 0u) {
+            result = 4u;
+        } else {
+            (void)sat_params_get(&s->active, pid, &value);
+            result = 0u;
+        }
+    } else if (op == 2u) {
+        if (sat_params_validate(&s->staging) == SAT_OK) {
+            s->next = s->staging;
+            s->latest = s->staging;
+            s->pending = 1u;
+            result = 0u;
+            h->last.commits_ok++;
+        } else {
+            result = 3u;
+        }
+        s->staging = s->latest;
+    } else {
+        s->staging = s->latest;
+        result = 0u;
+    }
+    em_tx_t *w = em_want(h, EPS_ID_PARAM_ACK);
+    w->d[1] = (uint8_t)((h->ctr_ack & 0x0Fu) | (uint8_t)(set << 4));
+    h->ctr_ack = (uint8_t)((h->ctr_ack + 1u) % 15u);
+    w->d[2] = pid;
+    w->d[3] = result;
+    em_put32(&w->d[4], value);
+    em_add(&h->st.acks_answered, 1u);
+    h->last.answered_pw++;
+}
+
+static inline void em_event(em_t *h, uint8_t kind)
+{
+    h->last.events++;
+    switch (kind) {
+    case EPS_PORT_RX_BUS_ERROR:
+        em_add(&h->st.bus_errors, 1u);
+        break;
+    case EPS_PORT_RX_OVERFLOW:
+        em_add(&h->st.rx_overflows, 1u);
+        break;
+    case EPS_PORT_RX_BUS_OFF:
+        em_add(&h->st.bus_off_events, 1u);
+        h->st.bus_off = 1u;
+        break;
+    case EPS_PORT_RX_BUS_RESTARTED:
+        em_add(&h->st.bus_restarts, 1u);
+        h->st.bus_off = 0u;
+        break;
+    default:
+        em_add(&h->st.rx_errors, 1u);
+        break;
+    }
+}
+
+/* the whole-mN·m ramp of eps_loop.h; allowance in 2^-16 mN·m, huge = covers any distance */
+static inline int32_t em_approach(int32_t v, int32_t target, uint64_t earned, int huge,
+                                  uint32_t *rem)
+{
+    const int64_t d = (int64_t)target - (int64_t)v;
+    const uint64_t dist = (d < 0) ? (uint64_t)(-d) : (uint64_t)d;
+    const uint64_t allowance = earned + *rem;
+    const uint64_t move = allowance >> 16;
+    if (huge || (move >= dist)) {
+        *rem = 0u;
+        return target;
+    }
+    *rem = (uint32_t)(allowance & 0xFFFFu);
+    return (int32_t)((d < 0) ? (int64_t)v - (int64_t)move : (int64_t)v + (int64_t)move);
+}
+
+static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
+{
+    const uint32_t p = h->cfg.period_us;
+    memset(&h->last, 0, sizeof h->last);
+    h->n_want = 0u;
+    uint32_t periods;
+    if (h->started == 0) {
+        h->started = 1;
+        h->release = start;
+        h->next_status = start;
+        periods = 1u;
+    } else {
+        const int32_t since = (int32_t)(start - h->release);
+        periods = (since < 0) ? 0u
+                              : (uint32_t)(((uint64_t)since * 2u + p) / (2u * (uint64_t)p));
+        if (periods > 1u) {
+            em_add(&h->st.overruns, periods - 1u);
+        }
+        h->release += periods * p;
+    }
+    h->last.periods = periods;
+
+    /* drain: at most max_rx_per_tick rx calls; the first max_per_tick of each kind kept */
+    const uint8_t *kept[2u * EPS_MAX_PER_TICK_LIMIT];
+    uint8_t kept_cmd[2u * EPS_MAX_PER_TICK_LIMIT];
+    uint8_t kept_data[2u * EPS_MAX_PER_TICK_LIMIT][8];
+    uint32_t n_kept = 0u, n_cmd = 0u, n_pw = 0u;
+    for (uint32_t i = 0u; i < h->cfg.max_rx_per_tick; i++) {
+        if (h->rx_err_pending > 0u) {
+            h->rx_err_pending--;
+            em_event(h, (uint8_t)EPS_PORT_RX_ERROR);
+            continue;
+        }
+        if (h->q_count == 0u) {
+            break;
+        }
+        const em_rx_t *e = &h->q[h->q_head];
+        h->q_head = (h->q_head + 1u) % EM_QUEUE;
+        h->q_count--;
+        if (e->kind != (uint8_t)EPS_PORT_RX_FRAME) {
+            em_event(h, e->kind);
+            continue;
+        }
+        const eps_can_frame_t *f = &e->f;
+        if ((f->flags & EPS_CAN_FLAG_EXT) != 0u) {
+            continue;
+        }
+        const int is_cmd = (f->id == EPS_ID_SLIP_CMD);
+        if (!is_cmd && (f->id != EPS_ID_PARAM_WRITE)) {
+            continue;
+        }
+        if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc != 8u)) {
+            em_add(&h->st.e2e_errors, 1u);
+            continue;
+        }
+        uint32_t lost = 0u;
+        if (!em_e2e_accept(is_cmd ? &h->e2e_cmd : &h->e2e_pw, (uint16_t)f->id, f->data, &lost)) {
+            em_add(&h->st.e2e_errors, 1u);
+            continue;
+        }
+        em_add(&h->st.lost_frames, lost);
+        if (is_cmd) {
+            h->last_cmd = start;
+            h->state = (uint8_t)EPS_STATE_NORMAL;
+            h->last.accepted_cmd++;
+        } else {
+            h->last.accepted_pw++;
+        }
+        uint32_t *n = is_cmd ? &n_cmd : &n_pw;
+        if (*n >= h->cfg.max_per_tick) {
+            em_add(&h->st.overload_drops, 1u);
+            continue;
+        }
+        (*n)++;
+        kept_cmd[n_kept] = (uint8_t)is_cmd;
+        memcpy(kept_data[n_kept], f->data, 8);
+        kept[n_kept] = kept_data[n_kept];
+        n_kept++;
+    }
+    /* answers, in arrival order, after the drain */
+    for (uint32_t i = 0u; i < n_kept; i++) {
+        if (kept_cmd[i] != 0u) {
+            em_answer_cmd(h, kept[i]);
+        } else {
+            em_answer_pw(h, kept[i]);
+        }
+    }
+    /* state (PROTOCOL-NOTES 17) */
+    if ((h->state == (uint8_t)EPS_STATE_NORMAL) &&
+        ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us)) {
+        h->state = (uint8_t)EPS_STATE_TIMEOUT;
+    }
+    /* steering torque (eps_loop.h) */
+    if (h->state != (uint8_t)EPS_STATE_NORMAL) {
+        h->tracking = 0;
+        h->target_valid = 0;
+        h->target[0] = 0;
+        h->target[1] = 0;
+    }
+    if (h->tracking) {
+        h->out[0] = h->target[0];
+        h->out[1] = h->target[1];
+        h->last.follow = 1;
+    } else {
+        /* periods * step covers any int32 distance (< 2^32 mN·m) beyond 2^48 / step */
+        const int huge = (uint64_t)periods > ((UINT64_C(1) << 48) / h->step_q16);
+        const uint64_t earned = huge ? 0u : (uint64_t)periods * h->step_q16;
+        h->out[0] = em_approach(h->out[0], h->target[0], earned, huge, &h->rem[0]);
+        h->out[1] = em_approach(h->out[1], h->target[1], earned, huge, &h->rem[1]);
+        if (h->target_valid && (h->out[0] == h->target[0]) && (h->out[1] == h->target[1])) {
+            h->tracking = 1;
+            h->last.reached = 1;
+        }
+    }
+    /* SAT_STATUS (PROTOCOL-NOTES 14, 15) */
+    if ((int32_t)(start - h->next_status) >= 0) {
+        em_tx_t *w = em_want(h, EPS_ID_STATUS);
+        w->d[1] = (uint8_t)((h->ctr_status & 0x0Fu) | (uint8_t)(h->state << 4));
+        h->ctr_status = (uint8_t)((h->ctr_status + 1u) % 15u);
+        const uint32_t ex = (h->window_exec > 65535u) ? 65535u : h->window_exec;
+        w->d[2] = (uint8_t)(ex & 0xFFu);
+        w->d[3] = (uint8_t)(ex >> 8);
+        w->d[4] = em_sat8(h->st.overruns);
+        w->d[5] = em_sat8(h->st.e2e_errors);
+        w->d[6] = em_sat8(h->st.overload_drops);
+        w->d[7] = (uint8_t)EPS_PROTOCOL_VERSION;
+        em_add(&h->st.status_sent, 1u);
+        h->window_exec = 0u;
+        h->last.status = 1;
+        h->next_status += EPS_STATUS_PERIOD_US;
+        if ((int32_t)(start - h->next_status) >= 0) {
+            h->next_status = start + EPS_STATUS_PERIOD_US;
+        }
+    }
+    /* committed sets become active at the end of the tick (PROTOCOL-NOTES 12) */
+    for (uint32_t i = 0u; i < EM_SLOTS; i++) {
+        em_slot_t *s = &h->slot[i];
+        if (s->pending == 0u) {
+            continue;
+        }
+        s->pending = 0u;
+        sat_tire_t t;
+        if (sat_tire_init(&t, &s->next, NULL) == SAT_OK) {
+            s->active = s->next;
+            s->tire = t;
+            s->valid = 1u;
+        } else {
+            em_add(&h->st.switch_errors, 1u);
+            s->latest = s->active;
+            s->staging = s->active;
+        }
+    }
+    em_add(&h->st.ticks, 1u);
+    /* the fake's clock: start, then start + adv at the end of the tick */
+    const uint32_t end = start + adv;
+    if (adv > h->window_exec) {
+        h->window_exec = adv;
+    }
+    if (adv > h->st.max_exec_us) {
+        h->st.max_exec_us = adv;
+    }
+    if ((int32_t)(end - h->release) > (int32_t)p) {
+        em_add(&h->st.overruns, 1u);
+    }
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* checks                                                                                */
+
+/* travel <= ceil(ramp * period_us * periods / 1000) mN·m */
+static inline int em_travel_ok(const em_t *h, uint64_t periods, uint64_t travel)
+{
+    const uint64_t rp = (uint64_t)h->cfg.ramp_Nm_per_s * h->cfg.period_us; /* <= 1e12 */
+    if ((periods != 0u) && (periods > (UINT64_MAX - 999u) / rp)) {
+        return 1; /* a bound beyond 1.8e16 mN·m: any travel */
+    }
+    return travel <= (periods * rp + 999u) / 1000u;
+}
+
+static inline uint64_t em_ceil_bound(const em_t *h, uint64_t periods)
+{
+    const uint64_t rp = (uint64_t)h->cfg.ramp_Nm_per_s * h->cfg.period_us;
+    if ((periods != 0u) && (periods > (UINT64_MAX - 999u) / rp)) {
+        return UINT64_MAX;
+    }
+    return (periods * rp + 999u) / 1000u;
+}
+
+static inline uint32_t em_absdiff(int32_t a, int32_t b)
+{
+    const int64_t d = (int64_t)a - (int64_t)b;
+    return (uint32_t)((d < 0) ? -d : d);
+}
+
+#define EM_FAIL(...) \
+    do { \
+        int n_ = snprintf(h->why, sizeof h->why, "tick %u (t=%u us): ", h->ticks_run, h->now); \
+        if (n_ > 0 && (size_t)n_ < sizeof h->why) { \
+            snprintf(h->why + n_, sizeof h->why - (size_t)n_, __VA_ARGS__); \
+        } \
+        return h->why; \
+    } while (0)
+
+/**
+ * The envelope of eps_loop_steering_torque() for the output act of the tick just modelled,
+ * given the previous output h->prev_out; independent of the model's exact output. Updates
+ * the window history only if record != 0.
+ */
+static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int record)
+{
+    const uint32_t periods = h->last.periods;
+    const int ramp = !h->last.follow;
+    uint32_t d[2];
+    for (int w = 0; w < 2; w++) {
+        d[w] = em_absdiff(act[w], h->prev_out[w]);
+        if (!ramp) {
+            /* (c) a direct step only to the torque of the last valid answer */
+            if (!h->have_valid || !h->target_valid) {
+                EM_FAIL("wheel %d follows without a valid answer", w);
+            }
+            if (act[w] != h->last_valid[w]) {
+                EM_FAIL("wheel %d tracking: output %d, last valid answer %d mNm", w, act[w],
+                        h->last_valid[w]);
+            }
+            continue;
+        }
+        /* (a) one tick's travel outside tracking */
+        const uint64_t bound = em_ceil_bound(h, periods);
+        if ((uint64_t)d[w] > bound) {
+            EM_FAIL("wheel %d steps %u mNm outside tracking (%u periods, bound %llu; %d -> %d,"
+                    " target %d, state %u)",
+                    w, d[w], periods, (unsigned long long)bound, h->prev_out[w], act[w],
+                    h->target[w], h->state);
+        }
+        /* toward the target (0 after a degraded answer, in INIT, TIMEOUT), never beyond */
+        const int64_t lo = (h->prev_out[w] < h->target[w]) ? h->prev_out[w] : h->target[w];
+        const int64_t hi = (h->prev_out[w] < h->target[w]) ? h->target[w] : h->prev_out[w];
+        if ((act[w] < lo) || (act[w] > hi)) {
+            EM_FAIL("wheel %d moves %d -> %d, not toward its target %d", w, h->prev_out[w],
+                    act[w], h->target[w]);
+        }
+    }
+    if (!record) {
+        return NULL;
+    }
+    h->last.step[0] = d[0];
+    h->last.step[1] = d[1];
+    /* (b) windows of non-tracking ticks ending here */
+    h->hist_pos = (h->hist_pos + 1u) % EM_HIST;
+    h->hist[h->hist_pos].ramp = (uint8_t)ramp;
+    h->hist[h->hist_pos].periods = periods;
+    h->hist[h->hist_pos].d[0] = d[0];
+    h->hist[h->hist_pos].d[1] = d[1];
+    if (!ramp) {
+        h->seg_periods = 0u;
+        h->seg_travel[0] = 0u;
+        h->seg_travel[1] = 0u;
+        return NULL;
+    }
+    h->seg_periods += periods;
+    h->seg_travel[0] += d[0];
+    h->seg_travel[1] += d[1];
+    for (int w = 0; w < 2; w++) {
+        if (!em_travel_ok(h, h->seg_periods, h->seg_travel[w])) {
+            EM_FAIL("wheel %d travels %llu mNm over a run of %llu periods (bound %llu)", w,
+                    (unsigned long long)h->seg_travel[w], (unsigned long long)h->seg_periods,
+                    (unsigned long long)em_ceil_bound(h, h->seg_periods));
+        }
+    }
+    uint64_t sp = 0u, s0 = 0u, s1 = 0u;
+    for (uint32_t k = 0u; k < EM_HIST; k++) {
+        const uint32_t i = (h->hist_pos + EM_HIST - k) % EM_HIST;
+        if ((h->hist[i].ramp == 0u) || (k >= h->ticks_run)) {
+            break;
+        }
+        sp += h->hist[i].periods;
+        s0 += h->hist[i].d[0];
+        s1 += h->hist[i].d[1];
+        if (!em_travel_ok(h, sp, s0) || !em_travel_ok(h, sp, s1)) {
+            EM_FAIL("travel %llu / %llu mNm over the last %u ticks (%llu periods, bound %llu)",
+                    (unsigned long long)s0, (unsigned long long)s1, k + 1u,
+                    (unsigned long long)sp, (unsigned long long)em_ceil_bound(h, sp));
+        }
+    }
+    return NULL;
+}
+
+#define EM_STAT(field, want) \
+    do { \
+        if (s->field != (want)) { \
+            EM_FAIL("stats." #field " = %u, expected %u", (unsigned)s->field, (unsigned)(want)); \
+        } \
+    } while (0)
+
+static inline const char *em_check(em_t *h)
+{
+    /* the frames handed to tx */
+    if (h->tx_lost_log != 0u) {
+        EM_FAIL("more than %u frames handed to tx in one tick", (unsigned)EM_TX_MAX);
+    }
+    for (uint32_t i = 0u; i < h->n_tx && i < h->n_want; i++) {
+        const em_tx_t *g = &h->tx[i];
+        const em_tx_t *w = &h->want[i];
+        if (g->id != w->id) {
+            EM_FAIL("tx frame %u: id 0x%x, expected 0x%x", i, g->id, w->id);
+        }
+        if ((g->flags != 0u) || (g->dlc != 8u)) {
+            EM_FAIL("tx frame %u (0x%x): flags %u dlc %u", i, g->id, g->flags, g->dlc);
+        }
+        if (g->d[0] != em_crc((uint16_t)g->id, g->d)) {
+            EM_FAIL("tx frame %u (0x%x): bad CRC", i, g->id);
+        }
+        if (memcmp(&g->d[1], &w->d[1], 7) != 0) {
+            EM_FAIL("tx frame %u (0x%x): %02x %02x %02x %02x %02x %02x %02x, expected "
+                    "%02x %02x %02x %02x %02x %02x %02x",
+                    i, g->id, g->d[1], g->d[2], g->d[3], g->d[4], g->d[5], g->d[6], g->d[7],
+                    w->d[1], w->d[2], w->d[3], w->d[4], w->d[5], w->d[6], w->d[7]);
+        }
+    }
+    if (h->n_tx != h->n_want) {
+        EM_FAIL("%u frames handed to tx, expected %u (answers %u+%u, status %d)", h->n_tx,
+                h->n_want, h->last.answered_cmd, h->last.answered_pw, h->last.status);
+    }
+    for (uint32_t i = 0u; i < h->n_tx; i++) {
+        h->last.refused_tx += (h->tx[i].result != EPS_PORT_TX_OK) ? 1u : 0u;
+    }
+    /* the drain: exactly the rx calls the model made (max_rx_per_tick, EMPTY ends it) */
+    if ((h->fake.rx_count != h->q_count) || (h->fake.rx_errors_pending != h->rx_err_pending)) {
+        EM_FAIL("the drain left %u queued + %u read errors, expected %u + %u", h->fake.rx_count,
+                h->fake.rx_errors_pending, h->q_count, h->rx_err_pending);
+    }
+    /* state and counters */
+    if ((uint8_t)eps_loop_state(&h->loop) != h->state) {
+        EM_FAIL("state %u, expected %u", (unsigned)eps_loop_state(&h->loop), h->state);
+    }
+    const eps_stats_t *s = eps_loop_stats(&h->loop);
+    EM_STAT(ticks, h->st.ticks);
+    EM_STAT(overruns, h->st.overruns);
+    EM_STAT(e2e_errors, h->st.e2e_errors);
+    EM_STAT(overload_drops, h->st.overload_drops);
+    EM_STAT(lost_frames, h->st.lost_frames);
+    EM_STAT(rx_errors, h->st.rx_errors);
+    EM_STAT(bus_errors, h->st.bus_errors);
+    EM_STAT(rx_overflows, h->st.rx_overflows);
+    EM_STAT(bus_off_events, h->st.bus_off_events);
+    EM_STAT(bus_restarts, h->st.bus_restarts);
+    EM_STAT(tx_full, h->tx_full);
+    EM_STAT(tx_errors, h->tx_errors);
+    EM_STAT(cmds_answered, h->st.cmds_answered);
+    EM_STAT(cmds_answered, h->tx_total[EM_TX_TORQUE]);
+    EM_STAT(acks_answered, h->st.acks_answered);
+    EM_STAT(acks_answered, h->tx_total[EM_TX_ACK]);
+    EM_STAT(status_sent, h->st.status_sent);
+    EM_STAT(status_sent, h->tx_total[EM_TX_STATUS]);
+    EM_STAT(switch_errors, h->st.switch_errors);
+    EM_STAT(max_exec_us, h->st.max_exec_us);
+    EM_STAT(bus_off, h->st.bus_off);
+    if (h->tx_total[EM_TX_OTHER] != 0u) {
+        EM_FAIL("%u frames of other ids handed to tx", h->tx_total[EM_TX_OTHER]);
+    }
+    /* the output: the envelope from the loop's output alone, then the model's value */
+    const eps_steer_torque_t o = eps_loop_steering_torque(&h->loop);
+    const int32_t act[2] = {o.fl_mNm, o.fr_mNm};
+    const char *why = em_check_envelope(h, act, 1);
+    if (why != NULL) {
+        return why;
+    }
+    if ((act[0] != h->out[0]) || (act[1] != h->out[1])) {
+        EM_FAIL("output %d / %d mNm, the model's %d / %d", act[0], act[1], h->out[0],
+                h->out[1]);
+    }
+    h->prev_out[0] = act[0];
+    h->prev_out[1] = act[1];
+    return NULL;
+}
+
+/** One tick of loop and model at clock now; NULL if every check passed, else why not. */
+static inline const char *em_tick(em_t *h, uint32_t now)
+{
+    h->now = now;
+    h->fake.now_us = now;
+    h->n_tx = 0u;
+    h->tx_lost_log = 0u;
+    eps_fake_clear_tx(&h->fake);
+    const uint32_t adv = h->fake.advance_per_read_us;
+    eps_tick(&h->loop);
+    h->ticks_run++;
+    em_model_tick(h, now, adv);
+    return em_check(h);
+}
+
+#endif /* EPS_ENVELOPE_MODEL_H */
