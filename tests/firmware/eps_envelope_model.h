@@ -5,7 +5,7 @@
  *
  * Written from the documents, not from eps_loop.c: eps_loop.h (tick, grid, envelope of
  * eps_loop_steering_torque), eps_port.h (rx events, tx refusals), eps_params.h and
- * PROTOCOL-NOTES.md (receive rule, result codes, commit timing, status grid, timeout), the
+ * docs/protocol.md and its implementation notes (receive rule, result codes, commit timing, status grid, timeout), the
  * DBC (byte layout) and eps_test_util.h (bit-by-bit CRC). The tire torques are the library's
  * (sat_tire_init / sat_tire_eval on the same parameter sets): the library, not the loop.
  *
@@ -358,7 +358,7 @@ static inline uint8_t em_crc(uint16_t id, const uint8_t d[8])
     return c;
 }
 
-/* the receiver rule of PROTOCOL-NOTES 1-5: 1 = accepted, *lost = frames lost before it */
+/* the receiver rule of protocol notes 1-5: 1 = accepted, *lost = frames lost before it */
 static inline int em_e2e_accept(em_e2e_t *m, uint16_t id, const uint8_t d[8], uint32_t *lost)
 {
     *lost = 0u;
@@ -391,7 +391,7 @@ static inline uint8_t em_sat8(uint32_t v)
     return (v > 255u) ? 255u : (uint8_t)v;
 }
 
-/* the SAT_TORQUE code of PROTOCOL-NOTES 10: rounded once from the truncated torque */
+/* the SAT_TORQUE code of protocol notes 10: rounded once from the truncated torque */
 static inline int16_t em_dnm(int32_t trunc_mNm)
 {
     const int64_t a = (trunc_mNm < 0) ? -(int64_t)trunc_mNm : (int64_t)trunc_mNm;
@@ -653,7 +653,7 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
             em_answer_pw(h, kept[i]);
         }
     }
-    /* state (PROTOCOL-NOTES 17) */
+    /* state (protocol note 17) */
     if ((h->state == (uint8_t)EPS_STATE_NORMAL) &&
         ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us)) {
         h->state = (uint8_t)EPS_STATE_TIMEOUT;
@@ -680,7 +680,7 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
             h->last.reached = 1;
         }
     }
-    /* SAT_STATUS (PROTOCOL-NOTES 14, 15) */
+    /* SAT_STATUS (protocol note 14, 15) */
     if ((int32_t)(start - h->next_status) >= 0) {
         em_tx_t *w = em_want(h, EPS_ID_STATUS);
         w->d[1] = (uint8_t)((h->ctr_status & 0x0Fu) | (uint8_t)(h->state << 4));
@@ -700,7 +700,7 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
             h->next_status = start + EPS_STATUS_PERIOD_US;
         }
     }
-    /* committed sets become active at the end of the tick (PROTOCOL-NOTES 12) */
+    /* committed sets become active at the end of the tick (protocol note 12) */
     for (uint32_t i = 0u; i < EM_SLOTS; i++) {
         em_slot_t *s = &h->slot[i];
         if (s->pending == 0u) {

@@ -1,5 +1,5 @@
 /*
- * eps_test_util.h - helpers of the firmware tests, written from can-protocol.md and not from
+ * eps_test_util.h - helpers of the firmware tests, written from docs/protocol.md and not from
  * the code under test: a bit-by-bit CRC-8 of E2E Profile 1, frames built byte by byte.
  */
 #ifndef EPS_TEST_UTIL_H

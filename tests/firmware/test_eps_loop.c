@@ -1,6 +1,6 @@
 /* Unit tests of eps_loop.c through the fake port: every receive rule, both answers and their
  * result codes, the status frame and its period, timeout and recovery, the ramp, overload,
- * parameter writes through the bus, timing. Expected values from can-protocol.md. */
+ * parameter writes through the bus, timing. Expected values from docs/protocol.md. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

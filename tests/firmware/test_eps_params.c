@@ -1,5 +1,5 @@
 /* Unit tests of eps_params.c: the 16 slots, stage / read / commit / discard, every ack result
- * and its precedence, the switch between ticks. Expected values from can-protocol.md. */
+ * and its precedence, the switch between ticks. Expected values from docs/protocol.md. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,5 +1,5 @@
 /* The SAT_TORQUE code is the exact torque rounded once to 0.1 N·m, half away from zero,
- * saturated to +-32767 (can-protocol v1). Model 0: the exact rational torque of (12)-(14),
+ * saturated to +-32767 (CAN protocol v1, docs/protocol.md). Model 0: the exact rational torque of (12)-(14),
  * computed here in 128-bit integers from the parameter set, against every int16 slip of
  * both built-in sets answered through the loop, and against the library and codec path of
  * the loop (sat_tire_eval -> trunc_mNm -> eps_torque_trunc_mNm_to_dNm) for 1000 seeded

@@ -8,7 +8,7 @@
  *
  * Beyond "no crash, no hang" (ASan/UBSan, libFuzzer's -timeout), every tick is checked by
  * the independent model of tests/firmware/eps_envelope_model.h (written from eps_loop.h,
- * eps_port.h, firmware/PROTOCOL-NOTES.md and the DBC, with the bit-by-bit CRC of
+ * eps_port.h, docs/protocol.md (implementation notes) and the DBC, with the bit-by-bit CRC of
  * eps_test_util.h); the harness aborts when the loop
  *  - answers a frame the model drops (E2E/DLC/RTR/FD), fails to answer an accepted one
  *    within the per-tick limit, or answers out of arrival order; or an answer differs from

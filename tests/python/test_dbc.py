@@ -1,4 +1,4 @@
-"""firmware/can/sat_ecu.dbc against the spec (can-protocol.md) and against the C codec:
+"""firmware/can/sat_ecu.dbc against the spec (docs/protocol.md) and against the C codec:
 cantools and the firmware encode and decode the five frames byte-equal."""
 import pathlib
 import random

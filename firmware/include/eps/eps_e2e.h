@@ -1,5 +1,5 @@
 /*
- * eps_e2e.h - AUTOSAR E2E Profile 1 as CAN protocol v1 uses it (can-protocol.md, "End-to-end
+ * eps_e2e.h - AUTOSAR E2E Profile 1 as CAN protocol v1 uses it (docs/protocol.md, "End-to-end
  * protection"): Data ID mode BOTH with Data ID = the 11-bit identifier, CRC in byte 0,
  * alive counter in bits 0..3 of byte 1, frames of exactly 8 bytes.
  *
