@@ -33,21 +33,10 @@ set_target_properties(eps_port_fake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 sat_target_warnings(eps_port_fake)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  # eps-sim: the core on SocketCAN. --attach-measured exists when lib/ provides the example
-  # measured-data table sat_lut_measured_example (declared in sat/sat_lut.h).
+  # eps-sim: the core on SocketCAN (--attach-measured gives a slot lib/'s example table).
   add_executable(eps-sim port/linux/main.c port/linux/eps_port_linux.c)
   target_include_directories(eps-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port/linux)
   target_link_libraries(eps-sim PRIVATE eps_core)
-  set(_lut_h ${PROJECT_SOURCE_DIR}/lib/include/sat/sat_lut.h)
-  set(EPS_SIM_HAVE_MEASURED_EXAMPLE 0)
-  if(EXISTS ${_lut_h})
-    file(STRINGS ${_lut_h} _decl REGEX "sat_lut_measured_example")
-    if(_decl)
-      set(EPS_SIM_HAVE_MEASURED_EXAMPLE 1)
-    endif()
-  endif()
-  target_compile_definitions(eps-sim PRIVATE
-    EPS_SIM_HAVE_MEASURED_EXAMPLE=${EPS_SIM_HAVE_MEASURED_EXAMPLE})
   sat_target_warnings(eps-sim)
 endif()
 

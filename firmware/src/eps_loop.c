@@ -19,7 +19,7 @@ static void stat_add(uint32_t *counter, uint32_t n)
     }
 }
 
-static uint8_t sat8(uint32_t v)
+static uint8_t saturate_u8(uint32_t v)
 {
     return (v > 255u) ? 255u : (uint8_t)v;
 }
@@ -261,9 +261,9 @@ static void send_status(eps_loop_t *l)
     l->tx_counter_status = eps_e2e_next_counter(l->tx_counter_status);
     s.state = l->state;
     s.max_exec_us = (l->window_exec_us > 65535u) ? 65535u : (uint16_t)l->window_exec_us;
-    s.overruns = sat8(l->stats.overruns);
-    s.e2e_errors = sat8(l->stats.e2e_errors);
-    s.overload_drops = sat8(l->stats.overload_drops);
+    s.overruns = saturate_u8(l->stats.overruns);
+    s.e2e_errors = saturate_u8(l->stats.e2e_errors);
+    s.overload_drops = saturate_u8(l->stats.overload_drops);
     s.protocol_version = EPS_PROTOCOL_VERSION;
     uint8_t out[8];
     eps_pack_status(&s, out);

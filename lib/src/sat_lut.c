@@ -24,7 +24,7 @@ static inline int64_t sat_round_shift(int64_t v, uint8_t shift)
     return (v < 0) ? -r : r; /* selects, no branch */
 }
 
-static int32_t sat_sat32(int64_t v)
+static int32_t sat_saturate_i32(int64_t v)
 {
     if (v > INT32_MAX) {
         return INT32_MAX;
@@ -147,7 +147,7 @@ static inline int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
     /* |slope| <= 2^31, dx < 2^32: |product| < 2^63 */
     const uint32_t dx = c - x[lo];
     int64_t delta = sat_round_shift((int64_t)lut->slope[lo] * (int64_t)dx, lut->slope_shift);
-    return sat_sat32((int64_t)lut->y[lo] + delta);
+    return sat_saturate_i32((int64_t)lut->y[lo] + delta);
 }
 
 int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)

@@ -16,9 +16,7 @@
 
 #include "eps/eps_loop.h"
 #include "eps_port_linux.h"
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
 #include "sat/sat_lut.h"
-#endif
 
 static volatile sig_atomic_t stop_requested;
 
@@ -34,9 +32,7 @@ static void usage(FILE *out)
         out,
         "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
         "               [--ramp-nm-per-s N]"
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
         " [--attach-measured SLOT]"
-#endif
         "\n\n"
         "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
         "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
@@ -54,11 +50,9 @@ static void usage(FILE *out)
         "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
         "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
         "                       period: sub-mN*m steps are accumulated, never rounded up\n"
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
         "  --attach-measured SLOT  attach the example measured-data table\n"
         "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
         "                       as its model 3 (slots 2..15 still need a committed set)\n"
-#endif
         "  -h, --help           this text\n\n"
         "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
         "exit status: 0 stopped by a signal; 2 bad option, no such interface, or no\n"
@@ -139,9 +133,7 @@ static bool option_known(const char *name)
     return (strcmp(name, "--can") == 0) || (strcmp(name, "--period-us") == 0) ||
            (strcmp(name, "--timeout-ms") == 0) || (strcmp(name, "--max-per-tick") == 0) ||
            (strcmp(name, "--ramp-nm-per-s") == 0)
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
            || (strcmp(name, "--attach-measured") == 0)
-#endif
         ;
 }
 
@@ -186,14 +178,12 @@ static int apply_option(const char *name, const char *val, eps_config_t *cfg,
         }
         cfg->ramp_Nm_per_s = v;
     }
-#if EPS_SIM_HAVE_MEASURED_EXAMPLE
     else if (strcmp(name, "--attach-measured") == 0) {
         if (parse_u32(val, 0u, EPS_PARAM_SLOTS - 1u, &v) != 0) {
             return fail("bad value '%s' for %s (a parameter slot 0..15)", val, name);
         }
         cfg->measured[v] = &sat_lut_measured_example;
     }
-#endif
     else {
         /* not reached: option_known() admits only the names above */
         return fail("unknown option '%s'%s (see --help)", name, "");
