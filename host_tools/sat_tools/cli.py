@@ -3,12 +3,20 @@
   sat-host [bus options] sweep   [--set N ...] [--model M ...] [--range A B STEP | --slips ... | --csv F]
   sat-host [bus options] config  read|write|discard --set N [--tire F.toml] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
+  sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
 
-Bus options: --interface / --channel as python-can names them (default: python-can's
-config file and CAN_INTERFACE / CAN_CHANNEL, else socketcan on vcan0); --log FILE writes
-all traffic (.log = candump -L format, .asc = Vector ASC; python-can reads both).
-Exit status: 0 ok; 1 a mismatch or a missing answer (sweep), a refused request (config);
-2 bad usage or no such CAN interface; 3 the ECU did not answer.
+Bus options, as python-can's own tools (can.logger, can.viewer) take them: -i/--interface,
+-c/--channel, -b/--bitrate, --fd, --data-bitrate, --timing, --bus-kwargs KEY=VALUE ...,
+--context SECTION (of python-can's config file); what is not given comes from python-can's
+CAN_* environment and config file, else socketcan on vcan0. The bus opened is printed on
+stderr. --log FILE writes all traffic (.log = candump -L format, .asc = Vector ASC, .blf;
+python-can reads them all, and so does `check`).
+check: a recorded log re-checked offline with sweep's rules and report: E2E of every frame,
+answers paired with requests by seq, judged against the reference (the parameter sets the
+log shows committed, else the built-in ones).
+Exit status: 0 ok; 1 a mismatch or a missing answer (sweep, check), a refused request
+(config); 2 bad usage, no such CAN interface, an unreadable log (check); 3 the ECU did not
+answer.
 """
 from __future__ import annotations
 
@@ -19,10 +27,11 @@ import sys
 import time
 
 import can
+import can.cli
 
 from . import protocol as proto
 from . import sweep as sw
-from .ecu import Ecu, EcuError, NoAnswer, open_bus
+from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus
 from .params import PARAMS, PARAM_BY_ID, load_tire, TireParams
 
 SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
@@ -93,6 +102,29 @@ def cmd_sweep(ecu: Ecu, args) -> int:
     if res.answers == 0:
         raise NoAnswer(f"no SAT_TORQUE answer from the ECU within {args.timeout:g} s")
     return 1 if res.mismatches else 0
+
+
+def _count(n: int, what: str) -> str:
+    return f"{n} {what}{'es' if what.endswith('h') else 's'}" if n != 1 else f"1 {what}"
+
+
+def cmd_check(args) -> int:
+    """A recorded log re-checked offline (check.py): exit 0 all match, 1 a mismatch or a
+    missing answer."""
+    from . import check
+    msgs = check.read_log(args.file)
+    measured = _measured_reference(args.measured_csv, args.measured_e3_mNm)
+    res = check.check_log(msgs, measured, set(args.measured_set))
+    print(sw.report(res))
+    if args.out_csv:
+        sw.write_csv(res, pathlib.Path(args.out_csv))
+        print(f"wrote {args.out_csv}")
+    e2e = sum(res.e2e_dropped.values())
+    wrong = sum(1 for p in res.mismatches if p.result is not None)  # the report lists both
+    print(f"check {args.file}: {len(msgs)} frames, {res.requests} requests; answers: "
+          f"{_count(wrong, 'mismatch')}, {_count(res.missing, 'missing answer')}, "
+          f"{_count(e2e, 'E2E failure')}")
+    return 1 if wrong or res.missing else 0
 
 
 def _parse_assignments(items: list[str]) -> dict[int, int]:
@@ -191,11 +223,37 @@ def _int_in(lo: int, hi: int, what: str):
     return parse
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line on stderr, exit status 2 (its subcommands' parsers too)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+# the bus options of python-can's own tools (can.logger, can.viewer: can.cli), their dest
+# names; and the keyword each one is for can.Bus
+BUS_OPTIONS = ("interface", "channel", "bitrate", "fd", "data_bitrate", "timing")
+
+
+def bus_options(args: argparse.Namespace) -> dict:
+    """The bus options given on the command line as keywords of ecu.bus_config (--bus-kwargs
+    merged in, the named options winning)."""
+    out = dict(getattr(args, "bus_kwargs", None) or {})
+    out.update({k: getattr(args, k) for k in BUS_OPTIONS if getattr(args, k, None) is not None})
+    if args.context is not None:
+        out["context"] = args.context
+    return out
+
+
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="sat-host", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--interface", help="python-can interface (default: config, else socketcan)")
-    ap.add_argument("--channel", help="python-can channel (default: config, else vcan0)")
+    ap = _Parser(prog="sat-host", description=__doc__,
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    title = ("bus options (python-can's; default: python-can's config file and CAN_* "
+             "environment, else socketcan on vcan0)")
+    can.cli.add_bus_arguments(ap, group_title=title)
+    bus_group = next(g for g in ap._action_groups if g.title == title)
+    bus_group.add_argument("--context", metavar="SECTION",
+                    help="the section of python-can's config file to read (default: [default])")
     ap.add_argument("--log", help="write all traffic to FILE (.log candump, .asc Vector)")
     ap.add_argument("--timeout", type=float, default=1.0, help="seconds to wait for an answer (1)")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -232,6 +290,15 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
                    help="a value in SI units with the catalogue's names (e.g. k_t=1.36, "
                         "theta_a_deg=5), or raw=ID:VALUE in protocol units; repeatable")
+    k = sub.add_parser("check", help="re-check a recorded log offline (.log, .asc, .blf): "
+                       "E2E, answers against the reference, as sweep does")
+    k.add_argument("file", metavar="LOG", help="the log (anything can.LogReader reads: "
+                   "candump .log, Vector .asc, .blf, ...)")
+    k.add_argument("--measured-csv", help="model 3's reference on --measured-set (as for sweep)")
+    k.add_argument("--measured-set", type=_int_in(0, 15, "param_set"), nargs="*", default=[],
+                   help="sets that carry the measured table")
+    k.add_argument("--measured-e3-mNm", type=float, metavar="E3", help="as for sweep")
+    k.add_argument("--out-csv", metavar="FILE", help="write every point as sweep.csv does")
     m = sub.add_parser("monitor", help="decode the ECU's frames live")
     m.add_argument("--duration", type=float, default=0.0, help="seconds (0 = until Ctrl-C)")
     return ap
@@ -241,7 +308,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     bus = logger = None
     try:
-        bus = open_bus(args.interface, args.channel)
+        if args.command == "check":
+            return cmd_check(args)
+        config = bus_config(**bus_options(args))
+        bus = open_configured_bus(config)
+        print(f"sat-host: bus {describe_bus(config)}", file=sys.stderr, flush=True)
         if args.log:
             try:
                 logger = can.Logger(args.log)

@@ -21,28 +21,64 @@ class NoAnswer(EcuError):
     pass
 
 
-def open_bus(interface: str | None, channel: str | None, **kwargs) -> can.BusABC:
-    """A python-can bus: --interface/--channel, else python-can's config file and CAN_*
-    environment variables, else socketcan on vcan0. Raises EcuError with a clear message."""
-    config = {}
-    if interface is None and channel is None:
-        try:
-            config = dict(can.util.load_config())
-        except (can.CanInterfaceNotImplementedError, ValueError, KeyError):
-            config = {}
-    interface = interface or config.pop("interface", None) or "socketcan"
-    channel = channel or config.pop("channel", None) or "vcan0"
-    config.pop("context", None)
+def bus_config(interface: str | None = None, channel=None, *, context: str | None = None,
+               **kwargs) -> dict:
+    """The configuration of the bus to open, resolved as can.Bus resolves it: the values
+    given (interface, channel, bitrate, fd, ... and any keyword for the bus class), then
+    python-can's CAN_* environment and config file (section `context`, else [default]);
+    with no interface anywhere socketcan, and on socketcan without a channel vcan0.
+    Raises EcuError with a clear message."""
+    given = {k: v for k, v in dict(kwargs, interface=interface, channel=channel).items()
+             if v is not None}
     try:
-        return can.Bus(interface=interface, channel=channel, receive_own_messages=False,
-                       **{**config, **kwargs})
+        try:
+            config = dict(can.util.load_config(config=given, context=context))
+        except can.CanInterfaceNotImplementedError as exc:
+            if '"None"' not in str(exc):  # an interface was named, and it does not exist
+                raise
+            config = dict(can.util.load_config(config={**given, "interface": "socketcan"},
+                                               context=context))
+    except (can.CanInterfaceNotImplementedError, ValueError, TypeError, KeyError) as exc:
+        raise EcuError(f"bad CAN bus configuration: {exc}") from None
+    config.pop("context", None)
+    if config["interface"] == "socketcan" and config.get("channel") is None:
+        config["channel"] = "vcan0"
+    return config
+
+
+def describe_bus(config: dict) -> str:
+    """interface, channel, and the bit rates if set: the line sat-host prints."""
+    out = f"interface {config['interface']}, channel {config.get('channel')}"
+    if config.get("bitrate"):
+        out += f", bitrate {config['bitrate']}"
+    if config.get("fd"):
+        out += ", CAN FD" + (f", data bitrate {config['data_bitrate']}"
+                             if config.get("data_bitrate") else "")
+    if config.get("timing") is not None:
+        out += f", timing {config['timing']}"
+    return out
+
+
+def open_configured_bus(config: dict) -> can.BusABC:
+    """A python-can bus from a bus_config() dict. Raises EcuError with a clear message."""
+    interface, channel = config["interface"], config.get("channel")
+    try:
+        return can.Bus(**{**config, "receive_own_messages": False}, ignore_config=True)
     except OSError as exc:
         reason = exc.strerror or str(exc)
         if exc.errno in (97,):  # EAFNOSUPPORT: the kernel has no CAN
             reason = "this kernel has no SocketCAN support (address family not supported)"
         raise EcuError(f"cannot open CAN interface {channel!r} ({interface}): {reason}") from None
-    except (can.CanError, can.CanInterfaceNotImplementedError, ImportError, ValueError) as exc:
+    except (can.CanError, can.CanInterfaceNotImplementedError, ImportError, ValueError,
+            TypeError) as exc:
         raise EcuError(f"cannot open CAN interface {channel!r} ({interface}): {exc}") from None
+
+
+def open_bus(interface: str | None, channel=None, *, context: str | None = None,
+             **kwargs) -> can.BusABC:
+    """A python-can bus: the values given, else python-can's config file and CAN_*
+    environment variables, else socketcan on vcan0 (bus_config). Raises EcuError."""
+    return open_configured_bus(bus_config(interface, channel, context=context, **kwargs))
 
 
 class Ecu:

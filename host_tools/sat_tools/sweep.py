@@ -273,6 +273,14 @@ def build_requests(jobs: Sequence[Job], expectations: dict) -> list[tuple[Job, l
     return out
 
 
+def record_answer(pts: list[Point], s: dict, latency_s: float) -> None:
+    """The SAT_TORQUE answer s (raw signals) into the two points of its command."""
+    for pt, torque, flag in ((pts[0], s["torque_fl"], s["range_fl"]),
+                             (pts[1], s["torque_fr"], s["range_fr"])):
+        pt.result, pt.torque_code, pt.range_flag = s["result"], torque, flag
+        pt.degraded, pt.latency_s = s["degraded"], latency_s
+
+
 def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 16,
               answer_timeout: float = 0.5, progress: bool | None = None) -> SweepResult:
     """Pipelined: up to `window` commands in flight, matched by seq (0..255). window must not
@@ -320,10 +328,7 @@ def run_sweep(ecu: Ecu, jobs: Sequence[Job], expectations: dict, window: int = 1
             continue
         pts, t_tx = entry
         answers += 1
-        for pt, torque, flag in ((pts[0], s["torque_fl"], s["range_fl"]),
-                                 (pts[1], s["torque_fr"], s["range_fr"])):
-            pt.result, pt.torque_code, pt.range_flag = s["result"], torque, flag
-            pt.degraded, pt.latency_s = s["degraded"], t_rx - t_tx
+        record_answer(pts, s, t_rx - t_tx)
         bar.step()
         # answers overtaken by later ones were lost: free their slots now
         for old in [q for q, (_, t) in inflight.items() if now - t > answer_timeout]:

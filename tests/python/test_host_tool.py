@@ -6,6 +6,7 @@ with; faults are injected between the core and the bus where a test asks."""
 from __future__ import annotations
 
 import itertools
+import pathlib
 import re
 import threading
 import time
@@ -541,3 +542,228 @@ def test_model0_answers_are_the_nearest_code_at_every_slip(fake, capsys, tmp_pat
                          str(tmp_path), "--no-plot")
     assert "missing 0" in out, out + err
     assert "mismatches: 0" in out and code == 0, out
+
+
+# --- sat-host check: a recorded log re-checked offline ----------------------------------------
+def _sweep_log(fake, capsys, tmp_path, suffix=".log", **kw):
+    ch = fake(**kw)
+    log = tmp_path / f"traffic{suffix}"
+    code, out, err = run(capsys, "--log", str(log), "--interface", "virtual", "--channel", ch,
+                         "sweep", "--set", "0", "1", "--model", "0", "1", "2",
+                         "--range", "-10", "10", "0.5", "--out", str(tmp_path), "--no-plot")
+    return log, code, out + err
+
+
+def _rewrite(src, dst, edit):
+    """Copies log src to dst, each frame through edit(msg) -> msg or None (left out)."""
+    msgs = list(can.LogReader(str(src)))
+    with can.Logger(str(dst)) as w:
+        for m in msgs:
+            m = edit(m)
+            if m is not None:
+                w(m)
+
+
+@pytest.mark.parametrize("suffix", [".log", ".asc", ".blf"])
+def test_check_a_sweep_log_is_clean(fake, capsys, tmp_path, suffix):
+    log, code, text = _sweep_log(fake, capsys, tmp_path, suffix)
+    assert code == 0, text
+    code, out, err = run(capsys, "check", str(log))
+    assert code == 0, out + err
+    assert "mismatches: 0" in out and "missing 0" in out and "E2E-dropped 0" in out
+    assert "0 mismatches, 0 missing answers, 0 E2E failures" in out
+    # every command's two wheels (41 slips: 21 commands, the last one repeating its slip),
+    # plus the synchronising command (0 deg, set 0, model 0)
+    assert "| 0 | 1 empirical (2) | 42 |" in out and "| 1 | 2 Smiley-Horne (3)-(5) | 42 |" in out
+    assert "| 0 | 0 analytical (13)-(14) | 44 |" in out and "127 requests" in out
+
+
+def test_check_an_altered_torque_is_one_mismatch(fake, capsys, tmp_path):
+    log, code, _ = _sweep_log(fake, capsys, tmp_path)
+    assert code == 0
+    done = []
+
+    def edit(m):
+        if m.arbitration_id == proto.ID_TORQUE and not done:
+            s = proto.decode(m.arbitration_id, bytes(m.data))
+            if s["result"] == 0 and s["seq"] == 10:
+                s["torque_fl"] += 1
+                data = bytearray(proto.database().get_message_by_name("SAT_TORQUE").encode(
+                    s, scaling=False, strict=True))
+                m.data = bytearray(proto.e2e_protect(m.arbitration_id, data, s["counter"]))
+                assert proto.e2e_crc_ok(m.arbitration_id, bytes(m.data))
+                done.append(m)
+        return m
+    _rewrite(log, tmp_path / "altered.log", edit)
+    assert done
+    code, out, _ = run(capsys, "check", str(tmp_path / "altered.log"))
+    assert code == 1
+    assert "1 mismatch," in out and "mismatches: 1" in out and "torque code" in out
+    assert "0 missing answers, 0 E2E failures" in out
+
+
+def test_check_a_removed_answer_is_missing(fake, capsys, tmp_path):
+    log, code, _ = _sweep_log(fake, capsys, tmp_path)
+    assert code == 0
+    removed = []
+
+    def edit(m):
+        if m.arbitration_id == proto.ID_TORQUE and not removed:
+            if proto.decode(m.arbitration_id, bytes(m.data))["seq"] == 20:
+                removed.append(m)
+                return None
+        return m
+    _rewrite(log, tmp_path / "removed.log", edit)
+    code, out, _ = run(capsys, "check", str(tmp_path / "removed.log"))
+    assert code == 1
+    assert "1 missing answer," in out and "0 mismatches" in out
+    # the ECU counter's gap is a lost frame, not an E2E failure
+    assert "0 E2E failures" in out
+
+
+def test_check_a_corrupted_crc_is_an_e2e_failure(fake, capsys, tmp_path):
+    log, code, _ = _sweep_log(fake, capsys, tmp_path)
+    corrupted = []
+
+    def edit(m):
+        if m.arbitration_id == proto.ID_TORQUE and not corrupted:
+            if proto.decode(m.arbitration_id, bytes(m.data))["seq"] == 30:
+                m.data = bytearray([m.data[0] ^ 0x5A]) + m.data[1:]
+                corrupted.append(m)
+        return m
+    _rewrite(log, tmp_path / "crc.log", edit)
+    code, out, _ = run(capsys, "check", str(tmp_path / "crc.log"))
+    assert code == 1  # the answer it carried is missing
+    assert "1 E2E failure" in out and "E2E-dropped 1 {'bad CRC': 1}" in out
+    assert "1 missing answer," in out
+
+
+def test_check_uses_the_committed_sets_of_the_log(fake, capsys, tmp_path):
+    ch = fake()
+    log = tmp_path / "cfg.log"
+    tire = pathlib.Path(cli.__file__).parent / "catalogue" / "rhs.toml"
+    code, _, err = run(capsys, "--log", str(log), "--interface", "virtual", "--channel", ch,
+                       "config", "write", "--set", "5", "--tire", str(tire))
+    assert code == 0, err
+    # a sweep of set 5 after the commit, in a second log (which reads set 5 back)
+    log2 = tmp_path / "sweep5.log"
+    code, out, err = run(capsys, "--log", str(log2), "--interface", "virtual", "--channel", ch,
+                         "sweep", "--set", "5", "--model", "0", "--slips", "1", "2",
+                         "--out", str(tmp_path), "--no-plot")
+    assert code == 0, out + err
+    code, out, _ = run(capsys, "check", str(log2))
+    assert code == 0 and "| 5 | 0 analytical" in out, out
+    _rewrite(log2, tmp_path / "noreads.log",
+             lambda m: None if m.arbitration_id in (proto.ID_PARAM_WRITE, proto.ID_PARAM_ACK) else m)
+    code, out, _ = run(capsys, "check", str(tmp_path / "noreads.log"))
+    assert code == 1 and "result 0, expected 2" in out  # set 5 not known: empty by default
+    # the staged and committed set of the first log, then the sweep without its reads
+    msgs = list(can.LogReader(str(log))) + list(can.LogReader(str(tmp_path / "noreads.log")))
+    with can.Logger(str(tmp_path / "committed.log")) as w:
+        for m in msgs:
+            w(m)
+    code, out, _ = run(capsys, "check", str(tmp_path / "committed.log"))
+    assert code == 0 and "| 5 | 0 analytical" in out and "0 mismatches" in out, out
+
+
+@pytest.mark.parametrize("name,content,words", [
+    ("nosuch.log", None, "no such file"),
+    ("garbage.log", b"\x00\xff garbage \x01\n" * 20, "cannot read log"),
+    ("garbage.asc", b"\x00\xff garbage \x01\n" * 20, "cannot read log"),
+    ("garbage.blf", b"\x00\xff garbage \x01\n" * 20, "cannot read log"),
+    ("traffic.xyz", b"(1.0) vcan0 110#0011223344556677\n", "cannot read log"),
+])
+def test_check_unreadable_files_exit_2_with_one_line(capsys, tmp_path, name, content, words):
+    path = tmp_path / name
+    if content is not None:
+        path.write_bytes(content)
+    code, out, err = run(capsys, "check", str(path))
+    assert code == 2 and words in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1 and out == ""
+
+
+# --- the bus options, as python-can's own tools take them -------------------------------------
+@pytest.fixture
+def no_can_config(monkeypatch, tmp_path):
+    """No python-can config file, no CAN_* environment: only what a test sets."""
+    monkeypatch.setenv("HOME", str(tmp_path))
+    for var in ("CAN_INTERFACE", "CAN_CHANNEL", "CAN_BITRATE", "CAN_CONFIG"):
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setattr(can, "rc", {})
+    monkeypatch.setattr(can.util, "CONFIG_FILES", [str(tmp_path / ".canrc")])
+    return tmp_path
+
+
+def _bus_config(*argv):
+    return cli.bus_config(**cli.bus_options(cli.parser().parse_args([*argv, "monitor"])))
+
+
+@pytest.mark.parametrize("argv", [
+    # --bus-kwargs takes every word up to the next option (as in can.logger)
+    ["--bus-kwargs", "foo=1", "bar=abc", "-i", "virtual", "-c", "ch7", "-b", "500000", "--fd",
+     "--data-bitrate", "2000000"],
+    ["--interface", "virtual", "--channel", "ch7", "--bitrate", "500000", "--bus-kwargs",
+     "foo=1", "bar=abc", "--fd", "--data-bitrate", "2000000"],
+])
+def test_bus_options_short_and_long(no_can_config, argv):
+    assert _bus_config(*argv) == {"interface": "virtual", "channel": "ch7", "bitrate": 500000,
+                                  "fd": True, "data_bitrate": 2000000, "foo": 1, "bar": "abc"}
+
+
+def test_bus_options_defaults_environment_and_config_file(no_can_config, monkeypatch):
+    assert _bus_config() == {"interface": "socketcan", "channel": "vcan0"}
+    assert _bus_config("-i", "socketcan") == {"interface": "socketcan", "channel": "vcan0"}
+    assert _bus_config("-i", "virtual", "-c", "x") == {"interface": "virtual", "channel": "x"}
+    (no_can_config / ".canrc").write_text(
+        "[default]\ninterface = socketcan\nchannel = can9\n\n"
+        "[bench]\ninterface = virtual\nchannel = benchch\nbitrate = 125000\n")
+    assert _bus_config() == {"interface": "socketcan", "channel": "can9"}
+    assert _bus_config("--context", "bench") == {"interface": "virtual", "channel": "benchch",
+                                                 "bitrate": 125000}
+    assert _bus_config("--context", "bench", "-c", "mine")["channel"] == "mine"
+    monkeypatch.setenv("CAN_INTERFACE", "virtual")
+    monkeypatch.setenv("CAN_CHANNEL", "envch")
+    monkeypatch.setenv("CAN_BITRATE", "250000")
+    assert _bus_config() == {"interface": "virtual", "channel": "envch", "bitrate": 250000}
+    assert _bus_config("-b", "1000000")["bitrate"] == 1000000  # the command line wins
+
+
+def test_bus_line_is_printed_by_every_subcommand_with_a_bus(fake, capsys, tmp_path, no_can_config):
+    ch = fake()
+    line = f"sat-host: bus interface virtual, channel {ch}, bitrate 500000"
+    for argv in (["sweep", "--set", "0", "--model", "0", "--slips", "1", "--out", str(tmp_path),
+                  "--no-plot"], ["config", "read", "--set", "0"], ["monitor", "--duration", "0.3"]):
+        code, out, err = run(capsys, "-i", "virtual", "-c", ch, "-b", "500000", *argv)
+        assert code == 0, out + err
+        assert err.splitlines()[0] == line
+    code, _, err = run(capsys, "-i", "virtual", "-c", ch, "--fd", "monitor", "--duration", "0.3")
+    assert err.splitlines()[0] == f"sat-host: bus interface virtual, channel {ch}, CAN FD"
+    code, _, err = run(capsys, "-i", "virtual", "-c", ch, "--log", str(no_can_config / "t.log"),
+                       "sweep", "--set", "0", "--model", "0", "--slips", "1", "--out",
+                       str(tmp_path), "--no-plot")
+    assert code == 0, err
+    # check opens no bus: no bus line
+    code, out, err = run(capsys, "check", str(no_can_config / "t.log"))
+    assert code == 0 and "sat-host: bus" not in err
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["-i", "nosuchbus"], "invalid choice: 'nosuchbus'"),
+    (["-b", "fast"], "invalid int value: 'fast'"),
+    (["--bus-kwargs", "1=2"], "Unable to parse bus keyword argument '1=2'"),
+    (["--timing", "f_clock=abc"], "Invalid timing argument: f_clock=abc"),
+    (["--data-bitrate", "x"], "invalid int value"),
+])
+def test_bad_bus_options_exit_2_with_one_line(capsys, no_can_config, argv, words):
+    with pytest.raises(SystemExit) as exc:
+        cli.main([*argv, "monitor", "--duration", "0.1"])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and words in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_a_bad_interface_in_the_config_file_exits_2_with_one_line(capsys, no_can_config):
+    (no_can_config / ".canrc").write_text("[default]\ninterface = nosuchbus\n")
+    code, _, err = run(capsys, "monitor", "--duration", "0.1")
+    assert code == 2 and 'Unknown interface type "nosuchbus"' in err
+    assert len(err.strip().splitlines()) == 1
