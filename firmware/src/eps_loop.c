@@ -97,8 +97,8 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     eps_torque_t a;
     (void)memset(&a, 0, sizeof a);
     a.seq = c.seq;
-    sat_torque_t fl = {0, 0, 0u};
-    sat_torque_t fr = {0, 0, 0u};
+    sat_torque_t fl = {0, 0u, 0u};
+    sat_torque_t fr = {0, 0u, 0u};
     const sat_tire_t *t = eps_params_tire(&l->params, c.param_set);
     if (c.model >= (uint8_t)SAT_MODEL_COUNT) {
         a.result = (uint8_t)EPS_TORQUE_UNKNOWN_MODEL;
@@ -113,8 +113,8 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     }
     if (a.result == (uint8_t)EPS_TORQUE_OK) {
         /* rounded once, from the truncated torque (see sat_torque_t) */
-        a.torque_fl_dNm = eps_torque_trunc_mNm_to_dNm(fl.trunc_mNm);
-        a.torque_fr_dNm = eps_torque_trunc_mNm_to_dNm(fr.trunc_mNm);
+        a.torque_fl_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fl));
+        a.torque_fr_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fr));
         a.range_fl = ((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.range_fr = ((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         l->target.fl_mNm = fl.torque_mNm;

@@ -41,7 +41,7 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p)
 
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
 {
-    sat_torque_t out = {0, 0, 0u};
+    sat_torque_t out = {0, 0u, 0u};
     if ((m == NULL) || (m->valid == 0u)) {
         out.flags = SAT_FLAG_INVALID;
         return out;
@@ -92,6 +92,6 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
         trunc = (uint64_t)INT32_MAX;
     }
     out.torque_mNm = (slip_mdeg < 0) ? -(int32_t)mag : (int32_t)mag;
-    out.trunc_mNm = (slip_mdeg < 0) ? -(int32_t)trunc : (int32_t)trunc;
+    out.rounded_away = (mag != trunc) ? 1u : 0u;
     return out;
 }

@@ -261,7 +261,7 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
 
 sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
 {
-    sat_torque_t out = {0, 0, 0u};
+    sat_torque_t out = {0, 0u, 0u};
     /* init sets lut (with valid) only on success, and zero-fills m on every failure */
     if ((m == NULL) || (m->lut == NULL)) {
         out.flags = SAT_FLAG_INVALID;
@@ -295,6 +295,6 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     }
     const bool negative = (y < 0) != (slip_mdeg < 0);
     out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
-    out.trunc_mNm = negative ? -(int32_t)trunc : (int32_t)trunc;
+    out.rounded_away = (mag != trunc) ? 1u : 0u;
     return out;
 }

@@ -53,7 +53,7 @@ sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg
         return SAT_ERR_NULL;
     }
     out->torque_mNm = 0;
-    out->trunc_mNm = 0;
+    out->rounded_away = 0u;
     out->flags = 0u;
     if ((t == NULL) || (t->available == 0u)) {
         return SAT_ERR_NULL;

@@ -452,8 +452,8 @@ static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
     if (result == 0u) {
         b1 = (uint8_t)(b1 | (((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 0x10u : 0u) |
                        (((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 0x20u : 0u));
-        em_put16(&w->d[2], em_dnm(fl.trunc_mNm));
-        em_put16(&w->d[4], em_dnm(fr.trunc_mNm));
+        em_put16(&w->d[2], em_dnm(sat_torque_trunc_mNm(&fl)));
+        em_put16(&w->d[4], em_dnm(sat_torque_trunc_mNm(&fr)));
         h->target[0] = fl.torque_mNm;
         h->target[1] = fr.torque_mNm;
         h->target_valid = 1;

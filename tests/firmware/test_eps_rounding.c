@@ -169,7 +169,7 @@ static void test_random_sets_library_and_codec(void **state)
         for (int32_t slip = -32768; slip <= 32767; slip++) {
             sat_torque_t o;
             assert_int_equal(sat_tire_eval(&t, SAT_MODEL_ANALYTIC, slip, &o), SAT_OK);
-            const int16_t got = eps_torque_trunc_mNm_to_dNm(o.trunc_mNm);
+            const int16_t got = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&o));
             int near = 0;
             const uint32_t d = (slip < 0) ? (uint32_t)(-slip) : (uint32_t)slip;
             const int32_t want = signed_code(exact_code(&p, d, &near), slip);
@@ -220,7 +220,7 @@ static void test_tables_round_once(void **state)
             const u128 q = num / ((u128)200u << lm->out_shift);
             const int32_t mag = (q > 32767u) ? 32767 : (int32_t)q;
             const int32_t want = ((y < 0) != (slip < 0)) ? -mag : mag;
-            assert_int_equal(eps_torque_trunc_mNm_to_dNm(o.trunc_mNm), want);
+            assert_int_equal(eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&o)), want);
         }
     }
 }

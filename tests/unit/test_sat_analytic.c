@@ -175,7 +175,7 @@ static void test_rounded_and_truncated_exactly(void **state)
 {
     (void)state;
     /* both built-in sets, every int16 slip inside the range: torque_mNm is the exact torque
-     * rounded half away from zero and trunc_mNm the exact torque truncated toward zero */
+     * rounded half away from zero and the truncated torque the exact one truncated toward zero */
     for (int set = 0; set < SAT_BUILTIN_COUNT; set++) {
         const sat_params_t *p = &sat_builtin_params[set];
         sat_analytic_t m;
@@ -187,14 +187,17 @@ static void test_rounded_and_truncated_exactly(void **state)
             const int32_t fl = (int32_t)(num / den);
             const int32_t rd = (int32_t)((2u * num + den) / (2u * den));
             const sat_torque_t t = sat_analytic_eval(&m, slip);
-            assert_int_equal(t.trunc_mNm, (slip < 0) ? -fl : fl);
+            assert_int_equal(sat_torque_trunc_mNm(&t), (slip < 0) ? -fl : fl);
+            assert_int_equal(t.rounded_away, (rd != fl) ? 1 : 0);
             assert_int_equal(t.torque_mNm, (slip < 0) ? -rd : rd);
         }
     }
     /* a whole mN·m exactly: theta_A gives M_tmax = 489500 mN·m, trunc the same (the gain is
      * rounded up, never down, so an exact integer cannot truncate to one less) */
-    assert_int_equal(sat_analytic_eval(&vi3, 5000).trunc_mNm, 489500);
-    assert_int_equal(sat_analytic_eval(&vi3, -5000).trunc_mNm, -489500);
+    const sat_torque_t peak = sat_analytic_eval(&vi3, 5000);
+    const sat_torque_t neg_peak = sat_analytic_eval(&vi3, -5000);
+    assert_int_equal(sat_torque_trunc_mNm(&peak), 489500);
+    assert_int_equal(sat_torque_trunc_mNm(&neg_peak), -489500);
 }
 
 int main(void)

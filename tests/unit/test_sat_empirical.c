@@ -182,7 +182,7 @@ static void test_smiley_horne_paper_numbers(void **state)
 static void test_not_available_and_attach(void **state)
 {
     (void)state;
-    sat_torque_t out = {123, 123, 0xFFu};
+    sat_torque_t out = {123, 0xFFu, 1u};
     /* RHS: no contact length -> model 2 not available; no table -> model 3 not available */
     assert_int_equal(sat_tire_eval(&rhs, SAT_MODEL_SMILEY_HORNE, 1000, &out), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(out.torque_mNm, 0);

@@ -23,7 +23,7 @@ static void test_model0_is_the_analytic_model(void **state)
         sat_torque_t want = sat_analytic_eval(&a, slips[i]);
         assert_int_equal(sat_tire_eval(&t, SAT_MODEL_ANALYTIC, slips[i], &got), SAT_OK);
         assert_int_equal(got.torque_mNm, want.torque_mNm);
-        assert_int_equal(got.trunc_mNm, want.trunc_mNm);
+        assert_int_equal(got.rounded_away, want.rounded_away);
         assert_int_equal(got.flags, want.flags);
     }
 }
@@ -35,10 +35,10 @@ static void test_unknown_model(void **state)
     assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS], NULL), SAT_OK);
     const int32_t bad[] = {-1, SAT_MODEL_COUNT, 15, INT32_MIN, INT32_MAX};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        sat_torque_t out = {123, 123, 0xFFu};
+        sat_torque_t out = {123, 0xFFu, 1u};
         assert_int_equal(sat_tire_eval(&t, bad[i], 1000, &out), SAT_ERR_UNKNOWN_MODEL);
         assert_int_equal(out.torque_mNm, 0);
-        assert_int_equal(out.trunc_mNm, 0);
+        assert_int_equal(out.rounded_away, 0);
         assert_int_equal(out.flags, 0u);
     }
 }
@@ -47,12 +47,12 @@ static void test_not_available(void **state)
 {
     (void)state;
     sat_tire_t t;
-    sat_torque_t out = {123, 123, 0xFFu};
+    sat_torque_t out = {123, 0xFFu, 1u};
     /* RHS has no contact length: Smiley-Horne needs it; no measured table attached */
     assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS], NULL), SAT_OK);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_SMILEY_HORNE, 1000, &out), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(out.torque_mNm, 0);
-    assert_int_equal(out.trunc_mNm, 0);
+    assert_int_equal(out.rounded_away, 0);
     assert_int_equal(out.flags, 0u);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_MEASURED, 1000, &out), SAT_ERR_NOT_AVAILABLE);
 }
@@ -61,13 +61,13 @@ static void test_null_and_failed_init(void **state)
 {
     (void)state;
     sat_tire_t t;
-    sat_torque_t out = {123, 123, 0xFFu};
+    sat_torque_t out = {123, 0xFFu, 1u};
     assert_int_equal(sat_tire_init(NULL, &sat_builtin_params[0], NULL), SAT_ERR_NULL);
     memset(&t, 0x5A, sizeof t);
     assert_int_equal(sat_tire_init(&t, NULL, NULL), SAT_ERR_NULL);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_ANALYTIC, 1000, &out), SAT_ERR_NULL);
     assert_int_equal(out.torque_mNm, 0);
-    assert_int_equal(out.trunc_mNm, 0);
+    assert_int_equal(out.rounded_away, 0);
     sat_params_t bad = sat_builtin_params[SAT_BUILTIN_VI3];
     bad.k_t_e4 = 0;
     memset(&t, 0x5A, sizeof t);

@@ -125,7 +125,7 @@ void eps_unpack_param_ack(const uint8_t data[8], eps_param_ack_t *m);
 
 /**
  * The SAT_TORQUE code (0.1 N·m) of a torque given truncated toward zero to whole mN·m
- * (sat_torque_t.trunc_mNm): sign * floor((|trunc_mNm| + 50) / 100), which is the exact torque
+ * (sat_torque_trunc_mNm()): sign * floor((|trunc_mNm| + 50) / 100), which is the exact torque
  * rounded once to the nearest 0.1 N·m, half away from zero (every half-way point is a whole
  * mN·m, so the truncated fraction cannot move the result); then saturated symmetrically to
  * -32767 .. 32767 (-3276.7 .. 3276.7 N·m), so that M(-slip) = -M(slip) holds on the bus too.

@@ -162,21 +162,41 @@ sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact
 #define SAT_FLAG_INVALID 0x04u      /**< model pointer NULL or not initialised: torque is 0 */
 
 /**
- * One torque value and the flags that qualify it.
+ * One torque value and the flags that qualify it (8 bytes: returned in registers where the
+ * ABI allows).
  *
- * trunc_mNm is there to round once to a coarser unit: for any unit of k mN·m with k even
- * (the 0.1 N·m of a CAN signal: k = 100), the torque M rounded to the nearest k mN·m, half
- * away from zero, is  sign(M) * floor((|trunc_mNm| + k/2) / k)  exactly, because every
+ * rounded_away is there to round once to a coarser unit: with it sat_torque_trunc_mNm()
+ * gives the torque truncated toward zero to whole mN·m, and for any unit of k mN·m with k
+ * even (the 0.1 N·m of a CAN signal: k = 100) the torque M rounded to the nearest k mN·m,
+ * half away from zero, is  sign(M) * floor((|trunc| + k/2) / k)  exactly, because every
  * half-way point of that grid is a whole number of mN·m. Rounding torque_mNm instead would
  * round twice (e.g. M = 24.0497 N·m -> 24050 mN·m -> 240.5 -> 241 instead of 240).
  */
 typedef struct {
-    int32_t torque_mNm; /**< self-aligning torque, 0.001 N·m, rounded to nearest (half away
-                             from zero), sign of the slip angle */
-    int32_t trunc_mNm;  /**< the same torque truncated toward zero to whole mN·m, saturated
-                             like torque_mNm (see each model for how exact it is) */
-    uint8_t flags;      /**< SAT_FLAG_* */
+    int32_t torque_mNm;   /**< self-aligning torque, 0.001 N·m, rounded to nearest (half away
+                               from zero), sign of the slip angle */
+    uint8_t flags;        /**< SAT_FLAG_* */
+    uint8_t rounded_away; /**< 1: |torque_mNm| = floor(|M|) + 1 (the rounding went away from
+                               zero); 0: |torque_mNm| = floor(|M|) (see each model for how
+                               exact floor(|M|) is); 0 when saturated */
 } sat_torque_t;
+
+/**
+ * The torque of t truncated toward zero to whole mN·m: torque_mNm moved one mN·m toward 0
+ * when rounded_away is set. t must not be NULL.
+ */
+static inline int32_t sat_torque_trunc_mNm(const sat_torque_t *t)
+{
+    int32_t v = t->torque_mNm;
+    if (t->rounded_away != 0u) {
+        if (v < 0) {
+            v++;
+        } else {
+            v--;
+        }
+    }
+    return v;
+}
 
 /* ---------------------------------------------------------------------------------------- */
 /* The analytical model (13)-(14)                                                           */
@@ -219,13 +239,14 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  * @return torque in mN·m: (13) for 0 < |slip| <= theta_A, (14) for theta_A < |slip| <= theta_B,
  *         M(-slip) = -M(slip); beyond theta_B the value at theta_B (0) with
  *         SAT_FLAG_OUT_OF_RANGE (|slip| = theta_B is inside). |M| > INT32_MAX saturates with
- *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, 0, SAT_FLAG_INVALID}.
+ *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
  *         Error against the exact rational formula M (unsaturated), with
  *         delta = 2^-63 * max(M_tmax_mNm, 1) mN·m (<= 3.3e-10): torque_mNm is round(|P|)
- *         with |M| <= |P| < |M| + delta, so |torque_mNm - M| <= 0.5 + delta; trunc_mNm is
+ *         with |M| <= |P| < |M| + delta, so |torque_mNm - M| <= 0.5 + delta; the truncated
+ *         torque (sat_torque_trunc_mNm) is
  *         floor(|M|) with the sign of M, exactly, unless |M| lies less than delta below a
  *         whole mN·m (then it may be one more). So a coarser code rounded once from
- *         trunc_mNm (see sat_torque_t) is the nearest code of the exact M except where M is
+ *         the truncated torque (see sat_torque_t) is the nearest code of the exact M except where M is
  *         within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code.
  * No division, no loop; constant time apart from the branch on the zone.
  */

@@ -140,10 +140,11 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
  * Torque of a lookup-table model at one slip angle, any int32 value.
  * @return torque in mN·m with M(-slip) = -M(slip); |slip| > end_mdeg gives the value at the
  *         end of the range with SAT_FLAG_OUT_OF_RANGE; |M| > INT32_MAX saturates with
- *         SAT_FLAG_SATURATED; m NULL or not initialised: {0, 0, SAT_FLAG_INVALID}.
+ *         SAT_FLAG_SATURATED; m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
  *         The table's own value V = y * out_gain / 2^out_shift (y interpolated as above) is
- *         an exact binary fraction: torque_mNm is V rounded to nearest, trunc_mNm is V
- *         truncated, both exactly, so a code rounded once from trunc_mNm (see sat_torque_t)
+ *         an exact binary fraction: torque_mNm is V rounded to nearest, and
+ *         sat_torque_trunc_mNm() V truncated, both exactly, so a code rounded once from the
+ *         truncated value (see sat_torque_t)
  *         is the nearest code of the table's own value.
  * No division, no float; one 64-bit multiply for the mapping, one for the interpolation,
  * one for the scaling; the non-uniform search is one bucket load and one compare with a
