@@ -82,16 +82,14 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
     /* floor(P / 2^(shift - 1)): 32 <= shift <= 94, so the shift is 0..62 */
     const uint32_t halves_shift = (uint32_t)shift - 32u;
     const uint64_t halves = p31 >> halves_shift;
-    uint64_t trunc = halves >> 1;        /* floor(P / 2^shift) */
-    uint64_t mag = (halves + 1u) >> 1;   /* floor(P / 2^shift + 1/2) */
+    uint64_t mag = (halves + 1u) >> 1; /* floor(P / 2^shift + 1/2) */
+    /* the half bit: mag is floor(P / 2^shift) + 1 */
+    out.rounded_away = (uint8_t)(halves & 1u);
     if (mag > (uint64_t)INT32_MAX) {
-        mag = (uint64_t)INT32_MAX;
+        mag = (uint64_t)INT32_MAX; /* and floor(P / 2^shift) >= INT32_MAX: the same value */
         out.flags |= SAT_FLAG_SATURATED;
-    }
-    if (trunc > (uint64_t)INT32_MAX) {
-        trunc = (uint64_t)INT32_MAX;
+        out.rounded_away = 0u;
     }
     out.torque_mNm = (slip_mdeg < 0) ? -(int32_t)mag : (int32_t)mag;
-    out.rounded_away = (mag != trunc) ? 1u : 0u;
     return out;
 }

@@ -285,16 +285,14 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     const uint64_t prod = ay * m->out_gain;
     /* + half an LSB of the result: 2^(out_shift - 1), or 0 when out_shift is 0 */
     uint64_t mag = (prod + ((1ULL << m->out_shift) >> 1)) >> m->out_shift;
-    uint64_t trunc = prod >> m->out_shift; /* the table's value, exactly truncated */
+    /* 1 when mag is the table's value truncated + 1 */
+    out.rounded_away = (uint8_t)(mag - (prod >> m->out_shift));
     if (mag > (uint64_t)INT32_MAX) {
-        mag = (uint64_t)INT32_MAX;
+        mag = (uint64_t)INT32_MAX; /* and the truncated value >= INT32_MAX: the same value */
         out.flags |= SAT_FLAG_SATURATED;
-    }
-    if (trunc > (uint64_t)INT32_MAX) {
-        trunc = (uint64_t)INT32_MAX;
+        out.rounded_away = 0u;
     }
     const bool negative = (y < 0) != (slip_mdeg < 0);
     out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
-    out.rounded_away = (mag != trunc) ? 1u : 0u;
     return out;
 }

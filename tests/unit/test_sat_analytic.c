@@ -108,6 +108,10 @@ static void test_saturation(void **state)
     assert_int_equal(m.mtmax_mNm, 2999933333LL);
     expect(&m, 44999, INT32_MAX, SAT_FLAG_SATURATED);
     expect(&m, -44999, -INT32_MAX, SAT_FLAG_SATURATED);
+    /* saturated: the truncated torque is the saturated one too */
+    const sat_torque_t sat_neg = sat_analytic_eval(&m, -44999);
+    assert_int_equal(sat_neg.rounded_away, 0);
+    assert_int_equal(sat_torque_trunc_mNm(&sat_neg), -INT32_MAX);
     expect(&m, INT32_MIN, 0, SAT_FLAG_OUT_OF_RANGE);
     expect(&m, 45000, 0, 0u);
     /* 1 mdeg: 2.99993e9 * (1 - (44998/44999)^2) = 133332.3 mN·m, not saturated */
