@@ -3,6 +3,7 @@
 set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_e2e.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_codec.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_protocol.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_loop.c
 )
@@ -34,7 +35,8 @@ sat_target_warnings(eps_port_fake)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   # eps-sim: the core on SocketCAN (--attach-measured gives a slot lib/'s example table).
-  add_executable(eps-sim port/linux/main.c port/linux/eps_port_linux.c)
+  add_executable(eps-sim port/linux/main.c port/linux/eps_port_linux.c
+                         port/linux/eps_sim_args.c)
   target_include_directories(eps-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port/linux)
   target_link_libraries(eps-sim PRIVATE eps_core)
   sat_target_warnings(eps-sim)

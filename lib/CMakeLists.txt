@@ -1,4 +1,5 @@
-# lib/: the fixed-point SAT library. Depends on nothing but <stdint.h>, <stddef.h>, <string.h>.
+# lib/: the fixed-point SAT library. Depends on nothing but <stdint.h>, <stddef.h>, <string.h>,
+# <stdbool.h>.
 set(SAT_LIB_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sat_analytic.c

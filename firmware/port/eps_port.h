@@ -2,7 +2,7 @@
  * eps_port.h - the only thing a target implements to run the firmware core: non-blocking
  * receive and send of one classic CAN frame, and a monotonic microsecond clock.
  *
- * The core calls these from eps_tick() only, never from an interrupt, and never concurrently.
+ * The core calls these from eps_loop_tick() only, never from an interrupt, and never concurrently.
  * A port fills an eps_port_t with its three functions and a context pointer that is handed
  * back to them unchanged. Nothing else crosses the boundary: no allocation, no OS calls.
  *

@@ -56,9 +56,9 @@ void eps_e2e_p01_protect(uint8_t data[8], uint16_t data_id)
     data[0] = eps_e2e_p01_crc(data_id, data);
 }
 
-int eps_e2e_p01_crc_ok(uint16_t data_id, const uint8_t data[8])
+eps_result_t eps_e2e_p01_crc_check(uint16_t data_id, const uint8_t data[8])
 {
-    return data[0] == eps_e2e_p01_crc(data_id, data) ? 1 : 0;
+    return (data[0] == eps_e2e_p01_crc(data_id, data)) ? EPS_OK : EPS_ERR_CRC;
 }
 
 uint8_t eps_e2e_next_counter(uint8_t c)
@@ -72,7 +72,7 @@ eps_e2e_result_t eps_e2e_rx_check(eps_e2e_rx_t *st, uint16_t data_id, const uint
     uint8_t dummy = 0u;
     uint8_t *const n_lost = (lost != NULL) ? lost : &dummy;
     *n_lost = 0u;
-    if (eps_e2e_p01_crc_ok(data_id, data) == 0) {
+    if (eps_e2e_p01_crc_check(data_id, data) != EPS_OK) {
         return EPS_E2E_BAD_CRC;
     }
     uint8_t c = (uint8_t)(data[1] & 0x0Fu);

@@ -3,6 +3,7 @@
  */
 #include "eps/eps_loop.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -24,7 +25,7 @@ static uint8_t saturate_u8(uint32_t v)
     return (v > 255u) ? 255u : (uint8_t)v;
 }
 
-void eps_config_default(eps_config_t *cfg)
+void eps_loop_config_default(eps_config_t *cfg)
 {
     if (cfg == NULL) {
         return;
@@ -37,7 +38,7 @@ void eps_config_default(eps_config_t *cfg)
     cfg->ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
 }
 
-eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port)
+eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port)
 {
     if (l == NULL) {
         return EPS_ERR_NULL;
@@ -56,7 +57,7 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
     }
     l->cfg = *cfg;
     l->port = *port;
-    if (eps_params_init(&l->params, cfg->measured) == 0) {
+    if (eps_params_init(&l->params, cfg->measured) != EPS_OK) {
         (void)memset(l, 0, sizeof *l);
         return EPS_ERR_CONFIG;
     }
@@ -67,7 +68,7 @@ eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *
     /* beyond this many periods the allowance covers any distance of two int32 (< 2^32) */
     const uint64_t max_periods = EPS_RAMP_ALLOWANCE_MAX_Q16 / l->ramp_step_q16;
     l->ramp_max_periods = (max_periods > UINT32_MAX) ? UINT32_MAX : (uint32_t)max_periods;
-    l->state = (uint8_t)EPS_STATE_INIT;
+    l->state = (uint8_t)EPS_STATUS_STATE_INIT;
     l->started = 0u;
     return EPS_OK;
 }
@@ -101,17 +102,17 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     sat_torque_t fr = {0, 0u, 0u};
     const sat_tire_t *t = eps_params_tire(&l->params, c.param_set);
     if (c.model >= (uint8_t)SAT_MODEL_COUNT) {
-        a.result = (uint8_t)EPS_TORQUE_UNKNOWN_MODEL;
+        a.result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_MODEL;
     } else if (t == NULL) {
-        a.result = (uint8_t)EPS_TORQUE_UNKNOWN_SET;
+        a.result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_PARAM_SET;
     } else if ((sat_tire_eval(t, c.model, c.slip_fl_mdeg, &fl) != SAT_OK) ||
                (sat_tire_eval(t, c.model, c.slip_fr_mdeg, &fr) != SAT_OK)) {
         /* SAT_ERR_NOT_AVAILABLE; the model id was checked above */
-        a.result = (uint8_t)EPS_TORQUE_NOT_AVAILABLE;
+        a.result = (uint8_t)EPS_TORQUE_RESULT_MODEL_NOT_AVAILABLE;
     } else {
-        a.result = (uint8_t)EPS_TORQUE_OK;
+        a.result = (uint8_t)EPS_TORQUE_RESULT_OK;
     }
-    if (a.result == (uint8_t)EPS_TORQUE_OK) {
+    if (a.result == (uint8_t)EPS_TORQUE_RESULT_OK) {
         /* rounded once, from the truncated torque (see sat_torque_t) */
         a.torque_fl_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fl));
         a.torque_fr_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fr));
@@ -197,7 +198,7 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     stat_add(&l->stats.lost_frames, lost);
     if (is_cmd != 0u) {
         l->last_cmd_us = l->tick_start_us;
-        l->state = (uint8_t)EPS_STATE_NORMAL;
+        l->state = (uint8_t)EPS_STATUS_STATE_NORMAL;
     }
     uint16_t *n = (is_cmd != 0u) ? &l->n_cmd : &l->n_param;
     if (*n >= l->cfg.max_per_tick) {
@@ -230,7 +231,7 @@ static int32_t approach(int32_t v, int32_t target, uint64_t earned_q16, uint32_t
 
 static void steer(eps_loop_t *l, uint32_t periods)
 {
-    if (l->state != (uint8_t)EPS_STATE_NORMAL) {
+    if (l->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
         l->tracking = 0u;
         l->target_valid = 0u;
         l->target.fl_mNm = 0;
@@ -272,10 +273,10 @@ static void send_status(eps_loop_t *l)
     l->window_exec_us = 0u;
 }
 
-/* 1 when the modular time now is at or after t (their distance below 2^31 µs). */
-static uint8_t time_reached(uint32_t now, uint32_t t)
+/* true when the modular time now is at or after t (their distance below 2^31 µs). */
+static bool time_is_reached(uint32_t now, uint32_t t)
 {
-    return ((uint32_t)(now - t) < 0x80000000u) ? 1u : 0u;
+    return (uint32_t)(now - t) < 0x80000000u;
 }
 
 /* The grid periods from the previous tick's release to this tick's (see eps_loop.h,
@@ -291,7 +292,7 @@ static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
         return 1u;
     }
     uint32_t periods = 0u;
-    if (time_reached(start, l->release_us) != 0u) {
+    if (time_is_reached(start, l->release_us)) {
         periods = ((uint32_t)(start - l->release_us) + (period / 2u)) / period;
     }
     if (periods > 1u) {
@@ -337,10 +338,10 @@ static void answer_kept(eps_loop_t *l)
 /* SAT_STATUS on its 100 ms grid; after a stall one frame, then the grid restarts. */
 static void status_if_due(eps_loop_t *l, uint32_t start)
 {
-    if (time_reached(start, l->next_status_us) != 0u) {
+    if (time_is_reached(start, l->next_status_us)) {
         send_status(l);
         l->next_status_us += EPS_STATUS_PERIOD_US;
-        if (time_reached(start, l->next_status_us) != 0u) {
+        if (time_is_reached(start, l->next_status_us)) {
             l->next_status_us = start + EPS_STATUS_PERIOD_US;
         }
     }
@@ -363,7 +364,7 @@ static void measure(eps_loop_t *l, uint32_t start)
     }
 }
 
-void eps_tick(eps_loop_t *l)
+void eps_loop_tick(eps_loop_t *l)
 {
     if ((l == NULL) || (l->port.now_us == NULL)) {
         return;
@@ -373,9 +374,9 @@ void eps_tick(eps_loop_t *l)
     l->tick_start_us = start;
     drain(l);
     answer_kept(l);
-    if ((l->state == (uint8_t)EPS_STATE_NORMAL) &&
+    if ((l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
         ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us)) {
-        l->state = (uint8_t)EPS_STATE_TIMEOUT;
+        l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
     }
     steer(l, periods);
     status_if_due(l, start);
@@ -384,9 +385,9 @@ void eps_tick(eps_loop_t *l)
     measure(l, start);
 }
 
-eps_state_t eps_loop_state(const eps_loop_t *l)
+eps_status_state_t eps_loop_state(const eps_loop_t *l)
 {
-    return (eps_state_t)l->state;
+    return (eps_status_state_t)l->state;
 }
 
 eps_steer_torque_t eps_loop_steering_torque(const eps_loop_t *l)

@@ -3,6 +3,7 @@
  */
 #include "eps/eps_params.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -12,9 +13,9 @@ static const sat_params_t *committed(const eps_param_slot_t *s)
     return (s->pending != 0u) ? &s->next : &s->active;
 }
 
-int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS])
+eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS])
 {
-    int ok = 1;
+    eps_result_t result = EPS_OK;
     (void)memset(ps, 0, sizeof *ps);
     for (uint32_t i = 0u; i < EPS_PARAM_SLOTS; i++) {
         eps_param_slot_t *s = &ps->slot[i];
@@ -25,7 +26,7 @@ int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_
             sat_tire_t probe;
             if (sat_tire_init(&probe, &sat_builtin_params[0], s->measured) != SAT_OK) {
                 s->measured = NULL;
-                ok = 0;
+                result = EPS_ERR_CONFIG;
             }
         }
         if (i < (uint32_t)SAT_BUILTIN_COUNT) {
@@ -35,10 +36,10 @@ int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_
         }
         s->staging = s->active;
     }
-    return ok;
+    return result;
 }
 
-static int known_param(uint8_t id)
+static bool param_id_is_known(uint8_t id)
 {
     return (id >= (uint8_t)SAT_PARAM_ID_MIN) && (id <= (uint8_t)SAT_PARAM_ID_MAX);
 }
@@ -49,47 +50,47 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
     ack->param_set = (uint8_t)(w->param_set & 0x0Fu);
     ack->param_id = w->param_id;
     ack->value = w->value;
-    if (w->op > (uint8_t)EPS_OP_DISCARD) {
-        ack->result = (uint8_t)EPS_ACK_UNKNOWN_OP;
+    if (w->op > (uint8_t)EPS_PARAM_WRITE_OP_DISCARD) {
+        ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_UNKNOWN_OP;
         return;
     }
-    if (((w->op == (uint8_t)EPS_OP_STAGE) || (w->op == (uint8_t)EPS_OP_READ)) &&
-        (known_param(w->param_id) == 0)) {
-        if (w->op == (uint8_t)EPS_OP_READ) {
+    if (((w->op == (uint8_t)EPS_PARAM_WRITE_OP_STAGE) || (w->op == (uint8_t)EPS_PARAM_WRITE_OP_READ)) &&
+        !param_id_is_known(w->param_id)) {
+        if (w->op == (uint8_t)EPS_PARAM_WRITE_OP_READ) {
             ack->value = 0;
         }
-        ack->result = (uint8_t)EPS_ACK_UNKNOWN_PARAM;
+        ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID;
         return;
     }
     switch (w->op) {
-    case EPS_OP_STAGE:
+    case EPS_PARAM_WRITE_OP_STAGE:
         ack->result = (sat_params_set(&s->staging, w->param_id, w->value) == SAT_OK)
-                          ? (uint8_t)EPS_ACK_OK
-                          : (uint8_t)EPS_ACK_OUT_OF_RANGE;
+                          ? (uint8_t)EPS_PARAM_ACK_RESULT_OK
+                          : (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
         break;
-    case EPS_OP_READ:
+    case EPS_PARAM_WRITE_OP_READ:
         ack->value = 0;
         if (s->active_valid == 0u) {
-            ack->result = (uint8_t)EPS_ACK_SET_EMPTY;
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_SET_EMPTY;
         } else {
             (void)sat_params_get(&s->active, w->param_id, &ack->value);
-            ack->result = (uint8_t)EPS_ACK_OK;
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         }
         break;
-    case EPS_OP_COMMIT:
+    case EPS_PARAM_WRITE_OP_COMMIT:
         if (sat_params_validate(&s->staging) == SAT_OK) {
             s->next = s->staging;
             s->pending = 1u;
             ps->any_pending = 1u;
-            ack->result = (uint8_t)EPS_ACK_OK;
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         } else {
-            ack->result = (uint8_t)EPS_ACK_INCONSISTENT;
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_SET_INCONSISTENT;
         }
         s->staging = *committed(s);
         break;
-    default: /* EPS_OP_DISCARD */
+    default: /* EPS_PARAM_WRITE_OP_DISCARD */
         s->staging = *committed(s);
-        ack->result = (uint8_t)EPS_ACK_OK;
+        ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         break;
     }
 }

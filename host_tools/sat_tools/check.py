@@ -70,7 +70,7 @@ class ParamSets:
         field = PARAM_BY_ID[pid].field if pid in PARAM_BY_ID else None
         if op == proto.Op.READ and ok and field:
             self.active[st] = {**(self.active[st] or {}), field: a["value"]}
-        elif op == proto.Op.READ and a["result"] == proto.AckResult.EMPTY_SET:
+        elif op == proto.Op.READ and a["result"] == proto.AckResult.SET_EMPTY:
             self.active[st] = None
         elif op == proto.Op.STAGE and ok and field:
             self.staged[st][field] = a["value"]

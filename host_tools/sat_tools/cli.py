@@ -1,7 +1,7 @@
 """`sat-host`: the host tool of the SAT ECU, on python-can and cantools (CAN protocol v1).
 
   sat-host [bus options] sweep   [--set N ...] [--model M ...] [--range A B STEP | --slips ... | --csv F]
-  sat-host [bus options] config  read|write|discard --set N [--tire F.toml] [--param NAME=VALUE ...]
+  sat-host [bus options] config  read|write|discard --set N [--tire F.toml|NAME] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
   sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
 
@@ -17,6 +17,12 @@ log shows committed, else the built-in ones).
 Exit status: 0 ok; 1 a mismatch or a missing answer (sweep, check), a refused request
 (config); 2 bad usage, no such CAN interface, an unreadable log (check); 3 the ECU did not
 answer.
+Files of the package (the DBC, the catalogue, the data files) come through sat_tools.resources,
+so every subcommand works from any directory, in the checkout or installed; none needs the C
+library. --tire takes a catalogue name (vi3, rhs) and --measured-csv measured_example.csv
+where no such file is in the current directory. The PNG plots of `sweep` need the extra
+[plot] (pip install 'sat-tools[plot]'); without it sweep exits 2 before any traffic, unless
+--no-plot.
 """
 from __future__ import annotations
 
@@ -30,6 +36,7 @@ import can
 import can.cli
 
 from . import protocol as proto
+from . import resources
 from . import sweep as sw
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus
 from .params import PARAMS, PARAM_BY_ID, load_tire, TireParams
@@ -64,6 +71,29 @@ def _slips(args) -> list[int]:
     return [round((a + i * step) * 1000) for i in range(n)]
 
 
+def _data_path(text: str) -> pathlib.Path:
+    """A file given on the command line; a bare name that is no file here but one of the
+    package's data files (resources.data_file: measured_example.csv) is that file."""
+    path = pathlib.Path(text)
+    if path.exists() or path.name != text:
+        return path
+    try:
+        return resources.data_file(text)
+    except FileNotFoundError:
+        return path  # the reader names the missing file
+
+
+def _tire_path(text: str) -> pathlib.Path:
+    """--tire: a TOML file, or the name of a catalogue tire (vi3, rhs: the package's copy)."""
+    path = pathlib.Path(text)
+    if path.is_file():
+        return path
+    try:
+        return resources.catalogue_file(text)
+    except FileNotFoundError as exc:
+        raise EcuError(f"--tire {text}: no such file, and {exc}") from None
+
+
 def _measured_reference(path: str | None, e3_mNm: float | None) -> sw.MeasuredReference | None:
     """Model 3's reference: the bench CSV, linear between points, odd, clamped, with the
     table's bound E3 (default: what `sat-gen measured` is held to by default)."""
@@ -73,7 +103,7 @@ def _measured_reference(path: str | None, e3_mNm: float | None) -> sw.MeasuredRe
         return None
     from .tables import CsvError, read_measured_csv
     try:
-        m = read_measured_csv(pathlib.Path(path), zero_tol_Nm=float("inf"))
+        m = read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
         return sw.measured_reference(m, e3_mNm)
     except (CsvError, OSError, ValueError) as exc:
         raise EcuError(str(exc)) from None
@@ -165,7 +195,10 @@ def cmd_config(ecu: Ecu, args) -> int:
         return 0 if ack["result"] == 0 else 1
     values: dict[int, int] = {}
     if args.tire:
-        tire = load_tire(pathlib.Path(args.tire))
+        try:
+            tire = load_tire(_tire_path(args.tire))
+        except (OSError, ValueError) as exc:  # unreadable, bad TOML or values (tomllib's too)
+            raise EcuError(f"--tire {args.tire}: {exc}") from None
         values.update({s.param_id: getattr(tire.params, s.field) for s in PARAMS})
     values.update(_parse_assignments(args.assign))
     if not values and not args.commit_only:
@@ -268,7 +301,8 @@ def parser() -> argparse.ArgumentParser:
     g.add_argument("--slips", nargs="+", help="a list of slip angles, deg")
     g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
     s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to --measured-set: "
-                   "model 3's reference there")
+                   "model 3's reference there; measured_example.csv (not a file here) is the "
+                   "package's copy of the data of the table eps-sim --attach-measured attaches")
     s.add_argument("--measured-set", type=_int_in(0, 15, "param_set"), nargs="*", default=[],
                    help="sets that carry the measured table")
     s.add_argument("--measured-e3-mNm", type=float, metavar="E3",
@@ -284,7 +318,8 @@ def parser() -> argparse.ArgumentParser:
     c = sub.add_parser("config", help="stage, commit and read parameter sets")
     c.add_argument("action", choices=["read", "write", "discard"])
     c.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
-    c.add_argument("--tire", help="a tire TOML file (host_tools/sat_tools/catalogue/ format)")
+    c.add_argument("--tire", help="a tire TOML file (the catalogue's format), or the name of a "
+                   "catalogue tire: vi3, rhs")
     c.add_argument("--no-commit", action="store_true", help="only stage")
     c.add_argument("--commit-only", action="store_true", help="commit what is staged")
     c.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
@@ -310,6 +345,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "check":
             return cmd_check(args)
+        if args.command == "sweep" and not args.no_plot:
+            sw.pyplot()  # before any traffic: without the extra [plot], one line and exit 2
         config = bus_config(**bus_options(args))
         bus = open_configured_bus(config)
         print(f"sat-host: bus {describe_bus(config)}", file=sys.stderr, flush=True)

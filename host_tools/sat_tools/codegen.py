@@ -1,35 +1,67 @@
-"""`sat-gen`: writes the generated C sources of lib/ and checks that the committed ones are fresh.
+"""`sat-gen`: writes the generated sources of the repository and checks that the committed
+ones are fresh. One subcommand per job, each with its own --help:
 
-    sat-gen builtins [--check]    lib/src/generated/sat_builtin_params.c from catalogue/*.toml
-    sat-gen tables [--check]      lib/src/generated/sat_lut_tables.c (models 1, 2, from the
-                                  reference) and sat_lut_measured_example.c (from
-                                  host_tools/sat_tools/data/measured_example.csv)
-    sat-gen [all] [--check]       both of the above
+    sat-gen [--check] [--root DIR]        every job below that writes into the repository
+    sat-gen protocol [--check]            firmware/include/eps/eps_protocol.h and
+                                          firmware/src/generated/eps_protocol.c from the DBC
+                                          firmware/can/sat_ecu.dbc (frames, signals, value
+                                          tables as enums, pack/unpack in integer arithmetic)
+    sat-gen params [--check]              lib/include/sat/sat_types.h, lib/src/generated/
+                                          sat_param_rules.h and the parameter table of
+                                          docs/protocol.md from data/sat_params.toml; checks
+                                          the DBC's param_id value tables against it
+    sat-gen builtins [--check]            lib/src/generated/sat_builtin_params.c from the tire
+                                          catalogue (catalogue/*.toml)
+    sat-gen tables [--check]              lib/src/generated/sat_lut_tables.c (models 1, 2, from
+                                          the reference) and sat_lut_measured_example.c (from
+                                          data/measured_example.csv)
     sat-gen measured CSV --name C_NAME -o OUT.c [--max-error REL | --max-error-Nm ABS] [--check]
-                                  a measured-data table (model 3) from bench points
+                                          a measured-data table (model 3) from bench points
     sat-gen synthetic-csv -o OUT.csv [--tire SLOT] [--to-deg D] [--step-deg S] [--noise-Nm N]
-                                  [--seed K]   synthetic bench points (model 0 plus noise)
+                                          [--seed K]: synthetic bench points (model 0 + noise)
 
-With --check nothing is written; the exit status is 1 when a committed file differs from
-what would be generated now (the test suite runs this), 0 when it is fresh; 2 on bad input
-(a CSV with bad rows: every one is listed with its line number).
+--root DIR is the repository the repository jobs read the DBC from and write into; by default
+the checkout this package was installed from (an editable install), else the current
+directory when it is a checkout. With --check nothing is written; exit status: 0 every file
+is fresh (or was written), 1 a committed file differs from what would be generated now (the
+test suite runs `sat-gen --check`), 2 bad usage or bad input (a CSV with bad rows: every one is
+listed with its line number; an unreadable DBC; a slot that is not in the catalogue), with one
+line and no traceback.
 """
 from __future__ import annotations
 
 import argparse
+import importlib.resources
 import pathlib
 import sys
 
-from . import params, tables
+from . import params, resources, tables
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
-BUILTINS_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_builtin_params.c"
-TABLES_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_lut_tables.c"
-EXAMPLE_C = REPO_ROOT / "lib" / "src" / "generated" / "sat_lut_measured_example.c"
-EXAMPLE_CSV = REPO_ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv"
+_PACKAGE_DIR = pathlib.Path(str(importlib.resources.files(__package__)))
+EXAMPLE_CSV = resources.data_file("measured_example.csv")
 EXAMPLE_NAME = "sat_lut_measured_example"
-_CHECKOUT = REPO_ROOT
+EXAMPLE_SOURCE = "host_tools/sat_tools/data/measured_example.csv"  # as the generated file names it
 TABLE_MAX_ERROR = 1e-4  # of the model's scale: M_tmax, 0.12 a phi R_N, max |torque| of the data
+
+BUILTINS_REL = "lib/src/generated/sat_builtin_params.c"
+TABLES_REL = "lib/src/generated/sat_lut_tables.c"
+EXAMPLE_REL = "lib/src/generated/sat_lut_measured_example.c"
+
+
+def _is_checkout(root: pathlib.Path) -> bool:
+    return (root / "firmware" / "can" / "sat_ecu.dbc").is_file() and (root / "lib" / "src").is_dir()
+
+
+def default_root() -> pathlib.Path | None:
+    """The checkout holding this package (editable install), else the cwd if it is one."""
+    for root in (_PACKAGE_DIR.parents[1], pathlib.Path.cwd()):
+        if _is_checkout(root):
+            return root.resolve()
+    return None
+
+
+REPO_ROOT = default_root()  # None when installed outside a checkout and run elsewhere
+TABLES_C = (REPO_ROOT or pathlib.Path(".")) / TABLES_REL  # the checkout's, for the tests
 
 
 def render_builtins(tires: list[params.Tire]) -> str:
@@ -56,27 +88,26 @@ const sat_params_t sat_builtin_params[SAT_BUILTIN_COUNT] = {{
 """
 
 
-def _emit(path: pathlib.Path, text: str, check: bool) -> bool:
+def _emit(path: pathlib.Path, text: str, check: bool, root: pathlib.Path | None) -> bool:
     """Writes text to path, or with check compares; returns True when path is (now) fresh."""
-    current = path.read_text() if path.exists() else None
+    current = path.read_text(encoding="utf-8") if path.exists() else None
+    shown = _rel(path, root)
     if check:
         if current != text:
-            print(f"sat-gen: {_rel(path)} is stale: run `sat-gen` to regenerate",
-                  file=sys.stderr)
+            print(f"sat-gen: {shown} is stale: run `sat-gen` to regenerate", file=sys.stderr)
             return False
         return True
     if current != text:
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text)
-        print(f"sat-gen: wrote {_rel(path)}")
+        path.write_text(text, encoding="utf-8")
+        print(f"sat-gen: wrote {shown}")
     return True
 
 
-def _rel(path: pathlib.Path) -> str:
-    """path relative to the checkout (the real one, also when a test moves REPO_ROOT)."""
-    for root in (REPO_ROOT, _CHECKOUT):
+def _rel(path: pathlib.Path, root: pathlib.Path | None) -> str:
+    if root is not None:
         try:
-            return str(path.resolve().relative_to(root))
+            return str(path.resolve().relative_to(root.resolve()))
         except ValueError:
             pass
     return str(path)
@@ -88,64 +119,141 @@ def render_tables() -> str:
 
 
 def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
-                    max_error_Nm: float | None, command: str) -> str:
-    """A measured table; the target is max_error_Nm, else max_error * max |torque|."""
+                    max_error_Nm: float | None, command: str, source: str | None = None) -> str:
+    """A measured table; the target is max_error_Nm, else max_error * max |torque|. source
+    names the CSV in the file's header (default: csv_path as given)."""
     probe = tables.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
     full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
     target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
     m = tables.read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
     g = tables.measured_table(m, name, target_Nm * 1000.0)
-    return tables.render_measured(g, m, command, _rel(csv_path), target_Nm * 1000.0,
+    return tables.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
                                   [f"target: {target_Nm:.6g} N·m"
                                    + ("" if max_error_Nm is not None else
                                       f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| "
                                       f"{full_scale_Nm:.6g} N·m")])
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="sat-gen", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=["builtins", "tables", "all", "measured", "synthetic-csv"],
-                    nargs="?", default="all")
-    ap.add_argument("csv", nargs="?", help="measured: the CSV of (slip deg, torque N·m) points")
-    ap.add_argument("--check", action="store_true", help="only compare with the committed files")
-    ap.add_argument("--name", help="measured: the C name of the table")
-    ap.add_argument("-o", "--output", help="measured / synthetic-csv: the file to write")
-    ap.add_argument("--max-error", type=float, help="measured: bound as a fraction of max |torque|")
-    ap.add_argument("--max-error-Nm", type=float, help="measured: bound in N·m")
-    ap.add_argument("--tire", type=int, default=0, help="synthetic-csv: built-in slot")
-    ap.add_argument("--to-deg", type=float, default=13.0)
-    ap.add_argument("--step-deg", type=float, default=0.25)
-    ap.add_argument("--noise-Nm", type=float, default=2.0)
-    ap.add_argument("--seed", type=int, default=20261214)
-    args = ap.parse_args(argv)
+def _load_dbc(root: pathlib.Path):
+    import cantools  # only the protocol jobs need it
+
+    path = root / "firmware" / "can" / "sat_ecu.dbc"
     try:
-        if args.what == "measured":
-            if not (args.csv and args.name and args.output):
-                ap.error("measured needs CSV, --name and -o")
+        return cantools.database.load_file(str(path), strict=True)
+    except (OSError, cantools.database.UnsupportedDatabaseFormatError, ValueError) as exc:
+        raise ValueError(f"{path}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
+
+
+def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]:
+    """The files one repository job writes: (path under root, text)."""
+    from . import gen_params, gen_protocol
+
+    if job == "protocol":
+        db = _load_dbc(root)
+        return [(root / gen_protocol.HEADER, gen_protocol.render_header(db)),
+                (root / gen_protocol.SOURCE_C, gen_protocol.render_source(db))]
+    if job == "params":
+        mismatches = gen_params.dbc_mismatches(_load_dbc(root))
+        if mismatches:
+            raise ValueError("; ".join(mismatches))
+        md = root / gen_params.PROTOCOL_MD
+        if not md.is_file():
+            raise ValueError(f"{md}: missing")
+        return [(root / gen_params.TYPES_H, gen_params.render_types_h()),
+                (root / gen_params.RULES_H, gen_params.render_rules_h()),
+                (md, gen_params.splice_md(md.read_text(encoding="utf-8")))]
+    if job == "builtins":
+        return [(root / BUILTINS_REL, render_builtins(params.builtin_tires()))]
+    if job == "tables":
+        return [(root / TABLES_REL, render_tables()),
+                (root / EXAMPLE_REL, render_measured(EXAMPLE_CSV, EXAMPLE_NAME, TABLE_MAX_ERROR,
+                                                     None, "sat-gen tables", EXAMPLE_SOURCE))]
+    raise AssertionError(job)
+
+
+REPO_JOBS = ("protocol", "params", "builtins", "tables")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2 (argparse's own status)
+        self.exit(2, f"{self.prog}: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--check", action="store_true",
+                        help="write nothing; exit 1 when a file differs from what would be written")
+    repo = argparse.ArgumentParser(add_help=False)
+    repo.add_argument("--root", type=pathlib.Path,
+                      help="the repository to read the DBC from and write into (default: the "
+                           "checkout of this package, else the current directory)")
+    ap = _Parser(prog="sat-gen", description=__doc__, parents=[common, repo],
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="job", parser_class=_Parser, metavar="JOB")
+    helps = {"protocol": "the firmware's protocol header and codec from the DBC",
+             "params": "lib/'s parameter table, result codes and the docs' table",
+             "builtins": "the built-in parameter sets from the tire catalogue",
+             "tables": "the lookup tables of models 1, 2 and the measured example",
+             "all": "every job above (the default)"}
+    for job, text in helps.items():
+        sub.add_parser(job, help=text, description=text, parents=[common, repo])
+    m = sub.add_parser("measured", parents=[common], help="a model-3 table from a bench CSV",
+                       description="A measured-data table (model 3) from a CSV of (slip deg, "
+                                   "torque N·m) points, with its proven error bound.")
+    m.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m")
+    m.add_argument("--name", required=True, help="the C name of the table")
+    m.add_argument("-o", "--output", required=True, type=pathlib.Path, help="the .c file")
+    bound = m.add_mutually_exclusive_group()
+    bound.add_argument("--max-error", type=float, help="bound as a fraction of max |torque|")
+    bound.add_argument("--max-error-Nm", type=float, help="bound in N·m")
+    c = sub.add_parser("synthetic-csv", parents=[common], help="synthetic bench points",
+                       description="Synthetic bench points: model 0 of a built-in set plus "
+                                   "seeded Gaussian noise, in the format `measured` reads.")
+    c.add_argument("-o", "--output", required=True, type=pathlib.Path)
+    c.add_argument("--tire", type=int, default=0, help="built-in slot (default 0)")
+    c.add_argument("--to-deg", type=float, default=13.0)
+    c.add_argument("--step-deg", type=float, default=0.25)
+    c.add_argument("--noise-Nm", type=float, default=2.0)
+    c.add_argument("--seed", type=int, default=20261214)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = _parser()
+    args = ap.parse_args(argv)
+    job = args.job or "all"
+    try:
+        if job == "measured":
+            if not args.name.isidentifier():
+                raise ValueError(f"--name {args.name!r} is not a C identifier")
             cmd = (f"sat-gen measured {args.csv} --name {args.name} -o {args.output}"
                    + (f" --max-error {args.max_error:g}" if args.max_error is not None else "")
                    + (f" --max-error-Nm {args.max_error_Nm:g}" if args.max_error_Nm is not None else ""))
-            text = render_measured(pathlib.Path(args.csv), args.name, args.max_error,
-                                   args.max_error_Nm, cmd)
-            return 0 if _emit(pathlib.Path(args.output).resolve(), text, args.check) else 1
-        if args.what == "synthetic-csv":
-            if not args.output:
-                ap.error("synthetic-csv needs -o")
+            text = render_measured(args.csv, args.name, args.max_error, args.max_error_Nm, cmd)
+            return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
+        if job == "synthetic-csv":
+            tires = params.builtin_tires()
+            if not 0 <= args.tire < len(tires):
+                raise ValueError(f"--tire {args.tire}: the catalogue has slots 0..{len(tires) - 1}")
+            if not (args.to_deg > 0 and args.step_deg > 0 and args.noise_Nm >= 0):
+                raise ValueError("--to-deg and --step-deg must be > 0, --noise-Nm >= 0")
             cmd = (f"sat-gen synthetic-csv -o {args.output} --tire {args.tire} --to-deg {args.to_deg:g} "
                    f"--step-deg {args.step_deg:g} --noise-Nm {args.noise_Nm:g} --seed {args.seed}")
-            tire = params.builtin_tires()[args.tire]
-            text = tables.synthetic_csv(tire,  args.to_deg, args.step_deg, args.noise_Nm,
-                                        args.seed, cmd)
-            return 0 if _emit(pathlib.Path(args.output).resolve(), text, args.check) else 1
+            text = tables.synthetic_csv(tires[args.tire], args.to_deg, args.step_deg,
+                                        args.noise_Nm, args.seed, cmd)
+            return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
+        root = args.root.resolve() if args.root else REPO_ROOT
+        if root is None or not _is_checkout(root):
+            raise ValueError(f"{root or pathlib.Path.cwd()} is not a checkout of the repository "
+                             "(no firmware/can/sat_ecu.dbc): pass --root DIR")
         ok = True
-        if args.what in ("builtins", "all"):
-            ok &= _emit(BUILTINS_C, render_builtins(params.builtin_tires()), args.check)
-        if args.what in ("tables", "all"):
-            ok &= _emit(TABLES_C, render_tables(), args.check)
-            ok &= _emit(EXAMPLE_C, render_measured(EXAMPLE_CSV, EXAMPLE_NAME, TABLE_MAX_ERROR, None,
-                                                   "sat-gen tables"), args.check)
-    except ValueError as exc:  # a bad catalogue file or CSV (tables.CsvError included)
+        for name in (REPO_JOBS if job == "all" else (job,)):
+            for path, text in repo_outputs(name, root):
+                ok &= _emit(path, text, args.check, root)
+    except OSError as exc:
+        print(f"sat-gen: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:  # a bad catalogue file, CSV (tables.CsvError included) or DBC
         print(f"sat-gen: {exc}", file=sys.stderr)
         return 2
     return 0 if ok else 1

@@ -191,7 +191,7 @@ class Ecu:
         values = {}
         for spec in PARAMS:
             ack = self.param(param_set, proto.Op.READ, spec.param_id, timeout=timeout)
-            if ack["result"] == proto.AckResult.EMPTY_SET:
+            if ack["result"] == proto.AckResult.SET_EMPTY:
                 return None
             if ack["result"] != proto.AckResult.OK:
                 raise EcuError(f"reading set {param_set} param {spec.param_id}: result "

@@ -1,7 +1,9 @@
 """Tire parameter sets in the integer units of lib/ and CAN protocol v1, and the tire catalogue.
 
 One parameter set is written once, in `catalogue/<tire>.toml`, in SI units; everything else
-(the C built-in sets, the host tool, the tests) is derived from it here.
+(the C built-in sets, the host tool, the tests) is derived from it here. The catalogue is
+package data, read through resources.catalogue_files() (the checkout's folder, or the
+installed package's copy).
 """
 from __future__ import annotations
 
@@ -10,26 +12,21 @@ import enum
 import pathlib
 import tomllib
 
-CATALOGUE_DIR = pathlib.Path(__file__).parent / "catalogue"
+from . import resources
+
+CATALOGUE_DIR = resources.catalogue_dir()
 
 
-class Status(enum.IntEnum):
-    """Mirror of lib/'s sat_status_t (same values)."""
+def _load_table() -> dict:
+    """data/sat_params.toml: the parameter table and lib/'s result codes (the one source of
+    both; `sat-gen params` writes the C header and the documentation's table from it)."""
+    return tomllib.loads(resources.data_file("sat_params.toml").read_text(encoding="utf-8"))
 
-    OK = 0
-    NULL = 1
-    UNKNOWN_PARAM = 2
-    C_THETA_RANGE = 3
-    THETA_A_RANGE = 4
-    THETA_B_RANGE = 5
-    K_T_RANGE = 6
-    CONTACT_LEN_RANGE = 7
-    PHI_RANGE = 8
-    R_N_RANGE = 9
-    THETA_ORDER = 10
-    NOT_AVAILABLE = 11
-    ARG_RANGE = 12
-    UNKNOWN_MODEL = 13
+
+TABLE = _load_table()
+
+Status = enum.IntEnum("Status", {s["name"]: s["value"] for s in TABLE["status"]})
+Status.__doc__ = "lib/'s sat_status_t (the same names and values, from data/sat_params.toml)."
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,6 +34,7 @@ class ParamSpec:
     """One parameter of protocol v1: its id, field, unit of one LSB, range and SI scale."""
 
     param_id: int
+    name: str  # the DBC value name and the suffix of SAT_PARAM_<name>
     field: str
     lsb: str
     minimum: int  # 0 means "0 = unknown" is allowed
@@ -44,17 +42,16 @@ class ParamSpec:
     range_status: Status
     si_per_lsb: float  # SI value of one LSB (N·m/deg, deg, 1, m, 1, N)
     toml_key: str
+    symbol: str
+    description: str
+    physical: str
 
 
-PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec(1, "c_theta_mNm_per_deg", "0.001 N·m/deg", 1, 100_000_000, Status.C_THETA_RANGE, 1e-3, "c_theta_N_m_per_deg"),
-    ParamSpec(2, "theta_a_mdeg", "0.001 deg", 1, 45_000, Status.THETA_A_RANGE, 1e-3, "theta_a_deg"),
-    ParamSpec(3, "theta_b_mdeg", "0.001 deg", 1, 45_000, Status.THETA_B_RANGE, 1e-3, "theta_b_deg"),
-    ParamSpec(4, "k_t_e4", "0.0001", 5_000, 20_000, Status.K_T_RANGE, 1e-4, "k_t"),
-    ParamSpec(5, "contact_len_e4_m", "0.0001 m", 0, 20_000, Status.CONTACT_LEN_RANGE, 1e-4, "contact_len_m"),
-    ParamSpec(6, "phi_e4", "0.0001", 1, 15_000, Status.PHI_RANGE, 1e-4, "phi"),
-    ParamSpec(7, "r_n_N", "1 N", 0, 1_000_000, Status.R_N_RANGE, 1.0, "r_n_N"),
-)
+PARAMS: tuple[ParamSpec, ...] = tuple(
+    ParamSpec(p["id"], p["name"], p["field"], p["lsb"], p["min"], p["max"],
+              Status[p["range_status"]], float(p["si_per_lsb"]), p["toml_key"], p["symbol"],
+              p["description"], p["physical"])
+    for p in TABLE["param"])
 PARAM_BY_ID = {p.param_id: p for p in PARAMS}
 
 
@@ -123,6 +120,11 @@ class TireParams:
         return float(self.r_n_N)
 
 
+if tuple(f.name for f in dataclasses.fields(TireParams)) != tuple(s.field for s in PARAMS):
+    raise ImportError("sat_tools.params.TireParams does not list the fields of data/sat_params.toml"
+                      " in id order")
+
+
 @dataclasses.dataclass(frozen=True)
 class Tire:
     name: str
@@ -153,7 +155,7 @@ def load_tire(path: pathlib.Path) -> Tire:
 
 def builtin_tires() -> list[Tire]:
     """The catalogue's tires, ordered by protocol slot (0 = VI-3, 1 = RHS)."""
-    tires = sorted((load_tire(p) for p in CATALOGUE_DIR.glob("*.toml")), key=lambda t: t.slot)
+    tires = sorted((load_tire(p) for p in resources.catalogue_files()), key=lambda t: t.slot)
     if [t.slot for t in tires] != list(range(len(tires))):
         raise ValueError(f"catalogue slots must be 0..{len(tires) - 1}: {[t.slot for t in tires]}")
     return tires

@@ -1,54 +1,19 @@
 """CAN protocol v1 of the SAT ECU, host side: the DBC (firmware/can/sat_ecu.dbc, the one
-source of truth for frames and signals), AUTOSAR E2E Profile 1 (PyPI autosar-e2e) with the
-protocol's sender and receiver rules, and the torque quantisation of SAT_TORQUE.
+source of truth for frames and signals, which the package carries as data/sat_ecu.dbc:
+resources.dbc()), AUTOSAR E2E Profile 1 (PyPI autosar-e2e) with the protocol's sender and
+receiver rules, and the torque quantisation of SAT_TORQUE.
 """
 from __future__ import annotations
 
-import dataclasses
 import enum
 import math
-import pathlib
 
 import cantools
 import e2e.p01
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
-DBC_PATH = REPO_ROOT / "firmware" / "can" / "sat_ecu.dbc"
+from . import resources
 
-ID_SLIP_CMD, ID_TORQUE, ID_STATUS = 0x110, 0x111, 0x112
-ID_PARAM_WRITE, ID_PARAM_ACK = 0x120, 0x121
-ECU_TX_IDS = (ID_TORQUE, ID_STATUS, ID_PARAM_ACK)
-COUNTER_MODULO = 15  # counters 0..14; 15 is never sent
-
-
-class TorqueResult(enum.IntEnum):
-    OK = 0
-    UNKNOWN_MODEL = 1
-    UNKNOWN_SET = 2
-    NOT_AVAILABLE = 3
-
-
-class AckResult(enum.IntEnum):
-    OK = 0
-    UNKNOWN_PARAM = 1
-    OUT_OF_RANGE = 2
-    INCONSISTENT = 3
-    EMPTY_SET = 4
-    UNKNOWN_OP = 5
-
-
-class Op(enum.IntEnum):
-    STAGE = 0
-    READ = 1
-    COMMIT = 2
-    DISCARD = 3
-
-
-class State(enum.IntEnum):
-    INIT = 0
-    NORMAL = 1
-    TIMEOUT = 2
-
+DBC_PATH = resources.dbc()  # the package's copy of firmware/can/sat_ecu.dbc
 
 _db = None
 
@@ -57,8 +22,39 @@ def database():
     """The protocol's DBC, loaded once."""
     global _db
     if _db is None:
-        _db = cantools.database.load_file(str(DBC_PATH))
+        _db = cantools.database.load_file(str(DBC_PATH), strict=True)
     return _db
+
+
+def _frame_id(name: str) -> int:
+    return database().get_message_by_name(name).frame_id
+
+
+def _value_table(class_name: str, frame: str, signal: str) -> type[enum.IntEnum]:
+    """The DBC's value table of frame.signal as an IntEnum (names as in the DBC)."""
+    sig = database().get_message_by_name(frame).get_signal_by_name(signal)
+    return enum.IntEnum(class_name, {str(v): int(k) for k, v in sorted(sig.choices.items())},
+                        module=__name__)
+
+
+# Identifiers, value tables and scales come from the DBC at import time; nothing here repeats it.
+ID_SLIP_CMD, ID_TORQUE, ID_STATUS = (_frame_id(n) for n in ("SAT_SLIP_CMD", "SAT_TORQUE",
+                                                            "SAT_STATUS"))
+ID_PARAM_WRITE, ID_PARAM_ACK = _frame_id("SAT_PARAM_WRITE"), _frame_id("SAT_PARAM_ACK")
+ECU_TX_IDS = tuple(sorted(m.frame_id for m in database().messages if "SAT_ECU" in m.senders))
+ECU_RX_IDS = tuple(sorted(m.frame_id for m in database().messages if "HOST" in m.senders))
+PROTOCOL_VERSION = int(database().dbc.attributes["ProtocolVersion"].value)
+STATUS_PERIOD_S = database().get_message_by_name("SAT_STATUS").cycle_time / 1000.0
+COUNTER_MODULO = 15  # counters 0..14 (the DBC's counter range); 15 is never sent
+if database().get_message_by_name("SAT_SLIP_CMD").get_signal_by_name("counter").maximum != COUNTER_MODULO - 1:
+    raise ImportError("the DBC's counter range is not the E2E Profile 1 counter 0..14")
+
+Model = _value_table("Model", "SAT_SLIP_CMD", "model")
+TorqueResult = _value_table("TorqueResult", "SAT_TORQUE", "result")
+State = _value_table("State", "SAT_STATUS", "state")
+Op = _value_table("Op", "SAT_PARAM_WRITE", "op")
+ParamId = _value_table("ParamId", "SAT_PARAM_WRITE", "param_id")
+AckResult = _value_table("AckResult", "SAT_PARAM_ACK", "result")
 
 
 def e2e_protect(frame_id: int, data: bytearray, counter: int) -> bytes:
@@ -154,20 +150,13 @@ def decode(frame_id: int, data: bytes) -> dict:
 
 # SAT_TORQUE: torque in 0.1 N·m/bit, the exact torque rounded once to the nearest code, half
 # away from zero, saturated symmetrically to ±32767 (-32768 is never sent)
-TORQUE_LSB_MNM = 100
-TORQUE_CODE_MAX = 32767
+_TORQUE = database().get_message_by_name("SAT_TORQUE").get_signal_by_name("torque_fl")
+TORQUE_LSB_MNM = round(_TORQUE.scale * 1000)  # 0.1 N·m -> 100 mN·m
+TORQUE_CODE_MAX = (1 << (_TORQUE.length - 1)) - 1  # symmetric: -TORQUE_CODE_MAX is the least
+SLIP_LSB_MDEG = round(database().get_message_by_name("SAT_SLIP_CMD").get_signal_by_name("slip_fl").scale * 1000)
 
 
 def torque_code(torque_mNm: float) -> int:
     """The code the protocol puts on the bus for an exact torque (mN·m)."""
     q = min(TORQUE_CODE_MAX, math.floor(abs(torque_mNm) / TORQUE_LSB_MNM + 0.5))
     return q if torque_mNm >= 0 else -q
-
-
-@dataclasses.dataclass(frozen=True)
-class SlipCmd:
-    model: int
-    slip_fl_mdeg: int
-    slip_fr_mdeg: int
-    param_set: int
-    seq: int

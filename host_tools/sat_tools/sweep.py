@@ -1,6 +1,7 @@
 """The sweep: slip angles to the ECU, every answer E2E-checked and compared with the double
 reference; the report, the CSV of every point and the plots in the style of the paper's
-Fig. 1 and Fig. 2.
+Fig. 1 and Fig. 2. The plots need matplotlib, the package's extra [plot] (pyplot() says so in
+one line when it is missing); everything else works without it.
 
 A point is a mismatch when the ECU's answer differs from what the protocol and the reference
 say: another result code or degraded flag, another range flag, or a torque code that breaks
@@ -135,7 +136,7 @@ def expectation(p: TireParams | None, model: int,
     if model not in MODEL_NAMES:
         return Expectation(proto.TorqueResult.UNKNOWN_MODEL)
     if p is None:
-        return Expectation(proto.TorqueResult.UNKNOWN_SET)
+        return Expectation(proto.TorqueResult.UNKNOWN_PARAM_SET)
     if model == 0:
         return Expectation(proto.TorqueResult.OK, lambda d: ref.model0_analytic(p, d), tolerance_mNm(p, 0))
     if model == 1:
@@ -144,10 +145,10 @@ def expectation(p: TireParams | None, model: int,
         try:
             ref.smiley_horne_kbo(p)
         except ref.NotAvailable:
-            return Expectation(proto.TorqueResult.NOT_AVAILABLE)
+            return Expectation(proto.TorqueResult.MODEL_NOT_AVAILABLE)
         return Expectation(proto.TorqueResult.OK, lambda d: ref.model2_smiley_horne(p, d), tolerance_mNm(p, 2))
     if measured is None:
-        return Expectation(proto.TorqueResult.NOT_AVAILABLE)
+        return Expectation(proto.TorqueResult.MODEL_NOT_AVAILABLE)
     return Expectation(proto.TorqueResult.OK, measured, tolerance_mNm(p, 3, measured))
 
 
@@ -394,14 +395,28 @@ def write_csv(res: SweepResult, path: pathlib.Path) -> None:
                         "" if p.latency_s is None else f"{p.latency_s * 1e3:.3f}", p.mismatch or ""])
 
 
+PLOT_EXTRA = "pip install 'sat-tools[plot]'"
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (files only, no display). EcuError (one line:
+    sat-host exits 2) when matplotlib, the extra [plot], is not installed."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise EcuError(f"the plots need matplotlib, which is not installed: {PLOT_EXTRA} "
+                       "(or --no-plot)") from None
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
 def plot(res: SweepResult, expectations: dict, outdir: pathlib.Path, titles: dict[int, str]) -> list[pathlib.Path]:
     """One PNG per parameter set: reference curves of each model (lines) and the ECU's
     answers (markers; x = flagged out of the validity range, where the reference is dotted),
     torque vs slip angle from 0 to the sweep's largest slip, like the
-    paper's Fig. 1 (VI-3) and Fig. 2 (RHS)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    paper's Fig. 1 (VI-3) and Fig. 2 (RHS). Needs the extra [plot] (pyplot())."""
+    plt = pyplot()
 
     outdir.mkdir(parents=True, exist_ok=True)
     written = []

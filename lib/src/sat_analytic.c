@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sat_fixed.h"
+#include "sat_model.h"
 
 /* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2, rounded up (see sat_analytic_eval). */
 static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint64_t *gain,

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "sat_fixed.h"
+#include "sat_model.h"
 
 sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
 {

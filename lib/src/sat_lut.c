@@ -160,10 +160,10 @@ int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)
 
 /* ---------------------------------------------------------------------------------------- */
 
-/* g1 2^-s1 * g2 2^-s2 as a 32-bit gain and a shift <= 63; *shift < 0 is reported as 0 on
- * failure (ratio >= 2^32). */
-static int sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32_t *gain,
-                        uint8_t *shift)
+/* g1 2^-s1 * g2 2^-s2 as a 32-bit gain and a shift <= 63: SAT_OK, or SAT_ERR_ARG_RANGE
+ * (the product needs a negative shift: ratio >= 2^32; *gain and *shift untouched). */
+static sat_status_t sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2,
+                                 uint32_t *gain, uint8_t *shift)
 {
     uint64_t g = (uint64_t)g1 * g2;
     int32_t s = (int32_t)s1 + (int32_t)s2;
@@ -176,11 +176,11 @@ static int sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32
         s--;
     }
     if (s < 0) {
-        return 0;
+        return SAT_ERR_ARG_RANGE;
     }
     *gain = (uint32_t)g;
     *shift = (uint8_t)s;
-    return 1;
+    return SAT_OK;
 }
 
 static unsigned sat_bit_length(uint64_t v)
@@ -248,7 +248,7 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
             return SAT_ERR_ARG_RANGE;
         }
         sat_ratio_to_gain(1ULL << cq, step, &g2, &s2);
-        if (!sat_gain_mul(g1, s1, g2, s2, &m->in_gain, &m->in_shift)) {
+        if (sat_gain_mul(g1, s1, g2, s2, &m->in_gain, &m->in_shift) != SAT_OK) {
             (void)memset(m, 0, sizeof *m);
             return SAT_ERR_ARG_RANGE;
         }

@@ -5,41 +5,22 @@
  */
 #include "sat/sat.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "sat_fixed.h"
 
-/* One row per parameter id: the field's range; min 0 means "0 = unknown" is allowed. */
-typedef struct {
-    size_t offset; /* of the field in sat_params_t */
-    int32_t min;
-    int32_t max;
-    sat_status_t range_error;
-} sat_param_rule_t;
+/* sat_param_rules[]: one row per parameter id (generated from the parameter table) */
+#include "generated/sat_param_rules.h"
 
-static const sat_param_rule_t sat_param_rules[SAT_PARAM_ID_MAX + 1] = {
-    [SAT_PARAM_C_THETA] = {offsetof(sat_params_t, c_theta_mNm_per_deg), 1,
-                           SAT_C_THETA_MAX_MNM_PER_DEG, SAT_ERR_C_THETA_RANGE},
-    [SAT_PARAM_THETA_A] = {offsetof(sat_params_t, theta_a_mdeg), 1, SAT_THETA_MAX_MDEG,
-                           SAT_ERR_THETA_A_RANGE},
-    [SAT_PARAM_THETA_B] = {offsetof(sat_params_t, theta_b_mdeg), 1, SAT_THETA_MAX_MDEG,
-                           SAT_ERR_THETA_B_RANGE},
-    [SAT_PARAM_K_T] = {offsetof(sat_params_t, k_t_e4), SAT_K_T_MIN_E4, SAT_K_T_MAX_E4,
-                       SAT_ERR_K_T_RANGE},
-    [SAT_PARAM_CONTACT_LEN] = {offsetof(sat_params_t, contact_len_e4_m), 0,
-                               SAT_CONTACT_LEN_MAX_E4_M, SAT_ERR_CONTACT_LEN_RANGE},
-    [SAT_PARAM_PHI] = {offsetof(sat_params_t, phi_e4), 1, SAT_PHI_MAX_E4, SAT_ERR_PHI_RANGE},
-    [SAT_PARAM_R_N] = {offsetof(sat_params_t, r_n_N), 0, SAT_R_N_MAX_N, SAT_ERR_R_N_RANGE},
-};
-
-static int sat_param_id_known(int32_t id)
+static bool sat_param_id_is_known(int32_t id)
 {
     return (id >= SAT_PARAM_ID_MIN) && (id <= SAT_PARAM_ID_MAX);
 }
 
 sat_status_t sat_param_check(int32_t id, int32_t value)
 {
-    if (!sat_param_id_known(id)) {
+    if (!sat_param_id_is_known(id)) {
         return SAT_ERR_UNKNOWN_PARAM;
     }
     const sat_param_rule_t *rule = &sat_param_rules[id];
@@ -78,7 +59,7 @@ sat_status_t sat_params_get(const sat_params_t *p, int32_t id, int32_t *value)
     if ((p == NULL) || (value == NULL)) {
         return SAT_ERR_NULL;
     }
-    if (!sat_param_id_known(id)) {
+    if (!sat_param_id_is_known(id)) {
         return SAT_ERR_UNKNOWN_PARAM;
     }
     *value = *sat_param_field(p, id);
@@ -106,7 +87,7 @@ sat_status_t sat_mtmax_eq1_mNm(int32_t g_w_N, int32_t coef_e5, int64_t *mtmax_mN
     if (mtmax_mNm == NULL) {
         return SAT_ERR_NULL;
     }
-    if ((g_w_N < 1) || (g_w_N > SAT_R_N_MAX_N) || (coef_e5 < SAT_LITVINOV_COEF_MIN_E5) ||
+    if ((g_w_N < 1) || (g_w_N > SAT_PARAM_R_N_MAX) || (coef_e5 < SAT_LITVINOV_COEF_MIN_E5) ||
         (coef_e5 > SAT_LITVINOV_COEF_MAX_E5)) {
         return SAT_ERR_ARG_RANGE;
     }

@@ -4,7 +4,7 @@
  * SAT_STATUS every 100 ticks is included, amortised).
  *
  *   bench_tick [--variant tick|harness] [--iters N]
- * `harness` is the same loop without eps_tick() (push the frame, step the clock, clear the
+ * `harness` is the same loop without eps_loop_tick() (push the frame, step the clock, clear the
  * transmit log), subtracted by run_bench_tick.sh, which also runs it under callgrind.
  * Without --variant: ns per tick on this host (best of 5), net of the harness.
  */
@@ -34,8 +34,8 @@ static void setup(void)
 {
     eps_fake_init(&fake, &port);
     eps_config_t cfg;
-    eps_config_default(&cfg);
-    if (eps_init(&loop, &cfg, &port) != EPS_OK) {
+    eps_loop_config_default(&cfg);
+    if (eps_loop_init(&loop, &cfg, &port) != EPS_OK) {
         exit(1);
     }
     /* slips over zone A, zone B and beyond theta_B, both signs */
@@ -59,7 +59,7 @@ static void run(int with_tick, uint64_t iters)
         (void)eps_fake_push8(&fake, EPS_ID_SLIP_CMD, frames[i % N_FRAMES]);
         fake.now_us += 1000u;
         if (with_tick) {
-            eps_tick(&loop);
+            eps_loop_tick(&loop);
         } else {
             fake.rx_count = 0u; /* what the tick's drain would do */
             fake.rx_head = (fake.rx_head + 1u) % EPS_FAKE_QUEUE;

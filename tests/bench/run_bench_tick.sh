@@ -3,7 +3,7 @@
 # SAT_SLIP_CMD received, checked, both wheels evaluated, SAT_TORQUE sent) by callgrind (the
 # difference of two runs of different length, minus the harness), ns per tick by the clock.
 # Goal on target: <= 1000 cycles on a 100 MHz Cortex-M4 (1 % of a 1 ms tick), measured in
-# the MCU issue; host instructions are an indication, not that number.
+# a Cortex-M build; host instructions are an indication, not that number.
 set -eu
 bin=$1
 . "$(dirname "$0")/callgrind.sh"

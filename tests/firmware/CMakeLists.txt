@@ -5,6 +5,14 @@ foreach(suite e2e codec params loop measured rounding envelope faults)
   target_link_libraries(test_eps_${suite} PRIVATE eps_core eps_port_fake)
 endforeach()
 
+# eps-sim's option parser (getopt_long), on its own: Linux only, as eps-sim.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  sat_unit_test(test_eps_sim_args test_eps_sim_args.c
+                ${PROJECT_SOURCE_DIR}/firmware/port/linux/eps_sim_args.c)
+  target_include_directories(test_eps_sim_args PRIVATE ${PROJECT_SOURCE_DIR}/firmware/port/linux)
+  target_link_libraries(test_eps_sim_args PRIVATE eps_core)
+endif()
+
 # The core plus lib/ (their non-PIC objects) need no external symbol but memset/memcpy: no malloc, no stdio, no
 # sockets, no clock, no libm, no 64-bit division helpers (the negative control of the checker
 # is tests/lib_checks). Not in sanitizer or coverage builds (their objects call the sanitizer

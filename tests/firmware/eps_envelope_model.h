@@ -37,8 +37,7 @@
  * tests assert): the first tick earns one period; a tick exactly half-way between two grid
  * points belongs to the later one; a tick before its grid point (clock early or backward)
  * earns 0 periods and leaves the grid where it was. The counters saturate at UINT32_MAX
- * (protocol v1, "since start, saturating"; eps_loop.h's "wrapping only after 2^32 events"
- * would say otherwise, the loop and test_eps_loop saturate).
+ * (protocol v1, "since start, saturating", and eps_loop.h's eps_stats_t).
  */
 #ifndef EPS_ENVELOPE_MODEL_H
 #define EPS_ENVELOPE_MODEL_H
@@ -224,7 +223,7 @@ static inline eps_port_tx_t em_spy_tx(void *ctx, const eps_can_frame_t *frame)
 /* ------------------------------------------------------------------------------------ */
 /* setup and input                                                                       */
 
-/** Starts loop and model with cfg; the clock at t0. 0 if eps_init refused cfg. */
+/** Starts loop and model with cfg; the clock at t0. 0 if eps_loop_init refused cfg. */
 static inline int em_start(em_t *h, const eps_config_t *cfg, uint32_t t0)
 {
     memset(h, 0, sizeof *h);
@@ -235,7 +234,7 @@ static inline int em_start(em_t *h, const eps_config_t *cfg, uint32_t t0)
     h->port.tx = em_spy_tx;
     h->port.now_us = em_spy_now;
     h->port.ctx = h;
-    if (eps_init(&h->loop, cfg, &h->port) != EPS_OK) {
+    if (eps_loop_init(&h->loop, cfg, &h->port) != EPS_OK) {
         return 0;
     }
     h->step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
@@ -248,7 +247,7 @@ static inline int em_start(em_t *h, const eps_config_t *cfg, uint32_t t0)
         s->staging = s->active;
         s->latest = s->active;
     }
-    h->state = (uint8_t)EPS_STATE_INIT;
+    h->state = (uint8_t)EPS_STATUS_STATE_INIT;
     h->now = t0;
     return 1;
 }
@@ -273,7 +272,7 @@ static inline void em_mirror(em_t *h, uint8_t kind, const eps_can_frame_t *f)
 /** Queues one frame (fake and model); 0 if the queue is full. */
 static inline int em_push(em_t *h, const eps_can_frame_t *f)
 {
-    if (eps_fake_push(&h->fake, f) == 0) {
+    if (eps_fake_push(&h->fake, f) != EPS_FAKE_OK) {
         return 0;
     }
     em_mirror(h, (uint8_t)EPS_PORT_RX_FRAME, f);
@@ -293,7 +292,7 @@ static inline int em_push8(em_t *h, uint32_t id, const uint8_t d[8])
 /** Queues an rx event (EPS_PORT_RX_ERROR .. _BUS_RESTARTED, or a value beyond the enum). */
 static inline int em_push_event(em_t *h, uint8_t kind)
 {
-    if (eps_fake_push_event(&h->fake, kind) == 0) {
+    if (eps_fake_push_event(&h->fake, kind) != EPS_FAKE_OK) {
         return 0;
     }
     em_mirror(h, kind, NULL);
@@ -629,7 +628,7 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         em_add(&h->st.lost_frames, lost);
         if (is_cmd) {
             h->last_cmd = start;
-            h->state = (uint8_t)EPS_STATE_NORMAL;
+            h->state = (uint8_t)EPS_STATUS_STATE_NORMAL;
             h->last.accepted_cmd++;
         } else {
             h->last.accepted_pw++;
@@ -654,12 +653,12 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         }
     }
     /* state (protocol note 17) */
-    if ((h->state == (uint8_t)EPS_STATE_NORMAL) &&
+    if ((h->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
         ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us)) {
-        h->state = (uint8_t)EPS_STATE_TIMEOUT;
+        h->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
     }
     /* steering torque (eps_loop.h) */
-    if (h->state != (uint8_t)EPS_STATE_NORMAL) {
+    if (h->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
         h->tracking = 0;
         h->target_valid = 0;
         h->target[0] = 0;
@@ -951,7 +950,7 @@ static inline const char *em_tick(em_t *h, uint32_t now)
     h->tx_lost_log = 0u;
     eps_fake_clear_tx(&h->fake);
     const uint32_t adv = h->fake.advance_per_read_us;
-    eps_tick(&h->loop);
+    eps_loop_tick(&h->loop);
     h->ticks_run++;
     em_model_tick(h, now, adv);
     return em_check(h);

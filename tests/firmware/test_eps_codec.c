@@ -1,5 +1,6 @@
-/* Unit tests of eps_codec.c: byte layout of the five frames (from the spec's tables),
- * round trips, masking, torque rounding and saturation. */
+/* Unit tests of the codec (eps_protocol.c, generated from the DBC, and eps_codec.c): byte
+ * layout of the five frames (from the tables of docs/protocol.md), round trips, masking, the
+ * by-identifier entry points, torque rounding and saturation. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -167,6 +168,73 @@ static void test_round_trip_all_bytes(void **state)
     }
 }
 
+static void test_by_id_equals_the_typed_codec(void **state)
+{
+    (void)state;
+    static const uint32_t ids[] = {EPS_ID_SLIP_CMD, EPS_ID_TORQUE, EPS_ID_STATUS,
+                                   EPS_ID_PARAM_WRITE, EPS_ID_PARAM_ACK};
+    static const uint32_t counts[] = {EPS_SIGNALS_SLIP_CMD, EPS_SIGNALS_TORQUE,
+                                      EPS_SIGNALS_STATUS, EPS_SIGNALS_PARAM_WRITE,
+                                      EPS_SIGNALS_PARAM_ACK};
+    uint32_t r = 7u;
+    for (int i = 0; i < 2000; i++) {
+        uint8_t d[8];
+        for (int k = 0; k < 8; k++) {
+            r = r * 1664525u + 1013904223u;
+            d[k] = (uint8_t)(r >> 24);
+        }
+        for (size_t f = 0; f < sizeof ids / sizeof ids[0]; f++) {
+            int64_t sig[EPS_SIGNALS_MAX];
+            uint8_t e[8];
+            assert_int_equal(eps_unpack_by_id(ids[f], d, sig), counts[f]);
+            assert_int_equal(eps_pack_by_id(ids[f], sig, e), counts[f]);
+            assert_memory_equal(d, e, 8);
+        }
+        /* the signal values are the typed struct's fields, in DBC order */
+        eps_slip_cmd_t c;
+        int64_t sig[EPS_SIGNALS_MAX];
+        eps_unpack_slip_cmd(d, &c);
+        (void)eps_unpack_by_id(EPS_ID_SLIP_CMD, d, sig);
+        assert_int_equal(sig[0], c.crc);
+        assert_int_equal(sig[2], c.model);
+        assert_int_equal(sig[3], c.slip_fl_mdeg);
+        assert_int_equal(sig[4], c.slip_fr_mdeg);
+        assert_int_equal(sig[6], c.seq);
+        eps_param_ack_t a;
+        eps_unpack_param_ack(d, &a);
+        (void)eps_unpack_by_id(EPS_ID_PARAM_ACK, d, sig);
+        assert_int_equal(sig[5], a.value);
+    }
+}
+
+static void test_by_id_masks_and_refuses_unknown_ids(void **state)
+{
+    (void)state;
+    /* every value is masked to its width: counter 0x1F -> 0xF, model -1 -> 0xF, slip 0x18000
+     * -> 0x8000 (-32768), value 2^32 + 5 -> 5 */
+    const int64_t cmd[EPS_SIGNALS_SLIP_CMD] = {0x1AB, 0x1F, -1, 0x18000, -2, 0x102, 0x3FF};
+    uint8_t d[8];
+    assert_int_equal(eps_pack_by_id(EPS_ID_SLIP_CMD, cmd, d), EPS_SIGNALS_SLIP_CMD);
+    const uint8_t want[8] = {0xAB, 0xFF, 0x00, 0x80, 0xFE, 0xFF, 0x02, 0xFF};
+    assert_memory_equal(d, want, 8);
+    const int64_t wr[EPS_SIGNALS_PARAM_WRITE] = {0, 0, 0x13, 1, 0, 4294967301LL};
+    assert_int_equal(eps_pack_by_id(EPS_ID_PARAM_WRITE, wr, d), EPS_SIGNALS_PARAM_WRITE);
+    assert_int_equal(d[1], 0x30);
+    assert_int_equal(d[4], 5);
+    assert_int_equal(d[7], 0);
+    /* an identifier outside the protocol: 0, nothing written */
+    uint8_t keep[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    int64_t sig[EPS_SIGNALS_MAX] = {42};
+    const uint32_t others[] = {0u, 0x10Fu, 0x113u, 0x11Fu, 0x122u, 0x7F0u, 0xFFFFFFFFu};
+    for (size_t i = 0; i < sizeof others / sizeof others[0]; i++) {
+        assert_int_equal(eps_pack_by_id(others[i], cmd, keep), 0);
+        assert_int_equal(eps_unpack_by_id(others[i], keep, sig), 0);
+    }
+    const uint8_t same[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    assert_memory_equal(keep, same, 8);
+    assert_int_equal(sig[0], 42);
+}
+
 static void test_torque_rounding(void **state)
 {
     (void)state;
@@ -212,6 +280,8 @@ int main(void)
         cmocka_unit_test(test_status_layout),
         cmocka_unit_test(test_param_write_and_ack_layout),
         cmocka_unit_test(test_round_trip_all_bytes),
+        cmocka_unit_test(test_by_id_equals_the_typed_codec),
+        cmocka_unit_test(test_by_id_masks_and_refuses_unknown_ids),
         cmocka_unit_test(test_torque_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -63,14 +63,15 @@ static void test_protect_and_check(void **state)
     eps_e2e_p01_protect(d, 0x111);
     assert_int_equal(d[0], ref_crc(0x111, d));
     assert_int_equal(d[1], 0x37); /* protect does not touch the counter */
-    assert_int_equal(eps_e2e_p01_crc_ok(0x111, d), 1);
-    assert_int_equal(eps_e2e_p01_crc_ok(0x112, d), 0); /* another Data ID */
+    assert_int_equal(eps_e2e_p01_crc_check(0x111, d), EPS_OK);
+    assert_int_equal(EPS_OK, 0); /* the results' convention: 0 = success */
+    assert_int_equal(eps_e2e_p01_crc_check(0x112, d), EPS_ERR_CRC); /* another Data ID */
     for (int byte = 0; byte < 8; byte++) {             /* every single-bit error is caught */
         for (int bit = 0; bit < 8; bit++) {
             uint8_t e[8];
             memcpy(e, d, 8);
             e[byte] ^= (uint8_t)(1u << bit);
-            assert_int_equal(eps_e2e_p01_crc_ok(0x111, e), 0);
+            assert_int_equal(eps_e2e_p01_crc_check(0x111, e), EPS_ERR_CRC);
         }
     }
 }

@@ -105,7 +105,7 @@ static void count(const em_t *h)
     cov.follow += h->last.follow ? 1u : 0u;
     cov.reached += h->last.reached ? 1u : 0u;
     cov.ramp_moves += (!h->last.follow && ((h->last.step[0] | h->last.step[1]) != 0u)) ? 1u : 0u;
-    cov.timeouts += (h->state == (uint8_t)EPS_STATE_TIMEOUT) ? 1u : 0u;
+    cov.timeouts += (h->state == (uint8_t)EPS_STATUS_STATE_TIMEOUT) ? 1u : 0u;
     cov.degraded += h->last.degraded_answers;
     cov.valid += h->last.valid_answers;
     cov.commits_ok += h->last.commits_ok;
@@ -432,7 +432,7 @@ static void random_config(gen_t *g, eps_config_t *c)
     static const uint32_t edge[][2] = {{1u, 1000u}, {2u, 500u}, {4u, 250u}, {8u, 125u},
                                        {20u, 50u}, {1u, 50u}, {1u, 100u}, {1u, 200u},
                                        {1u, 999u}, {1u, 1001u}, {3u, 333u}, {7u, 143u}};
-    eps_config_default(c);
+    eps_loop_config_default(c);
     c->period_us = loguni(&g->r, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX);
     c->ramp_Nm_per_s = loguni(&g->r, 1u, EPS_RAMP_NM_PER_S_MAX);
     if (chance(&g->r, 10)) {
@@ -467,13 +467,13 @@ static void run_scenario(uint64_t seed, unsigned scenario, int cfg_kind)
     if (cfg_kind == 0) {
         random_config(&g, &c);
     } else {
-        eps_config_default(&c); /* 1 ms, 20 ms, 16, 256, 1000 N·m/s */
+        eps_loop_config_default(&c); /* 1 ms, 20 ms, 16, 256, 1000 N·m/s */
     }
     /* the clock starts anywhere, now and then a few ms before the 2^32 wrap */
     const uint32_t t0 = chance(&g.r, 20) ? 0xFFFFFFFFu - below(&g.r, 20u * c.period_us)
                                          : rnd32(&g.r);
     if (!em_start(&H, &c, t0)) {
-        fail_msg("seed %llu: eps_init refused period %u ramp %u limit %u rx %u timeout %u",
+        fail_msg("seed %llu: eps_loop_init refused period %u ramp %u limit %u rx %u timeout %u",
                  (unsigned long long)seed, c.period_us, c.ramp_Nm_per_s, c.max_per_tick,
                  c.max_rx_per_tick, c.timeout_us);
     }
@@ -588,7 +588,7 @@ static void test_model_against_the_paper(void **state)
         assert_int_equal(em_crc(id, d), ref_crc(id, d));
     }
     eps_config_t c;
-    eps_config_default(&c);
+    eps_loop_config_default(&c);
     assert_true(em_start(&H, &c, 0u));
     uint32_t t = 0u;
     for (int k = 0; k < 489; k++) {
@@ -620,7 +620,7 @@ static void test_checks_detect_violations(void **state)
 {
     (void)state;
     eps_config_t c;
-    eps_config_default(&c);
+    eps_loop_config_default(&c);
     assert_true(em_start(&H, &c, 0u));
     assert_true(em_cmd(&H, 0u, 5000, 5000, 0u, 0u));
     assert_null(em_tick(&H, 1000u)); /* ramping: 1000 mN·m, target 489500 */
@@ -658,10 +658,10 @@ static void test_checks_detect_violations(void **state)
 }
 
 /* ======================================================================================
- * LOOP DEFECT found by this suite - regression test. It failed with eps_init() as it was
- * when this suite was written, and passes since eps_init() clamps the quotient below.
+ * LOOP DEFECT found by this suite - regression test. It failed with eps_loop_init() as it was
+ * when this suite was written, and passes since eps_loop_init() clamps the quotient below.
  *
- * eps_init() computed ramp_max_periods = (uint32_t)(2^48 / ramp_step_q16). When one period
+ * eps_loop_init() computed ramp_max_periods = (uint32_t)(2^48 / ramp_step_q16). When one period
  * earns at most 1 mN·m (ramp_Nm_per_s * period_us <= 1000, so ramp_step_q16 <= 65536) the
  * quotient is >= 2^32 and the cast keeps it modulo 2^32. For ramp * period = 1000, 500, 250
  * and 125 (e.g. 1 N·m/s at the default 1 ms) it becomes 0, so every tick outside tracking
@@ -695,7 +695,7 @@ static void test_DEFECT_ramp_max_periods_truncated(void **state)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const defect_case_t *k = &cases[i];
         eps_config_t c;
-        eps_config_default(&c);
+        eps_loop_config_default(&c);
         c.ramp_Nm_per_s = k->ramp;
         c.period_us = k->period;
         c.timeout_us = EPS_TIMEOUT_US_MAX;
@@ -723,7 +723,7 @@ static void test_DEFECT_ramp_max_periods_truncated(void **state)
         }
     }
     if (failed != 0u) {
-        fail_msg("LOOP DEFECT (eps_init: ramp_max_periods truncated to 32 bits): %u of %u"
+        fail_msg("LOOP DEFECT (eps_loop_init: ramp_max_periods truncated to 32 bits): %u of %u"
                  " configurations step outside tracking:%s",
                  failed, (unsigned)(sizeof cases / sizeof cases[0]), report);
     }

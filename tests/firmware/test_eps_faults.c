@@ -33,7 +33,7 @@ static uint8_t seq;  /* host's seq */
 static int setup(void **state)
 {
     (void)state;
-    eps_config_default(&cfg);
+    eps_loop_config_default(&cfg);
     cfg.ramp_Nm_per_s = 100000u; /* 100 N·m per 1 ms period: M_tmax in 5 ticks */
     seq = 0u;
     return 0;
@@ -69,7 +69,7 @@ static int32_t out_fl(void)
     return eps_loop_steering_torque(&H.loop).fl_mNm;
 }
 
-static eps_state_t loop_state(void)
+static eps_status_state_t loop_state(void)
 {
     return eps_loop_state(&H.loop);
 }
@@ -98,7 +98,7 @@ static void track(void)
     }
     assert_true(H.last.follow);
     assert_int_equal(out_fl(), VI3_MTMAX_MNM);
-    assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
 }
 
 /* the fault has ended: one command per tick is answered on the bus, NORMAL, and the
@@ -111,7 +111,7 @@ static void recovers(void)
         const uint32_t before = S()->cmds_answered;
         cmd5();
         tick();
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
         if (H.q_count == 0u && H.rx_err_pending == 0u) {
             assert_int_equal(S()->cmds_answered, before + 1u);
             assert_int_equal(on_bus(EPS_ID_TORQUE), 1u);
@@ -149,7 +149,7 @@ static void test_tx_full_for_n_ticks(void **state)
         assert_int_equal(H.last.answered_cmd, 3u); /* answered, though the port refused */
         assert_int_equal(on_bus(EPS_ID_TORQUE), 0u);
         assert_true(H.last.follow); /* valid answers: the output still follows them */
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
     }
     assert_true(status >= 1u);
     assert_int_equal(S()->cmds_answered - s0.cmds_answered, 450u);
@@ -220,7 +220,7 @@ static void test_rx_error_burst_beyond_the_drain_bound(void **state)
         sent++;
         tick();
         /* the drain reads 8 per tick: 50 error reads take 6.25 ticks, commands wait */
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
         assert_int_equal(out_fl(), held);
     }
     assert_int_equal(H.q_count, 0u);
@@ -245,7 +245,7 @@ static void test_rx_error_burst_beyond_the_drain_bound(void **state)
             no_step(prev);
         }
         prev = out_fl();
-        timeout_seen |= (loop_state() == EPS_STATE_TIMEOUT);
+        timeout_seen |= (loop_state() == EPS_STATUS_STATE_TIMEOUT);
     }
     assert_true(timeout_seen);
     assert_int_equal(H.q_count, 0u);
@@ -270,10 +270,10 @@ static void test_bus_off_and_recovery(void **state)
         tick();
         assert_int_equal(S()->bus_off, 1u);
         if (k <= 20) {
-            assert_int_equal(loop_state(), EPS_STATE_NORMAL); /* holds within the timeout */
+            assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL); /* holds within the timeout */
             assert_int_equal(out_fl(), VI3_MTMAX_MNM);
         } else {
-            assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+            assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
             no_step(prev);
         }
         prev = out_fl();
@@ -290,7 +290,7 @@ static void test_bus_off_and_recovery(void **state)
     tick();
     assert_int_equal(S()->bus_off, 0u);
     assert_int_equal(S()->bus_restarts - s0.bus_restarts, 1u);
-    assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
     no_step(0); /* ramps back up from 0 */
     recovers();
 }
@@ -304,7 +304,7 @@ static void test_clock_stall_beyond_the_timeout(void **state)
      * periods of ramp (3000 N·m: the whole way to 0), 29 releases without a tick */
     uint32_t ov = S()->overruns;
     tick_at(T + 30000u);
-    assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     assert_int_equal(H.last.periods, 30u);
     no_step(VI3_MTMAX_MNM);
     assert_int_equal(S()->overruns - ov, 29u);
@@ -315,7 +315,7 @@ static void test_clock_stall_beyond_the_timeout(void **state)
     track();
     ov = S()->overruns;
     tick_at(T + 30000u);
-    assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     assert_int_equal(out_fl(), VI3_MTMAX_MNM - 30000);
     assert_int_equal(S()->overruns - ov, 29u);
     /* a stall of 10 s: one SAT_STATUS, the status grid restarts from that tick */
@@ -344,7 +344,7 @@ static void test_clock_backward(void **state)
         cmd5();
         tick_at(t_back + k * 1000u);
         assert_int_equal(H.last.periods, 0u);
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
         assert_true(H.last.follow);
         assert_int_equal(H.last.answered_cmd, 1u);
     }
@@ -365,7 +365,7 @@ static void test_clock_backward(void **state)
     /* back without a command: modular time makes the gap to the last command huge, so
      * TIMEOUT at once (the safe state); the output does not move (0 periods) */
     tick_at(T - 1u);
-    assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     assert_int_equal(out_fl(), VI3_MTMAX_MNM - 100000);
     recovers();
 }
@@ -380,7 +380,7 @@ static void test_clock_wraps_at_2_pow_32(void **state)
     for (int k = 0; k < 250; k++) {
         cmd5();
         tick();
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
         assert_int_equal(H.last.answered_cmd, 1u);
         assert_true(H.last.follow);
         assert_int_equal(H.last.periods, 1u);
@@ -394,7 +394,7 @@ static void test_clock_wraps_at_2_pow_32(void **state)
     const uint32_t last = T;
     for (uint32_t k = 1; k <= 21u; k++) {
         tick();
-        assert_int_equal(loop_state(), (k <= 20u) ? EPS_STATE_NORMAL : EPS_STATE_TIMEOUT);
+        assert_int_equal(loop_state(), (k <= 20u) ? EPS_STATUS_STATE_NORMAL : EPS_STATUS_STATE_TIMEOUT);
     }
     assert_true(T - last == 21000u && T < last);
     recovers();
@@ -405,7 +405,7 @@ static void test_clock_wraps_at_2_pow_32(void **state)
     tick_at(T + 50000u);
     assert_true(T < before);
     assert_int_equal(H.last.periods, 50u);
-    assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     recovers();
 }
 
@@ -424,7 +424,7 @@ static void test_clock_jumps_saturate_overruns(void **state)
         tick_at(T + 0x7FFFFFFFu - 999u);
         assert_in_range(H.last.periods, 42949652u, 42949653u); /* the grid point nearest */
         assert_int_equal(H.last.answered_cmd, 1u);
-        assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
         assert_true(H.last.follow);
     }
     assert_int_equal(S()->overruns, UINT32_MAX);
@@ -453,7 +453,7 @@ static void test_tick_delayed_beyond_the_timeout(void **state)
     tick_at(T + 25000u);
     assert_int_equal(H.last.answered_cmd, 16u);
     assert_int_equal(on_bus(EPS_ID_TORQUE), 16u);
-    assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
     assert_true(H.last.follow);
     assert_int_equal(S()->overruns - ov, 24u);
     assert_int_equal(S()->overload_drops, 0u);
@@ -467,10 +467,10 @@ static void test_tick_delayed_beyond_the_timeout(void **state)
         assert_int_equal(H.tx[i].d[6], 100u + i);
     }
     assert_int_equal(S()->overload_drops, 9u);
-    assert_int_equal(loop_state(), EPS_STATE_NORMAL);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
     /* late without a command: TIMEOUT, at most 25 periods of ramp */
     tick_at(T + 25000u);
-    assert_int_equal(loop_state(), EPS_STATE_TIMEOUT);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     no_step(VI3_MTMAX_MNM);
     recovers();
 }
@@ -486,12 +486,12 @@ static void test_commit_racing_commands(void **state)
     const int32_t vi3x2[8] = {0, 534000, 5000, 13000, 11000, 2250, 7000, 27000};
     cmd5();
     for (uint8_t id = 1; id <= 7; id++) {
-        assert_true(em_pw(&H, 0u, id, EPS_OP_STAGE, vi3x2[id]));
+        assert_true(em_pw(&H, 0u, id, EPS_PARAM_WRITE_OP_STAGE, vi3x2[id]));
         if (id == 4) {
             cmd5();
         }
     }
-    assert_true(em_pw(&H, 0u, 0u, EPS_OP_COMMIT, 0));
+    assert_true(em_pw(&H, 0u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
     cmd5();
     tick();
     assert_int_equal(H.last.answered_cmd, 3u);
@@ -502,7 +502,7 @@ static void test_commit_racing_commands(void **state)
         if (H.tx[i].id == EPS_ID_TORQUE) {
             assert_int_equal(le16(&H.tx[i].d[2]), VI3_MTMAX_DNM);
         } else if (H.tx[i].id == EPS_ID_PARAM_ACK) {
-            assert_int_equal(H.tx[i].d[3], EPS_ACK_OK);
+            assert_int_equal(H.tx[i].d[3], EPS_PARAM_ACK_RESULT_OK);
         }
     }
     /* next tick: the new set; tracking, so the output follows the valid answer: 979 N·m */
@@ -514,13 +514,13 @@ static void test_commit_racing_commands(void **state)
     /* a free set (7) committed in the same tick as a command on it: that command is
      * degraded (set still empty), tracking ends, the output ramps (no step) */
     for (uint8_t id = 1; id <= 7; id++) {
-        assert_true(em_pw(&H, 7u, id, EPS_OP_STAGE, vi3x2[id] / ((id == 1) ? 2 : 1)));
+        assert_true(em_pw(&H, 7u, id, EPS_PARAM_WRITE_OP_STAGE, vi3x2[id] / ((id == 1) ? 2 : 1)));
     }
-    assert_true(em_pw(&H, 7u, 0u, EPS_OP_COMMIT, 0));
+    assert_true(em_pw(&H, 7u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
     assert_true(em_cmd(&H, 0u, 5000, -5000, 7u, seq++));
     int32_t prev = out_fl();
     tick();
-    assert_int_equal(H.tx[8].d[7], EPS_TORQUE_UNKNOWN_SET);
+    assert_int_equal(H.tx[8].d[7], EPS_TORQUE_RESULT_UNKNOWN_PARAM_SET);
     no_step(prev);
     assert_int_equal(out_fl(), 2 * VI3_MTMAX_MNM - 100000);
     /* next tick set 7 answers (VI-3 again): ramps from where it is, then follows */
@@ -528,7 +528,7 @@ static void test_commit_racing_commands(void **state)
         prev = out_fl();
         assert_true(em_cmd(&H, 0u, 5000, -5000, 7u, seq++));
         tick();
-        assert_int_equal(H.tx[0].d[7], EPS_TORQUE_OK);
+        assert_int_equal(H.tx[0].d[7], EPS_TORQUE_RESULT_OK);
         if (!H.last.follow) {
             no_step(prev);
         }
@@ -536,19 +536,19 @@ static void test_commit_racing_commands(void **state)
     assert_true(H.last.follow);
     assert_int_equal(out_fl(), VI3_MTMAX_MNM);
     /* a refused commit (theta_B <= theta_A) racing a command: set 0 stays as it was */
-    assert_true(em_pw(&H, 0u, 3u, EPS_OP_STAGE, 4000));
-    assert_true(em_pw(&H, 0u, 0u, EPS_OP_COMMIT, 0));
+    assert_true(em_pw(&H, 0u, 3u, EPS_PARAM_WRITE_OP_STAGE, 4000));
+    assert_true(em_pw(&H, 0u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
     cmd5();
     tick();
-    assert_int_equal(H.tx[1].d[3], EPS_ACK_INCONSISTENT);
+    assert_int_equal(H.tx[1].d[3], EPS_PARAM_ACK_RESULT_SET_INCONSISTENT);
     cmd5();
     tick();
     assert_int_equal(le16(&H.tx[0].d[2]), 2 * VI3_MTMAX_DNM);
     assert_int_equal(S()->acks_answered - s0.acks_answered, 8u + 8u + 2u);
     /* VI-3 back on set 0, racing a command once more: the output follows the valid answers
      * (979 N·m this tick, from the old set; 489.5 N·m from the next) */
-    assert_true(em_pw(&H, 0u, 1u, EPS_OP_STAGE, 267000));
-    assert_true(em_pw(&H, 0u, 0u, EPS_OP_COMMIT, 0));
+    assert_true(em_pw(&H, 0u, 1u, EPS_PARAM_WRITE_OP_STAGE, 267000));
+    assert_true(em_pw(&H, 0u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
     cmd5();
     tick();
     assert_int_equal(out_fl(), 2 * VI3_MTMAX_MNM);
@@ -566,7 +566,7 @@ static void run_bursts(uint16_t limit)
     for (int k = 0; k < 40; k++) {
         for (uint16_t i = 0; i < limit; i++) {
             assert_true(em_cmd(&H, 0u, (int16_t)(5000 - i), -5000, 0u, seq++));
-            assert_true(em_pw(&H, (uint8_t)(i % 2u), (uint8_t)(1u + i % 7u), EPS_OP_READ, 0));
+            assert_true(em_pw(&H, (uint8_t)(i % 2u), (uint8_t)(1u + i % 7u), EPS_PARAM_WRITE_OP_READ, 0));
         }
         tick();
         assert_int_equal(H.last.answered_cmd, limit);
@@ -584,7 +584,7 @@ static void run_bursts(uint16_t limit)
         cmd5();
     }
     for (uint16_t i = 0; i < limit; i++) {
-        assert_true(em_pw(&H, 0u, 1u, EPS_OP_READ, 0));
+        assert_true(em_pw(&H, 0u, 1u, EPS_PARAM_WRITE_OP_READ, 0));
     }
     tick();
     assert_int_equal(H.last.answered_cmd, limit);

@@ -27,7 +27,7 @@ static uint8_t pw_counter;
 static void start(void)
 {
     eps_fake_init(&fake, &port);
-    assert_int_equal(eps_init(&loop, &cfg, &port), EPS_OK);
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_OK);
     cmd_counter = 0;
     pw_counter = 0;
 }
@@ -35,7 +35,7 @@ static void start(void)
 static int setup(void **state)
 {
     (void)state;
-    eps_config_default(&cfg);
+    eps_loop_config_default(&cfg);
     start();
     return 0;
 }
@@ -43,7 +43,7 @@ static int setup(void **state)
 static void tick_at(uint32_t t_us)
 {
     fake.now_us = t_us;
-    eps_tick(&loop);
+    eps_loop_tick(&loop);
 }
 
 static void push_cmd(uint8_t model, int16_t fl, int16_t fr, uint8_t set, uint8_t seq)
@@ -51,7 +51,7 @@ static void push_cmd(uint8_t model, int16_t fl, int16_t fr, uint8_t set, uint8_t
     uint8_t d[8];
     make_cmd(d, cmd_counter, model, fl, fr, set, seq);
     cmd_counter = (uint8_t)((cmd_counter + 1) % 15);
-    assert_int_equal(eps_fake_push8(&fake, 0x110, d), 1);
+    assert_int_equal(eps_fake_push8(&fake, 0x110, d), EPS_FAKE_OK);
 }
 
 static void push_pw(uint8_t set, uint8_t id, uint8_t op, int32_t value)
@@ -59,7 +59,7 @@ static void push_pw(uint8_t set, uint8_t id, uint8_t op, int32_t value)
     uint8_t d[8];
     make_pw(d, pw_counter, set, id, op, value);
     pw_counter = (uint8_t)((pw_counter + 1) % 15);
-    assert_int_equal(eps_fake_push8(&fake, 0x120, d), 1);
+    assert_int_equal(eps_fake_push8(&fake, 0x120, d), EPS_FAKE_OK);
 }
 
 static uint32_t count_id(uint32_t id)
@@ -140,37 +140,37 @@ static void test_init_rejects_bad_config(void **state)
 {
     (void)state;
     eps_config_t c;
-    eps_config_default(&c);
+    eps_loop_config_default(&c);
     assert_int_equal(c.period_us, 1000);
     assert_int_equal(c.timeout_us, 20000);
     assert_int_equal(c.max_per_tick, 16);
-    assert_int_equal(eps_init(NULL, &c, &port), EPS_ERR_NULL);
-    assert_int_equal(eps_init(&loop, NULL, &port), EPS_ERR_NULL);
-    assert_int_equal(eps_init(&loop, &c, NULL), EPS_ERR_NULL);
+    assert_int_equal(eps_loop_init(NULL, &c, &port), EPS_ERR_NULL);
+    assert_int_equal(eps_loop_init(&loop, NULL, &port), EPS_ERR_NULL);
+    assert_int_equal(eps_loop_init(&loop, &c, NULL), EPS_ERR_NULL);
     eps_port_t p = port;
     p.rx = NULL;
-    assert_int_equal(eps_init(&loop, &c, &p), EPS_ERR_NULL);
+    assert_int_equal(eps_loop_init(&loop, &c, &p), EPS_ERR_NULL);
     eps_config_t b = c;
     b.period_us = 0;
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_ERR_CONFIG);
     b = c;
     b.timeout_us = 0;
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_ERR_CONFIG);
     b = c;
     b.max_per_tick = 0;
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_ERR_CONFIG);
     b.max_per_tick = (uint16_t)(EPS_MAX_PER_TICK_LIMIT + 1u);
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_ERR_CONFIG);
     b.max_per_tick = (uint16_t)EPS_MAX_PER_TICK_LIMIT;
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_OK);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_OK);
     b = c;
     b.ramp_Nm_per_s = 0;
-    assert_int_equal(eps_init(&loop, &b, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &b, &port), EPS_ERR_CONFIG);
     /* a refused loop does nothing */
     fake.tx_count = 0;
     tick_at(0);
     assert_int_equal(fake.tx_count, 0);
-    assert_int_equal(eps_init(&loop, &c, &port), EPS_OK);
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
 }
 
 static void test_first_status_at_start(void **state)
@@ -180,13 +180,13 @@ static void test_first_status_at_start(void **state)
     assert_int_equal(fake.tx_count, 1);
     status_t s = status(0);
     assert_int_equal(s.counter, 0);
-    assert_int_equal(s.state, EPS_STATE_INIT);
+    assert_int_equal(s.state, EPS_STATUS_STATE_INIT);
     assert_int_equal(s.max_exec, 0);
     assert_int_equal(s.overruns, 0);
     assert_int_equal(s.e2e, 0);
     assert_int_equal(s.overload, 0);
     assert_int_equal(s.version, 1);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_INIT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_INIT);
 }
 
 static void test_status_every_100ms(void **state)
@@ -318,14 +318,14 @@ static void test_sets_2_to_15_empty_at_start(void **state)
     (void)state;
     for (uint8_t s = 2; s < 16; s++) {
         push_cmd(0, 1000, 1000, s, s);
-        push_pw(s, 1, EPS_OP_READ, 0);
+        push_pw(s, 1, EPS_PARAM_WRITE_OP_READ, 0);
     }
     tick_at(0);
     for (uint32_t k = 0; k < 14; k++) {
         expect_degraded(k, (uint8_t)(k + 2), 2);
         ack_t a = ack(k);
         assert_int_equal(a.set, k + 2);
-        assert_int_equal(a.result, EPS_ACK_SET_EMPTY);
+        assert_int_equal(a.result, EPS_PARAM_ACK_RESULT_SET_EMPTY);
         assert_int_equal(a.value, 0);
     }
 }
@@ -381,7 +381,7 @@ static void push_raw(uint32_t id, uint8_t flags, uint8_t dlc, const uint8_t d[8]
     f.flags = flags;
     f.dlc = dlc;
     memcpy(f.data, d, 8);
-    assert_int_equal(eps_fake_push(&fake, &f), 1);
+    assert_int_equal(eps_fake_push(&fake, &f), EPS_FAKE_OK);
 }
 
 static void test_format_rules(void **state)
@@ -404,7 +404,7 @@ static void test_format_rules(void **state)
         push_raw(others[i], 0, 8, d); /* other identifiers, our own included: ignored */
         push_raw(others[i], 0, 2, d);
     }
-    make_pw(d, 0, 0, 1, EPS_OP_READ, 0);
+    make_pw(d, 0, 0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     push_raw(0x120, 0, 7, d);
     push_raw(0x120, EPS_CAN_FLAG_RTR, 8, d);
     push_raw(0x120, EPS_CAN_FLAG_FD, 8, d);
@@ -414,11 +414,11 @@ static void test_format_rules(void **state)
     assert_int_equal(count_id(0x121), 0);
     assert_int_equal(loop.stats.e2e_errors, 15 + 2 + 1 + 3);
     assert_int_equal(status(0).e2e, 21);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_INIT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_INIT);
     /* none of them touched the receivers: counter 0 is still a first frame */
     make_cmd(d, 0, 0, 100, 100, 0, 1);
     eps_fake_push8(&fake, 0x110, d);
-    make_pw(d, 0, 0, 1, EPS_OP_READ, 0);
+    make_pw(d, 0, 0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     eps_fake_push8(&fake, 0x120, d);
     tick_at(1000);
     assert_int_equal(count_id(0x111), 1);
@@ -431,14 +431,14 @@ static void test_receivers_are_per_identifier(void **state)
     uint8_t d[8];
     make_cmd(d, 3, 0, 100, 100, 0, 1);
     eps_fake_push8(&fake, 0x110, d);
-    make_pw(d, 3, 0, 1, EPS_OP_READ, 0); /* same counter, other identifier: a first frame */
+    make_pw(d, 3, 0, 1, EPS_PARAM_WRITE_OP_READ, 0); /* same counter, other identifier: a first frame */
     eps_fake_push8(&fake, 0x120, d);
-    make_pw(d, 4, 0, 1, EPS_OP_READ, 0);
+    make_pw(d, 4, 0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     eps_fake_push8(&fake, 0x120, d);
     make_cmd(d, 4, 0, 100, 100, 0, 2);
     eps_fake_push8(&fake, 0x110, d);
     /* a SAT_SLIP_CMD payload with the 0x120 CRC is a bad CRC on 0x110 */
-    make_pw(d, 5, 0, 1, EPS_OP_READ, 0);
+    make_pw(d, 5, 0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     eps_fake_push8(&fake, 0x110, d);
     tick_at(0);
     assert_int_equal(count_id(0x111), 2);
@@ -461,7 +461,7 @@ static void test_overload_drops(void **state)
     (void)state;
     for (uint8_t i = 0; i < 20; i++) {
         push_cmd(0, 1000, 1000, 0, i);
-        push_pw(0, 1, EPS_OP_READ, i);
+        push_pw(0, 1, EPS_PARAM_WRITE_OP_READ, i);
     }
     tick_at(0);
     assert_int_equal(count_id(0x111), 16);
@@ -473,7 +473,7 @@ static void test_overload_drops(void **state)
     assert_int_equal(status(0).e2e, 0);
     /* the dropped ones were accepted: the next counters follow them (delta 1) */
     push_cmd(0, 1000, 1000, 0, 77);
-    push_pw(0, 1, EPS_OP_READ, 0);
+    push_pw(0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     fake.tx_count = 0;
     tick_at(1000);
     assert_int_equal(count_id(0x111), 1);
@@ -585,41 +585,92 @@ static void test_counters_never_wrap(void **state)
     assert_int_equal(status(0).e2e, 255);
 }
 
+static void test_every_counter_saturates(void **state)
+{
+    (void)state;
+    /* eps_stats_t: every counter stays at UINT32_MAX (a wrap would give a small number),
+     * also when one event adds more than 1 (overruns after a stall, lost_frames); each one
+     * is incremented below but switch_errors, which no valid commit can reach (it is added
+     * the same way) */
+    cfg.max_per_tick = 1;
+    start();
+    eps_stats_t *st = &loop.stats;
+    uint32_t *all[] = {&st->ticks,          &st->e2e_errors,     &st->overload_drops,
+                       &st->rx_errors,      &st->bus_errors,     &st->rx_overflows,
+                       &st->bus_off_events, &st->bus_restarts,   &st->tx_full,
+                       &st->tx_errors,      &st->cmds_answered,  &st->acks_answered,
+                       &st->status_sent,    &st->switch_errors,  &st->overruns,
+                       &st->lost_frames};
+    const size_t n = sizeof all / sizeof all[0];
+    tick_at(0); /* the first tick: the grid starts, no overrun */
+    for (size_t i = 0; i < n; i++) {
+        *all[i] = (i < n - 2u) ? UINT32_MAX : UINT32_MAX - 1u;
+    }
+    push_cmd(0, 100, 100, 0, 1);           /* accepted, answered */
+    cmd_counter = (uint8_t)(cmd_counter + 2u); /* delta 3: 2 lost frames */
+    push_cmd(0, 100, 100, 0, 2);           /* accepted, over the per-tick limit */
+    push_pw(0, 1, EPS_PARAM_WRITE_OP_READ, 0); /* answered */
+    uint8_t bad[8];
+    make_cmd(bad, 9, 0, 0, 0, 0, 3);
+    bad[0] ^= 0xFF;
+    assert_int_equal(eps_fake_push8(&fake, 0x110, bad), EPS_FAKE_OK); /* E2E error */
+    const uint8_t events[] = {EPS_PORT_RX_BUS_ERROR, EPS_PORT_RX_OVERFLOW, EPS_PORT_RX_BUS_OFF,
+                              EPS_PORT_RX_BUS_RESTARTED};
+    for (size_t i = 0; i < sizeof events; i++) {
+        assert_int_equal(eps_fake_push_event(&fake, events[i]), EPS_FAKE_OK);
+    }
+    fake.rx_errors_pending = 1;
+    fake.tx_refuse_next = 1; /* the first frame sent: tx_full */
+    tick_at(10000);          /* 9 releases without a tick: overruns += 9 */
+    fake.tx_refuse_next = 1;
+    fake.tx_refuse_next_result = EPS_PORT_TX_ERROR;
+    push_cmd(0, 100, 100, 0, 4);
+    fake.tx_count = 0;
+    tick_at(100000); /* the answer refused (tx_errors), then SAT_STATUS */
+    for (size_t i = 0; i < n; i++) {
+        assert_int_equal(*all[i], UINT32_MAX);
+    }
+    const status_t s = status(0);
+    assert_int_equal(s.e2e, 255);
+    assert_int_equal(s.overruns, 255);
+    assert_int_equal(s.overload, 255);
+}
+
 static void test_state_timeout_and_recovery(void **state)
 {
     (void)state;
     /* INIT until the first accepted command; parameter writes do not count */
-    push_pw(0, 1, EPS_OP_READ, 0);
+    push_pw(0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     tick_at(0);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_INIT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_INIT);
     tick_at(50000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_INIT); /* no timeout from INIT */
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_INIT); /* no timeout from INIT */
     push_cmd(0, 5000, 5000, 0, 1);
     tick_at(51000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_NORMAL);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     /* 20 ms without a command is not "longer than 20 ms" */
     for (uint32_t t = 52000; t <= 71000; t += 1000) {
         tick_at(t);
-        assert_int_equal(eps_loop_state(&loop), EPS_STATE_NORMAL);
+        assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     }
     tick_at(72000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_TIMEOUT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_TIMEOUT);
     /* a dropped command does not recover */
     uint8_t d[8];
     make_cmd(d, cmd_counter, 0, 5000, 5000, 0, 2);
     d[0] ^= 1;
     eps_fake_push8(&fake, 0x110, d);
     tick_at(73000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_TIMEOUT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_TIMEOUT);
     /* the status frame reports it */
     fake.tx_count = 0;
     tick_at(100000);
-    assert_int_equal(status(0).state, EPS_STATE_TIMEOUT);
+    assert_int_equal(status(0).state, EPS_STATUS_STATE_TIMEOUT);
     /* the next accepted command: NORMAL, and answered as usual */
     push_cmd(0, 5000, 5000, 0, 3);
     fake.tx_count = 0;
     tick_at(101000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_NORMAL);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     assert_int_equal(count_id(0x111), 1);
     assert_int_equal(torque(0).seq, 3);
     assert_int_equal(torque(0).fl, VI3_MTMAX_DNM);
@@ -634,9 +685,9 @@ static void test_timeout_configurable(void **state)
     push_cmd(0, 5000, 5000, 0, 1);
     tick_at(0);
     tick_at(5000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_NORMAL);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     tick_at(6000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_TIMEOUT);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_TIMEOUT);
 }
 
 static void test_ramp(void **state)
@@ -667,7 +718,7 @@ static void test_ramp(void **state)
     }
     for (int k = 1; k <= 4; k++) {
         tick_at(t += 1000);
-        assert_int_equal(eps_loop_state(&loop), EPS_STATE_TIMEOUT);
+        assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_TIMEOUT);
         int32_t want = held - k * 100000;
         assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, want > 0 ? want : 0);
     }
@@ -690,7 +741,7 @@ static void test_ramp(void **state)
     push_cmd(0, -5000, 5000, 9, 0);
     tick_at(t += 1000);
     assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, -VI3_MTMAX_MNM + 100000);
-    assert_int_equal(eps_loop_state(&loop), EPS_STATE_NORMAL);
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     push_cmd(0, -5000, 5000, 9, 0);
     tick_at(t += 1000);
     assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, -VI3_MTMAX_MNM + 200000);
@@ -716,13 +767,13 @@ static void test_param_writes_on_the_bus(void **state)
     /* commit into slot 6 and use it in the same tick: still empty (switch between ticks) */
     const int32_t vi3[8] = {0, 267000, 5000, 13000, 11000, 2250, 7000, 27000};
     for (uint8_t id = 1; id <= 7; id++) {
-        push_pw(6, id, EPS_OP_STAGE, vi3[id]);
+        push_pw(6, id, EPS_PARAM_WRITE_OP_STAGE, vi3[id]);
     }
-    push_pw(6, 0, EPS_OP_COMMIT, 0);
-    push_pw(6, 1, EPS_OP_READ, 0);
+    push_pw(6, 0, EPS_PARAM_WRITE_OP_COMMIT, 0);
+    push_pw(6, 1, EPS_PARAM_WRITE_OP_READ, 0);
     push_cmd(0, 5000, 5000, 6, 1);
-    push_pw(6, 9, EPS_OP_STAGE, 1);       /* unknown param_id */
-    push_pw(6, 4, EPS_OP_STAGE, 4999);    /* out of range */
+    push_pw(6, 9, EPS_PARAM_WRITE_OP_STAGE, 1);       /* unknown param_id */
+    push_pw(6, 4, EPS_PARAM_WRITE_OP_STAGE, 4999);    /* out of range */
     push_pw(6, 1, 7, 123);                /* unknown op */
     tick_at(0);
     assert_int_equal(count_id(0x121), 12);
@@ -731,35 +782,35 @@ static void test_param_writes_on_the_bus(void **state)
         assert_int_equal(a.counter, k);
         assert_int_equal(a.set, 6);
         assert_int_equal(a.id, k + 1);
-        assert_int_equal(a.result, EPS_ACK_OK);
+        assert_int_equal(a.result, EPS_PARAM_ACK_RESULT_OK);
         assert_int_equal(a.value, vi3[k + 1]);
     }
-    assert_int_equal(ack(7).result, EPS_ACK_OK);
-    assert_int_equal(ack(8).result, EPS_ACK_SET_EMPTY);
+    assert_int_equal(ack(7).result, EPS_PARAM_ACK_RESULT_OK);
+    assert_int_equal(ack(8).result, EPS_PARAM_ACK_RESULT_SET_EMPTY);
     assert_int_equal(ack(8).value, 0);
     expect_degraded(0, 1, 2);
-    assert_int_equal(ack(9).result, EPS_ACK_UNKNOWN_PARAM);
+    assert_int_equal(ack(9).result, EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID);
     assert_int_equal(ack(9).id, 9);
     assert_int_equal(ack(9).value, 1);
-    assert_int_equal(ack(10).result, EPS_ACK_OUT_OF_RANGE);
+    assert_int_equal(ack(10).result, EPS_PARAM_ACK_RESULT_OUT_OF_RANGE);
     assert_int_equal(ack(10).value, 4999);
-    assert_int_equal(ack(11).result, EPS_ACK_UNKNOWN_OP);
+    assert_int_equal(ack(11).result, EPS_PARAM_ACK_RESULT_UNKNOWN_OP);
     assert_int_equal(ack(11).value, 123);
     /* next tick: active */
     push_cmd(0, 5000, 5000, 6, 2);
-    push_pw(6, 1, EPS_OP_READ, 0);
-    push_pw(6, 3, EPS_OP_STAGE, 4000); /* theta_B < theta_A */
-    push_pw(6, 0, EPS_OP_COMMIT, 0);
+    push_pw(6, 1, EPS_PARAM_WRITE_OP_READ, 0);
+    push_pw(6, 3, EPS_PARAM_WRITE_OP_STAGE, 4000); /* theta_B < theta_A */
+    push_pw(6, 0, EPS_PARAM_WRITE_OP_COMMIT, 0);
     fake.tx_count = 0;
     tick_at(1000);
     assert_int_equal(torque(0).result, 0);
     assert_int_equal(torque(0).fl, VI3_MTMAX_DNM);
-    assert_int_equal(ack(0).result, EPS_ACK_OK);
+    assert_int_equal(ack(0).result, EPS_PARAM_ACK_RESULT_OK);
     assert_int_equal(ack(0).value, 267000);
-    assert_int_equal(ack(1).result, EPS_ACK_OK);
-    assert_int_equal(ack(2).result, EPS_ACK_INCONSISTENT);
+    assert_int_equal(ack(1).result, EPS_PARAM_ACK_RESULT_OK);
+    assert_int_equal(ack(2).result, EPS_PARAM_ACK_RESULT_SET_INCONSISTENT);
     /* refused: the set stays as it was */
-    push_pw(6, 3, EPS_OP_READ, 0);
+    push_pw(6, 3, EPS_PARAM_WRITE_OP_READ, 0);
     fake.tx_count = 0;
     tick_at(2000);
     assert_int_equal(ack(0).value, 13000);
@@ -841,13 +892,13 @@ static void test_rx_events_counted_per_kind(void **state)
 {
     (void)state;
     push_cmd(0, 5000, 5000, 0, 1);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_OVERFLOW), 1);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_OFF), 1);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), EPS_FAKE_OK);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), EPS_FAKE_OK);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_OVERFLOW), EPS_FAKE_OK);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_OFF), EPS_FAKE_OK);
     push_cmd(0, 5000, 5000, 0, 2);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_ERROR), 1);
-    assert_int_equal(eps_fake_push_event(&fake, 0x77u), 1); /* no such result: a read error */
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_ERROR), EPS_FAKE_OK);
+    assert_int_equal(eps_fake_push_event(&fake, 0x77u), EPS_FAKE_OK); /* no such result: a read error */
     tick_at(0);
     assert_int_equal(count_id(0x111), 2);
     assert_int_equal(loop.stats.bus_errors, 2);
@@ -857,13 +908,30 @@ static void test_rx_events_counted_per_kind(void **state)
     assert_int_equal(loop.stats.bus_restarts, 0);
     assert_int_equal(loop.stats.rx_errors, 2);
     assert_int_equal(loop.stats.e2e_errors, 0);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_RESTARTED), 1);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_RESTARTED), EPS_FAKE_OK);
     tick_at(1000);
     assert_int_equal(loop.stats.bus_off, 0);
     assert_int_equal(loop.stats.bus_restarts, 1);
     /* the fake refuses to queue a frame or "empty" as an event */
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_FRAME), 0);
-    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_EMPTY), 0);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_FRAME), EPS_FAKE_BAD_KIND);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_EMPTY), EPS_FAKE_BAD_KIND);
+}
+
+static void test_fake_port_results(void **state)
+{
+    (void)state;
+    /* the fake's results: 0 = queued (the project's result convention), else why not */
+    const uint8_t d[8] = {0};
+    for (uint32_t i = 0; i < EPS_FAKE_QUEUE - 1u; i++) {
+        assert_int_equal(eps_fake_push8(&fake, 0x7FF, d), EPS_FAKE_OK);
+    }
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), EPS_FAKE_OK);
+    assert_int_equal(EPS_FAKE_OK, 0);
+    assert_int_equal(fake.rx_count, EPS_FAKE_QUEUE);
+    assert_int_equal(eps_fake_push8(&fake, 0x7FF, d), EPS_FAKE_FULL);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), EPS_FAKE_FULL);
+    assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_FRAME), EPS_FAKE_BAD_KIND);
+    assert_int_equal(fake.rx_count, EPS_FAKE_QUEUE);
 }
 
 static void test_rx_drain_bounded_by_max_rx_per_tick(void **state)
@@ -872,7 +940,7 @@ static void test_rx_drain_bounded_by_max_rx_per_tick(void **state)
     cfg.max_rx_per_tick = 8;
     start();
     for (int i = 0; i < 6; i++) {
-        assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), 1);
+        assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_ERROR), EPS_FAKE_OK);
     }
     for (uint8_t i = 0; i < 4; i++) {
         push_cmd(0, 5000, 5000, 0, i);
@@ -969,13 +1037,13 @@ static void test_period_above_status_period_refused(void **state)
 {
     (void)state;
     eps_config_t c;
-    eps_config_default(&c);
+    eps_loop_config_default(&c);
     c.period_us = EPS_STATUS_PERIOD_US + 1u;
-    assert_int_equal(eps_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
     c.period_us = 1000000u;
-    assert_int_equal(eps_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
     c.period_us = EPS_STATUS_PERIOD_US;
-    assert_int_equal(eps_init(&loop, &c, &port), EPS_OK);
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
     /* at the longest period a status frame still goes out every tick = 100 ms */
     tick_at(0);
     tick_at(100000);
@@ -1041,6 +1109,7 @@ int main(void)
         cmocka_unit_test_setup(test_overload_drops_saturate_in_status, setup),
         cmocka_unit_test_setup(test_e2e_errors_saturate_in_status, setup),
         cmocka_unit_test_setup(test_counters_never_wrap, setup),
+        cmocka_unit_test_setup(test_every_counter_saturates, setup),
         cmocka_unit_test_setup(test_state_timeout_and_recovery, setup),
         cmocka_unit_test_setup(test_timeout_configurable, setup),
         cmocka_unit_test_setup(test_ramp, setup),
@@ -1058,6 +1127,7 @@ int main(void)
         cmocka_unit_test_setup(test_period_above_status_period_refused, setup),
         cmocka_unit_test_setup(test_saturation_symmetric, setup),
         cmocka_unit_test_setup(test_tx_refusals_counted_and_survived, setup),
+        cmocka_unit_test_setup(test_fake_port_results, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

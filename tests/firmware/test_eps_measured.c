@@ -1,5 +1,5 @@
 /* Model 3 through the loop: a measured-data table attached per slot by eps_config_t.measured
- * (as eps-sim --attach-measured does), and a malformed table refused by eps_init. */
+ * (as eps-sim --attach-measured does), and a malformed table refused by eps_loop_init. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -49,16 +49,16 @@ static void test_attached_table_gives_model3(void **state)
 {
     (void)state;
     eps_config_t cfg;
-    eps_config_default(&cfg);
+    eps_loop_config_default(&cfg);
     cfg.measured[0] = &sat_lut_measured_example;
     cfg.measured[5] = &sat_lut_measured_example;
     eps_fake_init(&fake, &port);
-    assert_int_equal(eps_init(&loop, &cfg, &port), EPS_OK);
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_OK);
     cmd(3, 5000, 0); /* attached: OK, odd */
     cmd(3, 5000, 1); /* not attached: 3 */
     cmd(3, 5000, 5); /* attached but the slot is empty: 2 */
     fake.now_us = 0;
-    eps_tick(&loop);
+    eps_loop_tick(&loop);
     const uint8_t *t = torque(0);
     assert_int_equal(t[7], 0);
     assert_int_equal(t[1] & 0x40, 0);
@@ -74,11 +74,11 @@ static void test_attached_table_gives_model3(void **state)
     pw(5, 0, 2, 0);
     fake.tx_count = 0;
     fake.now_us = 1000;
-    eps_tick(&loop);
+    eps_loop_tick(&loop);
     cmd(3, 5000, 5);
     fake.tx_count = 0;
     fake.now_us = 2000;
-    eps_tick(&loop);
+    eps_loop_tick(&loop);
     assert_int_equal(torque(0)[7], 0);
 }
 
@@ -87,10 +87,10 @@ static void test_malformed_table_is_a_config_error(void **state)
     (void)state;
     static const struct sat_lut bad; /* zero-filled: no values, n = 0 */
     eps_config_t cfg;
-    eps_config_default(&cfg);
+    eps_loop_config_default(&cfg);
     cfg.measured[3] = &bad;
     eps_fake_init(&fake, &port);
-    assert_int_equal(eps_init(&loop, &cfg, &port), EPS_ERR_CONFIG);
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_ERR_CONFIG);
 }
 
 int main(void)

@@ -16,7 +16,7 @@ static eps_params_t ps;
 static int setup(void **state)
 {
     (void)state;
-    assert_int_equal(eps_params_init(&ps, NULL), 1);
+    assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
     return 0;
 }
 
@@ -45,8 +45,8 @@ static void test_builtin_sets_and_empty_slots(void **state)
 {
     (void)state;
     for (uint8_t id = 1; id <= 7; id++) {
-        expect(op(0, id, EPS_OP_READ, 0), EPS_ACK_OK, vi3[id]);
-        expect(op(1, id, EPS_OP_READ, 0), EPS_ACK_OK, rhs[id]);
+        expect(op(0, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
+        expect(op(1, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, rhs[id]);
     }
     assert_non_null(eps_params_tire(&ps, 0));
     assert_non_null(eps_params_tire(&ps, 1));
@@ -54,7 +54,7 @@ static void test_builtin_sets_and_empty_slots(void **state)
         assert_null(eps_params_tire(&ps, s));
         assert_null(eps_params_active(&ps, s));
         for (uint8_t id = 1; id <= 7; id++) {
-            expect(op(s, id, EPS_OP_READ, 1234), EPS_ACK_SET_EMPTY, 0);
+            expect(op(s, id, EPS_PARAM_WRITE_OP_READ, 1234), EPS_PARAM_ACK_RESULT_SET_EMPTY, 0);
         }
     }
     assert_null(eps_params_tire(&ps, 16));
@@ -67,8 +67,8 @@ static void test_unknown_op_first(void **state)
     const uint8_t ops[] = {4, 5, 15, 128, 255};
     for (size_t i = 0; i < sizeof ops; i++) {
         /* 5 before 1 (unknown param_id) and before 4 (empty set); value echoed */
-        expect(op(9, 0, ops[i], -77), EPS_ACK_UNKNOWN_OP, -77);
-        expect(op(0, 3, ops[i], 5), EPS_ACK_UNKNOWN_OP, 5);
+        expect(op(9, 0, ops[i], -77), EPS_PARAM_ACK_RESULT_UNKNOWN_OP, -77);
+        expect(op(0, 3, ops[i], 5), EPS_PARAM_ACK_RESULT_UNKNOWN_OP, 5);
     }
 }
 
@@ -77,13 +77,13 @@ static void test_unknown_param_id(void **state)
     (void)state;
     const uint8_t ids[] = {0, 8, 9, 100, 255};
     for (size_t i = 0; i < sizeof ids; i++) {
-        expect(op(0, ids[i], EPS_OP_STAGE, 1000), EPS_ACK_UNKNOWN_PARAM, 1000);
-        expect(op(0, ids[i], EPS_OP_READ, 1000), EPS_ACK_UNKNOWN_PARAM, 0);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_STAGE, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 1000);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_READ, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 0);
         /* before "set empty" of a read */
-        expect(op(7, ids[i], EPS_OP_READ, 0), EPS_ACK_UNKNOWN_PARAM, 0);
+        expect(op(7, ids[i], EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 0);
         /* commit and discard ignore param_id */
-        expect(op(0, ids[i], EPS_OP_DISCARD, 5), EPS_ACK_OK, 5);
-        expect(op(0, ids[i], EPS_OP_COMMIT, 6), EPS_ACK_OK, 6);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_DISCARD, 5), EPS_PARAM_ACK_RESULT_OK, 5);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_COMMIT, 6), EPS_PARAM_ACK_RESULT_OK, 6);
     }
 }
 
@@ -104,18 +104,18 @@ static void test_stage_ranges(void **state)
         {7, -1, 0, 1000000, 1000001},
     };
     for (size_t i = 0; i < sizeof r / sizeof r[0]; i++) {
-        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].bad_lo), EPS_ACK_OUT_OF_RANGE, r[i].bad_lo);
-        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].bad_hi), EPS_ACK_OUT_OF_RANGE, r[i].bad_hi);
-        expect(op(4, r[i].id, EPS_OP_STAGE, INT32_MIN), EPS_ACK_OUT_OF_RANGE, INT32_MIN);
-        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].lo), EPS_ACK_OK, r[i].lo);
-        expect(op(4, r[i].id, EPS_OP_STAGE, r[i].hi), EPS_ACK_OK, r[i].hi);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_lo), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_lo);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_hi), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_hi);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, INT32_MIN), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, INT32_MIN);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].lo), EPS_PARAM_ACK_RESULT_OK, r[i].lo);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].hi), EPS_PARAM_ACK_RESULT_OK, r[i].hi);
     }
 }
 
 static void stage_vi3(uint8_t set)
 {
     for (uint8_t id = 1; id <= 7; id++) {
-        expect(op(set, id, EPS_OP_STAGE, vi3[id]), EPS_ACK_OK, vi3[id]);
+        expect(op(set, id, EPS_PARAM_WRITE_OP_STAGE, vi3[id]), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
     }
 }
 
@@ -123,14 +123,14 @@ static void test_commit_into_empty_slot_switches_between_ticks(void **state)
 {
     (void)state;
     stage_vi3(5);
-    expect(op(5, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     /* acknowledged, not yet active */
-    expect(op(5, 1, EPS_OP_READ, 0), EPS_ACK_SET_EMPTY, 0);
+    expect(op(5, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_SET_EMPTY, 0);
     assert_null(eps_params_tire(&ps, 5));
     assert_int_equal(eps_params_switch(&ps), 0);
     assert_non_null(eps_params_tire(&ps, 5));
     for (uint8_t id = 1; id <= 7; id++) {
-        expect(op(5, id, EPS_OP_READ, 0), EPS_ACK_OK, vi3[id]);
+        expect(op(5, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
     }
     /* the other empty slots are untouched */
     assert_null(eps_params_tire(&ps, 4));
@@ -141,18 +141,18 @@ static void test_commit_refused_incomplete_and_reset(void **state)
 {
     (void)state;
     /* empty slot, only C_theta staged: phi etc. missing -> 3 */
-    expect(op(3, 1, EPS_OP_STAGE, 267000), EPS_ACK_OK, 267000);
-    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    expect(op(3, 1, EPS_PARAM_WRITE_OP_STAGE, 267000), EPS_PARAM_ACK_RESULT_OK, 267000);
+    expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
     assert_int_equal(eps_params_switch(&ps), 0);
     assert_null(eps_params_tire(&ps, 3));
     /* staging was reset to the (empty) active set: staging the rest without C_theta fails */
     for (uint8_t id = 2; id <= 7; id++) {
-        expect(op(3, id, EPS_OP_STAGE, vi3[id]), EPS_ACK_OK, vi3[id]);
+        expect(op(3, id, EPS_PARAM_WRITE_OP_STAGE, vi3[id]), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
     }
-    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
     /* a complete set passes */
     stage_vi3(3);
-    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     eps_params_switch(&ps);
     assert_non_null(eps_params_tire(&ps, 3));
 }
@@ -160,59 +160,59 @@ static void test_commit_refused_incomplete_and_reset(void **state)
 static void test_commit_refused_theta_order_keeps_set(void **state)
 {
     (void)state;
-    expect(op(0, 2, EPS_OP_STAGE, 13000), EPS_ACK_OK, 13000); /* theta_A = theta_B */
-    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    expect(op(0, 2, EPS_PARAM_WRITE_OP_STAGE, 13000), EPS_PARAM_ACK_RESULT_OK, 13000); /* theta_A = theta_B */
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
     eps_params_switch(&ps);
-    expect(op(0, 2, EPS_OP_READ, 0), EPS_ACK_OK, 5000);
+    expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
     /* staging was reset: committing now commits the unchanged set */
-    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     eps_params_switch(&ps);
-    expect(op(0, 2, EPS_OP_READ, 0), EPS_ACK_OK, 5000);
-    expect(op(0, 3, EPS_OP_STAGE, 4000), EPS_ACK_OK, 4000); /* theta_B < theta_A */
-    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_INCONSISTENT, 0);
+    expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000); /* theta_B < theta_A */
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
 }
 
 static void test_discard(void **state)
 {
     (void)state;
-    expect(op(1, 1, EPS_OP_STAGE, 1000), EPS_ACK_OK, 1000);
-    expect(op(1, 0, EPS_OP_DISCARD, 42), EPS_ACK_OK, 42);
-    expect(op(1, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(1, 1, EPS_PARAM_WRITE_OP_STAGE, 1000), EPS_PARAM_ACK_RESULT_OK, 1000);
+    expect(op(1, 0, EPS_PARAM_WRITE_OP_DISCARD, 42), EPS_PARAM_ACK_RESULT_OK, 42);
+    expect(op(1, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     eps_params_switch(&ps);
-    expect(op(1, 1, EPS_OP_READ, 0), EPS_ACK_OK, 534000);
+    expect(op(1, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 534000);
     /* discard on an empty slot is fine too */
-    expect(op(12, 0, EPS_OP_DISCARD, 0), EPS_ACK_OK, 0);
+    expect(op(12, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
 }
 
 static void test_overwrite_builtin_and_stage_after_commit(void **state)
 {
     (void)state;
-    expect(op(0, 1, EPS_OP_STAGE, 300000), EPS_ACK_OK, 300000);
-    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_STAGE, 300000), EPS_PARAM_ACK_RESULT_OK, 300000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     /* staged after the commit, before the switch: on top of the committed values */
-    expect(op(0, 6, EPS_OP_STAGE, 8000), EPS_ACK_OK, 8000);
-    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 267000); /* old until the switch */
+    expect(op(0, 6, EPS_PARAM_WRITE_OP_STAGE, 8000), EPS_PARAM_ACK_RESULT_OK, 8000);
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 267000); /* old until the switch */
     eps_params_switch(&ps);
-    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 300000);
-    expect(op(0, 6, EPS_OP_READ, 0), EPS_ACK_OK, 7000);
-    expect(op(0, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 300000);
+    expect(op(0, 6, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 7000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     eps_params_switch(&ps);
-    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 300000);
-    expect(op(0, 6, EPS_OP_READ, 0), EPS_ACK_OK, 8000);
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 300000);
+    expect(op(0, 6, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 8000);
     /* a restart (init) restores the built-in values */
-    eps_params_init(&ps, NULL);
-    expect(op(0, 1, EPS_OP_READ, 0), EPS_ACK_OK, 267000);
+    assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 267000);
 }
 
 static void test_param_set_nibble(void **state)
 {
     (void)state;
     /* param_set is 4 bits on the bus; a wider value from a caller is masked */
-    eps_param_write_t w = {0, 0, 0x10, 1, EPS_OP_READ, 0};
+    eps_param_write_t w = {0, 0, 0x10, 1, EPS_PARAM_WRITE_OP_READ, 0};
     eps_param_ack_t a;
     eps_params_write(&ps, &w, &a);
     assert_int_equal(a.param_set, 0);
-    assert_int_equal(a.result, EPS_ACK_OK);
+    assert_int_equal(a.result, EPS_PARAM_ACK_RESULT_OK);
     assert_int_equal(a.value, 267000);
 }
 
@@ -238,7 +238,7 @@ static void test_active_set_read_back(void **state)
     assert_null(eps_params_tire(&ps, UINT32_MAX));
     /* a set committed into an empty slot is its active set from the switch on */
     stage_vi3(9);
-    expect(op(9, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_null(eps_params_active(&ps, 9));
     assert_int_equal(eps_params_switch(&ps), 0);
     expect_set(eps_params_active(&ps, 9), vi3);
@@ -264,7 +264,7 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
     measured[1] = &sat_lut_measured_example;
     measured[2] = &malformed;
     measured[3] = &sat_lut_measured_example;
-    assert_int_equal(eps_params_init(&ps, measured), 0);
+    assert_int_equal(eps_params_init(&ps, measured), EPS_ERR_CONFIG);
     /* slot 0 keeps its built-in set, without model 3; slot 1 has its table */
     expect_set(eps_params_active(&ps, 0), vi3);
     assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
@@ -273,16 +273,16 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
      * accepted */
     assert_null(eps_params_tire(&ps, 2));
     stage_vi3(2);
-    expect(op(2, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     stage_vi3(3);
-    expect(op(3, 0, EPS_OP_COMMIT, 0), EPS_ACK_OK, 0);
+    expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_int_equal(eps_params_switch(&ps), 0);
     assert_int_equal(model3(2), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(model3(3), SAT_OK);
     /* with every table well formed, init reports success */
     measured[0] = NULL;
     measured[2] = NULL;
-    assert_int_equal(eps_params_init(&ps, measured), 1);
+    assert_int_equal(eps_params_init(&ps, measured), EPS_OK);
 }
 
 int main(void)

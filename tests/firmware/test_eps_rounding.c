@@ -64,9 +64,9 @@ static void test_every_slip_through_the_loop(void **state)
     (void)state;
     for (uint8_t set = 0; set < SAT_BUILTIN_COUNT; set++) {
         eps_config_t cfg;
-        eps_config_default(&cfg);
+        eps_loop_config_default(&cfg);
         eps_fake_init(&fake, &port);
-        assert_int_equal(eps_init(&loop, &cfg, &port), EPS_OK);
+        assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_OK);
         const sat_params_t *p = &sat_builtin_params[set];
         uint8_t counter = 0;
         uint32_t t = 0;
@@ -79,10 +79,10 @@ static void test_every_slip_through_the_loop(void **state)
                 const int32_t mirror = (slip == -32768) ? 32767 : -slip;
                 make_cmd(d, counter, 0, (int16_t)slip, (int16_t)mirror, set, (uint8_t)k);
                 counter = (uint8_t)((counter + 1u) % 15u);
-                assert_int_equal(eps_fake_push8(&fake, 0x110, d), 1);
+                assert_int_equal(eps_fake_push8(&fake, 0x110, d), EPS_FAKE_OK);
             }
             fake.now_us = t;
-            eps_tick(&loop);
+            eps_loop_tick(&loop);
             t += 1000u;
             uint32_t k = 0;
             for (uint32_t i = 0; i < fake.tx_count; i++) {
@@ -146,10 +146,10 @@ static int32_t rnd_range(int32_t lo, int32_t hi)
 static void random_set(sat_params_t *p)
 {
     do {
-        p->c_theta_mNm_per_deg = rnd_range(1, SAT_C_THETA_MAX_MNM_PER_DEG);
-        p->theta_a_mdeg = rnd_range(1, SAT_THETA_MAX_MDEG - 1);
-        p->theta_b_mdeg = rnd_range(p->theta_a_mdeg + 1, SAT_THETA_MAX_MDEG);
-        p->k_t_e4 = rnd_range(SAT_K_T_MIN_E4, SAT_K_T_MAX_E4);
+        p->c_theta_mNm_per_deg = rnd_range(1, SAT_PARAM_C_THETA_MAX);
+        p->theta_a_mdeg = rnd_range(1, SAT_PARAM_THETA_A_MAX - 1);
+        p->theta_b_mdeg = rnd_range(p->theta_a_mdeg + 1, SAT_PARAM_THETA_B_MAX);
+        p->k_t_e4 = rnd_range(SAT_PARAM_K_T_MIN, SAT_PARAM_K_T_MAX);
         p->contact_len_e4_m = 0;
         p->phi_e4 = 7000;
         p->r_n_N = 0;

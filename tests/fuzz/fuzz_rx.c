@@ -4,7 +4,7 @@
  * without a correct CRC), valid commands and parameter writes with the host's next counter
  * (whole stage + commit sequences included), rx events, read errors, tx refusals, clock
  * jumps (backward, far forward, across the 2^32 wrap) and slow ticks, in arbitrary tick
- * patterns through eps_tick().
+ * patterns through eps_loop_tick().
  *
  * Beyond "no crash, no hang" (ASan/UBSan, libFuzzer's -timeout), every tick is checked by
  * the independent model of tests/firmware/eps_envelope_model.h (written from eps_loop.h,
@@ -30,7 +30,7 @@
  *    anything but the last valid answer's torque; or the output differs from the model's.
  *
  * Input: byte 0 configures: bits 0..3 max_per_tick - 1 (1..16); bits 4..5 ramp (1000,
- * 100000, 1, 10000000 N·m/s; 1 N·m/s at 1 ms is 1 mN·m per period, the edge where eps_init
+ * 100000, 1, 10000000 N·m/s; 1 N·m/s at 1 ms is 1 mN·m per period, the edge where eps_loop_init
  * once truncated its ramp bound, see test_DEFECT_ramp_max_periods_truncated); bits 6..7
  * profile: 0 = period 1000 us, timeout 20 ms, drain
  * bound = the fake's queue (512); 1 = as 0 with max_rx_per_tick 4; 2 = period 50 us, timeout
@@ -111,9 +111,9 @@ static void stage_and_commit(const uint8_t *r)
     v[7] = ((r[11] & 0x03u) == 0u) ? 0 : span(r[11], 1, 1000000);
     make_room(8u);
     for (uint8_t id = 1; id <= 7; id++) {
-        (void)em_pw(&H, slot, id, (uint8_t)EPS_OP_STAGE, v[id]);
+        (void)em_pw(&H, slot, id, (uint8_t)EPS_PARAM_WRITE_OP_STAGE, v[id]);
     }
-    (void)em_pw(&H, slot, 0u, (uint8_t)EPS_OP_COMMIT, 0);
+    (void)em_pw(&H, slot, 0u, (uint8_t)EPS_PARAM_WRITE_OP_COMMIT, 0);
 }
 
 static void action(const uint8_t *r)
@@ -165,7 +165,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static const uint32_t steps[8] = {0, 1, 499, 1000, 1000, 2500, 21000, 150000};
     static const uint32_t ramps[4] = {1000u, 100000u, 1u, 10000000u};
     eps_config_t cfg;
-    eps_config_default(&cfg);
+    eps_loop_config_default(&cfg);
     cfg.max_rx_per_tick = EPS_FAKE_QUEUE;
     uint8_t c0 = 0u;
     if (size > 0) {

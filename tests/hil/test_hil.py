@@ -81,23 +81,23 @@ def test_every_torque_result_code(sim, model, param_set, result):
 def test_every_ack_result_code(sim):
     e = sim.ecu
     assert e.param(4, 7)["result"] == proto.AckResult.UNKNOWN_OP
-    assert e.param(4, proto.Op.STAGE, 9, 1)["result"] == proto.AckResult.UNKNOWN_PARAM
-    assert e.param(4, proto.Op.READ, 0)["result"] == proto.AckResult.UNKNOWN_PARAM
+    assert e.param(4, proto.Op.STAGE, 9, 1)["result"] == proto.AckResult.UNKNOWN_PARAM_ID
+    assert e.param(4, proto.Op.READ, 0)["result"] == proto.AckResult.UNKNOWN_PARAM_ID
     ack = e.param(4, proto.Op.STAGE, 4, 4999)  # K_t below 0.5
     assert (ack["result"], ack["value"]) == (proto.AckResult.OUT_OF_RANGE, 4999)
     ack = e.param(4, proto.Op.READ, 1)
-    assert (ack["result"], ack["value"]) == (proto.AckResult.EMPTY_SET, 0)
+    assert (ack["result"], ack["value"]) == (proto.AckResult.SET_EMPTY, 0)
     # a set with theta_A >= theta_B is refused at commit and stays empty
     bad = dict(zip((s.param_id for s in PARAMS), VI3.values()))
     bad[2], bad[3] = 13000, 5000
     for pid, v in bad.items():
         assert e.param(4, proto.Op.STAGE, pid, v)["result"] == proto.AckResult.OK
-    assert e.param(4, proto.Op.COMMIT)["result"] == proto.AckResult.INCONSISTENT
-    assert e.param(4, proto.Op.READ, 1)["result"] == proto.AckResult.EMPTY_SET
+    assert e.param(4, proto.Op.COMMIT)["result"] == proto.AckResult.SET_INCONSISTENT
+    assert e.param(4, proto.Op.READ, 1)["result"] == proto.AckResult.SET_EMPTY
     # discard: staged values are dropped, so a commit of the (empty) staging copy fails
     assert e.param(4, proto.Op.STAGE, 1, 267000)["result"] == proto.AckResult.OK
     assert e.param(4, proto.Op.DISCARD)["result"] == proto.AckResult.OK
-    assert e.param(4, proto.Op.COMMIT)["result"] == proto.AckResult.INCONSISTENT
+    assert e.param(4, proto.Op.COMMIT)["result"] == proto.AckResult.SET_INCONSISTENT
     assert _slip_cmd(sim, model=0, param_set=4, seq=90)["result"] == 2
 
 

@@ -55,20 +55,20 @@ def test_e2e_drops(start_sim):
         return bytes(out)
 
     base = _e2e_errors(sim)
-    _raw(sim, 0x110, frame(3, 1)); assert _accepted(sim, 1)            # first frame: accepted
-    _raw(sim, 0x110, frame(3, 2)); assert not _answered(sim, 2)        # repeat
-    _raw(sim, 0x110, frame(6, 3)); assert _accepted(sim, 3)            # delta 3: accepted
-    _raw(sim, 0x110, frame(7, 4, crc_ok=False)); assert not _answered(sim, 4)  # bad CRC
-    _raw(sim, 0x110, frame(12, 5)); assert not _answered(sim, 5)       # delta 6 (>3): dropped, resync
-    _raw(sim, 0x110, frame(13, 6)); assert _accepted(sim, 6)           # delta 1 from the resync
-    _raw(sim, 0x110, bytes(frame(15, 7)))                              # counter 15: dropped
+    _raw(sim, proto.ID_SLIP_CMD, frame(3, 1)); assert _accepted(sim, 1)            # first frame: accepted
+    _raw(sim, proto.ID_SLIP_CMD, frame(3, 2)); assert not _answered(sim, 2)        # repeat
+    _raw(sim, proto.ID_SLIP_CMD, frame(6, 3)); assert _accepted(sim, 3)            # delta 3: accepted
+    _raw(sim, proto.ID_SLIP_CMD, frame(7, 4, crc_ok=False)); assert not _answered(sim, 4)  # bad CRC
+    _raw(sim, proto.ID_SLIP_CMD, frame(12, 5)); assert not _answered(sim, 5)       # delta 6 (>3): dropped, resync
+    _raw(sim, proto.ID_SLIP_CMD, frame(13, 6)); assert _accepted(sim, 6)           # delta 1 from the resync
+    _raw(sim, proto.ID_SLIP_CMD, bytes(frame(15, 7)))                              # counter 15: dropped
     assert not _answered(sim, 7)
-    _raw(sim, 0x110, frame(14, 8), dlc=7); assert not _answered(sim, 8)  # DLC 7
-    _raw(sim, 0x110, frame(14, 9), is_remote_frame=True)               # RTR
-    sim.ecu.send_raw(can.Message(arbitration_id=0x110, data=frame(14, 10), is_extended_id=True))  # 29-bit: ignored, not counted
-    _raw(sim, 0x111, frame(14, 11))                                    # its own tx id: ignored
+    _raw(sim, proto.ID_SLIP_CMD, frame(14, 8), dlc=7); assert not _answered(sim, 8)  # DLC 7
+    _raw(sim, proto.ID_SLIP_CMD, frame(14, 9), is_remote_frame=True)               # RTR
+    sim.ecu.send_raw(can.Message(arbitration_id=proto.ID_SLIP_CMD, data=frame(14, 10), is_extended_id=True))  # 29-bit: ignored, not counted
+    _raw(sim, proto.ID_TORQUE, frame(14, 11))                                    # its own tx id: ignored
     assert not _answered(sim, 9) and not _answered(sim, 10)
-    _raw(sim, 0x110, frame(14, 12)); assert _accepted(sim, 12)         # delta 1 from 13
+    _raw(sim, proto.ID_SLIP_CMD, frame(14, 12)); assert _accepted(sim, 12)         # delta 1 from 13
     time.sleep(0.25)
     # repeat, bad CRC, sequence, counter 15, DLC 7, RTR: 6 E2E errors
     assert _e2e_errors(sim) - base == 6

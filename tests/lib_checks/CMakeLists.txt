@@ -28,3 +28,21 @@ add_test(NAME lib_undefined_symbols_rejects_unreadable
           "$<TARGET_OBJECTS:sat_no_float>")
 set_tests_properties(lib_undefined_symbols_rejects_unreadable PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# The one-way include graph of lib/ (the top of lib/src/sat_fixed.h): each header compiles on
+# its own and pulls in exactly the headers of lib/ below it. Negative control: sat/sat_lut.h
+# held to the bottom layer's rule (nothing of the library) must fail.
+set(SAT_LAYER_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${CMAKE_C_COMPILER})
+set(SAT_INC ${PROJECT_SOURCE_DIR}/lib/include/sat)
+add_test(NAME lib_layers COMMAND sh -c [=[
+  set -e; c="$1 $2"; i=$3; s=$4
+  $c $s/sat_fixed.h
+  $c $i/sat_types.h
+  $c $i/sat_torque.h
+  $c $i/sat_lut.h sat_types.h sat_torque.h
+  $c $i/sat.h sat_types.h sat_torque.h sat_lut.h
+  $c $s/sat_model.h sat.h sat_types.h sat_torque.h sat_lut.h]=] layers ${SAT_LAYER_CHECK}
+  ${SAT_INC} ${PROJECT_SOURCE_DIR}/lib/src)
+add_test(NAME lib_layers_rejects_upward_include
+  COMMAND ${SAT_LAYER_CHECK} ${SAT_INC}/sat_lut.h)
+set_tests_properties(lib_layers_rejects_upward_include PROPERTIES WILL_FAIL TRUE)

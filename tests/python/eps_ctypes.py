@@ -9,19 +9,14 @@ import ctypes
 import os
 import pathlib
 
+from sat_tools.protocol import database
+
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
 DEFAULT_PATH = REPO_ROOT / "build" / "host" / "firmware" / "libeps_py.so"
 
-# signal names per identifier, in the order of eps_py_pack / eps_py_unpack (= the DBC)
-SIGNALS = {
-    0x110: ["crc", "counter", "model", "slip_fl", "slip_fr", "param_set", "seq"],
-    0x111: ["crc", "counter", "range_fl", "range_fr", "degraded", "reserved", "torque_fl",
-            "torque_fr", "seq", "result"],
-    0x112: ["crc", "counter", "state", "max_exec_us", "overruns", "e2e_errors",
-            "overload_drops", "protocol_version"],
-    0x120: ["crc", "counter", "param_set", "param_id", "op", "value"],
-    0x121: ["crc", "counter", "param_set", "param_id", "result", "value"],
-}
+# signal names per identifier, in the order of eps_py_pack / eps_py_unpack: the DBC's (the
+# generated codec's struct order), read from the DBC
+SIGNALS = {m.frame_id: [s.name for s in m.signals] for m in database().messages}
 
 FLAG_EXT, FLAG_RTR, FLAG_FD = 0x01, 0x02, 0x04
 
@@ -38,7 +33,7 @@ class EpsLib:
         u32, i32, vp = ctypes.c_uint32, ctypes.c_int32, ctypes.c_void_p
         sigs = {
             "eps_py_protect": ([u8p, u32], None),
-            "eps_py_crc_ok": ([u8p, u32], i32),
+            "eps_py_crc_check": ([u8p, u32], i32),
             "eps_py_pack": ([u32, i64p, u8p], i32),
             "eps_py_unpack": ([u32, u8p, i64p], i32),
             "eps_py_trunc_mNm_to_dNm": ([i32], i32),
@@ -71,7 +66,8 @@ class EpsLib:
         return bytes(b)
 
     def crc_ok(self, data: bytes, data_id: int) -> bool:
-        return bool(self._lib.eps_py_crc_ok(self._buf(data), data_id))
+        """eps_e2e_p01_crc_check: its result 0 (EPS_OK) means the CRC is right."""
+        return self._lib.eps_py_crc_check(self._buf(data), data_id) == 0
 
     def pack(self, frame_id: int, signals: dict[str, int]) -> bytes:
         names = SIGNALS[frame_id]
@@ -105,11 +101,12 @@ class Sim:
         self._p = ctypes.c_void_p((ctypes.addressof(self._mem) + 15) & ~15)
         rc = self._lib.eps_py_sim_init(self._p, period_us, timeout_us, max_per_tick, ramp_Nm_per_s)
         if rc != 0:
-            raise ValueError(f"eps_init refused the configuration ({rc})")
+            raise ValueError(f"eps_loop_init refused the configuration ({rc})")
 
     def push(self, frame_id: int, data: bytes, flags: int = 0, dlc: int = 8) -> None:
         data = bytes(data).ljust(8, b"\0")[:8]
-        if not self._lib.eps_py_sim_push(self._p, frame_id, flags, dlc, EpsLib._buf(data)):
+        # eps_fake_push: 0 (EPS_FAKE_OK) queued, else EPS_FAKE_FULL
+        if self._lib.eps_py_sim_push(self._p, frame_id, flags, dlc, EpsLib._buf(data)) != 0:
             raise OverflowError("fake port receive queue full")
 
     def tick(self, now_us: int) -> list[tuple[int, bytes]]:

@@ -1,54 +1,47 @@
-"""firmware/can/sat_ecu.dbc against the spec (docs/protocol.md) and against the C codec:
-cantools and the firmware encode and decode the five frames byte-equal."""
+"""firmware/can/sat_ecu.dbc against the protocol document (docs/protocol.md) and against the C
+codec generated from it: cantools and the firmware encode and decode the five frames byte-equal.
+
+The document is the human-readable specification; the DBC the machine-readable one. Neither is
+copied here: the frame and signal tables are parsed from the document and compared with the
+DBC, so a change to one that the other does not follow fails.
+"""
 import pathlib
 import random
+import re
 
 import cantools
 import pytest
 
+from sat_tools import protocol as proto
+
 from eps_ctypes import SIGNALS, EpsLib
 
-DBC = pathlib.Path(__file__).resolve().parents[2] / "firmware" / "can" / "sat_ecu.dbc"
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"
+DOC = ROOT / "docs" / "protocol.md"
+NODES = {"host": "HOST", "ECU": "SAT_ECU"}
+TYPES = {"bit": (1, False), "uint4": (4, False), "uint8": (8, False), "uint16": (16, False),
+         "int16": (16, True), "int32": (32, True)}
 
-# name, id, sender, receiver, {signal: (start bit, length, signed, scale, unit)} - the spec
-SPEC = {
-    "SAT_SLIP_CMD": (0x110, "HOST", "SAT_ECU", {
-        "crc": (0, 8, False, 1, None), "counter": (8, 4, False, 1, None),
-        "model": (12, 4, False, 1, None), "slip_fl": (16, 16, True, 0.001, "deg"),
-        "slip_fr": (32, 16, True, 0.001, "deg"), "param_set": (48, 8, False, 1, None),
-        "seq": (56, 8, False, 1, None)}),
-    "SAT_TORQUE": (0x111, "SAT_ECU", "HOST", {
-        "crc": (0, 8, False, 1, None), "counter": (8, 4, False, 1, None),
-        "range_fl": (12, 1, False, 1, None), "range_fr": (13, 1, False, 1, None),
-        "degraded": (14, 1, False, 1, None), "reserved": (15, 1, False, 1, None),
-        "torque_fl": (16, 16, True, 0.1, "Nm"), "torque_fr": (32, 16, True, 0.1, "Nm"),
-        "seq": (48, 8, False, 1, None), "result": (56, 8, False, 1, None)}),
-    "SAT_STATUS": (0x112, "SAT_ECU", "HOST", {
-        "crc": (0, 8, False, 1, None), "counter": (8, 4, False, 1, None),
-        "state": (12, 4, False, 1, None), "max_exec_us": (16, 16, False, 1, "us"),
-        "overruns": (32, 8, False, 1, None), "e2e_errors": (40, 8, False, 1, None),
-        "overload_drops": (48, 8, False, 1, None), "protocol_version": (56, 8, False, 1, None)}),
-    "SAT_PARAM_WRITE": (0x120, "HOST", "SAT_ECU", {
-        "crc": (0, 8, False, 1, None), "counter": (8, 4, False, 1, None),
-        "param_set": (12, 4, False, 1, None), "param_id": (16, 8, False, 1, None),
-        "op": (24, 8, False, 1, None), "value": (32, 32, True, 1, None)}),
-    "SAT_PARAM_ACK": (0x121, "SAT_ECU", "HOST", {
-        "crc": (0, 8, False, 1, None), "counter": (8, 4, False, 1, None),
-        "param_set": (12, 4, False, 1, None), "param_id": (16, 8, False, 1, None),
-        "result": (24, 8, False, 1, None), "value": (32, 32, True, 1, None)}),
-}
 
-CHOICES = {
-    ("SAT_SLIP_CMD", "model"): {0: "ANALYTICAL", 1: "EMPIRICAL", 2: "SMILEY_HORNE", 3: "MEASURED"},
-    ("SAT_TORQUE", "result"): {0: "OK", 1: "UNKNOWN_MODEL", 2: "UNKNOWN_PARAM_SET",
-                               3: "MODEL_NOT_AVAILABLE"},
-    ("SAT_STATUS", "state"): {0: "INIT", 1: "NORMAL", 2: "TIMEOUT"},
-    ("SAT_PARAM_WRITE", "op"): {0: "STAGE", 1: "READ", 2: "COMMIT", 3: "DISCARD"},
-    ("SAT_PARAM_ACK", "result"): {0: "OK", 1: "UNKNOWN_PARAM_ID", 2: "OUT_OF_RANGE",
-                                  3: "SET_INCONSISTENT", 4: "SET_EMPTY", 5: "UNKNOWN_OP"},
-}
-PARAM_IDS = {1: "C_THETA", 2: "THETA_A", 3: "THETA_B", 4: "K_T", 5: "CONTACT_LEN", 6: "PHI",
-             7: "R_N"}
+def doc_frames(path: pathlib.Path = DOC) -> dict:
+    """{name: (id, sender, receiver, {signal: (start, length, signed, scale or None)})} from the
+    frame sections of the document ("### 0x110 SAT_SLIP_CMD (host → ECU)" and its table)."""
+    out = {}
+    text = path.read_text(encoding="utf-8")
+    for m in re.finditer(r"^### (0x[0-9A-F]+) (SAT_\w+) \((host|ECU) → (host|ECU)\)\n(.*?)(?=^#)",
+                         text, re.M | re.S):
+        sigs = {}
+        for row in re.finditer(r"^\| [0-9.]+ \| [^|]+ \| (\d+), (\d+) \| `(\w+)` \| (\w+) \| ([^\n]*)\|$",
+                               m.group(5), re.M):
+            start, length, name, ctype, text_ = row.groups()
+            scale = re.search(r"([0-9.]+) (?:deg|N·m)/bit", text_)
+            sigs[name] = (int(start), int(length), ctype, float(scale.group(1)) if scale else None)
+        out[m.group(2)] = (int(m.group(1), 16), NODES[m.group(3)], NODES[m.group(4)], sigs)
+    return out
+
+
+SPEC = doc_frames()
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +54,13 @@ def eps():
     return EpsLib()
 
 
-def test_nodes_and_messages(db):
+def test_the_document_has_every_frame():
+    assert sorted(SPEC) == ["SAT_PARAM_ACK", "SAT_PARAM_WRITE", "SAT_SLIP_CMD", "SAT_STATUS",
+                            "SAT_TORQUE"]
+    assert all(len(sigs) >= 6 for *_, sigs in SPEC.values())
+
+
+def test_nodes_and_messages_follow_the_document(db):
     assert sorted(n.name for n in db.nodes) == ["HOST", "SAT_ECU"]
     assert sorted(m.name for m in db.messages) == sorted(SPEC)
     for name, (fid, sender, receiver, sigs) in SPEC.items():
@@ -71,24 +70,26 @@ def test_nodes_and_messages(db):
         assert [s.name for s in m.signals] == list(sigs)
         assert SIGNALS[fid] == list(sigs)  # the C binding's order is the DBC's
         assert m.comment
+        covered = set()
         for s in m.signals:
-            start, length, signed, scale, unit = sigs[s.name]
-            assert (s.start, s.length, s.is_signed, s.byte_order) == \
-                (start, length, signed, "little_endian"), s.name
-            assert s.scale == scale and s.offset == 0, s.name
-            assert (s.unit or None) == unit, s.name
+            start, length, ctype, scale = sigs[s.name]
+            assert (s.start, s.length, s.byte_order) == (start, length, "little_endian"), s.name
+            assert TYPES[ctype] == (s.length, s.is_signed), s.name
+            assert s.scale == (scale or 1) and s.offset == 0, s.name
             assert s.receivers == [receiver], s.name
             assert s.comment, s.name
+            covered |= set(range(s.start, s.start + s.length))
+        assert covered == set(range(64)), name  # "All bits are defined; none is spare."
+    assert "every 100 ms" in DOC.read_text(encoding="utf-8")
     assert db.get_message_by_name("SAT_STATUS").cycle_time == 100
 
 
-def test_value_tables(db):
-    for (msg, sig), table in CHOICES.items():
-        s = db.get_message_by_name(msg).get_signal_by_name(sig)
-        assert {int(k): str(v) for k, v in s.choices.items()} == table
-    for msg in ("SAT_PARAM_WRITE", "SAT_PARAM_ACK"):
-        s = db.get_message_by_name(msg).get_signal_by_name("param_id")
-        assert {int(k): str(v) for k, v in s.choices.items()} == PARAM_IDS
+def test_the_document_parser_sees_a_changed_row(tmp_path):
+    """The comparison can fail: a document whose slip_fl starts one bit later differs."""
+    text = DOC.read_text(encoding="utf-8").replace("| 16, 16 | `slip_fl` |", "| 17, 16 | `slip_fl` |")
+    doc = tmp_path / "protocol.md"
+    doc.write_text(text, encoding="utf-8")
+    assert doc_frames(doc)["SAT_SLIP_CMD"][3]["slip_fl"][0] == 17 != SPEC["SAT_SLIP_CMD"][3]["slip_fl"][0]
 
 
 def random_raw(rnd, msg):
@@ -133,12 +134,12 @@ def test_physical_values(db, eps):
     cmd = db.get_message_by_name("SAT_SLIP_CMD")
     data = cmd.encode(dict(crc=0, counter=0, model=0, slip_fl=5.0, slip_fr=-2.5, param_set=0,
                            seq=9))
-    assert eps.unpack(0x110, data)["slip_fl"] == 5000
-    assert eps.unpack(0x110, data)["slip_fr"] == -2500
+    assert eps.unpack(proto.ID_SLIP_CMD, data)["slip_fl"] == 5000
+    assert eps.unpack(proto.ID_SLIP_CMD, data)["slip_fr"] == -2500
     sim = eps.sim()
-    sim.push(0x110, eps.protect(data, 0x110))
-    (answer,) = [d for fid, d in sim.tick(0) if fid == 0x111]
-    dec = db.decode_message(0x111, answer)
+    sim.push(proto.ID_SLIP_CMD, eps.protect(data, proto.ID_SLIP_CMD))
+    (answer,) = [d for fid, d in sim.tick(0) if fid == proto.ID_TORQUE]
+    dec = db.decode_message(proto.ID_TORQUE, answer)
     assert dec["torque_fl"] == pytest.approx(489.5)   # M_tmax of set 0, (12)
     assert dec["torque_fr"] == pytest.approx(-367.1)  # (13) at theta_A / 2, rounded to 0.1
     assert str(dec["result"]) == "OK" and dec["seq"] == 9

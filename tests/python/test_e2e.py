@@ -6,9 +6,11 @@ import random
 import e2e.p01 as p01
 import pytest
 
+from sat_tools import protocol as proto
+
 from eps_ctypes import EpsLib
 
-IDS = (0x110, 0x111, 0x112, 0x120, 0x121)
+IDS = tuple(sorted(proto.ECU_RX_IDS + proto.ECU_TX_IDS))  # the five frames, from the DBC
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +49,7 @@ def test_protect_agrees_on_random_frames_every_counter(eps, data_id):
 @pytest.mark.parametrize("data_id", IDS)
 def test_check_agrees_on_random_frames(eps, data_id):
     """Random bytes (mostly bad CRCs) and single-bit corruptions: both checks give the same.
-    The package's stateless check is CRC and counter != 15; ours is eps_e2e_p01_crc_ok plus
+    The package's stateless check is CRC and counter != 15; ours is eps_e2e_p01_crc_check plus
     the counter-15 rule of eps_e2e_rx_check."""
     rnd = random.Random(1000 + data_id)
     for _ in range(5000):
@@ -67,7 +69,7 @@ def test_increment_counter_sequence_matches_package(eps):
     """autosar-e2e's increment_counter wraps 14 -> 0 like the protocol's sender."""
     data = bytearray(8)
     data[1] = 14
-    p01.e2e_p01_protect(data, 0x111, data_id_mode=p01.E2E_P01_DATAID_BOTH, increment_counter=True)
+    p01.e2e_p01_protect(data, proto.ID_TORQUE, data_id_mode=p01.E2E_P01_DATAID_BOTH, increment_counter=True)
     assert data[1] & 0x0F == 0
 
 
@@ -77,16 +79,16 @@ def test_loop_frames_pass_package_check(eps):
     counters = {i: [] for i in IDS}
     cmd_counter = 0
     for k in range(400):
-        data = bytearray(eps.pack(0x110, dict(crc=0, counter=cmd_counter, model=0, slip_fl=1000 + k,
+        data = bytearray(eps.pack(proto.ID_SLIP_CMD, dict(crc=0, counter=cmd_counter, model=0, slip_fl=1000 + k,
                                               slip_fr=-k, param_set=k % 3, seq=k & 0xFF)))
-        sim.push(0x110, eps.protect(bytes(data), 0x110))
+        sim.push(proto.ID_SLIP_CMD, eps.protect(bytes(data), proto.ID_SLIP_CMD))
         cmd_counter = (cmd_counter + 1) % 15
         for fid, d in sim.tick(k * 1000):
             assert p01.e2e_p01_check(bytearray(d), fid, data_id_mode=p01.E2E_P01_DATAID_BOTH)
             counters[fid].append(d[1] & 0x0F)
-    assert len(counters[0x111]) == 400
-    assert len(counters[0x112]) == 4
-    for fid in (0x111, 0x112):
+    assert len(counters[proto.ID_TORQUE]) == 400
+    assert len(counters[proto.ID_STATUS]) == 4
+    for fid in (proto.ID_TORQUE, proto.ID_STATUS):
         assert counters[fid] == [i % 15 for i in range(len(counters[fid]))]
 
 
@@ -103,11 +105,11 @@ def test_loop_never_answers_frames_the_package_rejects(eps):
         data[7] = seq
         good = rnd.random() < 0.5
         if good:
-            data = bytearray(ref_protect(bytes(data), 0x110))
-        elif p01.e2e_p01_check(bytearray(data), 0x110, data_id_mode=p01.E2E_P01_DATAID_BOTH):
+            data = bytearray(ref_protect(bytes(data), proto.ID_SLIP_CMD))
+        elif p01.e2e_p01_check(bytearray(data), proto.ID_SLIP_CMD, data_id_mode=p01.E2E_P01_DATAID_BOTH):
             good = True  # a random CRC that happens to be right
-        sim.push(0x110, bytes(data))
-        answers = [d for fid, d in sim.tick(k * 1000) if fid == 0x111]
+        sim.push(proto.ID_SLIP_CMD, bytes(data))
+        answers = [d for fid, d in sim.tick(k * 1000) if fid == proto.ID_TORQUE]
         if good:
             assert len(answers) == 1 and answers[0][6] == seq
             counter = (counter + 1) % 15

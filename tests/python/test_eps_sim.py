@@ -65,10 +65,35 @@ def test_help_documents_every_option():
     (("--can", "vcan0", "--max-per-tick", "0"), ["--max-per-tick"]),
     (("--can", "vcan0", "--max-per-tick", "16x"), ["--max-per-tick"]),
     (("--can", "vcan0", "--ramp-nm-per-s", ""), ["--ramp-nm-per-s"]),
-    (("--can", "a_name_longer_than_15"), ["interface name"]),
+    (("--can", "a_name_longer_than_15"), ["interface name", "for --can"]),
+    (("--can=",), ["for --can", "1..15 characters"]),
+    # getopt_long: names in full (its abbreviations refused), values missing or not allowed,
+    # operands (eps-sim takes none)
+    (("--ca", "vcan0"), ["unknown option '--ca'"]),
+    (("--can", "vcan0", "--period=1000"), ["unknown option '--period=1000'"]),
+    (("--can", "vcan0", "--timeout-ms"), ["--timeout-ms needs a value"]),
+    (("--help=1",), ["--help takes no value"]),
+    (("-x",), ["unknown option '-x'"]),
+    (("--can", "vcan0", "foo"), ["unexpected argument 'foo'"]),
+    (("--can", "vcan0", "--", "foo"), ["unexpected argument 'foo'"]),
 ])
 def test_bad_options(args, words):
     one_line_error(run(*args), *words)
+
+
+def test_double_dash_ends_the_options():
+    """`--` ends the options (getopt_long): what follows it is an operand (refused above);
+    before it everything is parsed, so the run gets as far as opening the interface."""
+    r = run("--can", "nosuchcan7", "--")
+    one_line_error(r, "SocketCAN" if not kernel_has_can() else "no network interface 'nosuchcan7'")
+
+
+def test_help_comes_first_only_in_order():
+    """Options are read in order: --help before a bad option prints the usage (exit 0), after
+    it the bad option's line (exit 2)."""
+    r = run("--help", "--bogus")
+    assert r.returncode == 0 and r.stdout.startswith("usage: eps-sim") and r.stderr == ""
+    one_line_error(run("--bogus", "--help"), "unknown option '--bogus'")
 
 
 def test_max_per_tick_limit_is_the_firmware_s():
@@ -82,8 +107,7 @@ def test_max_per_tick_limit_is_the_firmware_s():
 
 
 def test_attach_measured_option():
-    if "--attach-measured" not in run("--help").stdout:
-        pytest.skip("lib/ has no sat_lut_measured_example: option not built")
+    assert "--attach-measured SLOT" in run("--help").stdout  # always built (lib/ ships the table)
     one_line_error(run("--can", "vcan0", "--attach-measured", "16"), "--attach-measured")
     one_line_error(run("--can", "vcan0", "--attach-measured", "x"), "--attach-measured")
 

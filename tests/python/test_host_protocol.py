@@ -35,7 +35,7 @@ def test_receiver_rules():
     assert rx.check(i, frame(i, 2), rtr=True) is V.BAD_FRAME
     assert rx.check(i, frame(i, 2), fd=True) is V.BAD_FRAME
     assert rx.check(i, frame(i, 2), extended=True) is V.IGNORED
-    assert rx.check(0x110, frame(0x110, 0)) is V.IGNORED  # not an ECU frame
+    assert rx.check(proto.ID_SLIP_CMD, frame(proto.ID_SLIP_CMD, 0)) is V.IGNORED  # not an ECU frame
     assert rx.check(i, frame(i, 2)) is V.ACCEPTED        # none of the drops moved the counter
     assert rx.dropped_total == 7
     # identifiers have their own counters

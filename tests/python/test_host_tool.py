@@ -217,6 +217,22 @@ def test_config_write_rejects_unknown_names_and_empty_writes(fake, capsys):
     assert code == 2 and "nothing to write" in err
 
 
+def test_config_write_takes_a_catalogue_name(fake, capsys, tmp_path, monkeypatch):
+    """--tire NAME: the package's catalogue file, from any directory; an unknown name is one
+    line naming the catalogue's tires."""
+    monkeypatch.chdir(tmp_path)
+    ch = fake()
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
+                         "--set", "6", "--tire", "rhs")
+    assert code == 0, out + err
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "config", "read", "--set", "6")
+    assert code == 0 and f"(raw {RHS.r_n_N}," in out
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
+                       "--set", "6", "--tire", "nosuch")
+    assert code == 2 and "no tire 'nosuch' in the catalogue (it holds: rhs, vi3)" in err
+    assert len(err.strip().splitlines()) == 2  # the bus line, then the error
+
+
 @pytest.mark.parametrize("argv,words", [
     (["sweep", "--set", "300", "--slips", "1"], "param_set must be 0..255"),
     (["sweep", "--model", "16", "--slips", "1"], "model must be 0..15"),

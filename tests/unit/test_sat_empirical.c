@@ -11,6 +11,7 @@
 
 #include <cmocka.h>
 
+#include "sat/sat.h" /* sat_tire_*, the built-in sets (it includes sat/sat_lut.h) */
 #include "sat/sat_lut.h"
 
 /* VI-3: C = 267 N·m/deg, theta_A = 5 deg, K_t = 1.1, a = 0.225 m, phi = 0.7, R_N = 27000 N */

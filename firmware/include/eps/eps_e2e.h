@@ -13,6 +13,8 @@
 
 #include <stdint.h>
 
+#include "eps/eps_result.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -26,8 +28,12 @@ uint8_t eps_e2e_p01_crc(uint16_t data_id, const uint8_t data[8]);
 /** Writes byte 0 of data with the CRC of bytes 1..7 (the counter is not changed). */
 void eps_e2e_p01_protect(uint8_t data[8], uint16_t data_id);
 
-/** 1 if byte 0 is the CRC of the rest, else 0 (CRC only; the counter is not looked at). */
-int eps_e2e_p01_crc_ok(uint16_t data_id, const uint8_t data[8]);
+/**
+ * Checks the CRC only (the counter is not looked at; eps_e2e_rx_check applies the whole rule).
+ * @retval EPS_OK       byte 0 is the CRC of the rest
+ * @retval EPS_ERR_CRC  it is not
+ */
+eps_result_t eps_e2e_p01_crc_check(uint16_t data_id, const uint8_t data[8]);
 
 /** The counter following c: c + 1, wrapping from 14 to 0 (any c >= 14 gives 0). */
 uint8_t eps_e2e_next_counter(uint8_t c);

@@ -1,7 +1,7 @@
 /*
  * eps_loop.h - the periodic loop of the SAT ECU (CAN protocol v1, "Timing").
  *
- * The integrator calls eps_tick() once per period (timer interrupt, RTOS task, or the
+ * The integrator calls eps_loop_tick() once per period (timer interrupt, RTOS task, or the
  * absolute-deadline loop of port/linux). A tick: reads the clock; drains the receive queue
  * through the port (at most cfg.max_rx_per_tick rx calls; receive events such as bus errors
  * are counted per kind and the drain goes on), checking every frame and keeping
@@ -35,6 +35,7 @@
 #include "eps/eps_codec.h"
 #include "eps/eps_e2e.h"
 #include "eps/eps_params.h"
+#include "eps/eps_result.h"
 #include "eps_port.h"
 #include "sat/sat.h"
 
@@ -42,9 +43,9 @@
 extern "C" {
 #endif
 
-#define EPS_STATUS_PERIOD_US 100000u /**< SAT_STATUS period (protocol) */
+#define EPS_STATUS_PERIOD_US (EPS_CYCLE_MS_STATUS * 1000u) /**< SAT_STATUS period (the DBC's cycle time) */
 
-/* defaults of eps_config_default() */
+/* defaults of eps_loop_config_default() */
 #define EPS_DEFAULT_PERIOD_US 1000u
 #define EPS_DEFAULT_TIMEOUT_US 20000u
 #define EPS_DEFAULT_MAX_PER_TICK 16u
@@ -62,14 +63,14 @@ extern "C" {
 #error "EPS_MAX_PER_TICK_LIMIT must be 1..32767"
 #endif
 
-/* limits checked by eps_init(); a period above the SAT_STATUS period could not send
+/* limits checked by eps_loop_init(); a period above the SAT_STATUS period could not send
  * SAT_STATUS every 100 ms, so it is refused */
 #define EPS_PERIOD_US_MIN 50u
 #define EPS_PERIOD_US_MAX EPS_STATUS_PERIOD_US
 #define EPS_TIMEOUT_US_MAX 60000000u
 #define EPS_RAMP_NM_PER_S_MAX 10000000u
 
-/** Loop configuration; start from eps_config_default(). */
+/** Loop configuration; start from eps_loop_config_default(). */
 typedef struct {
     uint32_t period_us;        /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
     uint32_t timeout_us;       /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
@@ -85,12 +86,20 @@ typedef struct {
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
 } eps_config_t;
 
-/** Counters since start, uint32, saturating at UINT32_MAX (never wrapping). */
+/**
+ * Statistics since eps_loop_init. Every field but the last two is a counter that saturates:
+ * each increment is added with a check and a sum beyond UINT32_MAX leaves it at UINT32_MAX,
+ * where it stays (it never wraps to 0; test_eps_loop's test_counters_never_wrap). The three
+ * that SAT_STATUS carries go on the bus as uint8 copies saturated at 255. max_exec_us is a
+ * maximum and bus_off a flag, not counters.
+ */
 typedef struct {
-    uint32_t ticks;
-    uint32_t overruns;        /**< SAT_STATUS.overruns (there saturated at 255) */
-    uint32_t e2e_errors;      /**< SAT_STATUS.e2e_errors: E2E and DLC/RTR/FD drops */
-    uint32_t overload_drops;  /**< SAT_STATUS.overload_drops */
+    uint32_t ticks;           /**< eps_loop_tick calls on an initialised loop */
+    uint32_t overruns;        /**< SAT_STATUS.overruns (there saturated at 255): releases
+                                   without a tick, and ticks that ended after release + period */
+    uint32_t e2e_errors;      /**< SAT_STATUS.e2e_errors (there saturated at 255): E2E and
+                                   DLC/RTR/FD drops */
+    uint32_t overload_drops;  /**< SAT_STATUS.overload_drops (there saturated at 255) */
     uint32_t lost_frames;     /**< sum of delta - 1 over accepted frames (not on the bus) */
     uint32_t rx_errors;       /**< port rx: EPS_PORT_RX_ERROR (read failed), or a value
                                    outside eps_port_rx_t */
@@ -100,11 +109,13 @@ typedef struct {
     uint32_t bus_restarts;    /**< port rx: EPS_PORT_RX_BUS_RESTARTED */
     uint32_t tx_full;         /**< port tx refused: queue full */
     uint32_t tx_errors;       /**< port tx refused: other error */
-    uint32_t cmds_answered;   /**< SAT_TORQUE frames handed to the port */
-    uint32_t acks_answered;   /**< SAT_PARAM_ACK frames handed to the port */
-    uint32_t status_sent;     /**< SAT_STATUS frames handed to the port */
+    uint32_t cmds_answered;   /**< SAT_TORQUE frames handed to port.tx, refused ones included
+                                   (those are also in tx_full / tx_errors) */
+    uint32_t acks_answered;   /**< SAT_PARAM_ACK frames handed to port.tx, as cmds_answered */
+    uint32_t status_sent;     /**< SAT_STATUS frames handed to port.tx, as cmds_answered */
     uint32_t switch_errors;   /**< committed sets that failed sat_tire_init at the switch */
-    uint32_t max_exec_us;     /**< longest tick since start */
+    uint32_t max_exec_us;     /**< not a counter: the longest tick since start, µs (the
+                                   largest end - start, modulo 2^32) */
     uint32_t bus_off;         /**< not a counter: 1 from a reported bus-off to its restart */
 } eps_stats_t;
 
@@ -130,7 +141,7 @@ typedef struct {
     uint8_t tx_counter_torque;
     uint8_t tx_counter_status;
     uint8_t tx_counter_ack;
-    uint8_t state;           /**< eps_state_t */
+    uint8_t state;           /**< eps_status_state_t */
     uint8_t started;         /**< 0 before the first tick */
     uint8_t tracking;        /**< 1 = the steering torque follows the target directly */
     uint8_t target_valid;    /**< 1 = target is the torque of a valid answer (result 0) */
@@ -151,29 +162,22 @@ typedef struct {
     eps_kept_frame_t kept[2u * EPS_MAX_PER_TICK_LIMIT]; /**< n_cmd + n_param, arrival order */
 } eps_loop_t;
 
-/** Results of eps_init(). */
-typedef enum {
-    EPS_OK = 0,
-    EPS_ERR_NULL = 1,   /**< loop, cfg or port (or one of its functions) NULL */
-    EPS_ERR_CONFIG = 2  /**< a configuration value outside its documented range */
-} eps_result_t;
-
 /** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables). */
-void eps_config_default(eps_config_t *cfg);
+void eps_loop_config_default(eps_config_t *cfg);
 
 /**
  * Prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
- * state INIT, counters 0. The port's functions are first called by the first eps_tick().
+ * state INIT, counters 0. The port's functions are first called by the first eps_loop_tick().
  * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, or a measured table that
- *         sat_tire_init() refuses); on an error l is zero-filled and eps_tick() does nothing
+ *         sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does nothing
  */
-eps_result_t eps_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port);
+eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port);
 
-/** One period of the loop (see the file comment). Does nothing on a loop eps_init refused. */
-void eps_tick(eps_loop_t *l);
+/** One period of the loop (see the file comment). Does nothing on a loop eps_loop_init refused. */
+void eps_loop_tick(eps_loop_t *l);
 
-/** Current state (EPS_STATE_INIT / NORMAL / TIMEOUT). */
-eps_state_t eps_loop_state(const eps_loop_t *l);
+/** Current state (EPS_STATUS_STATE_INIT / NORMAL / TIMEOUT). */
+eps_status_state_t eps_loop_state(const eps_loop_t *l);
 
 /**
  * The torque handed to the steering controller after the last tick, mN·m per wheel (the

@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "eps/eps_codec.h"
+#include "eps/eps_result.h"
 #include "sat/sat.h"
 
 #ifdef __cplusplus
@@ -44,17 +45,19 @@ typedef struct {
  * Slots 0 and 1 from sat_builtin_params[], 2..15 empty; measured[i] (may be NULL as a whole
  * or per slot) is attached to slot i as its model 3 table, for the built-in set and for every
  * set committed there later.
- * @return 1, or 0 if sat_tire_init() refused one of the tables (that slot then has none)
+ * @retval EPS_OK          every table given was accepted
+ * @retval EPS_ERR_CONFIG  sat_tire_init() refused one of the tables (that slot then has none;
+ *                         the other slots are set up all the same)
  */
-int eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS]);
+eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS]);
 
 /**
  * Executes one SAT_PARAM_WRITE and fills the answer (every field but crc and counter).
- * Results, in the protocol's precedence: op > 3: EPS_ACK_UNKNOWN_OP; stage/read with
- * param_id outside 1..7: EPS_ACK_UNKNOWN_PARAM; stage: EPS_ACK_OUT_OF_RANGE (sat_param_check
- * fails; staging unchanged) else EPS_ACK_OK; read: EPS_ACK_SET_EMPTY (value 0) else EPS_ACK_OK
- * with the active value; commit: EPS_ACK_INCONSISTENT (sat_params_validate fails) else
- * EPS_ACK_OK, staging reset either way; discard: EPS_ACK_OK, staging reset. The value is echoed
+ * Results, in the protocol's precedence: op > 3: EPS_PARAM_ACK_RESULT_UNKNOWN_OP; stage/read with
+ * param_id outside 1..7: EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID; stage: EPS_PARAM_ACK_RESULT_OUT_OF_RANGE (sat_param_check
+ * fails; staging unchanged) else EPS_PARAM_ACK_RESULT_OK; read: EPS_PARAM_ACK_RESULT_SET_EMPTY (value 0) else EPS_PARAM_ACK_RESULT_OK
+ * with the active value; commit: EPS_PARAM_ACK_RESULT_SET_INCONSISTENT (sat_params_validate fails) else
+ * EPS_PARAM_ACK_RESULT_OK, staging reset either way; discard: EPS_PARAM_ACK_RESULT_OK, staging reset. The value is echoed
  * as received except for a read (the active value, 0 when the result is not OK).
  */
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);

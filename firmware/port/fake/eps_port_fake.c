@@ -68,32 +68,34 @@ void eps_fake_init(eps_fake_port_t *f, eps_port_t *port)
     port->ctx = f;
 }
 
-int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame)
+eps_fake_result_t eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame)
 {
     if (f->rx_count >= EPS_FAKE_QUEUE) {
-        return 0;
+        return EPS_FAKE_FULL;
     }
     const uint32_t i = (f->rx_head + f->rx_count) % EPS_FAKE_QUEUE;
     f->rx[i] = *frame;
     f->rx_kind[i] = (uint8_t)EPS_PORT_RX_FRAME;
     f->rx_count++;
-    return 1;
+    return EPS_FAKE_OK;
 }
 
-int eps_fake_push_event(eps_fake_port_t *f, uint8_t kind)
+eps_fake_result_t eps_fake_push_event(eps_fake_port_t *f, uint8_t kind)
 {
-    if ((f->rx_count >= EPS_FAKE_QUEUE) || (kind == (uint8_t)EPS_PORT_RX_FRAME) ||
-        (kind == (uint8_t)EPS_PORT_RX_EMPTY)) {
-        return 0;
+    if ((kind == (uint8_t)EPS_PORT_RX_FRAME) || (kind == (uint8_t)EPS_PORT_RX_EMPTY)) {
+        return EPS_FAKE_BAD_KIND;
+    }
+    if (f->rx_count >= EPS_FAKE_QUEUE) {
+        return EPS_FAKE_FULL;
     }
     const uint32_t i = (f->rx_head + f->rx_count) % EPS_FAKE_QUEUE;
     (void)memset(&f->rx[i], 0, sizeof f->rx[i]);
     f->rx_kind[i] = kind;
     f->rx_count++;
-    return 1;
+    return EPS_FAKE_OK;
 }
 
-int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8])
+eps_fake_result_t eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8])
 {
     eps_can_frame_t fr;
     fr.id = id;

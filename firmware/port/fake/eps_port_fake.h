@@ -41,18 +41,27 @@ typedef struct {
                                               (EPS_PORT_TX_OK) refuses with EPS_PORT_TX_FULL */
 } eps_fake_port_t;
 
+/** Results of the eps_fake_push* functions: 0 = the entry was queued. */
+typedef enum {
+    EPS_FAKE_OK = 0,      /**< appended to the receive queue */
+    EPS_FAKE_FULL = 1,    /**< the queue holds EPS_FAKE_QUEUE entries: nothing added */
+    EPS_FAKE_BAD_KIND = 2 /**< eps_fake_push_event with EPS_PORT_RX_FRAME or _EMPTY: nothing
+                               added */
+} eps_fake_result_t;
+
 /** Empties *f and points *port at it. */
 void eps_fake_init(eps_fake_port_t *f, eps_port_t *port);
 
-/** Appends one frame to the receive queue; 0 if the queue is full (frame not added), else 1. */
-int eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame);
+/** Appends one frame to the receive queue: EPS_FAKE_OK, or EPS_FAKE_FULL (frame not added). */
+eps_fake_result_t eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame);
 
 /** Appends an event (any eps_port_rx_t but FRAME and EMPTY, or an out-of-enum value to test
- *  the core's defence) that rx returns in its turn, between the frames; as eps_fake_push. */
-int eps_fake_push_event(eps_fake_port_t *f, uint8_t kind);
+ *  the core's defence) that rx returns in its turn, between the frames: EPS_FAKE_OK,
+ *  EPS_FAKE_FULL, or EPS_FAKE_BAD_KIND (kind FRAME or EMPTY; nothing added). */
+eps_fake_result_t eps_fake_push_event(eps_fake_port_t *f, uint8_t kind);
 
 /** Appends a standard data frame with DLC 8 (the common case in tests); as eps_fake_push. */
-int eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8]);
+eps_fake_result_t eps_fake_push8(eps_fake_port_t *f, uint32_t id, const uint8_t data[8]);
 
 /** Forgets the frames sent so far. */
 void eps_fake_clear_tx(eps_fake_port_t *f);

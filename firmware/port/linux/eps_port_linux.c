@@ -17,6 +17,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "eps/eps_protocol.h"
+
 /* The error classes the core tells apart (eps_port.h); the socket subscribes to these only
  * (LOSTARB and TRX are not faults of this node's bus access and are not reported). */
 #define EPS_LINUX_ERR_MASK                                                                   \
@@ -132,8 +134,8 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
     }
     /* only our two receive identifiers, standard frames (RTR passes: the core counts it) */
     struct can_filter filters[2] = {
-        {0x110u, CAN_EFF_FLAG | CAN_SFF_MASK},
-        {0x120u, CAN_EFF_FLAG | CAN_SFF_MASK},
+        {EPS_ID_SLIP_CMD, CAN_EFF_FLAG | CAN_SFF_MASK},
+        {EPS_ID_PARAM_WRITE, CAN_EFF_FLAG | CAN_SFF_MASK},
     };
     can_err_mask_t err_mask = EPS_LINUX_ERR_MASK;
     int on = 1;

@@ -13,72 +13,24 @@
  *
  * Units are in the names: _mdeg = 0.001 deg, _mNm = 0.001 N·m, _e4 = 0.0001 (dimensionless or
  * in the named SI unit), _N = newton.
+ *
+ * Layering: the top of lib/'s public headers. It includes sat/sat_types.h (result codes,
+ * parameter ids and ranges, sat_params_t; generated), sat/sat_torque.h (sat_torque_t and its
+ * flags) and sat/sat_lut.h (the table types and models 1..3), none of which includes it
+ * (include graph of lib/: lib/src/sat_fixed.h).
  */
 #ifndef SAT_SAT_H
 #define SAT_SAT_H
 
 #include <stdint.h>
 
+#include "sat/sat_types.h" /* sat_status_t, sat_param_id_t, ranges, sat_params_t (generated) */
+#include "sat/sat_torque.h" /* sat_torque_t, SAT_FLAG_*, sat_torque_trunc_mNm() */
+#include "sat/sat_lut.h"    /* sat_lut_t, sat_lut_model_t: the lookup-table engine, models 1..3 */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Result codes. Each function documents which of them it returns and when. */
-typedef enum {
-    SAT_OK = 0,
-    SAT_ERR_NULL = 1,              /**< a required pointer argument is NULL */
-    SAT_ERR_UNKNOWN_PARAM = 2,     /**< a parameter id outside 1..7 */
-    SAT_ERR_C_THETA_RANGE = 3,     /**< C_theta outside 1..100000000 (0.001 N·m/deg) */
-    SAT_ERR_THETA_A_RANGE = 4,     /**< theta_A outside 1..45000 mdeg */
-    SAT_ERR_THETA_B_RANGE = 5,     /**< theta_B outside 1..45000 mdeg */
-    SAT_ERR_K_T_RANGE = 6,         /**< K_t outside 5000..20000 (0.0001) */
-    SAT_ERR_CONTACT_LEN_RANGE = 7, /**< a outside 0..20000 (0.0001 m; 0 = unknown) */
-    SAT_ERR_PHI_RANGE = 8,         /**< phi outside 1..15000 (0.0001) */
-    SAT_ERR_R_N_RANGE = 9,         /**< R_N outside 0..1000000 N (0 = unknown) */
-    SAT_ERR_THETA_ORDER = 10,      /**< theta_A >= theta_B */
-    SAT_ERR_NOT_AVAILABLE = 11,    /**< the model or estimator needs a parameter that is 0 */
-    SAT_ERR_ARG_RANGE = 12,        /**< an estimator argument outside its documented range,
-                                        or a malformed lookup table (sat_lut_check) */
-    SAT_ERR_UNKNOWN_MODEL = 13     /**< a model id outside sat_model_id_t */
-} sat_status_t;
-
-/** Parameter ids; the values are CAN protocol v1's param_id. */
-typedef enum {
-    SAT_PARAM_C_THETA = 1,
-    SAT_PARAM_THETA_A = 2,
-    SAT_PARAM_THETA_B = 3,
-    SAT_PARAM_K_T = 4,
-    SAT_PARAM_CONTACT_LEN = 5,
-    SAT_PARAM_PHI = 6,
-    SAT_PARAM_R_N = 7
-} sat_param_id_t;
-
-#define SAT_PARAM_ID_MIN 1
-#define SAT_PARAM_ID_MAX 7
-
-/* Valid ranges, in the units of sat_params_t (CAN protocol v1, param_id table). */
-#define SAT_C_THETA_MAX_MNM_PER_DEG 100000000L /* 100000 N·m/deg */
-#define SAT_THETA_MAX_MDEG 45000L              /* 45 deg, theta_A and theta_B */
-#define SAT_K_T_MIN_E4 5000L                   /* 0.5 */
-#define SAT_K_T_MAX_E4 20000L                  /* 2.0 */
-#define SAT_CONTACT_LEN_MAX_E4_M 20000L        /* 2 m */
-#define SAT_PHI_MAX_E4 15000L                  /* 1.5 */
-#define SAT_R_N_MAX_N 1000000L                 /* 1 MN */
-
-/**
- * A tire parameter set in integer units. All fields 0 is the "empty set" (it fails
- * validation). Fields marked "0 = unknown" may be 0 in a valid set; models that need them
- * then report SAT_ERR_NOT_AVAILABLE.
- */
-typedef struct {
-    int32_t c_theta_mNm_per_deg; /**< C_theta, angular stiffness, 0.001 N·m/deg, 1..1e8 */
-    int32_t theta_a_mdeg;        /**< theta_A, 0.001 deg, 1..45000 */
-    int32_t theta_b_mdeg;        /**< theta_B, 0.001 deg, 1..45000, > theta_A */
-    int32_t k_t_e4;              /**< K_t, 0.0001, 5000..20000 */
-    int32_t contact_len_e4_m;    /**< a, contact patch length, 0.0001 m, 0 = unknown, ..20000 */
-    int32_t phi_e4;              /**< phi, road adhesion coefficient, 0.0001, 1..15000 */
-    int32_t r_n_N;               /**< R_N = G_w, normal load, N, 0 = unknown, ..1000000 */
-} sat_params_t;
 
 /**
  * Checks one value against its own range (the rule applied when a value is staged).
@@ -155,50 +107,6 @@ sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact
                                     int64_t *ks_mN_per_deg);
 
 /* ---------------------------------------------------------------------------------------- */
-/* Evaluation results                                                                       */
-
-#define SAT_FLAG_OUT_OF_RANGE 0x01u /**< |slip| beyond the model's validity range (clamped) */
-#define SAT_FLAG_SATURATED 0x02u    /**< |torque| exceeded INT32_MAX mN·m and was saturated */
-#define SAT_FLAG_INVALID 0x04u      /**< model pointer NULL or not initialised: torque is 0 */
-
-/**
- * One torque value and the flags that qualify it (8 bytes: returned in registers where the
- * ABI allows).
- *
- * rounded_away is there to round once to a coarser unit: with it sat_torque_trunc_mNm()
- * gives the torque truncated toward zero to whole mN·m, and for any unit of k mN·m with k
- * even (the 0.1 N·m of a CAN signal: k = 100) the torque M rounded to the nearest k mN·m,
- * half away from zero, is  sign(M) * floor((|trunc| + k/2) / k)  exactly, because every
- * half-way point of that grid is a whole number of mN·m. Rounding torque_mNm instead would
- * round twice (e.g. M = 24.0497 N·m -> 24050 mN·m -> 240.5 -> 241 instead of 240).
- */
-typedef struct {
-    int32_t torque_mNm;   /**< self-aligning torque, 0.001 N·m, rounded to nearest (half away
-                               from zero), sign of the slip angle */
-    uint8_t flags;        /**< SAT_FLAG_* */
-    uint8_t rounded_away; /**< 1: |torque_mNm| = floor(|M|) + 1 (the rounding went away from
-                               zero); 0: |torque_mNm| = floor(|M|) (see each model for how
-                               exact floor(|M|) is); 0 when saturated */
-} sat_torque_t;
-
-/**
- * The torque of t truncated toward zero to whole mN·m: torque_mNm moved one mN·m toward 0
- * when rounded_away is set. t must not be NULL.
- */
-static inline int32_t sat_torque_trunc_mNm(const sat_torque_t *t)
-{
-    int32_t v = t->torque_mNm;
-    if (t->rounded_away != 0u) {
-        if (v < 0) {
-            v++;
-        } else {
-            v--;
-        }
-    }
-    return v;
-}
-
-/* ---------------------------------------------------------------------------------------- */
 /* The analytical model (13)-(14)                                                           */
 
 /**
@@ -264,28 +172,6 @@ typedef enum {
 } sat_model_id_t;
 
 #define SAT_MODEL_COUNT 4
-
-/** A measured-data lookup table (model 3); defined in sat/sat_lut.h. */
-typedef struct sat_lut sat_lut_t;
-
-/**
- * One lookup-table model bound to one tire (models 1..3), written by the init functions of
- * sat/sat_lut.h, evaluated by sat_lut_model_eval(). |slip| in mdeg is mapped to the table's
- * coordinate c = floor(|slip| * in_gain / 2^in_shift), the table value y to mN·m by
- * round(|y| * out_gain / 2^out_shift). Every constant is derived at init (all divisions
- * there). Treat the fields as private; a zero-filled struct evaluates to 0 with
- * SAT_FLAG_INVALID.
- */
-typedef struct {
-    const sat_lut_t *lut; /**< the const table (normalized or measured) */
-    uint32_t end_mdeg;    /**< last |slip| inside the validity range (floor of the end) */
-    uint32_t c_end;       /**< table coordinate of the end of the validity range */
-    uint32_t in_gain;     /**< table coordinate per mdeg, times 2^in_shift */
-    uint32_t out_gain;    /**< mN·m per table LSB, times 2^out_shift */
-    uint8_t in_shift;
-    uint8_t out_shift;
-    uint8_t valid;        /**< 1 after a successful init */
-} sat_lut_model_t;
 
 /**
  * Every model of one parameter set, derived once by sat_tire_init(). Treat as private.

@@ -46,20 +46,25 @@
  * gives SAT_ERR_NOT_AVAILABLE, protocol result 3) and passes it at every init of that slot.
  * lib/ ships one synthetic example, sat_lut_measured_example (VI-3 model 0 plus noise; not
  * bench data), that the Linux simulator can attach to a slot by command-line option.
+ *
+ * Layering: this header owns the table types (sat_lut_t, sat_lut_model_t, sat_ratio_t) and
+ * includes only sat/sat_types.h and sat/sat_torque.h; sat/sat.h includes it, never the other
+ * way round (include graph of lib/: lib/src/sat_fixed.h). Including sat/sat.h gives all of it.
  */
 #ifndef SAT_SAT_LUT_H
 #define SAT_SAT_LUT_H
 
 #include <stdint.h>
 
-#include "sat/sat.h"
+#include "sat/sat_torque.h" /* sat_torque_t, SAT_FLAG_* */
+#include "sat/sat_types.h"  /* sat_status_t, sat_params_t */
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 #define SAT_LUT_UNIFORM 0u    /**< breakpoints i * x_step: index by shift */
-#define SAT_LUT_NONUNIFORM 1u /**< breakpoints x[]: binary search */
+#define SAT_LUT_NONUNIFORM 1u /**< breakpoints x[]: bucket index, else binary search */
 
 #define SAT_LUT_QTY_NORMALIZED 0u   /**< x: 2^-x_frac_bits of a dimensionless variable, y: Q30 */
 #define SAT_LUT_QTY_SLIP_TORQUE 1u  /**< x: mdeg of slip, y: mN·m (measured, model 3) */
@@ -69,6 +74,9 @@ extern "C" {
 #define SAT_LUT_N_MIN 2u
 #define SAT_LUT_N_MAX 4096u
 #define SAT_LUT_BUCKET_N_MAX 256u /**< n limit of a table with a bucket index (uint8_t segments) */
+
+/** A const 1-D lookup table (struct sat_lut below); also model 3's measured-data table. */
+typedef struct sat_lut sat_lut_t;
 
 /** A const 1-D lookup table; fill with designated initializers (the generator does). */
 struct sat_lut {
@@ -89,6 +97,25 @@ struct sat_lut {
     uint16_t n_buckets;    /**< (x[n-2] >> bucket_shift) + 1; 0 without an index */
     uint8_t bucket_shift;  /**< bucket width 2^bucket_shift x units, 0..31 */
 };
+
+/**
+ * One lookup-table model bound to one tire (models 1..3), written by the init functions
+ * below, evaluated by sat_lut_model_eval(). |slip| in mdeg is mapped to the table's
+ * coordinate c = floor(|slip| * in_gain / 2^in_shift), the table value y to mN·m by
+ * round(|y| * out_gain / 2^out_shift). Every constant is derived at init (all divisions
+ * there). Treat the fields as private; a zero-filled struct evaluates to 0 with
+ * SAT_FLAG_INVALID.
+ */
+typedef struct {
+    const sat_lut_t *lut; /**< the const table (normalized or measured) */
+    uint32_t end_mdeg;    /**< last |slip| inside the validity range (floor of the end) */
+    uint32_t c_end;       /**< table coordinate of the end of the validity range */
+    uint32_t in_gain;     /**< table coordinate per mdeg, times 2^in_shift */
+    uint32_t out_gain;    /**< mN·m per table LSB, times 2^out_shift */
+    uint8_t in_shift;
+    uint8_t out_shift;
+    uint8_t valid;        /**< 1 after a successful init */
+} sat_lut_model_t;
 
 /**
  * Checks that a table is well formed: kind and quantity known, n in range, uniform:

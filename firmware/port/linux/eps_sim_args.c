@@ -1,0 +1,249 @@
+/*
+ * eps_sim_args.c - eps-sim's options by getopt_long (see eps_sim_args.h and usage()).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "eps_sim_args.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sat/sat_lut.h"
+
+/* getopt_long's codes of the options that take a value (outside the range of characters) */
+#define OPT_CAN 256
+#define OPT_PERIOD_US 257
+#define OPT_TIMEOUT_MS 258
+#define OPT_MAX_PER_TICK 259
+#define OPT_RAMP_NM_PER_S 260
+#define OPT_ATTACH_MEASURED 261
+
+static const struct option long_options[] = {
+    {"can", required_argument, NULL, OPT_CAN},
+    {"period-us", required_argument, NULL, OPT_PERIOD_US},
+    {"timeout-ms", required_argument, NULL, OPT_TIMEOUT_MS},
+    {"max-per-tick", required_argument, NULL, OPT_MAX_PER_TICK},
+    {"ramp-nm-per-s", required_argument, NULL, OPT_RAMP_NM_PER_S},
+    {"attach-measured", required_argument, NULL, OPT_ATTACH_MEASURED},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+};
+
+static void usage(FILE *out)
+{
+    (void)fprintf(
+        out,
+        "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
+        "               [--ramp-nm-per-s N]"
+        " [--attach-measured SLOT]"
+        "\n\n"
+        "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
+        "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
+        "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms.\n\n"
+        "options (each value as --opt VALUE or --opt=VALUE; names in full):\n"
+        "  --can IFNAME         CAN interface, e.g. vcan0, 1..15 characters (required)\n"
+        "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
+        "                       100 ms of SAT_STATUS, longer periods are refused\n"
+        "  --timeout-ms N       state TIMEOUT after no accepted SAT_SLIP_CMD for longer\n"
+        "                       than N ms, 1..%u (default %u)\n"
+        "  --max-per-tick N     answers per tick of each kind (SAT_SLIP_CMD,\n"
+        "                       SAT_PARAM_WRITE), 1..%u; more are dropped and counted\n"
+        "                       in overload_drops (default %u)\n"
+        "  --ramp-nm-per-s N    the most the internal steering torque moves while it\n"
+        "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
+        "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
+        "                       period: sub-mN*m steps are accumulated, never rounded up\n"
+        "  --attach-measured SLOT  attach the example measured-data table\n"
+        "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
+        "                       as its model 3 (slots 2..15 still need a committed set)\n"
+        "  -h, --help           this text\n\n"
+        "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
+        "exit status: 0 stopped by a signal, or --help; 2 bad or unknown option, an\n"
+        "operand, no such interface, or no SocketCAN in the kernel (one-line message on\n"
+        "stderr); 1 other failure.\n",
+        EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US, EPS_TIMEOUT_US_MAX / 1000u,
+        EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
+        EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
+}
+
+/* parses a decimal integer in lo..hi (digits only: no sign, no space); 0 on success */
+static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
+{
+    if ((*s < '0') || (*s > '9')) {
+        return -1;
+    }
+    char *end = NULL;
+    errno = 0;
+    const unsigned long long v = strtoull(s, &end, 10);
+    if ((errno != 0) || (end == s) || (*end != '\0') || (v < lo) || (v > hi)) {
+        return -1;
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+/* The one line of a bad value: the option, the value and why. */
+static eps_sim_args_result_t bad_value(FILE *err, const char *name, const char *val,
+                                       const char *why)
+{
+    (void)fprintf(err, "eps-sim: bad value '%s' for --%s (%s)\n", val, name, why);
+    return EPS_SIM_ARGS_BAD;
+}
+
+/* Applies the value val of the option with getopt_long code c (one of long_options). */
+static eps_sim_args_result_t apply_option(int c, const char *name, const char *val,
+                                          eps_config_t *cfg, const char **ifname, FILE *err)
+{
+    uint32_t v = 0u;
+    switch (c) {
+    case OPT_CAN:
+        if ((*val == '\0') || (strlen(val) >= 16u)) {
+            return bad_value(err, name, val, "an interface name of 1..15 characters");
+        }
+        *ifname = val;
+        break;
+    case OPT_PERIOD_US:
+        if (parse_u32(val, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, &v) != 0) {
+            (void)fprintf(err,
+                          "eps-sim: bad value '%s' for --%s (an integer %u..%u: SAT_STATUS "
+                          "goes out every 100 ms, so no period may be longer)\n",
+                          val, name, (unsigned)EPS_PERIOD_US_MIN, (unsigned)EPS_PERIOD_US_MAX);
+            return EPS_SIM_ARGS_BAD;
+        }
+        cfg->period_us = v;
+        break;
+    case OPT_TIMEOUT_MS:
+        if (parse_u32(val, 1u, EPS_TIMEOUT_US_MAX / 1000u, &v) != 0) {
+            return bad_value(err, name, val, "an integer 1..60000");
+        }
+        cfg->timeout_us = v * 1000u;
+        break;
+    case OPT_MAX_PER_TICK:
+        if (parse_u32(val, 1u, EPS_MAX_PER_TICK_LIMIT, &v) != 0) {
+            (void)fprintf(err, "eps-sim: bad value '%s' for --%s (an integer 1..%u)\n", val, name,
+                          (unsigned)EPS_MAX_PER_TICK_LIMIT);
+            return EPS_SIM_ARGS_BAD;
+        }
+        cfg->max_per_tick = (uint16_t)v;
+        if (cfg->max_rx_per_tick < (2u * v)) {
+            cfg->max_rx_per_tick = (uint16_t)(2u * v);
+        }
+        break;
+    case OPT_RAMP_NM_PER_S:
+        if (parse_u32(val, 1u, EPS_RAMP_NM_PER_S_MAX, &v) != 0) {
+            return bad_value(err, name, val, "an integer 1..10000000");
+        }
+        cfg->ramp_Nm_per_s = v;
+        break;
+    default: /* OPT_ATTACH_MEASURED: the only other code with a value */
+        if (parse_u32(val, 0u, EPS_PARAM_SLOTS - 1u, &v) != 0) {
+            return bad_value(err, name, val, "a parameter slot 0..15");
+        }
+        cfg->measured[v] = &sat_lut_measured_example;
+        break;
+    }
+    return EPS_SIM_ARGS_RUN;
+}
+
+/* The long option whose getopt_long code is c, or NULL. */
+static const struct option *option_of(int c)
+{
+    for (size_t i = 0u; long_options[i].name != NULL; i++) {
+        if (long_options[i].val == c) {
+            return &long_options[i];
+        }
+    }
+    return NULL;
+}
+
+/* true if word ("--name" or "--name=value") spells the long option o in full: getopt_long
+ * also accepts an unambiguous abbreviation, which eps-sim does not */
+static bool option_is_spelled_in_full(const char *word, const struct option *o)
+{
+    const size_t len = strlen(o->name);
+    return (strncmp(word, "--", 2u) == 0) && (strncmp(&word[2], o->name, len) == 0) &&
+           ((word[2u + len] == '\0') || (word[2u + len] == '='));
+}
+
+/* One line for what getopt_long refused: '?' (unknown option, or a value given to --help)
+ * or ':' (a value missing), word being the argument it was looking at. */
+static eps_sim_args_result_t refused(int c, const char *word, FILE *err)
+{
+    const struct option *o = option_of(optopt);
+    if ((o != NULL) && (strncmp(word, "--", 2u) == 0) && !option_is_spelled_in_full(word, o)) {
+        o = NULL; /* an abbreviation of o: unknown, as any other name not spelled in full */
+    }
+    if ((c == (int)':') && (o != NULL)) {
+        (void)fprintf(err, "eps-sim: option --%s needs a value (see --help)\n", o->name);
+    } else if ((o != NULL) && (o->has_arg == no_argument) && (strncmp(word, "--", 2u) == 0)) {
+        (void)fprintf(err, "eps-sim: option --%s takes no value (see --help)\n", o->name);
+    } else if ((optopt != 0) && (strncmp(word, "--", 2u) != 0)) {
+        (void)fprintf(err, "eps-sim: unknown option '-%c' (see --help)\n", optopt);
+    } else {
+        (void)fprintf(err, "eps-sim: unknown option '%s' (see --help)\n", word);
+    }
+    return EPS_SIM_ARGS_BAD;
+}
+
+eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
+                                         const char **ifname, FILE *out, FILE *err)
+{
+    optind = 0; /* glibc and musl: start over (a second call, the tests) */
+    opterr = 0; /* its messages are ours, one line each */
+    for (;;) {
+        /* the argument getopt_long looks at next (optind 0 becomes 1 on the first call) */
+        const int at = (optind == 0) ? 1 : optind;
+        int li = -1;
+        /* "-": operands come back in order (code 1), not moved to the end; ":": a missing
+         * value is reported as ':', not '?'; "h": -h */
+        const int c = getopt_long(argc, argv, "-:h", long_options, &li);
+        if (c == -1) {
+            break;
+        }
+        const char *word = (at < argc) ? argv[at] : "";
+        if (c == 1) {
+            (void)fprintf(err,
+                          "eps-sim: unexpected argument '%s' (eps-sim takes options only, "
+                          "see --help)\n",
+                          optarg);
+            return EPS_SIM_ARGS_BAD;
+        }
+        if ((c == (int)'?') || (c == (int)':')) {
+            return refused(c, word, err);
+        }
+        if ((li >= 0) && !option_is_spelled_in_full(word, &long_options[li])) {
+            (void)fprintf(err, "eps-sim: unknown option '%s' (see --help)\n", word);
+            return EPS_SIM_ARGS_BAD;
+        }
+        if (c == (int)'h') {
+            usage(out);
+            return EPS_SIM_ARGS_HELP;
+        }
+        if (li < 0) { /* not reached: -h is the only short option */
+            (void)fprintf(err, "eps-sim: unknown option '%s' (see --help)\n", word);
+            return EPS_SIM_ARGS_BAD;
+        }
+        const eps_sim_args_result_t r =
+            apply_option(c, long_options[li].name, optarg, cfg, ifname, err);
+        if (r != EPS_SIM_ARGS_RUN) {
+            return r;
+        }
+    }
+    if (optind < argc) { /* operands after "--" */
+        (void)fprintf(err,
+                      "eps-sim: unexpected argument '%s' (eps-sim takes options only, "
+                      "see --help)\n",
+                      argv[optind]);
+        return EPS_SIM_ARGS_BAD;
+    }
+    if (*ifname == NULL) {
+        (void)fprintf(err, "eps-sim: --can IFNAME is required (see --help)\n");
+        return EPS_SIM_ARGS_BAD;
+    }
+    return EPS_SIM_ARGS_RUN;
+}

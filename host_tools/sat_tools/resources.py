@@ -1,0 +1,101 @@
+"""The files the package carries, found through importlib.resources: the same calls work in the
+checkout (editable install: the source folders) and in an installed wheel (site-packages), and
+never depend on the current directory.
+
+    dbc()               the protocol's DBC (data/sat_ecu.dbc)
+    catalogue_files()   the tire catalogue's TOML files (catalogue/*.toml), sorted by name
+    catalogue_file(n)   one of them by name ("vi3" or "vi3.toml")
+    data_file(name)     any file of data/ (measured_example.csv, sat_params.toml, sat_ecu.dbc ...)
+    native_library()    the copy of libsat_py.so built into the package, or None
+
+The DBC's one source is firmware/can/sat_ecu.dbc. In the checkout data/sat_ecu.dbc is a relative
+symbolic link to it; the package build (host_tools/setup.py) copies the firmware's file into the
+wheel as a regular file, so an installed package carries the real content.
+
+Every function returns a pathlib.Path of a file on disk (an installation from a zip file gets
+its resources extracted once, kept until the interpreter exits). A missing file raises
+FileNotFoundError with a one-line message that names what exists.
+"""
+from __future__ import annotations
+
+import atexit
+import contextlib
+import importlib.resources
+import pathlib
+from importlib.resources.abc import Traversable
+
+PACKAGE = __package__ or "sat_tools"
+DBC_NAME = "sat_ecu.dbc"
+NATIVE_LIBRARY_NAME = "libsat_py.so"
+
+_extracted = contextlib.ExitStack()
+atexit.register(_extracted.close)
+
+
+def _root() -> Traversable:
+    return importlib.resources.files(PACKAGE)
+
+
+def _as_path(item: Traversable) -> pathlib.Path:
+    """A file on disk for a resource: itself when the package is a folder (the usual case),
+    else a copy extracted once."""
+    if isinstance(item, pathlib.Path):
+        return item
+    return _extracted.enter_context(importlib.resources.as_file(item))
+
+
+def _names(folder: Traversable, suffix: str = "") -> list[str]:
+    if not folder.is_dir():
+        return []
+    return sorted(p.name for p in folder.iterdir() if p.is_file() and p.name.endswith(suffix))
+
+
+def data_file(name: str) -> pathlib.Path:
+    """The file `name` of the package's data/ folder. FileNotFoundError when it has none."""
+    folder = _root().joinpath("data")
+    item = folder.joinpath(name)
+    if "/" in name or name.startswith(".") or not item.is_file():
+        raise FileNotFoundError(f"{PACKAGE} has no data file {name!r} (data/ holds: "
+                                f"{', '.join(_names(folder)) or 'nothing'})")
+    return _as_path(item)
+
+
+def data_files() -> list[str]:
+    """The names of the files of data/, sorted."""
+    return _names(_root().joinpath("data"))
+
+
+def dbc() -> pathlib.Path:
+    """The protocol's DBC (CAN protocol v1): a copy of firmware/can/sat_ecu.dbc."""
+    return data_file(DBC_NAME)
+
+
+def catalogue_files() -> list[pathlib.Path]:
+    """The tire catalogue: every catalogue/*.toml, sorted by file name (params.builtin_tires
+    orders them by protocol slot)."""
+    folder = _root().joinpath("catalogue")
+    return [_as_path(folder.joinpath(n)) for n in _names(folder, ".toml")]
+
+
+def catalogue_file(name: str) -> pathlib.Path:
+    """One catalogue file by its name, with or without .toml ("vi3", "rhs.toml")."""
+    want = name if name.endswith(".toml") else f"{name}.toml"
+    for path in catalogue_files():
+        if path.name == want:
+            return path
+    raise FileNotFoundError(f"no tire {name!r} in the catalogue (it holds: "
+                            f"{', '.join(p.stem for p in catalogue_files()) or 'nothing'})")
+
+
+def catalogue_dir() -> pathlib.Path:
+    """The catalogue folder itself (for messages; use catalogue_files() to read it)."""
+    folder = _root().joinpath("catalogue")
+    return folder if isinstance(folder, pathlib.Path) else catalogue_files()[0].parent
+
+
+def native_library() -> pathlib.Path | None:
+    """The copy of libsat_py.so inside the installed package (built by `pip install` from a
+    checkout, see host_tools/setup.py), or None when the package has none (an editable
+    install, or a build without the C sources): clib.find_library() applies the full rule."""
+    item = _root().joinpath(NATIVE_LIBRARY_NAME)
+    return _as_path(item) if item.is_file() else None
