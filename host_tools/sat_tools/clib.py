@@ -1,7 +1,13 @@
 """ctypes binding of libsat_py.so: lib/ built as a shared library with batch entry points.
 
-The library is found at $SAT_PY_LIB, else build/host/host_tools/libsat_py.so of the checkout
-(built by `cmake --build --preset host`).
+Only what compares the C code with the reference needs it (`sat-compare`, the tests); `sat-host`
+and `sat-gen` do not. find_library() applies one rule, the first that exists:
+1. $SAT_PY_LIB, when set (a missing file there is an error, not a reason to look elsewhere);
+2. the copy inside the installed package (`pip install ./host_tools` from a checkout compiles
+   host_tools/native/sat_py.c and lib/'s sources into it: host_tools/setup.py);
+3. build/host/host_tools/libsat_py.so of the checkout the package runs from (an editable
+   install; built by `cmake --preset host && cmake --build --preset host`);
+else LibraryNotFound, one line saying how to get it.
 """
 from __future__ import annotations
 
@@ -11,10 +17,39 @@ import pathlib
 
 import numpy as np
 
+from . import resources
 from .params import PARAMS, Status, TireParams
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]  # the checkout, in an editable install
 DEFAULT_PATH = REPO_ROOT / "build" / "host" / "host_tools" / "libsat_py.so"
+ENV_VAR = "SAT_PY_LIB"
+
+
+class LibraryNotFound(FileNotFoundError):
+    """No libsat_py.so by find_library()'s rule; the message is one line saying how to get it."""
+
+
+def find_library() -> pathlib.Path:
+    """libsat_py.so by the rule of the module's docstring."""
+    env = os.environ.get(ENV_VAR)
+    if env:
+        path = pathlib.Path(env)
+        if not path.is_file():
+            raise LibraryNotFound(f"{ENV_VAR}={env}: no such file (unset it to use the "
+                                  f"package's copy, or point it at a built libsat_py.so)")
+        return path
+    packaged = resources.native_library()
+    if packaged is not None:
+        return packaged
+    if DEFAULT_PATH.is_file():
+        return DEFAULT_PATH
+    checkout = (REPO_ROOT / "host_tools" / "native" / "sat_py.c").is_file()
+    raise LibraryNotFound(
+        "libsat_py.so (the C library) not found: "
+        + (f"build it with `cmake --preset host && cmake --build --preset host` in {REPO_ROOT}"
+           if checkout else "this installation of sat-tools has none: install it from a "
+           "checkout (`pip install CHECKOUT/host_tools` compiles it into the package)")
+        + f", or set {ENV_VAR}=PATH")
 
 
 class CParams(ctypes.Structure):
@@ -61,9 +96,12 @@ class SatLib:
     """The C library: validation, estimators and model sweeps, with numpy outputs."""
 
     def __init__(self, path: str | os.PathLike | None = None):
-        path = pathlib.Path(path or os.environ.get("SAT_PY_LIB", DEFAULT_PATH))
-        if not path.exists():
-            raise FileNotFoundError(f"{path} not found: build it with `cmake --build --preset host`")
+        """The library at path, else the one find_library() finds. LibraryNotFound
+        (FileNotFoundError) without a file, OSError when it cannot be loaded, RuntimeError when
+        its structs differ from the ctypes mirrors; each with a one-line message."""
+        path = pathlib.Path(path) if path else find_library()
+        if not path.is_file():
+            raise LibraryNotFound(f"{path}: no such file")
         self.path = path
         self._lib = lib = ctypes.CDLL(str(path))
         i32, i64p = ctypes.c_int32, ctypes.POINTER(ctypes.c_int64)

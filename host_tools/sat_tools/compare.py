@@ -5,6 +5,10 @@ library (through libsat_py.so) and by `reference`, for both built-in sets and fo
 valid parameter sets (seeded). Contract checked: |C - reference| <= max(1 mN·m,
 1e-6 * M_tmax), the reference clipped to int32 where the C code saturates, and the
 out-of-range / saturated flags equal to the reference's.
+
+The C library is found as clib.find_library() says: --lib, else $SAT_PY_LIB, else the copy in
+the installed package, else the checkout's build/host/host_tools/libsat_py.so; the one used is
+printed on stderr. Without one: a one-line message saying how to get it, exit 2.
 """
 from __future__ import annotations
 
@@ -129,13 +133,15 @@ def main(argv: list[str] | None = None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--random-sets", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=20261214)
-    ap.add_argument("--lib", help="path of libsat_py.so (default: build/host/host_tools/)")
+    ap.add_argument("--lib", help="path of libsat_py.so (default: $SAT_PY_LIB, else the "
+                    "package's copy, else the checkout's build/host/host_tools/libsat_py.so)")
     args = ap.parse_args(argv)
     try:
         lib = SatLib(args.lib)
-    except (OSError, FileNotFoundError) as exc:
+    except (OSError, RuntimeError) as exc:  # LibraryNotFound is an OSError
         print(f"sat-compare: {exc}", file=sys.stderr)
         return 2
+    print(f"sat-compare: C library {lib.path}", file=sys.stderr, flush=True)
     builtin, rand = run(lib, args.random_sets, args.seed)
     print(report(builtin, rand, args.seed))
     ok = all(r.ok for r in builtin + rand)

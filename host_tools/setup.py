@@ -1,0 +1,168 @@
+"""The package build's steps that pyproject.toml cannot state (`pip install ./host_tools`, or any
+wheel built from the checkout). Everything else is in pyproject.toml.
+
+1. libsat_py.so. When the C sources are next to host_tools/ (building from the checkout),
+   build_py compiles host_tools/native/sat_py.c and lib/'s sources into the package as
+   sat_tools/libsat_py.so, where clib.find_library() finds it. Sources, include folders and
+   warning options are read from the CMake build itself (lib/CMakeLists.txt, host_tools/
+   CMakeLists.txt, cmake/sat_warnings.cmake: -Wall -Wextra ... -Werror), with -std=c99 -O2
+   -DNDEBUG -fPIC -shared (the host preset's flags, without -g). The compiler is $CC, else cc.
+   Such a wheel is tagged py3-none-<platform>: it holds a C library, not a Python extension.
+   An editable install (host_tools/setup) compiles nothing: in the checkout clib uses the
+   CMake build's library. SAT_TOOLS_BUILD_CLIB=0 builds the package without the library (then
+   only sat-compare and the tests, which need it, need $SAT_PY_LIB).
+2. data/sat_ecu.dbc. In the checkout it is a relative link to firmware/can/sat_ecu.dbc, the
+   protocol's one source; the built package gets the firmware's file itself, a regular file
+   (a build without the firmware folder, e.g. from an sdist, keeps the copy it has, which must
+   be a DBC).
+3. The build folder is a new temporary one per run, removed at exit (the default would be
+   host_tools/build/ in the checkout): nothing stale from an earlier build ends up in a wheel,
+   and builds running at the same time in one checkout share nothing.
+"""
+from __future__ import annotations
+
+import atexit
+import os
+import pathlib
+import re
+import shlex
+import shutil
+import subprocess
+import tempfile
+
+from setuptools import setup
+from setuptools.command.build_py import build_py
+from setuptools.dist import Distribution
+
+try:
+    from setuptools.command.bdist_wheel import bdist_wheel
+except ImportError:  # setuptools < 70.1
+    from wheel.bdist_wheel import bdist_wheel
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+FIRMWARE_DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"
+LIBRARY = "libsat_py.so"
+SOURCES_PRESENT = all(p.is_file() for p in (ROOT / "lib" / "CMakeLists.txt",
+                                             HERE / "CMakeLists.txt",
+                                             ROOT / "cmake" / "sat_warnings.cmake"))
+BUILD_CLIB = SOURCES_PRESENT and os.environ.get("SAT_TOOLS_BUILD_CLIB", "1") != "0"
+C_FLAGS = ["-std=c99", "-O2", "-DNDEBUG", "-fPIC", "-shared"]
+
+
+class BuildError(Exception):
+    pass
+
+
+def _cmake_words(path: pathlib.Path, command: str, first: str,
+                 dirs: dict[str, pathlib.Path]) -> list[str]:
+    """The arguments after `first` of the first `command(first ...)` in a CMake file (comments
+    dropped), with the ${...} of dirs expanded."""
+    text = "\n".join(line.split("#", 1)[0] for line in path.read_text().splitlines())
+    for m in re.finditer(r"(?<![\w])" + re.escape(command) + r"\s*\(([^)]*)\)", text):
+        words = m.group(1).split()
+        if words and words[0] == first:
+            out = []
+            for word in words[1:]:
+                for var, value in dirs.items():
+                    word = word.replace("${" + var + "}", str(value))
+                out.append(word)
+            return out
+    raise BuildError(f"{path}: no {command}({first} ...) to read the C build from")
+
+
+def c_build() -> tuple[list[pathlib.Path], list[pathlib.Path], list[str]]:
+    """(sources, include folders, warning options) of CMake's sat_py target."""
+    lib_dir, tools_dir = ROOT / "lib", HERE
+    lib_sources = _cmake_words(lib_dir / "CMakeLists.txt", "set", "SAT_LIB_SOURCES",
+                               {"CMAKE_CURRENT_SOURCE_DIR": lib_dir, "PROJECT_SOURCE_DIR": ROOT})
+    dirs = {"CMAKE_CURRENT_SOURCE_DIR": tools_dir, "PROJECT_SOURCE_DIR": ROOT}
+    target = _cmake_words(tools_dir / "CMakeLists.txt", "add_library", "sat_py", dirs)
+    if target[:1] != ["SHARED"]:
+        raise BuildError(f"{tools_dir / 'CMakeLists.txt'}: sat_py is not a SHARED library")
+    sources = []
+    for word in target[1:]:
+        sources += lib_sources if word == "${SAT_LIB_SOURCES}" else [word]
+    sources = [pathlib.Path(s) if os.path.isabs(s) else tools_dir / s for s in sources]
+    inc = _cmake_words(tools_dir / "CMakeLists.txt", "target_include_directories", "sat_py", dirs)
+    includes = [pathlib.Path(w) for w in inc if w not in ("PRIVATE", "PUBLIC", "INTERFACE")]
+    warn = _cmake_words(ROOT / "cmake" / "sat_warnings.cmake", "target_compile_options",
+                        "${target}", {})
+    warnings = [w for w in warn if w.startswith("-W")]
+    bad = [str(p) for p in sources + includes if "${" in str(p) or not p.exists()]
+    if bad or "-Werror" not in warnings:
+        raise BuildError("cannot read the C build from CMake: "
+                         + (f"unknown or missing {', '.join(bad)}" if bad else "no -Werror"))
+    return sources, includes, warnings
+
+
+def compile_library(out: pathlib.Path) -> None:
+    """libsat_py.so at out, as the CMake target sat_py builds it (see the module docstring)."""
+    sources, includes, warnings = c_build()
+    cc = shlex.split(os.environ.get("CC") or "cc")
+    cmd = (cc + C_FLAGS + warnings + [f"-I{d}" for d in includes]
+           + [str(s) for s in sources] + ["-o", str(out)])
+    print("sat-tools: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        subprocess.run(cmd, check=True)
+    except (OSError, subprocess.CalledProcessError) as exc:
+        raise BuildError(f"compiling {LIBRARY} failed ({exc}); SAT_TOOLS_BUILD_CLIB=0 builds "
+                         "sat-tools without it") from None
+
+
+def package_dbc(target: pathlib.Path) -> None:
+    """The DBC of the built package: the firmware's file itself (a regular file)."""
+    if FIRMWARE_DBC.is_file():
+        if target.is_symlink() or target.exists():
+            target.unlink()
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(FIRMWARE_DBC, target)
+    if (target.is_symlink() or not target.is_file()
+            or not target.read_bytes().lstrip().startswith(b"VERSION")):
+        raise BuildError(f"{target}: not a DBC (data/sat_ecu.dbc must be firmware/can/sat_ecu.dbc)")
+
+
+class BuildPy(build_py):
+    """build_py, plus the DBC's content and libsat_py.so in the built package."""
+
+    def run(self):
+        super().run()
+        if getattr(self, "editable_mode", False):
+            return  # the source folders are the package: nothing to copy or compile
+        pkg = pathlib.Path(self.build_lib) / "sat_tools"
+        try:
+            package_dbc(pkg / "data" / "sat_ecu.dbc")
+            if BUILD_CLIB:
+                compile_library(pkg / LIBRARY)
+        except BuildError as exc:
+            raise SystemExit(f"sat-tools build: {exc}") from None
+
+    def get_outputs(self, include_bytecode=True):
+        out = super().get_outputs(include_bytecode)
+        if BUILD_CLIB and not getattr(self, "editable_mode", False):
+            out.append(os.path.join(self.build_lib, "sat_tools", LIBRARY))
+        return out
+
+
+class BinaryDistribution(Distribution):
+    """With the C library inside, the package is platform-specific (built into platlib, the
+    wheel's Root-Is-Purelib false), though it has no Python extension."""
+
+    def has_ext_modules(self):
+        return BUILD_CLIB or super().has_ext_modules()
+
+
+class BdistWheel(bdist_wheel):
+    """With the C library inside, a platform wheel for any Python 3 (py3-none-<platform>)."""
+
+    def get_tag(self):
+        impl, abi, plat = super().get_tag()
+        return ("py3", "none", plat) if BUILD_CLIB else (impl, abi, plat)
+
+
+_build_base = tempfile.mkdtemp(prefix="sat-tools-build-")
+atexit.register(shutil.rmtree, _build_base, ignore_errors=True)
+
+setup(distclass=BinaryDistribution, cmdclass={"build_py": BuildPy, "bdist_wheel": BdistWheel},
+      options={"build": {"build_base": _build_base}})
