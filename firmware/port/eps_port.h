@@ -21,7 +21,8 @@ extern "C" {
 /* eps_can_frame_t.flags */
 #define EPS_CAN_FLAG_EXT 0x01u /**< 29-bit (extended) identifier */
 #define EPS_CAN_FLAG_RTR 0x02u /**< remote transmission request */
-#define EPS_CAN_FLAG_FD 0x04u  /**< CAN FD frame (the core drops it; data holds its first 8 bytes) */
+#define EPS_CAN_FLAG_FD 0x04u  /**< CAN FD frame (the core drops it; data holds its first 8 bytes) \
+                                */
 
 /** One CAN frame as the core sees it. */
 typedef struct {
@@ -54,9 +55,9 @@ typedef enum {
 
 /** Result of eps_port_t.tx. */
 typedef enum {
-    EPS_PORT_TX_OK = 0,    /**< the frame is queued for transmission */
-    EPS_PORT_TX_FULL = 1,  /**< transmit queue full: the frame is dropped (counted) */
-    EPS_PORT_TX_ERROR = 2  /**< bus off / interface down / other: dropped (counted) */
+    EPS_PORT_TX_OK = 0,   /**< the frame is queued for transmission */
+    EPS_PORT_TX_FULL = 1, /**< transmit queue full: the frame is dropped (counted) */
+    EPS_PORT_TX_ERROR = 2 /**< bus off / interface down / other: dropped (counted) */
 } eps_port_tx_t;
 
 /** The port: three functions and their context. */

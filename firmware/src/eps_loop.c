@@ -51,8 +51,8 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     if ((cfg->period_us < EPS_PERIOD_US_MIN) || (cfg->period_us > EPS_PERIOD_US_MAX) ||
         (cfg->timeout_us == 0u) || (cfg->timeout_us > EPS_TIMEOUT_US_MAX) ||
         (cfg->max_per_tick == 0u) || (cfg->max_per_tick > EPS_MAX_PER_TICK_LIMIT) ||
-        (cfg->max_rx_per_tick == 0u) ||
-        (cfg->ramp_Nm_per_s == 0u) || (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
+        (cfg->max_rx_per_tick == 0u) || (cfg->ramp_Nm_per_s == 0u) ||
+        (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
         return EPS_ERR_CONFIG;
     }
     l->cfg = *cfg;

@@ -31,8 +31,8 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
         }
         if (i < (uint32_t)SAT_BUILTIN_COUNT) {
             s->active = sat_builtin_params[i];
-            s->active_valid = (sat_tire_init(&s->tire, &s->active, s->measured) == SAT_OK) ? 1u
-                                                                                           : 0u;
+            s->active_valid =
+                (sat_tire_init(&s->tire, &s->active, s->measured) == SAT_OK) ? 1u : 0u;
         }
         s->staging = s->active;
     }
@@ -54,7 +54,8 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
         ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_UNKNOWN_OP;
         return;
     }
-    if (((w->op == (uint8_t)EPS_PARAM_WRITE_OP_STAGE) || (w->op == (uint8_t)EPS_PARAM_WRITE_OP_READ)) &&
+    if (((w->op == (uint8_t)EPS_PARAM_WRITE_OP_STAGE) ||
+         (w->op == (uint8_t)EPS_PARAM_WRITE_OP_READ)) &&
         !param_id_is_known(w->param_id)) {
         if (w->op == (uint8_t)EPS_PARAM_WRITE_OP_READ) {
             ack->value = 0;

@@ -31,8 +31,7 @@ int32_t sat_py_analytic_sweep(const sat_params_t *p, int32_t first_mdeg, int32_t
 }
 
 int32_t sat_py_tire_sweep(const sat_params_t *p, int32_t model, const sat_lut_t *measured,
-                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm,
-                          uint8_t *flags);
+                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm, uint8_t *flags);
 int32_t sat_py_lut_at(const sat_lut_t *lut, const uint32_t *c, int32_t count, int32_t *y);
 
 /* Evaluates one model of sat_tire_t (sat_tire_init(p, measured), then sat_tire_eval) at
@@ -40,8 +39,7 @@ int32_t sat_py_lut_at(const sat_lut_t *lut, const uint32_t *c, int32_t count, in
  * sat_tire_init(), else the first status of sat_tire_eval() that is not SAT_OK, else SAT_OK;
  * outputs are written for every point when init succeeded. */
 int32_t sat_py_tire_sweep(const sat_params_t *p, int32_t model, const sat_lut_t *measured,
-                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm,
-                          uint8_t *flags)
+                          int32_t first_mdeg, int32_t count, int32_t *torque_mNm, uint8_t *flags)
 {
     sat_tire_t t;
     sat_status_t st = sat_tire_init(&t, p, measured);
@@ -86,12 +84,19 @@ int32_t sat_py_layout(int32_t what);
 int32_t sat_py_layout(int32_t what)
 {
     switch (what) {
-    case 0: return (int32_t)sizeof(sat_params_t);
-    case 1: return (int32_t)offsetof(sat_params_t, r_n_N);
-    case 2: return (int32_t)sizeof(sat_lut_t);
-    case 3: return (int32_t)offsetof(sat_lut_t, bucket);
-    case 4: return (int32_t)offsetof(sat_lut_t, n_buckets);
-    case 5: return (int32_t)offsetof(sat_lut_t, bucket_shift);
-    default: return -1;
+    case 0:
+        return (int32_t)sizeof(sat_params_t);
+    case 1:
+        return (int32_t)offsetof(sat_params_t, r_n_N);
+    case 2:
+        return (int32_t)sizeof(sat_lut_t);
+    case 3:
+        return (int32_t)offsetof(sat_lut_t, bucket);
+    case 4:
+        return (int32_t)offsetof(sat_lut_t, n_buckets);
+    case 5:
+        return (int32_t)offsetof(sat_lut_t, bucket_shift);
+    default:
+        return -1;
     }
 }

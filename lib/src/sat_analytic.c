@@ -11,8 +11,7 @@
 #include "sat_model.h"
 
 /* M_tmax / L^2 as gain * 2^-shift mN·m per mdeg^2, rounded up (see sat_analytic_eval). */
-static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint64_t *gain,
-                          uint8_t *shift)
+static void sat_zone_gain(const sat_params_t *p, uint32_t len_mdeg, uint64_t *gain, uint8_t *shift)
 {
     uint64_t num = sat_mtmax_num(p->k_t_e4, p->c_theta_mNm_per_deg, p->theta_a_mdeg);
     uint64_t den = (uint64_t)SAT_MTMAX_DEN * len_mdeg * len_mdeg; /* <= 6.1e16 < 2^56 */
@@ -77,8 +76,8 @@ sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg)
     const uint64_t u = (uint64_t)len_minus_e * (uint64_t)len_plus_e;
     /* P = u * gain (< 2^95) in two 32 x 32 -> 64 products; p31 = floor(P / 2^31) < 2^64
      * because u <= 2.03e9 < 0.95 * 2^31 */
-    const uint64_t hi = u * (gain >> 32);          /* < 2^63 */
-    const uint64_t lo = u * (gain & 0xFFFFFFFFu);  /* < 2^63 */
+    const uint64_t hi = u * (gain >> 32);         /* < 2^63 */
+    const uint64_t lo = u * (gain & 0xFFFFFFFFu); /* < 2^63 */
     const uint64_t p31 = (hi << 1) + (lo >> 31);
     /* floor(P / 2^(shift - 1)): 32 <= shift <= 94, so the shift is 0..62 */
     const uint32_t halves_shift = (uint32_t)shift - 32u;

@@ -37,8 +37,7 @@ sat_status_t sat_smiley_horne_init(sat_lut_model_t *m, const sat_params_t *p)
     /* u = k_bo delta / (phi R_N), k_bo = 2 C_theta / a (10):
      *   u = 200 c d / (a phi R)  (c mN·m/deg, d mdeg, a 1e-4 m, phi 1e-4, R N); zero of (5) at
      *   u = 2.925; M = y * a phi R_N N·m = y * a * phi * R / 1e5 mN·m (a phi R <= 3e14) */
-    const uint64_t aphir =
-        (uint64_t)p->contact_len_e4_m * (uint64_t)p->phi_e4 * (uint64_t)p->r_n_N;
+    const uint64_t aphir = (uint64_t)p->contact_len_e4_m * (uint64_t)p->phi_e4 * (uint64_t)p->r_n_N;
     const sat_ratio_t x_per_mdeg = {200u * (uint64_t)p->c_theta_mNm_per_deg, aphir};
     const sat_ratio_t end = {2925u, 1000u};
     const sat_ratio_t mNm_per_y = {aphir, 100000u};

@@ -162,8 +162,8 @@ int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)
 
 /* g1 2^-s1 * g2 2^-s2 as a 32-bit gain and a shift <= 63: SAT_OK, or SAT_ERR_ARG_RANGE
  * (the product needs a negative shift: ratio >= 2^32; *gain and *shift untouched). */
-static sat_status_t sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2,
-                                 uint32_t *gain, uint8_t *shift)
+static sat_status_t sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32_t *gain,
+                                 uint8_t *shift)
 {
     uint64_t g = (uint64_t)g1 * g2;
     int32_t s = (int32_t)s1 + (int32_t)s2;

@@ -140,8 +140,8 @@ sat_status_t sat_mtmax_eq11_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mde
     return SAT_OK;
 }
 
-sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg,
-                                int32_t k_t_e4, int64_t *mtmax_mNm)
+sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg, int32_t k_t_e4,
+                                int64_t *mtmax_mNm)
 {
     if (mtmax_mNm == NULL) {
         return SAT_ERR_NULL;

@@ -46,8 +46,7 @@ sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t
     return SAT_OK;
 }
 
-sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg,
-                           sat_torque_t *out)
+sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg, sat_torque_t *out)
 {
     if (out == NULL) {
         return SAT_ERR_NULL;

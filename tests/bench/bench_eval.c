@@ -160,8 +160,8 @@ int main(int argc, char **argv)
     md.mtmax = p->k_t_e4 * 1e-4 * p->c_theta_mNm_per_deg * 1e-3 * md.theta_a / 3.0;
     md.inv_a2 = 1.0 / (md.theta_a * md.theta_a);
     md.inv_b2 = 1.0 / ((md.theta_b - md.theta_a) * (md.theta_b - md.theta_a));
-    model_float_t mfl = {(float)md.theta_a, (float)md.theta_b, (float)md.mtmax,
-                         (float)md.inv_a2, (float)md.inv_b2};
+    model_float_t mfl = {(float)md.theta_a, (float)md.theta_b, (float)md.mtmax, (float)md.inv_a2,
+                         (float)md.inv_b2};
     /* slips spread over -14..14 deg so every branch is taken, in a scrambled order */
     for (uint32_t i = 0; i < N_SLIPS; i++) {
         int32_t s = (int32_t)((i * 2654435761u) % 28001u) - 14000;

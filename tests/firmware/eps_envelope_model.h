@@ -5,9 +5,10 @@
  *
  * Written from the documents, not from eps_loop.c: eps_loop.h (tick, grid, envelope of
  * eps_loop_steering_torque), eps_port.h (rx events, tx refusals), eps_params.h and
- * docs/protocol.md and its implementation notes (receive rule, result codes, commit timing, status grid, timeout), the
- * DBC (byte layout) and eps_test_util.h (bit-by-bit CRC). The tire torques are the library's
- * (sat_tire_init / sat_tire_eval on the same parameter sets): the library, not the loop.
+ * docs/protocol.md and its implementation notes (receive rule, result codes, commit timing, status
+ * grid, timeout), the DBC (byte layout) and eps_test_util.h (bit-by-bit CRC). The tire torques are
+ * the library's (sat_tire_init / sat_tire_eval on the same parameter sets): the library, not the
+ * loop.
  *
  * em_t holds the loop under test, the fake port, a spy port between them (it logs every
  * frame the loop hands to tx, whatever the fake answers, so refused frames are seen and
@@ -93,19 +94,19 @@ typedef struct {
 /* what the last tick did, for the tests' own assertions and coverage counts */
 typedef struct {
     uint32_t periods;
-    int follow;             /* the output followed a valid answer directly (tracking) */
-    int reached;            /* tracking began in this tick */
-    uint32_t accepted_cmd;  /* accepted SAT_SLIP_CMD, dropped by the limit included */
+    int follow;            /* the output followed a valid answer directly (tracking) */
+    int reached;           /* tracking began in this tick */
+    uint32_t accepted_cmd; /* accepted SAT_SLIP_CMD, dropped by the limit included */
     uint32_t accepted_pw;
     uint32_t answered_cmd;
     uint32_t answered_pw;
     uint32_t valid_answers;
     uint32_t degraded_answers;
-    uint32_t commits_ok;    /* passed commits in this tick */
-    uint32_t refused_tx;    /* frames the port refused in this tick */
-    uint32_t events;        /* rx events read in this tick (rx_errors_pending included) */
-    int status;             /* a SAT_STATUS was due */
-    uint32_t step[2];       /* |delta| of the loop's output per wheel in this tick */
+    uint32_t commits_ok; /* passed commits in this tick */
+    uint32_t refused_tx; /* frames the port refused in this tick */
+    uint32_t events;     /* rx events read in this tick (rx_errors_pending included) */
+    int status;          /* a SAT_STATUS was due */
+    uint32_t step[2];    /* |delta| of the loop's output per wheel in this tick */
 } em_last_t;
 
 typedef struct {
@@ -143,8 +144,8 @@ typedef struct {
     int32_t target[2];
     int32_t out[2];
     uint32_t rem[2];
-    int have_valid;         /* a valid answer since start */
-    int32_t last_valid[2];  /* the library torques of the last valid answer */
+    int have_valid;        /* a valid answer since start */
+    int32_t last_valid[2]; /* the library torques of the last valid answer */
     uint8_t ctr_torque, ctr_status, ctr_ack;
     eps_stats_t st;
     em_tx_t want[EM_TX_MAX];
@@ -197,10 +198,10 @@ static inline eps_port_tx_t em_spy_tx(void *ctx, const eps_can_frame_t *frame)
 {
     em_t *h = ctx;
     const eps_port_tx_t r = h->fake_port.tx(h->fake_port.ctx, frame);
-    const uint32_t k = (frame->id == EPS_ID_TORQUE)       ? EM_TX_TORQUE
-                       : (frame->id == EPS_ID_STATUS)     ? EM_TX_STATUS
+    const uint32_t k = (frame->id == EPS_ID_TORQUE)      ? EM_TX_TORQUE
+                       : (frame->id == EPS_ID_STATUS)    ? EM_TX_STATUS
                        : (frame->id == EPS_ID_PARAM_ACK) ? EM_TX_ACK
-                                                          : EM_TX_OTHER;
+                                                         : EM_TX_OTHER;
     em_add(&h->tx_total[k], 1u);
     if (r == EPS_PORT_TX_FULL) {
         em_add(&h->tx_full, 1u);
@@ -343,7 +344,8 @@ static inline uint8_t em_crc(uint16_t id, const uint8_t d[8])
         for (unsigned i = 0; i < 256u; i++) {
             uint8_t c = (uint8_t)i;
             for (int b = 0; b < 8; b++) {
-                c = (c & 0x80u) ? (uint8_t)(((unsigned)c << 1) ^ 0x1Du) : (uint8_t)((unsigned)c << 1);
+                c = (c & 0x80u) ? (uint8_t)(((unsigned)c << 1) ^ 0x1Du)
+                                : (uint8_t)((unsigned)c << 1);
             }
             table[i] = c;
         }
@@ -578,8 +580,7 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         periods = 1u;
     } else {
         const int32_t since = (int32_t)(start - h->release);
-        periods = (since < 0) ? 0u
-                              : (uint32_t)(((uint64_t)since * 2u + p) / (2u * (uint64_t)p));
+        periods = (since < 0) ? 0u : (uint32_t)(((uint64_t)since * 2u + p) / (2u * (uint64_t)p));
         if (periods > 1u) {
             em_add(&h->st.overruns, periods - 1u);
         }
@@ -759,13 +760,13 @@ static inline uint32_t em_absdiff(int32_t a, int32_t b)
     return (uint32_t)((d < 0) ? -d : d);
 }
 
-#define EM_FAIL(...) \
-    do { \
-        int n_ = snprintf(h->why, sizeof h->why, "tick %u (t=%u us): ", h->ticks_run, h->now); \
-        if (n_ > 0 && (size_t)n_ < sizeof h->why) { \
-            snprintf(h->why + n_, sizeof h->why - (size_t)n_, __VA_ARGS__); \
-        } \
-        return h->why; \
+#define EM_FAIL(...)                                                                               \
+    do {                                                                                           \
+        int n_ = snprintf(h->why, sizeof h->why, "tick %u (t=%u us): ", h->ticks_run, h->now);     \
+        if (n_ > 0 && (size_t)n_ < sizeof h->why) {                                                \
+            snprintf(h->why + n_, sizeof h->why - (size_t)n_, __VA_ARGS__);                        \
+        }                                                                                          \
+        return h->why;                                                                             \
     } while (0)
 
 /**
@@ -803,8 +804,8 @@ static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int r
         const int64_t lo = (h->prev_out[w] < h->target[w]) ? h->prev_out[w] : h->target[w];
         const int64_t hi = (h->prev_out[w] < h->target[w]) ? h->target[w] : h->prev_out[w];
         if ((act[w] < lo) || (act[w] > hi)) {
-            EM_FAIL("wheel %d moves %d -> %d, not toward its target %d", w, h->prev_out[w],
-                    act[w], h->target[w]);
+            EM_FAIL("wheel %d moves %d -> %d, not toward its target %d", w, h->prev_out[w], act[w],
+                    h->target[w]);
         }
     }
     if (!record) {
@@ -845,18 +846,18 @@ static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int r
         s1 += h->hist[i].d[1];
         if (!em_travel_ok(h, sp, s0) || !em_travel_ok(h, sp, s1)) {
             EM_FAIL("travel %llu / %llu mNm over the last %u ticks (%llu periods, bound %llu)",
-                    (unsigned long long)s0, (unsigned long long)s1, k + 1u,
-                    (unsigned long long)sp, (unsigned long long)em_ceil_bound(h, sp));
+                    (unsigned long long)s0, (unsigned long long)s1, k + 1u, (unsigned long long)sp,
+                    (unsigned long long)em_ceil_bound(h, sp));
         }
     }
     return NULL;
 }
 
-#define EM_STAT(field, want) \
-    do { \
-        if (s->field != (want)) { \
-            EM_FAIL("stats." #field " = %u, expected %u", (unsigned)s->field, (unsigned)(want)); \
-        } \
+#define EM_STAT(field, want)                                                                       \
+    do {                                                                                           \
+        if (s->field != (want)) {                                                                  \
+            EM_FAIL("stats." #field " = %u, expected %u", (unsigned)s->field, (unsigned)(want));   \
+        }                                                                                          \
     } while (0)
 
 static inline const char *em_check(em_t *h)
@@ -933,8 +934,7 @@ static inline const char *em_check(em_t *h)
         return why;
     }
     if ((act[0] != h->out[0]) || (act[1] != h->out[1])) {
-        EM_FAIL("output %d / %d mNm, the model's %d / %d", act[0], act[1], h->out[0],
-                h->out[1]);
+        EM_FAIL("output %d / %d mNm, the model's %d / %d", act[0], act[1], h->out[0], h->out[1]);
     }
     h->prev_out[0] = act[0];
     h->prev_out[1] = act[1];

@@ -46,8 +46,8 @@ static inline void make_cmd(uint8_t d[8], uint8_t counter, uint8_t model, int16_
 }
 
 /* SAT_PARAM_WRITE */
-static inline void make_pw(uint8_t d[8], uint8_t counter, uint8_t set, uint8_t param_id,
-                           uint8_t op, int32_t value)
+static inline void make_pw(uint8_t d[8], uint8_t counter, uint8_t set, uint8_t param_id, uint8_t op,
+                           int32_t value)
 {
     uint32_t v = (uint32_t)value;
     d[1] = (uint8_t)((counter & 0x0Fu) | (uint8_t)(set << 4));

@@ -54,11 +54,11 @@ static void test_torque_layout(void **state)
     (void)state;
     const struct {
         uint8_t rfl, rfr, deg, res, byte1;
-    } bits[] = {{1, 0, 0, 0, 0x1E}, {0, 1, 0, 0, 0x2E}, {0, 0, 1, 0, 0x4E}, {0, 0, 0, 1, 0x8E},
-                {1, 1, 1, 1, 0xFE}, {0, 0, 0, 0, 0x0E}};
+    } bits[] = {{1, 0, 0, 0, 0x1E}, {0, 1, 0, 0, 0x2E}, {0, 0, 1, 0, 0x4E},
+                {0, 0, 0, 1, 0x8E}, {1, 1, 1, 1, 0xFE}, {0, 0, 0, 0, 0x0E}};
     for (size_t i = 0; i < sizeof bits / sizeof bits[0]; i++) {
-        eps_torque_t m = {0x11, 14, bits[i].rfl, bits[i].rfr, bits[i].deg, bits[i].res,
-                          4895, -4895, 0x42, 3};
+        eps_torque_t m = {0x11,        14,   bits[i].rfl, bits[i].rfr, bits[i].deg,
+                          bits[i].res, 4895, -4895,       0x42,        3};
         uint8_t d[8];
         eps_pack_torque(&m, d);
         /* 4895 = 0x131F, -4895 = 0xECE1 */
@@ -173,9 +173,8 @@ static void test_by_id_equals_the_typed_codec(void **state)
     (void)state;
     static const uint32_t ids[] = {EPS_ID_SLIP_CMD, EPS_ID_TORQUE, EPS_ID_STATUS,
                                    EPS_ID_PARAM_WRITE, EPS_ID_PARAM_ACK};
-    static const uint32_t counts[] = {EPS_SIGNALS_SLIP_CMD, EPS_SIGNALS_TORQUE,
-                                      EPS_SIGNALS_STATUS, EPS_SIGNALS_PARAM_WRITE,
-                                      EPS_SIGNALS_PARAM_ACK};
+    static const uint32_t counts[] = {EPS_SIGNALS_SLIP_CMD, EPS_SIGNALS_TORQUE, EPS_SIGNALS_STATUS,
+                                      EPS_SIGNALS_PARAM_WRITE, EPS_SIGNALS_PARAM_ACK};
     uint32_t r = 7u;
     for (int i = 0; i < 2000; i++) {
         uint8_t d[8];
@@ -243,13 +242,34 @@ static void test_torque_rounding(void **state)
         int32_t mNm;
         int16_t dNm;
     } v[] = {
-        {0, 0},           {1, 0},           {49, 0},          {50, 1},
-        {51, 1},          {149, 1},         {150, 2},         {-1, 0},
-        {-49, 0},         {-50, -1},        {-149, -1},       {-150, -2},
-        {489500, 4895},   {-489500, -4895}, {367125, 3671},   {3276749, 32767},
-        {3276750, 32767}, {3276850, 32767}, {-3276849, -32767}, {-3276850, -32767},
-        {-3276950, -32767}, {INT32_MAX, 32767}, {INT32_MIN, -32767}, {INT32_MIN + 1, -32767},
-        {3276650, 32767}, {3276649, 32766}, {-3276650, -32767}, {-3276649, -32766},
+        {0, 0},
+        {1, 0},
+        {49, 0},
+        {50, 1},
+        {51, 1},
+        {149, 1},
+        {150, 2},
+        {-1, 0},
+        {-49, 0},
+        {-50, -1},
+        {-149, -1},
+        {-150, -2},
+        {489500, 4895},
+        {-489500, -4895},
+        {367125, 3671},
+        {3276749, 32767},
+        {3276750, 32767},
+        {3276850, 32767},
+        {-3276849, -32767},
+        {-3276850, -32767},
+        {-3276950, -32767},
+        {INT32_MAX, 32767},
+        {INT32_MIN, -32767},
+        {INT32_MIN + 1, -32767},
+        {3276650, 32767},
+        {3276649, 32766},
+        {-3276650, -32767},
+        {-3276649, -32766},
         /* -24.0497 N·m truncates to -24049 mN·m: code -240, its nearest (not -241) */
         {-24049, -240},
     };

@@ -66,7 +66,7 @@ static void test_protect_and_check(void **state)
     assert_int_equal(eps_e2e_p01_crc_check(0x111, d), EPS_OK);
     assert_int_equal(EPS_OK, 0); /* the results' convention: 0 = success */
     assert_int_equal(eps_e2e_p01_crc_check(0x112, d), EPS_ERR_CRC); /* another Data ID */
-    for (int byte = 0; byte < 8; byte++) {             /* every single-bit error is caught */
+    for (int byte = 0; byte < 8; byte++) { /* every single-bit error is caught */
         for (int bit = 0; bit < 8; bit++) {
             uint8_t e[8];
             memcpy(e, d, 8);

@@ -136,8 +136,8 @@ typedef struct {
     rng_t r;
     uint64_t seed;
     unsigned scenario;
-    uint32_t grid;   /* the grid point of the current tick */
-    int32_t jitter;  /* its offset from it */
+    uint32_t grid;  /* the grid point of the current tick */
+    int32_t jitter; /* its offset from it */
     int16_t slip[2];
     uint8_t set, model;
     uint8_t seq;
@@ -314,8 +314,8 @@ static void frames(gen_t *g, int ph, int *param_step, uint8_t pslot, const int32
             if (chance(&g->r, 60)) {
                 const int32_t m = chance(&g->r, 50) ? 32767 : 15000;
                 g->slip[0] = (int16_t)range_i(&g->r, -m - 1, m);
-                g->slip[1] = chance(&g->r, 30) ? (int16_t)(-g->slip[0])
-                                               : (int16_t)range_i(&g->r, -m - 1, m);
+                g->slip[1] =
+                    chance(&g->r, 30) ? (int16_t)(-g->slip[0]) : (int16_t)range_i(&g->r, -m - 1, m);
             }
             valid_cmd(g);
         }
@@ -359,9 +359,9 @@ static void frames(gen_t *g, int ph, int *param_step, uint8_t pslot, const int32
                                                  : range_u(&g->r, 1u, 4u);
         for (uint32_t i = 0; i < burst && room(2); i++) {
             const uint32_t c = below(&g->r, 10u);
-            const uint8_t kind = (c < 6u) ? (uint8_t)range_u(&g->r, 2u, 6u)
-                                : (c < 8u) ? (uint8_t)EPS_PORT_RX_BUS_ERROR
-                                           : (uint8_t)range_u(&g->r, 7u, 255u);
+            const uint8_t kind = (c < 6u)   ? (uint8_t)range_u(&g->r, 2u, 6u)
+                                 : (c < 8u) ? (uint8_t)EPS_PORT_RX_BUS_ERROR
+                                            : (uint8_t)range_u(&g->r, 7u, 255u);
             (void)em_push_event(&H, kind);
             if (chance(&g->r, 5)) {
                 valid_cmd(g);
@@ -429,9 +429,9 @@ static void random_config(gen_t *g, eps_config_t *c)
 {
     /* edges of the ramp arithmetic: 1 mN·m per period and its halves (the products the
      * truncation of ramp_max_periods turned into 0), just below and above, slowest */
-    static const uint32_t edge[][2] = {{1u, 1000u}, {2u, 500u}, {4u, 250u}, {8u, 125u},
-                                       {20u, 50u}, {1u, 50u}, {1u, 100u}, {1u, 200u},
-                                       {1u, 999u}, {1u, 1001u}, {3u, 333u}, {7u, 143u}};
+    static const uint32_t edge[][2] = {{1u, 1000u}, {2u, 500u},  {4u, 250u}, {8u, 125u},
+                                       {20u, 50u},  {1u, 50u},   {1u, 100u}, {1u, 200u},
+                                       {1u, 999u},  {1u, 1001u}, {3u, 333u}, {7u, 143u}};
     eps_loop_config_default(c);
     c->period_us = loguni(&g->r, EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX);
     c->ramp_Nm_per_s = loguni(&g->r, 1u, EPS_RAMP_NM_PER_S_MAX);
@@ -442,7 +442,7 @@ static void random_config(gen_t *g, eps_config_t *c)
     }
     c->max_per_tick = (uint16_t)range_u(&g->r, 1u, 16u);
     const uint32_t rx = below(&g->r, 6u);
-    c->max_rx_per_tick = (uint16_t)((rx == 0u) ? range_u(&g->r, 1u, 4u)
+    c->max_rx_per_tick = (uint16_t)((rx == 0u)   ? range_u(&g->r, 1u, 4u)
                                     : (rx == 1u) ? range_u(&g->r, 5u, 40u)
                                                  : 256u);
     if (chance(&g->r, 75)) {
@@ -470,8 +470,8 @@ static void run_scenario(uint64_t seed, unsigned scenario, int cfg_kind)
         eps_loop_config_default(&c); /* 1 ms, 20 ms, 16, 256, 1000 N·m/s */
     }
     /* the clock starts anywhere, now and then a few ms before the 2^32 wrap */
-    const uint32_t t0 = chance(&g.r, 20) ? 0xFFFFFFFFu - below(&g.r, 20u * c.period_us)
-                                         : rnd32(&g.r);
+    const uint32_t t0 =
+        chance(&g.r, 20) ? 0xFFFFFFFFu - below(&g.r, 20u * c.period_us) : rnd32(&g.r);
     if (!em_start(&H, &c, t0)) {
         fail_msg("seed %llu: eps_loop_init refused period %u ramp %u limit %u rx %u timeout %u",
                  (unsigned long long)seed, c.period_us, c.ramp_Nm_per_s, c.max_per_tick,
@@ -500,15 +500,15 @@ static void run_scenario(uint64_t seed, unsigned scenario, int cfg_kind)
             frames(&g, ph, &param_step, pslot, pv);
             if (ph == PH_TXREF && H.fake.tx_result == EPS_PORT_TX_OK) {
                 H.fake.tx_refuse_next = below(&g.r, 6u);
-                H.fake.tx_refuse_next_result = chance(&g.r, 50) ? EPS_PORT_TX_FULL
-                                                                : EPS_PORT_TX_ERROR;
+                H.fake.tx_refuse_next_result =
+                    chance(&g.r, 50) ? EPS_PORT_TX_FULL : EPS_PORT_TX_ERROR;
             }
             const char *why = em_tick(&H, t);
             if (why != NULL) {
                 fail_msg("seed %llu (scenario %u, phase %u kind %d; period %u ramp %u limit %u"
                          " rx %u timeout %u): %s",
-                         (unsigned long long)seed, scenario, ph_i, ph, c.period_us,
-                         c.ramp_Nm_per_s, c.max_per_tick, c.max_rx_per_tick, c.timeout_us, why);
+                         (unsigned long long)seed, scenario, ph_i, ph, c.period_us, c.ramp_Nm_per_s,
+                         c.max_per_tick, c.max_rx_per_tick, c.timeout_us, why);
             }
             count(&H);
             H.fake.tx_refuse_next = 0u;
@@ -517,10 +517,8 @@ static void run_scenario(uint64_t seed, unsigned scenario, int cfg_kind)
     }
     cov.overload += eps_loop_stats(&H.loop)->overload_drops;
     cov.e2e_drops += eps_loop_stats(&H.loop)->e2e_errors;
-    cov.commits_set0 += (memcmp(&H.slot[0].active, &sat_builtin_params[0],
-                                sizeof H.slot[0].active) != 0)
-                            ? 1u
-                            : 0u;
+    cov.commits_set0 +=
+        (memcmp(&H.slot[0].active, &sat_builtin_params[0], sizeof H.slot[0].active) != 0) ? 1u : 0u;
 }
 
 static uint64_t env_u64(const char *name, uint64_t dflt)
@@ -606,7 +604,7 @@ static void test_model_against_the_paper(void **state)
     assert_true(em_cmd(&H, 0u, 2500, 0, 0u, 2u)); /* tracking: follows at once */
     assert_null(em_tick(&H, t += 1000u));
     assert_true(H.last.follow);
-    assert_in_range(H.out[0], 367124, 367126); /* (13) at theta_A / 2 */
+    assert_in_range(H.out[0], 367124, 367126);    /* (13) at theta_A / 2 */
     assert_true(em_cmd(&H, 0u, 2500, 0, 9u, 3u)); /* empty set: degraded */
     assert_null(em_tick(&H, t += 1000u));
     assert_false(H.last.follow);
@@ -629,9 +627,9 @@ static void test_checks_detect_violations(void **state)
     o[0] = 1001;
     o[1] = 1001;
     assert_null(em_check_envelope(&H, o, 0)); /* ceil(1000) from 1000: ok (the bound) */
-    o[0] = -1;                               /* away from the target */
+    o[0] = -1;                                /* away from the target */
     assert_non_null(em_check_envelope(&H, o, 0));
-    H.last.follow = 1;                       /* pretend tracking: must equal the answer */
+    H.last.follow = 1; /* pretend tracking: must equal the answer */
     o[0] = 489500;
     o[1] = 489501;
     assert_non_null(em_check_envelope(&H, o, 0));
@@ -681,13 +679,13 @@ static void test_DEFECT_ramp_max_periods_truncated(void **state)
 {
     (void)state;
     static const defect_case_t cases[] = {
-        {1u, 1000u, 0u},    /* ramp * period = 1000 */
-        {2u, 250u, 0u},     /* 500 */
-        {5u, 50u, 0u},      /* 250 */
-        {1u, 125u, 0u},     /* 125 */
-        {1u, 200u, 327686u}, /* 200: a 65.5 s stall earns 65.5 N·m, not 489.5 */
+        {1u, 1000u, 0u},      /* ramp * period = 1000 */
+        {2u, 250u, 0u},       /* 500 */
+        {5u, 50u, 0u},        /* 250 */
+        {1u, 125u, 0u},       /* 125 */
+        {1u, 200u, 327686u},  /* 200: a 65.5 s stall earns 65.5 N·m, not 489.5 */
         {1u, 100u, 3932521u}, /* 100: a 393.3 s stall earns 393.3 N·m */
-        {1u, 1001u, 0u},    /* control: 1001, not affected */
+        {1u, 1001u, 0u},      /* control: 1001, not affected */
     };
     char report[900];
     size_t used = 0u;
@@ -715,10 +713,10 @@ static void test_DEFECT_ramp_max_periods_truncated(void **state)
         const uint64_t bound = em_ceil_bound(&H, periods);
         if (why != NULL || (uint64_t)em_absdiff(after, before) > bound) {
             failed++;
-            const int n = snprintf(report + used, sizeof report - used,
-                                   "\n  %u N.m/s at %u us, %llu period(s): %d -> %d mN.m (max %llu)",
-                                   k->ramp, k->period, (unsigned long long)periods, before, after,
-                                   (unsigned long long)bound);
+            const int n = snprintf(
+                report + used, sizeof report - used,
+                "\n  %u N.m/s at %u us, %llu period(s): %d -> %d mN.m (max %llu)", k->ramp,
+                k->period, (unsigned long long)periods, before, after, (unsigned long long)bound);
             used += (n > 0 && (size_t)n < sizeof report - used) ? (size_t)n : 0u;
         }
     }

@@ -27,8 +27,8 @@
 
 static em_t H;
 static eps_config_t cfg;
-static uint32_t T;   /* clock of the last tick */
-static uint8_t seq;  /* host's seq */
+static uint32_t T;  /* clock of the last tick */
+static uint8_t seq; /* host's seq */
 
 static int setup(void **state)
 {
@@ -187,9 +187,8 @@ static void test_tx_errors_whole_ticks_and_single_frames(void **state)
         assert_true(em_cmd(&H, 0u, 5000, -5000, 9u, seq++)); /* empty set: degraded */
         tick();
         no_step(prev);
-        assert_int_equal(out_fl(), VI3_MTMAX_MNM - (k + 1) * 100000 > 0
-                                       ? VI3_MTMAX_MNM - (k + 1) * 100000
-                                       : 0);
+        assert_int_equal(
+            out_fl(), VI3_MTMAX_MNM - (k + 1) * 100000 > 0 ? VI3_MTMAX_MNM - (k + 1) * 100000 : 0);
         prev = out_fl();
     }
     assert_int_equal(out_fl(), 0);
@@ -208,8 +207,8 @@ static void test_rx_error_burst_beyond_the_drain_bound(void **state)
     /* 20 read errors (before the queue), then 30 events of every kind, with the host's
      * command of every millisecond queued behind them */
     em_rx_errors(&H, 20u);
-    static const uint8_t kinds[] = {EPS_PORT_RX_BUS_ERROR, EPS_PORT_RX_OVERFLOW,
-                                    EPS_PORT_RX_ERROR, 0x99u, EPS_PORT_RX_BUS_ERROR};
+    static const uint8_t kinds[] = {EPS_PORT_RX_BUS_ERROR, EPS_PORT_RX_OVERFLOW, EPS_PORT_RX_ERROR,
+                                    0x99u, EPS_PORT_RX_BUS_ERROR};
     for (int i = 0; i < 30; i++) {
         assert_true(em_push_event(&H, kinds[i % 5]));
     }
@@ -394,7 +393,8 @@ static void test_clock_wraps_at_2_pow_32(void **state)
     const uint32_t last = T;
     for (uint32_t k = 1; k <= 21u; k++) {
         tick();
-        assert_int_equal(loop_state(), (k <= 20u) ? EPS_STATUS_STATE_NORMAL : EPS_STATUS_STATE_TIMEOUT);
+        assert_int_equal(loop_state(),
+                         (k <= 20u) ? EPS_STATUS_STATE_NORMAL : EPS_STATUS_STATE_TIMEOUT);
     }
     assert_true(T - last == 21000u && T < last);
     recovers();
@@ -566,7 +566,8 @@ static void run_bursts(uint16_t limit)
     for (int k = 0; k < 40; k++) {
         for (uint16_t i = 0; i < limit; i++) {
             assert_true(em_cmd(&H, 0u, (int16_t)(5000 - i), -5000, 0u, seq++));
-            assert_true(em_pw(&H, (uint8_t)(i % 2u), (uint8_t)(1u + i % 7u), EPS_PARAM_WRITE_OP_READ, 0));
+            assert_true(
+                em_pw(&H, (uint8_t)(i % 2u), (uint8_t)(1u + i % 7u), EPS_PARAM_WRITE_OP_READ, 0));
         }
         tick();
         assert_int_equal(H.last.answered_cmd, limit);

@@ -117,7 +117,7 @@ typedef struct {
 static status_t status(uint32_t k)
 {
     const uint8_t *d = sent(0x112, k);
-    status_t s = {(uint8_t)(d[1] & 0xF), (uint8_t)(d[1] >> 4), d[4], d[5], d[6], d[7],
+    status_t s = {(uint8_t)(d[1] & 0xF),         (uint8_t)(d[1] >> 4), d[4], d[5], d[6], d[7],
                   (uint16_t)(d[2] | (d[3] << 8))};
     return s;
 }
@@ -295,13 +295,13 @@ static void expect_degraded(uint32_t k, uint8_t seq, uint8_t result)
 static void test_torque_result_codes(void **state)
 {
     (void)state;
-    push_cmd(4, 20000, 20000, 0, 1);   /* unknown model */
-    push_cmd(15, 100, 100, 99, 2);     /* unknown model before unknown set */
-    push_cmd(0, 5000, 5000, 16, 3);    /* set outside 0..15 */
+    push_cmd(4, 20000, 20000, 0, 1); /* unknown model */
+    push_cmd(15, 100, 100, 99, 2);   /* unknown model before unknown set */
+    push_cmd(0, 5000, 5000, 16, 3);  /* set outside 0..15 */
     push_cmd(0, 5000, 5000, 255, 4);
-    push_cmd(3, 5000, 5000, 7, 5);     /* empty set before model not available */
-    push_cmd(2, 5000, 5000, 1, 6);     /* set 1 has no contact length: (3)-(5) not available */
-    push_cmd(3, 5000, 5000, 0, 7);     /* no measured table attached by default */
+    push_cmd(3, 5000, 5000, 7, 5); /* empty set before model not available */
+    push_cmd(2, 5000, 5000, 1, 6); /* set 1 has no contact length: (3)-(5) not available */
+    push_cmd(3, 5000, 5000, 0, 7); /* no measured table attached by default */
     tick_at(0);
     assert_int_equal(count_id(0x111), 7);
     expect_degraded(0, 1, 1);
@@ -394,10 +394,10 @@ static void test_format_rules(void **state)
             push_raw(0x110, 0, dlc, d); /* DLC != 8: counted */
         }
     }
-    push_raw(0x110, EPS_CAN_FLAG_RTR, 8, d);                   /* RTR: counted */
+    push_raw(0x110, EPS_CAN_FLAG_RTR, 8, d); /* RTR: counted */
     push_raw(0x110, EPS_CAN_FLAG_RTR, 0, d);
-    push_raw(0x110, EPS_CAN_FLAG_FD, 8, d);                    /* FD: counted */
-    push_raw(0x110, EPS_CAN_FLAG_EXT, 8, d);                   /* 29-bit: ignored */
+    push_raw(0x110, EPS_CAN_FLAG_FD, 8, d);                     /* FD: counted */
+    push_raw(0x110, EPS_CAN_FLAG_EXT, 8, d);                    /* 29-bit: ignored */
     push_raw(0x110, EPS_CAN_FLAG_EXT | EPS_CAN_FLAG_RTR, 3, d); /* 29-bit: ignored */
     const uint32_t others[] = {0x000, 0x10F, 0x111, 0x112, 0x121, 0x122, 0x7FF, 0x510, 0x520};
     for (size_t i = 0; i < sizeof others / sizeof others[0]; i++) {
@@ -431,7 +431,8 @@ static void test_receivers_are_per_identifier(void **state)
     uint8_t d[8];
     make_cmd(d, 3, 0, 100, 100, 0, 1);
     eps_fake_push8(&fake, 0x110, d);
-    make_pw(d, 3, 0, 1, EPS_PARAM_WRITE_OP_READ, 0); /* same counter, other identifier: a first frame */
+    make_pw(d, 3, 0, 1, EPS_PARAM_WRITE_OP_READ,
+            0); /* same counter, other identifier: a first frame */
     eps_fake_push8(&fake, 0x120, d);
     make_pw(d, 4, 0, 1, EPS_PARAM_WRITE_OP_READ, 0);
     eps_fake_push8(&fake, 0x120, d);
@@ -523,7 +524,7 @@ static void test_reactions_to_answers_wait_for_the_next_tick(void **state)
         uint32_t before = count_id(0x111);
         tick_at(k * 1000u);
         assert_int_equal(count_id(0x111) - before, 4); /* every tick: the 4 sent before it */
-        assert_int_equal(fake.rx_count, 4);             /* and the 4 reactions wait */
+        assert_int_equal(fake.rx_count, 4);            /* and the 4 reactions wait */
     }
     assert_int_equal(loop.stats.overload_drops, 0);
     for (uint32_t k = 0; k < 240u; k++) {
@@ -595,20 +596,19 @@ static void test_every_counter_saturates(void **state)
     cfg.max_per_tick = 1;
     start();
     eps_stats_t *st = &loop.stats;
-    uint32_t *all[] = {&st->ticks,          &st->e2e_errors,     &st->overload_drops,
-                       &st->rx_errors,      &st->bus_errors,     &st->rx_overflows,
-                       &st->bus_off_events, &st->bus_restarts,   &st->tx_full,
-                       &st->tx_errors,      &st->cmds_answered,  &st->acks_answered,
-                       &st->status_sent,    &st->switch_errors,  &st->overruns,
-                       &st->lost_frames};
+    uint32_t *all[] = {
+        &st->ticks,       &st->e2e_errors,    &st->overload_drops, &st->rx_errors,
+        &st->bus_errors,  &st->rx_overflows,  &st->bus_off_events, &st->bus_restarts,
+        &st->tx_full,     &st->tx_errors,     &st->cmds_answered,  &st->acks_answered,
+        &st->status_sent, &st->switch_errors, &st->overruns,       &st->lost_frames};
     const size_t n = sizeof all / sizeof all[0];
     tick_at(0); /* the first tick: the grid starts, no overrun */
     for (size_t i = 0; i < n; i++) {
         *all[i] = (i < n - 2u) ? UINT32_MAX : UINT32_MAX - 1u;
     }
-    push_cmd(0, 100, 100, 0, 1);           /* accepted, answered */
+    push_cmd(0, 100, 100, 0, 1);               /* accepted, answered */
     cmd_counter = (uint8_t)(cmd_counter + 2u); /* delta 3: 2 lost frames */
-    push_cmd(0, 100, 100, 0, 2);           /* accepted, over the per-tick limit */
+    push_cmd(0, 100, 100, 0, 2);               /* accepted, over the per-tick limit */
     push_pw(0, 1, EPS_PARAM_WRITE_OP_READ, 0); /* answered */
     uint8_t bad[8];
     make_cmd(bad, 9, 0, 0, 0, 0, 3);
@@ -772,9 +772,9 @@ static void test_param_writes_on_the_bus(void **state)
     push_pw(6, 0, EPS_PARAM_WRITE_OP_COMMIT, 0);
     push_pw(6, 1, EPS_PARAM_WRITE_OP_READ, 0);
     push_cmd(0, 5000, 5000, 6, 1);
-    push_pw(6, 9, EPS_PARAM_WRITE_OP_STAGE, 1);       /* unknown param_id */
-    push_pw(6, 4, EPS_PARAM_WRITE_OP_STAGE, 4999);    /* out of range */
-    push_pw(6, 1, 7, 123);                /* unknown op */
+    push_pw(6, 9, EPS_PARAM_WRITE_OP_STAGE, 1);    /* unknown param_id */
+    push_pw(6, 4, EPS_PARAM_WRITE_OP_STAGE, 4999); /* out of range */
+    push_pw(6, 1, 7, 123);                         /* unknown op */
     tick_at(0);
     assert_int_equal(count_id(0x121), 12);
     for (uint32_t k = 0; k < 7; k++) {
@@ -898,7 +898,8 @@ static void test_rx_events_counted_per_kind(void **state)
     assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_BUS_OFF), EPS_FAKE_OK);
     push_cmd(0, 5000, 5000, 0, 2);
     assert_int_equal(eps_fake_push_event(&fake, EPS_PORT_RX_ERROR), EPS_FAKE_OK);
-    assert_int_equal(eps_fake_push_event(&fake, 0x77u), EPS_FAKE_OK); /* no such result: a read error */
+    assert_int_equal(eps_fake_push_event(&fake, 0x77u),
+                     EPS_FAKE_OK); /* no such result: a read error */
     tick_at(0);
     assert_int_equal(count_id(0x111), 2);
     assert_int_equal(loop.stats.bus_errors, 2);
@@ -969,8 +970,8 @@ static void test_no_torque_jump_after_degraded_answers(void **state)
         push_cmd(0, 5000, -5000, 9, 0);
         tick_at(t += 1000);
         const eps_steer_torque_t s = eps_loop_steering_torque(&loop);
-        const int32_t want = (VI3_MTMAX_MNM - 1000 * (k + 1) > 0) ? VI3_MTMAX_MNM - 1000 * (k + 1)
-                                                                   : 0;
+        const int32_t want =
+            (VI3_MTMAX_MNM - 1000 * (k + 1) > 0) ? VI3_MTMAX_MNM - 1000 * (k + 1) : 0;
         assert_int_equal(s.fl_mNm, want);
         assert_int_equal(s.fr_mNm, -want);
     }

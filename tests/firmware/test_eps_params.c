@@ -77,8 +77,10 @@ static void test_unknown_param_id(void **state)
     (void)state;
     const uint8_t ids[] = {0, 8, 9, 100, 255};
     for (size_t i = 0; i < sizeof ids; i++) {
-        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_STAGE, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 1000);
-        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_READ, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 0);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_STAGE, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID,
+               1000);
+        expect(op(0, ids[i], EPS_PARAM_WRITE_OP_READ, 1000), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID,
+               0);
         /* before "set empty" of a read */
         expect(op(7, ids[i], EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 0);
         /* commit and discard ignore param_id */
@@ -95,18 +97,17 @@ static void test_stage_ranges(void **state)
         uint8_t id;
         int32_t bad_lo, lo, hi, bad_hi;
     } r[] = {
-        {1, 0, 1, 100000000, 100000001},
-        {2, 0, 1, 45000, 45001},
-        {3, 0, 1, 45000, 45001},
-        {4, 4999, 5000, 20000, 20001},
-        {5, -1, 0, 20000, 20001},
-        {6, 0, 1, 15000, 15001},
+        {1, 0, 1, 100000000, 100000001}, {2, 0, 1, 45000, 45001},  {3, 0, 1, 45000, 45001},
+        {4, 4999, 5000, 20000, 20001},   {5, -1, 0, 20000, 20001}, {6, 0, 1, 15000, 15001},
         {7, -1, 0, 1000000, 1000001},
     };
     for (size_t i = 0; i < sizeof r / sizeof r[0]; i++) {
-        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_lo), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_lo);
-        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_hi), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_hi);
-        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, INT32_MIN), EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, INT32_MIN);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_lo),
+               EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_lo);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].bad_hi),
+               EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, r[i].bad_hi);
+        expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, INT32_MIN),
+               EPS_PARAM_ACK_RESULT_OUT_OF_RANGE, INT32_MIN);
         expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].lo), EPS_PARAM_ACK_RESULT_OK, r[i].lo);
         expect(op(4, r[i].id, EPS_PARAM_WRITE_OP_STAGE, r[i].hi), EPS_PARAM_ACK_RESULT_OK, r[i].hi);
     }
@@ -160,7 +161,8 @@ static void test_commit_refused_incomplete_and_reset(void **state)
 static void test_commit_refused_theta_order_keeps_set(void **state)
 {
     (void)state;
-    expect(op(0, 2, EPS_PARAM_WRITE_OP_STAGE, 13000), EPS_PARAM_ACK_RESULT_OK, 13000); /* theta_A = theta_B */
+    expect(op(0, 2, EPS_PARAM_WRITE_OP_STAGE, 13000), EPS_PARAM_ACK_RESULT_OK,
+           13000); /* theta_A = theta_B */
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
     eps_params_switch(&ps);
     expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
@@ -168,7 +170,8 @@ static void test_commit_refused_theta_order_keeps_set(void **state)
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     eps_params_switch(&ps);
     expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
-    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000); /* theta_B < theta_A */
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK,
+           4000); /* theta_B < theta_A */
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
 }
 
@@ -191,7 +194,8 @@ static void test_overwrite_builtin_and_stage_after_commit(void **state)
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     /* staged after the commit, before the switch: on top of the committed values */
     expect(op(0, 6, EPS_PARAM_WRITE_OP_STAGE, 8000), EPS_PARAM_ACK_RESULT_OK, 8000);
-    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 267000); /* old until the switch */
+    expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK,
+           267000); /* old until the switch */
     eps_params_switch(&ps);
     expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 300000);
     expect(op(0, 6, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 7000);

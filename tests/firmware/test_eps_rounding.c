@@ -1,6 +1,6 @@
 /* The SAT_TORQUE code is the exact torque rounded once to 0.1 N·m, half away from zero,
- * saturated to +-32767 (CAN protocol v1, docs/protocol.md). Model 0: the exact rational torque of (12)-(14),
- * computed here in 128-bit integers from the parameter set, against every int16 slip of
+ * saturated to +-32767 (CAN protocol v1, docs/protocol.md). Model 0: the exact rational torque of
+ * (12)-(14), computed here in 128-bit integers from the parameter set, against every int16 slip of
  * both built-in sets answered through the loop, and against the library and codec path of
  * the loop (sat_tire_eval -> trunc_mNm -> eps_torque_trunc_mNm_to_dNm) for 1000 seeded
  * random sets. Tables (models 1-3): the nearest code of the table's own value. */
@@ -178,9 +178,8 @@ static void test_random_sets_library_and_codec(void **state)
                 /* allowed only within 1e-9 code below a half-way point, one code further */
                 if (!near || (got != want + ((slip < 0) ? -1 : 1))) {
                     fail_msg("set %d (C %d, A %d, B %d, K %d) slip %d: code %d, exact %d", n,
-                             (int)p.c_theta_mNm_per_deg, (int)p.theta_a_mdeg,
-                             (int)p.theta_b_mdeg, (int)p.k_t_e4, (int)slip, (int)got,
-                             (int)want);
+                             (int)p.c_theta_mNm_per_deg, (int)p.theta_a_mdeg, (int)p.theta_b_mdeg,
+                             (int)p.k_t_e4, (int)slip, (int)got, (int)want);
                 }
                 near_half++;
             }
@@ -197,8 +196,8 @@ static void test_tables_round_once(void **state)
 {
     (void)state;
     sat_tire_t t;
-    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3],
-                                   &sat_lut_measured_example), SAT_OK);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_measured_example), SAT_OK);
     const sat_lut_model_t *models[] = {&t.parabola, &t.smiley_horne, &t.measured};
     for (int m = 0; m < 3; m++) {
         const sat_lut_model_t *lm = models[m];

@@ -31,9 +31,9 @@ static void test_zero_and_peaks(void **state)
     (void)state;
     assert_int_equal(vi3.mtmax_mNm, 489500);
     expect(&vi3, 0, 0, 0u);
-    expect(&vi3, 5000, 489500, 0u);   /* theta_A: M_tmax */
+    expect(&vi3, 5000, 489500, 0u); /* theta_A: M_tmax */
     expect(&vi3, -5000, -489500, 0u);
-    expect(&vi3, 13000, 0, 0u);       /* theta_B: inside, value 0 */
+    expect(&vi3, 13000, 0, 0u); /* theta_B: inside, value 0 */
     expect(&vi3, -13000, 0, 0u);
 }
 

@@ -16,8 +16,8 @@
 
 /* VI-3: C = 267 N·m/deg, theta_A = 5 deg, K_t = 1.1, a = 0.225 m, phi = 0.7, R_N = 27000 N */
 #define VI3_MTMAX_NM 489.5
-#define VI3_K (2.0 * 267.0 / 0.225)     /* k_bo by (10), N/deg */
-#define VI3_PHIR (0.7 * 27000.0)         /* phi R_N, N */
+#define VI3_K (2.0 * 267.0 / 0.225)            /* k_bo by (10), N/deg */
+#define VI3_PHIR (0.7 * 27000.0)               /* phi R_N, N */
 #define VI3_SH_SCALE (0.12 * 0.225 * VI3_PHIR) /* (6), N·m */
 
 static sat_tire_t vi3;
@@ -43,12 +43,12 @@ static double smiley_horne_Nm(double d) /* (3)-(5) of VI-3, d >= 0 deg */
     double kd = VI3_K * d;
     double u = kd / VI3_PHIR;
     if (u <= 0.1) {
-        return 0.4 * 0.225 * kd;                                          /* (3) */
+        return 0.4 * 0.225 * kd; /* (3) */
     }
     if (u <= 0.55) {
-        return 0.225 / 2.0 * (kd * (1.0 - u) - 0.01 * VI3_PHIR);         /* (4) */
+        return 0.225 / 2.0 * (kd * (1.0 - u) - 0.01 * VI3_PHIR); /* (4) */
     }
-    return 0.225 / 2.0 * (0.2925 * VI3_PHIR - 0.1 * kd);                 /* (5) */
+    return 0.225 / 2.0 * (0.2925 * VI3_PHIR - 0.1 * kd); /* (5) */
 }
 
 static sat_torque_t eval(const sat_tire_t *t, int32_t model, int32_t slip)
@@ -80,7 +80,7 @@ static void test_parabola_vi3(void **state)
     assert_int_equal(eval(&vi3, SAT_MODEL_PARABOLA, 0).torque_mNm, 0); /* exactly */
     expect_near(&vi3, SAT_MODEL_PARABOLA, 1, parabola_Nm(m, 5.0, 0.001), m, 0u);
     expect_near(&vi3, SAT_MODEL_PARABOLA, 2500, parabola_Nm(m, 5.0, 2.5), m, 0u);
-    expect_near(&vi3, SAT_MODEL_PARABOLA, 5000, m, m, 0u);             /* the maximum */
+    expect_near(&vi3, SAT_MODEL_PARABOLA, 5000, m, m, 0u); /* the maximum */
     expect_near(&vi3, SAT_MODEL_PARABOLA, -5000, -m, m, 0u);
     expect_near(&vi3, SAT_MODEL_PARABOLA, 5999, parabola_Nm(m, 5.0, 5.999), m, 0u);
     /* 1.2 theta_A = 6 deg is inside; beyond, the value there (0.96 M_tmax), flagged */
@@ -107,8 +107,8 @@ static void test_symmetry_all_models(void **state)
 {
     (void)state;
     sat_tire_t t;
-    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3],
-                                   &sat_lut_measured_example), SAT_OK);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_measured_example), SAT_OK);
     for (int32_t model = SAT_MODEL_PARABOLA; model <= SAT_MODEL_MEASURED; model++) {
         for (int32_t d = 0; d <= 30000; d += 7) {
             sat_torque_t p = eval(&t, model, d);
@@ -139,8 +139,8 @@ static void test_smiley_horne_zones(void **state)
         }
     }
     /* inside each zone */
-    expect_near(&vi3, SAT_MODEL_SMILEY_HORNE, 400, smiley_horne_Nm(0.4), s, 0u);   /* (3) */
-    expect_near(&vi3, SAT_MODEL_SMILEY_HORNE, 2500, smiley_horne_Nm(2.5), s, 0u);  /* (4) */
+    expect_near(&vi3, SAT_MODEL_SMILEY_HORNE, 400, smiley_horne_Nm(0.4), s, 0u);    /* (3) */
+    expect_near(&vi3, SAT_MODEL_SMILEY_HORNE, 2500, smiley_horne_Nm(2.5), s, 0u);   /* (4) */
     expect_near(&vi3, SAT_MODEL_SMILEY_HORNE, 10000, smiley_horne_Nm(10.0), s, 0u); /* (5) */
     /* the zero of (5): u = 2.925 at 23293.19 mdeg; 23293 inside, 23294 beyond with 0 */
     int32_t end = (int32_t)slip_of_u_mdeg(2.925);
@@ -176,7 +176,8 @@ static void test_smiley_horne_paper_numbers(void **state)
     assert_in_range(best_d, (int32_t)(peak_mdeg - 60.0), (int32_t)(peak_mdeg + 60.0));
     assert_in_range(best_d, 3980 - 60, 3980 + 60);
     double tol = 1e-4 * VI3_SH_SCALE * 1000.0 + 1.0;
-    assert_in_range(best, (int32_t)(VI3_SH_SCALE * 1000.0 - tol), (int32_t)(VI3_SH_SCALE * 1000.0 + tol));
+    assert_in_range(best, (int32_t)(VI3_SH_SCALE * 1000.0 - tol),
+                    (int32_t)(VI3_SH_SCALE * 1000.0 + tol));
     assert_in_range(first_zero, 23290 - 5, 23290 + 5);
 }
 
@@ -185,7 +186,8 @@ static void test_not_available_and_attach(void **state)
     (void)state;
     sat_torque_t out = {123, 0xFFu, 1u};
     /* RHS: no contact length -> model 2 not available; no table -> model 3 not available */
-    assert_int_equal(sat_tire_eval(&rhs, SAT_MODEL_SMILEY_HORNE, 1000, &out), SAT_ERR_NOT_AVAILABLE);
+    assert_int_equal(sat_tire_eval(&rhs, SAT_MODEL_SMILEY_HORNE, 1000, &out),
+                     SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(out.torque_mNm, 0);
     assert_int_equal(out.flags, 0u);
     assert_int_equal(sat_tire_eval(&vi3, SAT_MODEL_MEASURED, 1000, &out), SAT_ERR_NOT_AVAILABLE);
@@ -201,8 +203,8 @@ static void test_not_available_and_attach(void **state)
     /* unknown model still comes before not available */
     assert_int_equal(sat_tire_eval(&rhs, 4, 1000, &out), SAT_ERR_UNKNOWN_MODEL);
     /* attaching the example table to RHS makes model 3 available there too */
-    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS],
-                                   &sat_lut_measured_example), SAT_OK);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS], &sat_lut_measured_example), SAT_OK);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_MEASURED, 1000, &out), SAT_OK);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_SMILEY_HORNE, 1000, &out), SAT_ERR_NOT_AVAILABLE);
 }
@@ -235,13 +237,18 @@ static void test_bad_measured_tables(void **state)
     sat_torque_t out;
     /* a normalized table is not a slip/torque table */
     memset(&t, 0x5A, sizeof t);
-    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_parabola_norm),
-                     SAT_ERR_ARG_RANGE);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_parabola_norm),
+        SAT_ERR_ARG_RANGE);
     assert_int_equal(sat_tire_eval(&t, SAT_MODEL_ANALYTIC, 1000, &out), SAT_ERR_NULL);
     /* M(0) must be 0 */
     static const int32_t y[2] = {5, 10};
-    const sat_lut_t offset = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                              .n = 2u, .x_step = 100u, .x_end = 100u, .y = y};
+    const sat_lut_t offset = {.kind = SAT_LUT_UNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 2u,
+                              .x_step = 100u,
+                              .x_end = 100u,
+                              .y = y};
     sat_lut_model_t m;
     assert_int_equal(sat_measured_init(&m, &offset), SAT_ERR_ARG_RANGE);
     sat_lut_t frac = sat_lut_measured_example;
@@ -321,8 +328,8 @@ static void test_extreme_sets(void **state)
     assert_true(o.torque_mNm < 0);
     /* u at INT32_MAX mdeg: 200 * 1 * 2^31 / 3e14 = 1.43e-3, in zone (3): M = 0.4 a k delta */
     double want = 0.4 * 2.0 * (2.0 * 0.001 / 2.0) * 2147483.647 * 1000.0;
-    assert_in_range(eval(&t, SAT_MODEL_SMILEY_HORNE, INT32_MAX).torque_mNm, (int32_t)(want - 37000.0),
-                    (int32_t)(want + 37000.0));
+    assert_in_range(eval(&t, SAT_MODEL_SMILEY_HORNE, INT32_MAX).torque_mNm,
+                    (int32_t)(want - 37000.0), (int32_t)(want + 37000.0));
 }
 
 int main(void)

@@ -13,15 +13,24 @@
 
 /* uniform, 3 breakpoints: y = 0, 100, -101 */
 static const int32_t u_y[3] = {0, 100, -101};
-static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                              .n = 3u, .x_step = 1000u, .x_end = 2000u, .y = u_y};
+static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 3u,
+                              .x_step = 1000u,
+                              .x_end = 2000u,
+                              .y = u_y};
 
 /* non-uniform: x = 0, 10, 30; y = 0, 100, -100; slopes 10 and -10 y per x in 2^-1 units */
 static const int32_t n_y[3] = {0, 100, -100};
 static const uint32_t n_x[3] = {0u, 10u, 30u};
 static const int32_t n_slope[2] = {20, -20};
-static const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                              .slope_shift = 1u, .n = 3u, .x_end = 30u, .y = n_y, .x = n_x,
+static const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .slope_shift = 1u,
+                              .n = 3u,
+                              .x_end = 30u,
+                              .y = n_y,
+                              .x = n_x,
                               .slope = n_slope};
 
 static void test_uniform_interpolation(void **state)
@@ -29,15 +38,15 @@ static void test_uniform_interpolation(void **state)
     (void)state;
     assert_int_equal(sat_lut_check(&uni), SAT_OK);
     assert_int_equal(sat_lut_at(&uni, 0u), 0);
-    assert_int_equal(sat_lut_at(&uni, 0x8000u), 50);       /* half a step */
-    assert_int_equal(sat_lut_at(&uni, 0xFFFFu), 100);      /* 99.998 -> 100 */
-    assert_int_equal(sat_lut_at(&uni, 0x10000u), 100);     /* breakpoint 1 */
-    assert_int_equal(sat_lut_at(&uni, 0x18000u), -1);      /* 100 - 100.5 = -0.5 -> -1 (away) */
-    assert_int_equal(sat_lut_at(&uni, 0x14000u), 50);      /* 100 - 201/4 = 49.75 -> 50 */
-    assert_int_equal(sat_lut_at(&uni, 0x1C000u), -51);     /* 100 - 150.75 = -50.75 -> -51 */
-    assert_int_equal(sat_lut_at(&uni, 0x1FFFFu), -101);    /* -100.997 -> -101 */
-    assert_int_equal(sat_lut_at(&uni, 0x20000u), -101);    /* the last breakpoint */
-    assert_int_equal(sat_lut_at(&uni, 0x20001u), -101);    /* beyond: clamped */
+    assert_int_equal(sat_lut_at(&uni, 0x8000u), 50);    /* half a step */
+    assert_int_equal(sat_lut_at(&uni, 0xFFFFu), 100);   /* 99.998 -> 100 */
+    assert_int_equal(sat_lut_at(&uni, 0x10000u), 100);  /* breakpoint 1 */
+    assert_int_equal(sat_lut_at(&uni, 0x18000u), -1);   /* 100 - 100.5 = -0.5 -> -1 (away) */
+    assert_int_equal(sat_lut_at(&uni, 0x14000u), 50);   /* 100 - 201/4 = 49.75 -> 50 */
+    assert_int_equal(sat_lut_at(&uni, 0x1C000u), -51);  /* 100 - 150.75 = -50.75 -> -51 */
+    assert_int_equal(sat_lut_at(&uni, 0x1FFFFu), -101); /* -100.997 -> -101 */
+    assert_int_equal(sat_lut_at(&uni, 0x20000u), -101); /* the last breakpoint */
+    assert_int_equal(sat_lut_at(&uni, 0x20001u), -101); /* beyond: clamped */
     assert_int_equal(sat_lut_at(&uni, UINT32_MAX), -101);
     assert_int_equal(sat_lut_at(NULL, 5u), 0);
 }
@@ -55,8 +64,13 @@ static void test_nonuniform_search(void **state)
     static const int32_t y2[2] = {0, -3};
     static const uint32_t x2[2] = {0u, 2u};
     static const int32_t s2[1] = {-3};
-    const sat_lut_t half = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .slope_shift = 1u, .n = 2u, .x_end = 2u, .y = y2, .x = x2,
+    const sat_lut_t half = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 2u,
+                            .x_end = 2u,
+                            .y = y2,
+                            .x = x2,
                             .slope = s2};
     assert_int_equal(sat_lut_at(&half, 1u), -2); /* -1.5 -> -2 */
 }
@@ -68,14 +82,24 @@ static void test_nonuniform_saturates(void **state)
     static const int32_t y[2] = {1 << 30, 1 << 30};
     static const uint32_t x[2] = {0u, 0x80000000u};
     static const int32_t s[1] = {INT32_MAX};
-    const sat_lut_t over = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .slope_shift = 1u, .n = 2u, .x_end = 0x80000000u, .y = y, .x = x,
+    const sat_lut_t over = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 2u,
+                            .x_end = 0x80000000u,
+                            .y = y,
+                            .x = x,
                             .slope = s};
     assert_int_equal(sat_lut_check(&over), SAT_OK);
     assert_int_equal(sat_lut_at(&over, 0x7FFFFFFFu), INT32_MAX);
     static const int32_t sn[1] = {INT32_MIN};
-    const sat_lut_t under = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                             .slope_shift = 1u, .n = 2u, .x_end = 0x80000000u, .y = y, .x = x,
+    const sat_lut_t under = {.kind = SAT_LUT_NONUNIFORM,
+                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                             .slope_shift = 1u,
+                             .n = 2u,
+                             .x_end = 0x80000000u,
+                             .y = y,
+                             .x = x,
                              .slope = sn};
     assert_int_equal(sat_lut_at(&under, 0x7FFFFFFFu), INT32_MIN);
 }
@@ -87,9 +111,16 @@ static const int32_t b_y[5] = {0, 100, -100, -70, 200};
 static const uint32_t b_x[5] = {0u, 10u, 30u, 33u, 60u};
 static const int32_t b_slope[4] = {20, -20, 20, 20}; /* 10, -10, 10, 10 y per x, shift 1 */
 static const uint8_t b_bucket[3] = {0u, 1u, 2u};
-static const sat_lut_t bkt = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                              .slope_shift = 1u, .n = 5u, .x_end = 60u, .y = b_y, .x = b_x,
-                              .slope = b_slope, .bucket = b_bucket, .n_buckets = 3u,
+static const sat_lut_t bkt = {.kind = SAT_LUT_NONUNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .slope_shift = 1u,
+                              .n = 5u,
+                              .x_end = 60u,
+                              .y = b_y,
+                              .x = b_x,
+                              .slope = b_slope,
+                              .bucket = b_bucket,
+                              .n_buckets = 3u,
                               .bucket_shift = 4u};
 
 static void test_nonuniform_bucket_index(void **state)
@@ -104,10 +135,10 @@ static void test_nonuniform_bucket_index(void **state)
     for (uint32_t c = 0u; c <= 70u; c++) { /* every coordinate, the end and beyond */
         assert_int_equal(sat_lut_at(&bkt, c), sat_lut_at(&bin, c));
     }
-    assert_int_equal(sat_lut_at(&bkt, 15u), 50);   /* bucket 0, one step to segment 1 */
-    assert_int_equal(sat_lut_at(&bkt, 31u), -90);  /* bucket 1, one step to segment 2 */
-    assert_int_equal(sat_lut_at(&bkt, 32u), -80);  /* bucket 2 = the last: segment 2 */
-    assert_int_equal(sat_lut_at(&bkt, 59u), 190);  /* past the last bucket: clamped to it */
+    assert_int_equal(sat_lut_at(&bkt, 15u), 50);  /* bucket 0, one step to segment 1 */
+    assert_int_equal(sat_lut_at(&bkt, 31u), -90); /* bucket 1, one step to segment 2 */
+    assert_int_equal(sat_lut_at(&bkt, 32u), -80); /* bucket 2 = the last: segment 2 */
+    assert_int_equal(sat_lut_at(&bkt, 59u), 190); /* past the last bucket: clamped to it */
     assert_int_equal(sat_lut_at(&bkt, 60u), 200);
     assert_int_equal(sat_lut_at(&bkt, UINT32_MAX), 200);
     /* narrower buckets are valid too: 2^2, lo = 0, 4, .., 32 -> segments 0 0 0 1 1 1 1 1 2 */
@@ -125,9 +156,17 @@ static void test_nonuniform_bucket_index(void **state)
     static const int32_t s2[1] = {-3};
     static const int32_t y2[2] = {0, -3};
     static const uint32_t x2[2] = {0u, 2u};
-    const sat_lut_t one = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                           .slope_shift = 1u, .n = 2u, .x_end = 2u, .y = y2, .x = x2,
-                           .slope = s2, .bucket = b1, .n_buckets = 1u, .bucket_shift = 31u};
+    const sat_lut_t one = {.kind = SAT_LUT_NONUNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u,
+                           .n = 2u,
+                           .x_end = 2u,
+                           .y = y2,
+                           .x = x2,
+                           .slope = s2,
+                           .bucket = b1,
+                           .n_buckets = 1u,
+                           .bucket_shift = 31u};
     assert_int_equal(sat_lut_check(&one), SAT_OK);
     assert_int_equal(sat_lut_at(&one, 1u), -2);
     assert_int_equal(sat_lut_at(&one, 2u), -3);
@@ -186,9 +225,17 @@ static void test_bucket_index_rejects(void **state)
     for (uint32_t i = 0; i + 1u < N; i++) {
         lb[i] = (uint8_t)i; /* wraps at 256: never a valid index of this table */
     }
-    sat_lut_t l = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                   .slope_shift = 1u, .n = (uint16_t)N, .x_end = N - 1u, .y = ly, .x = lx,
-                   .slope = ls, .bucket = lb, .n_buckets = (uint16_t)(N - 1u), .bucket_shift = 0u};
+    sat_lut_t l = {.kind = SAT_LUT_NONUNIFORM,
+                   .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                   .slope_shift = 1u,
+                   .n = (uint16_t)N,
+                   .x_end = N - 1u,
+                   .y = ly,
+                   .x = lx,
+                   .slope = ls,
+                   .bucket = lb,
+                   .n_buckets = (uint16_t)(N - 1u),
+                   .bucket_shift = 0u};
     assert_int_equal(sat_lut_check(&l), SAT_ERR_ARG_RANGE);
     l.bucket = NULL;
     l.n_buckets = 0u;
@@ -277,8 +324,8 @@ static void test_model_mapping_and_clamp(void **state)
     expect(&m, 500, 50, 0u);
     expect(&m, -500, -50, 0u);
     expect(&m, 1000, 100, 0u);
-    expect(&m, 1500, -1, 0u);  /* -0.5 -> -1 */
-    expect(&m, -1500, 1, 0u);  /* odd */
+    expect(&m, 1500, -1, 0u);   /* -0.5 -> -1 */
+    expect(&m, -1500, 1, 0u);   /* odd */
     expect(&m, 2000, -101, 0u); /* the end is inside */
     expect(&m, 2001, -101, SAT_FLAG_OUT_OF_RANGE);
     expect(&m, -2001, 101, SAT_FLAG_OUT_OF_RANGE);
@@ -298,8 +345,12 @@ static void test_model_mapping_and_clamp(void **state)
     expect(&m, 4001, -303, SAT_FLAG_OUT_OF_RANGE);
     /* saturation: 2^30 * 4 mN·m */
     static const int32_t yb[2] = {0, 1 << 30};
-    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                           .n = 2u, .x_step = 10u, .x_end = 10u, .y = yb};
+    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u,
+                           .x_step = 10u,
+                           .x_end = 10u,
+                           .y = yb};
     const sat_ratio_t four = {4u, 1u};
     const sat_ratio_t ten = {10u, 1u};
     assert_int_equal(sat_lut_model_init(&m, &big, one, ten, four), SAT_OK);

@@ -43,8 +43,12 @@ static void expect_accepted(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_
 
 /* measured layout, uniform, x in mdeg: y = 0, 100, -101 at 0, 1000, 2000 */
 static const int32_t u_y[3] = {0, 100, -101};
-static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                              .n = 3u, .x_step = 1000u, .x_end = 2000u, .y = u_y};
+static const sat_lut_t uni = {.kind = SAT_LUT_UNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 3u,
+                              .x_step = 1000u,
+                              .x_end = 2000u,
+                              .y = u_y};
 
 static const sat_ratio_t one = {1u, 1u};
 
@@ -65,8 +69,12 @@ static void test_denominator_and_numerator_limits(void **state)
 
     /* end.num < 2^31: a table whose end is 2^31 mdeg (one step of 2^31) */
     static const int32_t w_y[2] = {0, 1000};
-    const sat_lut_t wide = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .n = 2u, .x_step = 0x80000000u, .x_end = 0x80000000u, .y = w_y};
+    const sat_lut_t wide = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .n = 2u,
+                            .x_step = 0x80000000u,
+                            .x_end = 0x80000000u,
+                            .y = w_y};
     const sat_ratio_t end_max = {0x7FFFFFFFu, 1u};
     const sat_ratio_t end_over = {0x80000000u, 1u};
     expect_accepted(&m, &wide, one, end_max, one);
@@ -100,8 +108,13 @@ static void test_end_coordinate_overflow(void **state)
 {
     (void)state;
     static const int32_t y[2] = {0, Q30};
-    const sat_lut_t fine = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
-                            .x_frac_bits = 31u, .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
+    const sat_lut_t fine = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_NORMALIZED,
+                            .x_frac_bits = 31u,
+                            .n = 2u,
+                            .x_step = 1u,
+                            .x_end = 1u,
+                            .y = y};
     const sat_ratio_t end_wraps = {1u << 17, 1u};
     expect_refused(&fine, one, end_wraps, one);
     const sat_ratio_t end_far = {1u << 15, 1u}; /* 2^62: in 64 bits, but past the table's end */
@@ -116,8 +129,12 @@ static void test_end_mdeg_products(void **state)
     (void)state;
     sat_lut_model_t m;
     static const int32_t y[2] = {0, 1000};
-    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                           .n = 2u, .x_step = 1u << 30, .x_end = 1u << 30, .y = y};
+    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u,
+                           .x_step = 1u << 30,
+                           .x_end = 1u << 30,
+                           .y = y};
     const sat_ratio_t end_big = {1u << 30, 1u};
     const sat_ratio_t x_over = {1u, 1ull << 34};
     expect_refused(&big, x_over, end_big, one);
@@ -148,9 +165,15 @@ static void test_coordinate_per_mdeg_gain_limit(void **state)
     static const uint32_t x[2] = {0u, 0xFFFFFFFFu};
     /* (Q30 - 0) / (2^32 - 1) y per x unit, in 2^-32: round(2^62 / (2^32 - 1)) = 2^30 */
     static const int32_t slope[1] = {Q30};
-    const sat_lut_t steep = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
-                             .x_frac_bits = 31u, .slope_shift = 32u, .n = 2u,
-                             .x_end = 0xFFFFFFFFu, .y = y, .x = x, .slope = slope};
+    const sat_lut_t steep = {.kind = SAT_LUT_NONUNIFORM,
+                             .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 31u,
+                             .slope_shift = 32u,
+                             .n = 2u,
+                             .x_end = 0xFFFFFFFFu,
+                             .y = y,
+                             .x = x,
+                             .slope = slope};
     assert_int_equal(sat_lut_check(&steep), SAT_OK);
     const sat_ratio_t end = {2u, 1u};
     const sat_ratio_t kNm = {1000u, 1u}; /* y = 1.0 is 1000 mN·m */
@@ -177,17 +200,27 @@ static void test_coordinate_per_x_unit_gain_limit(void **state)
 {
     (void)state;
     static const int32_t y[2] = {0, Q30};
-    const sat_lut_t step1 = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
-                             .x_frac_bits = 16u, .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
-    const sat_lut_t step2 = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
-                             .x_frac_bits = 16u, .n = 2u, .x_step = 2u, .x_end = 2u, .y = y};
+    const sat_lut_t step1 = {.kind = SAT_LUT_UNIFORM,
+                             .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 16u,
+                             .n = 2u,
+                             .x_step = 1u,
+                             .x_end = 1u,
+                             .y = y};
+    const sat_lut_t step2 = {.kind = SAT_LUT_UNIFORM,
+                             .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .x_frac_bits = 16u,
+                             .n = 2u,
+                             .x_step = 2u,
+                             .x_end = 2u,
+                             .y = y};
     const sat_ratio_t x_per_mdeg = {1u, 1u << 16}; /* one x unit per mdeg */
     const sat_ratio_t kNm = {1000u, 1u};
-    const sat_ratio_t end1 = {1u, 1u << 16};       /* the end of step1: 1 mdeg */
+    const sat_ratio_t end1 = {1u, 1u << 16}; /* the end of step1: 1 mdeg */
     expect_refused(&step1, x_per_mdeg, end1, kNm);
 
     sat_lut_model_t m;
-    const sat_ratio_t end2 = {2u, 1u << 16};       /* the end of step2: 2 mdeg */
+    const sat_ratio_t end2 = {2u, 1u << 16}; /* the end of step2: 2 mdeg */
     expect_accepted(&m, &step2, x_per_mdeg, end2, kNm);
     /* 2^32 / 2 / 2^16 = 2^15 coordinates per mdeg: slip 1 is half the step, y = 0.5 */
     expect(&m, 1, 500, 0u);
@@ -203,8 +236,12 @@ static void test_mapping_below_one_coordinate(void **state)
 {
     (void)state;
     static const int32_t y[2] = {Q30 / 2, Q30};
-    const sat_lut_t t = {.kind = SAT_LUT_UNIFORM, .quantity = SAT_LUT_QTY_NORMALIZED,
-                         .n = 2u, .x_step = 1u, .x_end = 1u, .y = y};
+    const sat_lut_t t = {.kind = SAT_LUT_UNIFORM,
+                         .quantity = SAT_LUT_QTY_NORMALIZED,
+                         .n = 2u,
+                         .x_step = 1u,
+                         .x_end = 1u,
+                         .y = y};
     const sat_ratio_t x_per_mdeg = {1u, 1ull << 50};
     const sat_ratio_t kNm = {1000u, 1u};
     sat_lut_model_t m;
@@ -224,8 +261,13 @@ static void test_end_one_unit_past_the_table(void **state)
     static const int32_t y[3] = {0, 100, -100};
     static const uint32_t x[3] = {0u, 10u, 30u};
     static const int32_t slope[2] = {20, -20}; /* 10 and -10 y per x, shift 1 */
-    const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM, .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                           .slope_shift = 1u, .n = 3u, .x_end = 30u, .y = y, .x = x,
+    const sat_lut_t non = {.kind = SAT_LUT_NONUNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u,
+                           .n = 3u,
+                           .x_end = 30u,
+                           .y = y,
+                           .x = x,
                            .slope = slope};
     sat_lut_model_t m;
     const sat_ratio_t end31 = {31u, 1u};

@@ -70,13 +70,27 @@ static void test_validate_each_rule(void **state)
         sat_params_t p = vi3;
         int32_t *field = NULL;
         switch (ranges[i].id) {
-        case SAT_PARAM_C_THETA: field = &p.c_theta_mNm_per_deg; break;
-        case SAT_PARAM_THETA_A: field = &p.theta_a_mdeg; break;
-        case SAT_PARAM_THETA_B: field = &p.theta_b_mdeg; break;
-        case SAT_PARAM_K_T: field = &p.k_t_e4; break;
-        case SAT_PARAM_CONTACT_LEN: field = &p.contact_len_e4_m; break;
-        case SAT_PARAM_PHI: field = &p.phi_e4; break;
-        default: field = &p.r_n_N; break;
+        case SAT_PARAM_C_THETA:
+            field = &p.c_theta_mNm_per_deg;
+            break;
+        case SAT_PARAM_THETA_A:
+            field = &p.theta_a_mdeg;
+            break;
+        case SAT_PARAM_THETA_B:
+            field = &p.theta_b_mdeg;
+            break;
+        case SAT_PARAM_K_T:
+            field = &p.k_t_e4;
+            break;
+        case SAT_PARAM_CONTACT_LEN:
+            field = &p.contact_len_e4_m;
+            break;
+        case SAT_PARAM_PHI:
+            field = &p.phi_e4;
+            break;
+        default:
+            field = &p.r_n_N;
+            break;
         }
         *field = ranges[i].max + 1;
         assert_int_equal(sat_params_validate(&p), ranges[i].err);

@@ -16,8 +16,8 @@ static void test_model0_is_the_analytic_model(void **state)
     sat_analytic_t a;
     assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], NULL), SAT_OK);
     assert_int_equal(sat_analytic_init(&a, &sat_builtin_params[SAT_BUILTIN_VI3]), SAT_OK);
-    const int32_t slips[] = {0, 1, -1, 4999, 5000, 5001, 12999, 13000, 13001, INT32_MIN,
-                             INT32_MAX, -6000};
+    const int32_t slips[] = {0,     1,     -1,    4999,      5000,      5001,
+                             12999, 13000, 13001, INT32_MIN, INT32_MAX, -6000};
     for (size_t i = 0; i < sizeof slips / sizeof slips[0]; i++) {
         sat_torque_t got;
         sat_torque_t want = sat_analytic_eval(&a, slips[i]);

@@ -19,8 +19,8 @@
 extern "C" {
 #endif
 
-#define EPS_E2E_COUNTER_MAX 14u     /**< counters run 0..14; 15 is never sent */
-#define EPS_E2E_MAX_DELTA 3u        /**< largest accepted counter step */
+#define EPS_E2E_COUNTER_MAX 14u /**< counters run 0..14; 15 is never sent */
+#define EPS_E2E_MAX_DELTA 3u    /**< largest accepted counter step */
 
 /** CRC-8 SAE J1850 of Profile 1 over (data_id low, data_id high, data[1..7]). */
 uint8_t eps_e2e_p01_crc(uint16_t data_id, const uint8_t data[8]);
@@ -46,12 +46,12 @@ typedef struct {
 
 /** Outcome of eps_e2e_rx_check(), one per receiver rule of the protocol. */
 typedef enum {
-    EPS_E2E_OK_FIRST = 0, /**< first good frame after start: accepted */
-    EPS_E2E_OK = 1,       /**< delta 1: accepted */
-    EPS_E2E_OK_LOST = 2,  /**< delta 2..3: accepted, delta - 1 frames were lost */
-    EPS_E2E_REPEATED = 3, /**< delta 0: dropped */
-    EPS_E2E_WRONG_SEQ = 4,/**< delta > 3: dropped, receiver resynchronised on this counter */
-    EPS_E2E_BAD_CRC = 5,  /**< CRC wrong: dropped, state unchanged */
+    EPS_E2E_OK_FIRST = 0,   /**< first good frame after start: accepted */
+    EPS_E2E_OK = 1,         /**< delta 1: accepted */
+    EPS_E2E_OK_LOST = 2,    /**< delta 2..3: accepted, delta - 1 frames were lost */
+    EPS_E2E_REPEATED = 3,   /**< delta 0: dropped */
+    EPS_E2E_WRONG_SEQ = 4,  /**< delta > 3: dropped, receiver resynchronised on this counter */
+    EPS_E2E_BAD_CRC = 5,    /**< CRC wrong: dropped, state unchanged */
     EPS_E2E_BAD_COUNTER = 6 /**< counter 15: dropped, state unchanged */
 } eps_e2e_result_t;
 

@@ -43,7 +43,7 @@
 extern "C" {
 #endif
 
-#define EPS_STATUS_PERIOD_US (EPS_CYCLE_MS_STATUS * 1000u) /**< SAT_STATUS period (the DBC's cycle time) */
+#define EPS_STATUS_PERIOD_US (EPS_CYCLE_MS_STATUS * 1000u) /**< the DBC's SAT_STATUS cycle */
 
 /* defaults of eps_loop_config_default() */
 #define EPS_DEFAULT_PERIOD_US 1000u
@@ -72,17 +72,17 @@ extern "C" {
 
 /** Loop configuration; start from eps_loop_config_default(). */
 typedef struct {
-    uint32_t period_us;        /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
-    uint32_t timeout_us;       /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
-                                    this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
-    uint16_t max_per_tick;     /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
-                                    default 16 */
-    uint16_t max_rx_per_tick;  /**< port rx calls per tick (frames and events), >= 1, default
-                                    256; what is beyond stays in the port's queue */
-    uint32_t ramp_Nm_per_s;    /**< the most the steering torque may move while it ramps
-                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
-                                    an upper bound for every period (see
-                                    eps_loop_steering_torque) */
+    uint32_t period_us;       /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
+    uint32_t timeout_us;      /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
+                                   this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
+    uint16_t max_per_tick;    /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
+                                   default 16 */
+    uint16_t max_rx_per_tick; /**< port rx calls per tick (frames and events), >= 1, default
+                                   256; what is beyond stays in the port's queue */
+    uint32_t ramp_Nm_per_s;   /**< the most the steering torque may move while it ramps
+                                   (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
+                                   an upper bound for every period (see
+                                   eps_loop_steering_torque) */
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
 } eps_config_t;
 
@@ -94,29 +94,29 @@ typedef struct {
  * maximum and bus_off a flag, not counters.
  */
 typedef struct {
-    uint32_t ticks;           /**< eps_loop_tick calls on an initialised loop */
-    uint32_t overruns;        /**< SAT_STATUS.overruns (there saturated at 255): releases
-                                   without a tick, and ticks that ended after release + period */
-    uint32_t e2e_errors;      /**< SAT_STATUS.e2e_errors (there saturated at 255): E2E and
-                                   DLC/RTR/FD drops */
-    uint32_t overload_drops;  /**< SAT_STATUS.overload_drops (there saturated at 255) */
-    uint32_t lost_frames;     /**< sum of delta - 1 over accepted frames (not on the bus) */
-    uint32_t rx_errors;       /**< port rx: EPS_PORT_RX_ERROR (read failed), or a value
-                                   outside eps_port_rx_t */
-    uint32_t bus_errors;      /**< port rx: EPS_PORT_RX_BUS_ERROR (CAN error frames) */
-    uint32_t rx_overflows;    /**< port rx: EPS_PORT_RX_OVERFLOW (frames lost before us) */
-    uint32_t bus_off_events;  /**< port rx: EPS_PORT_RX_BUS_OFF */
-    uint32_t bus_restarts;    /**< port rx: EPS_PORT_RX_BUS_RESTARTED */
-    uint32_t tx_full;         /**< port tx refused: queue full */
-    uint32_t tx_errors;       /**< port tx refused: other error */
-    uint32_t cmds_answered;   /**< SAT_TORQUE frames handed to port.tx, refused ones included
-                                   (those are also in tx_full / tx_errors) */
-    uint32_t acks_answered;   /**< SAT_PARAM_ACK frames handed to port.tx, as cmds_answered */
-    uint32_t status_sent;     /**< SAT_STATUS frames handed to port.tx, as cmds_answered */
-    uint32_t switch_errors;   /**< committed sets that failed sat_tire_init at the switch */
-    uint32_t max_exec_us;     /**< not a counter: the longest tick since start, µs (the
-                                   largest end - start, modulo 2^32) */
-    uint32_t bus_off;         /**< not a counter: 1 from a reported bus-off to its restart */
+    uint32_t ticks;          /**< eps_loop_tick calls on an initialised loop */
+    uint32_t overruns;       /**< SAT_STATUS.overruns (there saturated at 255): releases
+                                  without a tick, and ticks that ended after release + period */
+    uint32_t e2e_errors;     /**< SAT_STATUS.e2e_errors (there saturated at 255): E2E and
+                                  DLC/RTR/FD drops */
+    uint32_t overload_drops; /**< SAT_STATUS.overload_drops (there saturated at 255) */
+    uint32_t lost_frames;    /**< sum of delta - 1 over accepted frames (not on the bus) */
+    uint32_t rx_errors;      /**< port rx: EPS_PORT_RX_ERROR (read failed), or a value
+                                  outside eps_port_rx_t */
+    uint32_t bus_errors;     /**< port rx: EPS_PORT_RX_BUS_ERROR (CAN error frames) */
+    uint32_t rx_overflows;   /**< port rx: EPS_PORT_RX_OVERFLOW (frames lost before us) */
+    uint32_t bus_off_events; /**< port rx: EPS_PORT_RX_BUS_OFF */
+    uint32_t bus_restarts;   /**< port rx: EPS_PORT_RX_BUS_RESTARTED */
+    uint32_t tx_full;        /**< port tx refused: queue full */
+    uint32_t tx_errors;      /**< port tx refused: other error */
+    uint32_t cmds_answered;  /**< SAT_TORQUE frames handed to port.tx, refused ones included
+                                  (those are also in tx_full / tx_errors) */
+    uint32_t acks_answered;  /**< SAT_PARAM_ACK frames handed to port.tx, as cmds_answered */
+    uint32_t status_sent;    /**< SAT_STATUS frames handed to port.tx, as cmds_answered */
+    uint32_t switch_errors;  /**< committed sets that failed sat_tire_init at the switch */
+    uint32_t max_exec_us;    /**< not a counter: the longest tick since start, µs (the
+                                  largest end - start, modulo 2^32) */
+    uint32_t bus_off;        /**< not a counter: 1 from a reported bus-off to its restart */
 } eps_stats_t;
 
 /** The torque handed to the steering controller, both front wheels, mN·m. */
@@ -127,7 +127,7 @@ typedef struct {
 
 /** An accepted frame a tick keeps for answering after its drain (private). */
 typedef struct {
-    uint8_t is_cmd;  /**< 1 SAT_SLIP_CMD, 0 SAT_PARAM_WRITE */
+    uint8_t is_cmd; /**< 1 SAT_SLIP_CMD, 0 SAT_PARAM_WRITE */
     uint8_t data[8];
 } eps_kept_frame_t;
 
@@ -141,21 +141,21 @@ typedef struct {
     uint8_t tx_counter_torque;
     uint8_t tx_counter_status;
     uint8_t tx_counter_ack;
-    uint8_t state;           /**< eps_status_state_t */
-    uint8_t started;         /**< 0 before the first tick */
-    uint8_t tracking;        /**< 1 = the steering torque follows the target directly */
-    uint8_t target_valid;    /**< 1 = target is the torque of a valid answer (result 0) */
-    uint16_t n_cmd;          /**< SAT_SLIP_CMD kept in this tick */
-    uint16_t n_param;        /**< SAT_PARAM_WRITE kept in this tick */
+    uint8_t state;        /**< eps_status_state_t */
+    uint8_t started;      /**< 0 before the first tick */
+    uint8_t tracking;     /**< 1 = the steering torque follows the target directly */
+    uint8_t target_valid; /**< 1 = target is the torque of a valid answer (result 0) */
+    uint16_t n_cmd;       /**< SAT_SLIP_CMD kept in this tick */
+    uint16_t n_param;     /**< SAT_PARAM_WRITE kept in this tick */
     uint32_t tick_start_us;
-    uint32_t release_us;     /**< nominal release of the current tick */
-    uint32_t last_cmd_us;    /**< tick start of the last accepted SAT_SLIP_CMD */
+    uint32_t release_us;  /**< nominal release of the current tick */
+    uint32_t last_cmd_us; /**< tick start of the last accepted SAT_SLIP_CMD */
     uint32_t next_status_us;
-    uint32_t window_exec_us; /**< longest tick since the previous SAT_STATUS */
-    uint64_t ramp_step_q16;  /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
+    uint32_t window_exec_us;   /**< longest tick since the previous SAT_STATUS */
+    uint64_t ramp_step_q16;    /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
     uint32_t ramp_max_periods; /**< periods whose ramp covers any int32 distance */
-    uint32_t ramp_rem_q16[2]; /**< per wheel (FL, FR): ramp allowance below 1 mN·m kept for
-                                   the next tick, 0..65535 */
+    uint32_t ramp_rem_q16[2];  /**< per wheel (FL, FR): ramp allowance below 1 mN·m kept for
+                                    the next tick, 0..65535 */
     eps_steer_torque_t target;
     eps_steer_torque_t out;
     eps_stats_t stats;

@@ -26,14 +26,14 @@ extern "C" {
 
 /** One slot. Treat as private; read through the functions below. */
 typedef struct {
-    sat_params_t active;        /**< all 0 while empty */
-    sat_params_t staging;       /**< starts as, and is reset to, the latest committed values */
-    sat_params_t next;          /**< committed, active from the next eps_params_switch() */
-    sat_tire_t tire;            /**< models of active; zero-filled while empty */
-    const sat_lut_t *measured;  /**< model 3's table for this slot (NULL = none), for every
-                                     set ever committed here */
-    uint8_t active_valid;       /**< 0 = empty slot */
-    uint8_t pending;            /**< 1 = next waits for the switch */
+    sat_params_t active;       /**< all 0 while empty */
+    sat_params_t staging;      /**< starts as, and is reset to, the latest committed values */
+    sat_params_t next;         /**< committed, active from the next eps_params_switch() */
+    sat_tire_t tire;           /**< models of active; zero-filled while empty */
+    const sat_lut_t *measured; /**< model 3's table for this slot (NULL = none), for every
+                                    set ever committed here */
+    uint8_t active_valid;      /**< 0 = empty slot */
+    uint8_t pending;           /**< 1 = next waits for the switch */
 } eps_param_slot_t;
 
 typedef struct {
@@ -54,11 +54,13 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 /**
  * Executes one SAT_PARAM_WRITE and fills the answer (every field but crc and counter).
  * Results, in the protocol's precedence: op > 3: EPS_PARAM_ACK_RESULT_UNKNOWN_OP; stage/read with
- * param_id outside 1..7: EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID; stage: EPS_PARAM_ACK_RESULT_OUT_OF_RANGE (sat_param_check
- * fails; staging unchanged) else EPS_PARAM_ACK_RESULT_OK; read: EPS_PARAM_ACK_RESULT_SET_EMPTY (value 0) else EPS_PARAM_ACK_RESULT_OK
- * with the active value; commit: EPS_PARAM_ACK_RESULT_SET_INCONSISTENT (sat_params_validate fails) else
- * EPS_PARAM_ACK_RESULT_OK, staging reset either way; discard: EPS_PARAM_ACK_RESULT_OK, staging reset. The value is echoed
- * as received except for a read (the active value, 0 when the result is not OK).
+ * param_id outside 1..7: EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID; stage:
+ * EPS_PARAM_ACK_RESULT_OUT_OF_RANGE (sat_param_check fails; staging unchanged) else
+ * EPS_PARAM_ACK_RESULT_OK; read: EPS_PARAM_ACK_RESULT_SET_EMPTY (value 0) else
+ * EPS_PARAM_ACK_RESULT_OK with the active value; commit: EPS_PARAM_ACK_RESULT_SET_INCONSISTENT
+ * (sat_params_validate fails) else EPS_PARAM_ACK_RESULT_OK, staging reset either way; discard:
+ * EPS_PARAM_ACK_RESULT_OK, staging reset. The value is echoed as received except for a read (the
+ * active value, 0 when the result is not OK).
  */
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
 

@@ -21,8 +21,8 @@
 
 /* The error classes the core tells apart (eps_port.h); the socket subscribes to these only
  * (LOSTARB and TRX are not faults of this node's bus access and are not reported). */
-#define EPS_LINUX_ERR_MASK                                                                   \
-    (CAN_ERR_BUSOFF | CAN_ERR_RESTARTED | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_ACK |        \
+#define EPS_LINUX_ERR_MASK                                                                         \
+    (CAN_ERR_BUSOFF | CAN_ERR_RESTARTED | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_ACK |              \
      CAN_ERR_BUSERROR | CAN_ERR_TX_TIMEOUT)
 
 /* One error frame may carry several classes; it is reported as the most severe one: bus-off,
@@ -89,8 +89,9 @@ static eps_port_tx_t linux_tx(void *ctx, const eps_can_frame_t *frame)
     eps_linux_can_t *c = ctx;
     struct can_frame cf;
     (void)memset(&cf, 0, sizeof cf);
-    cf.can_id = ((frame->flags & EPS_CAN_FLAG_EXT) != 0u) ? ((frame->id & CAN_EFF_MASK) | CAN_EFF_FLAG)
-                                                          : (frame->id & CAN_SFF_MASK);
+    cf.can_id = ((frame->flags & EPS_CAN_FLAG_EXT) != 0u)
+                    ? ((frame->id & CAN_EFF_MASK) | CAN_EFF_FLAG)
+                    : (frame->id & CAN_SFF_MASK);
     cf.len = (frame->dlc > CAN_MAX_DLEN) ? CAN_MAX_DLEN : frame->dlc;
     (void)memcpy(cf.data, frame->data, sizeof cf.data);
     ssize_t n = write(c->fd, &cf, sizeof cf);
@@ -152,9 +153,8 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)idx;
     if (bind(c->fd, (struct sockaddr *)(void *)&addr, sizeof addr) != 0) {
-        (void)snprintf(err, err_len,
-                       "cannot bind a CAN socket to '%s': %s (not a CAN interface?)", ifname,
-                       strerror(errno));
+        (void)snprintf(err, err_len, "cannot bind a CAN socket to '%s': %s (not a CAN interface?)",
+                       ifname, strerror(errno));
         eps_linux_can_close(c);
         return EPS_LINUX_NOT_CAN;
     }

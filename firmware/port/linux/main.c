@@ -80,8 +80,7 @@ int main(int argc, char **argv)
     (void)sigaction(SIGINT, &sa, NULL);
     (void)sigaction(SIGTERM, &sa, NULL);
 
-    (void)fprintf(stderr,
-                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick\n",
+    (void)fprintf(stderr, "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick\n",
                   ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
                   (unsigned)cfg.max_per_tick);
 

@@ -24,7 +24,7 @@
 
 #include <stdint.h>
 
-#include "sat/sat_types.h" /* sat_status_t, sat_param_id_t, ranges, sat_params_t (generated) */
+#include "sat/sat_types.h"  /* sat_status_t, sat_param_id_t, ranges, sat_params_t (generated) */
 #include "sat/sat_torque.h" /* sat_torque_t, SAT_FLAG_*, sat_torque_trunc_mNm() */
 #include "sat/sat_lut.h"    /* sat_lut_t, sat_lut_model_t: the lookup-table engine, models 1..3 */
 
@@ -95,8 +95,8 @@ sat_status_t sat_mtmax_eq11_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mde
  * (12) M_tmax = K_t * C_theta * theta_A / 3. Up to 3e9 mN·m, hence int64.
  * @retval SAT_OK, SAT_ERR_NULL, SAT_ERR_C_THETA_RANGE, SAT_ERR_THETA_A_RANGE, SAT_ERR_K_T_RANGE
  */
-sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg,
-                                int32_t k_t_e4, int64_t *mtmax_mNm);
+sat_status_t sat_mtmax_eq12_mNm(int32_t c_theta_mNm_per_deg, int32_t theta_a_mdeg, int32_t k_t_e4,
+                                int64_t *mtmax_mNm);
 
 /**
  * (10) k_s = 2 * C_theta / a, the coefficient of lateral deflection, in mN/deg.
@@ -123,11 +123,11 @@ sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact
 typedef struct {
     int32_t theta_a_mdeg;
     int32_t theta_b_mdeg;
-    uint64_t gain_a;  /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2, rounded up */
-    uint64_t gain_b;  /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
+    uint64_t gain_a; /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2, rounded up */
+    uint64_t gain_b; /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
     uint8_t shift_a;
     uint8_t shift_b;
-    uint8_t valid;    /**< 1 after a successful init */
+    uint8_t valid;     /**< 1 after a successful init */
     int64_t mtmax_mNm; /**< M_tmax by (12), rounded, for information */
 } sat_analytic_t;
 
@@ -154,9 +154,9 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  *         torque (sat_torque_trunc_mNm) is
  *         floor(|M|) with the sign of M, exactly, unless |M| lies less than delta below a
  *         whole mN·m (then it may be one more). So a coarser code rounded once from
- *         the truncated torque (see sat_torque_t) is the nearest code of the exact M except where M is
- *         within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code.
- * No division, no loop; constant time apart from the branch on the zone.
+ *         the truncated torque (see sat_torque_t) is the nearest code of the exact M except where M
+ * is within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code. No division, no loop;
+ * constant time apart from the branch on the zone.
  */
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg);
 

@@ -66,30 +66,32 @@ extern "C" {
 #define SAT_LUT_UNIFORM 0u    /**< breakpoints i * x_step: index by shift */
 #define SAT_LUT_NONUNIFORM 1u /**< breakpoints x[]: bucket index, else binary search */
 
-#define SAT_LUT_QTY_NORMALIZED 0u   /**< x: 2^-x_frac_bits of a dimensionless variable, y: Q30 */
-#define SAT_LUT_QTY_SLIP_TORQUE 1u  /**< x: mdeg of slip, y: mN·m (measured, model 3) */
+#define SAT_LUT_QTY_NORMALIZED 0u  /**< x: 2^-x_frac_bits of a dimensionless variable, y: Q30 */
+#define SAT_LUT_QTY_SLIP_TORQUE 1u /**< x: mdeg of slip, y: mN·m (measured, model 3) */
 
 #define SAT_LUT_NORM_Y_FRAC_BITS 30 /**< y of a normalized table is Q30 (1.0 = 2^30) */
-#define SAT_LUT_Y_ABS_MAX 0x40000000L /**< 2^30: |y[i]| limit of every table (headroom for the interpolation) */
+#define SAT_LUT_Y_ABS_MAX                                                                          \
+    0x40000000L /**< 2^30: |y[i]| limit of every table (headroom for the interpolation) */
 #define SAT_LUT_N_MIN 2u
 #define SAT_LUT_N_MAX 4096u
-#define SAT_LUT_BUCKET_N_MAX 256u /**< n limit of a table with a bucket index (uint8_t segments) */
+#define SAT_LUT_BUCKET_N_MAX 256u /**< n limit of a table with a bucket index (uint8_t segments)   \
+                                   */
 
 /** A const 1-D lookup table (struct sat_lut below); also model 3's measured-data table. */
 typedef struct sat_lut sat_lut_t;
 
 /** A const 1-D lookup table; fill with designated initializers (the generator does). */
 struct sat_lut {
-    uint8_t kind;          /**< SAT_LUT_UNIFORM or SAT_LUT_NONUNIFORM */
-    uint8_t quantity;      /**< SAT_LUT_QTY_*: what x and y mean */
-    uint8_t x_frac_bits;   /**< x unit = 2^-x_frac_bits of the input quantity, 0..31 */
-    uint8_t slope_shift;   /**< non-uniform: slope[i] unit = 2^-slope_shift y per x, 1..62 */
-    uint16_t n;            /**< breakpoints, SAT_LUT_N_MIN..SAT_LUT_N_MAX */
-    uint32_t x_step;       /**< uniform: spacing in x units, >= 1 (0 for non-uniform) */
-    uint32_t x_end;        /**< the last breakpoint in x units, (n-1)*x_step when uniform */
-    const int32_t *y;      /**< n values, |y| <= 2^30 */
-    const uint32_t *x;     /**< non-uniform: n breakpoints; uniform: NULL */
-    const int32_t *slope;  /**< non-uniform: n-1 segment slopes; uniform: NULL */
+    uint8_t kind;         /**< SAT_LUT_UNIFORM or SAT_LUT_NONUNIFORM */
+    uint8_t quantity;     /**< SAT_LUT_QTY_*: what x and y mean */
+    uint8_t x_frac_bits;  /**< x unit = 2^-x_frac_bits of the input quantity, 0..31 */
+    uint8_t slope_shift;  /**< non-uniform: slope[i] unit = 2^-slope_shift y per x, 1..62 */
+    uint16_t n;           /**< breakpoints, SAT_LUT_N_MIN..SAT_LUT_N_MAX */
+    uint32_t x_step;      /**< uniform: spacing in x units, >= 1 (0 for non-uniform) */
+    uint32_t x_end;       /**< the last breakpoint in x units, (n-1)*x_step when uniform */
+    const int32_t *y;     /**< n values, |y| <= 2^30 */
+    const uint32_t *x;    /**< non-uniform: n breakpoints; uniform: NULL */
+    const int32_t *slope; /**< non-uniform: n-1 segment slopes; uniform: NULL */
     /* optional bucket index of a non-uniform table (NULL: binary search); after the fields
      * above so that older initializers (and mirrors of the struct) stay valid */
     const uint8_t *bucket; /**< n_buckets segment indices: bucket[b] = the segment holding
@@ -114,7 +116,7 @@ typedef struct {
     uint32_t out_gain;    /**< mN·m per table LSB, times 2^out_shift */
     uint8_t in_shift;
     uint8_t out_shift;
-    uint8_t valid;        /**< 1 after a successful init */
+    uint8_t valid; /**< 1 after a successful init */
 } sat_lut_model_t;
 
 /**
