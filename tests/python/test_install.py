@@ -129,6 +129,19 @@ def test_sat_gen_without_a_checkout(venv):
     assert "53 points" in (venv.work / "ex.c").read_text()
 
 
+def test_sat_gen_checks_a_checkout_from_the_installed_package(venv):
+    """The installed generator judges a repository given by --root: this checkout is fresh;
+    outside any checkout and without --root, the repository jobs refuse in one line."""
+    root = pathlib.Path(__file__).resolve().parents[2]
+    r = venv.run("sat-gen", "protocol", "--check", "--root", str(root))
+    assert r.returncode == 0, r.stderr
+    r = venv.run("sat-gen", "params", "--check", "--root", str(root))
+    assert r.returncode == 0, r.stderr
+    r = venv.run("sat-gen", "--check")
+    assert r.returncode == 2 and "pass --root DIR" in r.stderr
+    assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+
+
 def test_sat_compare_uses_the_packaged_library(venv):
     r = venv.run("sat-compare", "--random-sets", "3")
     assert r.returncode == 0, r.stdout + r.stderr
