@@ -21,8 +21,8 @@ extern "C" {
 /* eps_can_frame_t.flags */
 #define EPS_CAN_FLAG_EXT 0x01u /**< 29-bit (extended) identifier */
 #define EPS_CAN_FLAG_RTR 0x02u /**< remote transmission request */
-#define EPS_CAN_FLAG_FD 0x04u  /**< CAN FD frame (the core drops it; data holds its first 8 bytes) \
-                                */
+/** CAN FD frame (the core drops it; data holds its first 8 bytes) */
+#define EPS_CAN_FLAG_FD 0x04u
 
 /** One CAN frame as the core sees it. */
 typedef struct {

@@ -6,7 +6,8 @@ receiver rule (protocol.Receiver: CRC, counter 15, repeat, sequence per identifi
 it drops is an E2E failure and takes no further part. The accepted SAT_SLIP_CMD requests are
 paired with the SAT_TORQUE answers by seq, in order (the ECU answers in order: a request
 overtaken by the answer to a later one is missing, as is one still unanswered at the end of
-the log), and every answer is judged with sweep's expectation, acceptance rule and report.
+the log), and every answer is judged as a sweep's: the points planned by sweep_plan, judged
+by sweep_rule's acceptance rule, reported by sweep_report.
 The reference parameters of a set are the ones the log shows committed: active values read
 (SAT_PARAM_WRITE read, SAT_PARAM_ACK result 0, or 4 for an empty set) and sets staged and
 committed (acks result 0), else the built-in sets (0 VI-3, 1 RHS; 2..15 empty).
@@ -22,7 +23,7 @@ import pathlib
 import can
 
 from . import protocol as proto
-from . import sweep as sw
+from . import sweep_engine, sweep_plan, sweep_rule
 from .ecu import EcuError
 from .params import PARAM_BY_ID, PARAMS, TireParams, builtin_tires
 
@@ -33,7 +34,8 @@ PROTOCOL_IDS = (proto.ID_SLIP_CMD, proto.ID_TORQUE, proto.ID_STATUS, proto.ID_PA
 def read_log(path: str) -> list[can.Message]:
     """All frames of a log file; EcuError (one line) when it cannot be read."""
     if not pathlib.Path(path).is_file():
-        raise EcuError(f"cannot read log {path}: no such file")
+        what = "a folder" if pathlib.Path(path).is_dir() else "no such file"
+        raise EcuError(f"cannot read log {path}: {what}")
     try:
         with can.LogReader(path) as reader:
             msgs = list(reader)
@@ -101,10 +103,10 @@ class _Request:
     points: list = dataclasses.field(default_factory=list)
 
 
-def check_log(msgs: list[can.Message], measured: sw.MeasuredReference | None = None,
-              measured_sets=()) -> sw.SweepResult:
-    """The frames of a log judged as `sweep` judges live traffic: sweep.report() prints the
-    result. Every command is two points (an odd sweep's repeated last slip included)."""
+def check_log(msgs: list[can.Message], measured: sweep_rule.MeasuredReference | None = None,
+              measured_sets=()) -> sweep_engine.SweepResult:
+    """The frames of a log judged as `sweep` judges live traffic: sweep_report.report() prints
+    the result. Every command is two points (an odd sweep's repeated last slip included)."""
     rx = proto.Receiver(PROTOCOL_IDS)
     sets = ParamSets()
     requests: list[_Request] = []
@@ -140,23 +142,21 @@ def check_log(msgs: list[can.Message], measured: sw.MeasuredReference | None = N
             r.answer, r.t_answer = s, msg.timestamp
     if requests and requests[0].answer is None:
         requests.pop(0)  # the synchronising command, dropped by the ECU's counter rule
-    # expectations per (set, model, parameters); the points built as sweep builds them
-    expectations, groups = {}, {}
+    # one plan per (set, model, parameters); the points built as a sweep builds them
+    groups = {}
     for r in requests:
-        key = (r.param_set, r.model, r.params)
-        if key not in expectations:
-            expectations[key] = sw.expectation(
-                r.params, r.model, measured if r.param_set in measured_sets else None)
-        groups.setdefault(key, []).append(r)
-    for key, rs in groups.items():
-        exp = {(key[0], key[1]): expectations[key]}
-        job = sw.Job(key[0], key[1], [x for r in rs for x in r.slips])
-        for r, (_, pts) in zip(rs, sw.build_requests([job], exp)):
+        groups.setdefault((r.param_set, r.model, r.params), []).append(r)
+    for (st, model, params), rs in groups.items():
+        plan = sweep_plan.plan_sweep([st], [model], [x for r in rs for x in r.slips],
+                                     {st: params}, measured,
+                                     measured_sets if measured is not None else ())
+        for r, (_, pts) in zip(rs, sweep_engine.build_requests(plan.jobs, plan.expectations),
+                               strict=True):
             r.points = pts
             if r.answer is not None:
-                sw.record_answer(pts, r.answer, r.t_answer - r.t)
+                sweep_engine.record_answer(pts, r.answer, r.t_answer - r.t)
     points = [pt for r in requests for pt in r.points]
     elapsed = max(times) - min(times) if times else 0.0
     answers = sum(r.answer is not None for r in requests)
-    return sw.SweepResult(points, max(elapsed, 1e-9), len(requests), answers, unexpected,
-                          dict(rx.dropped))
+    return sweep_engine.SweepResult(points, max(elapsed, 1e-9), len(requests), answers,
+                                    unexpected, dict(rx.dropped))

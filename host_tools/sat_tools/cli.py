@@ -16,7 +16,10 @@ answers paired with requests by seq, judged against the reference (the parameter
 log shows committed, else the built-in ones).
 Exit status: 0 ok; 1 a mismatch or a missing answer (sweep, check), a refused request
 (config); 2 bad usage, no such CAN interface, an unreadable log (check); 3 the ECU did not
-answer.
+answer. Bad input (an option's value, a file that cannot be read or written, a slip outside
+the protocol's range, a parameter value that does not fit SAT_PARAM_WRITE) is one line on
+stderr and exit 2, found before a bus is opened wherever it can be (an output folder that
+cannot be written to after a sweep is found late, and reported the same way).
 Files of the package (the DBC, the catalogue, the data files) come through sat_tools.resources,
 so every subcommand works from any directory, in the checkout or installed; none needs the C
 library. --tire takes a catalogue name (vi3, rhs) and --measured-csv measured_example.csv
@@ -27,7 +30,7 @@ where no such file is in the current directory. The PNG plots of `sweep` need th
 from __future__ import annotations
 
 import argparse
-import csv
+import math
 import pathlib
 import sys
 import time
@@ -36,39 +39,21 @@ import can
 import can.cli
 
 from . import protocol as proto
-from . import resources
-from . import sweep as sw
-from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus
-from .params import PARAMS, PARAM_BY_ID, load_tire, TireParams
+from . import resources, sweep_engine, sweep_plan, sweep_report, sweep_rule
+from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus, signal_range
+from .params import PARAM_BY_ID, PARAMS, load_tire
 
 SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
               1: "Set 1: RHS 315/80 R22.5, 53.4 kN (paper Fig. 2)"}
 
 
 def _slips(args) -> list[int]:
+    """The slips of `sweep` as codes: --slips, --csv or --range, by sweep_plan's rules."""
     if args.slips:
-        try:
-            return [round(float(s) * 1000) for s in args.slips]
-        except ValueError as exc:
-            raise EcuError(f"--slips: {exc}") from None
+        return sweep_plan.slips_from_deg(args.slips)
     if args.csv:
-        out = []
-        with open(args.csv, newline="") as f:
-            for lineno, row in enumerate(csv.reader(f), 1):
-                if not row or row[0].lstrip().startswith("#"):
-                    continue
-                try:
-                    out.append(round(float(row[0]) * 1000))
-                except ValueError:
-                    if lineno == 1 or not out:
-                        continue  # header row
-                    raise EcuError(f"{args.csv}:{lineno}: not a slip angle: {row[0]!r}") from None
-        return out
-    a, b, step = args.range
-    if step <= 0 or b < a:
-        raise EcuError("--range A B STEP needs A <= B and STEP > 0 (deg)")
-    n = int(round((b - a) / step)) + 1
-    return [round((a + i * step) * 1000) for i in range(n)]
+        return sweep_plan.slips_from_csv(args.csv)
+    return sweep_plan.slip_range_mdeg(*args.range)
 
 
 def _data_path(text: str) -> pathlib.Path:
@@ -94,40 +79,81 @@ def _tire_path(text: str) -> pathlib.Path:
         raise EcuError(f"--tire {text}: no such file, and {exc}") from None
 
 
-def _measured_reference(path: str | None, e3_mNm: float | None) -> sw.MeasuredReference | None:
-    """Model 3's reference: the bench CSV, linear between points, odd, clamped, with the
-    table's bound E3 (default: what `sat-gen measured` is held to by default)."""
+def _measured_reference(args) -> sweep_rule.MeasuredReference | None:
+    """Model 3's reference (--measured-csv): the bench CSV, linear between points, odd,
+    clamped, with the table's bound E3 (--measured-e3-mNm, default: what `sat-gen measured`
+    is held to by default)."""
+    path, e3_mNm = args.measured_csv, args.measured_e3_mNm
     if path is None:
         if e3_mNm is not None:
             raise EcuError("--measured-e3-mNm needs --measured-csv")
+        if args.measured_set:
+            raise EcuError("--measured-set needs --measured-csv (model 3's reference on those sets)")
         return None
-    from .tables import CsvError, read_measured_csv
+    from .bench_csv import CsvError, read_measured_csv
     try:
         m = read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
-        return sw.measured_reference(m, e3_mNm)
-    except (CsvError, OSError, ValueError) as exc:
+        return sweep_rule.measured_reference(m, e3_mNm)
+    except OSError as exc:
+        raise EcuError(f"--measured-csv {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise EcuError(f"--measured-csv {path}: not a CSV text file ({exc})") from None
+    except CsvError as exc:
+        raise EcuError(exc.one_line()) from None
+    except ValueError as exc:  # E3
         raise EcuError(str(exc)) from None
 
 
+def _output_folder(path: pathlib.Path, what: str) -> pathlib.Path:
+    """A folder to write into, made now (before any traffic) so that one that cannot be is
+    refused in one line; `what` names the option and its value in the message."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise EcuError(f"{what}: {path} is not a folder") from None
+    except OSError as exc:
+        raise EcuError(f"{what}: cannot make the folder {path}: {exc.strerror or exc}") from None
+    return path
+
+
+def _write_csv(res: sweep_engine.SweepResult, path: pathlib.Path) -> None:
+    try:
+        sweep_report.write_csv(res, path)
+    except OSError as exc:
+        raise EcuError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+def prepare_sweep(args) -> None:
+    """Every input of `sweep` read and checked before a bus is opened: the slips, model 3's
+    reference, the output folder, matplotlib unless --no-plot (without the extra [plot]: one
+    line and exit 2 before any traffic)."""
+    args.slips_mdeg = _slips(args)
+    args.measured_ref = _measured_reference(args)
+    sweep_plan.check_plan(args.set, args.model, args.slips_mdeg, args.measured_ref,
+                          args.measured_set)
+    args.out_dir = _output_folder(pathlib.Path(args.out), f"--out {args.out}")
+    if not args.no_plot:
+        from . import sweep_plot
+        sweep_plot.pyplot()
+
+
 def cmd_sweep(ecu: Ecu, args) -> int:
-    slips = _slips(args)
-    if not slips:
-        raise EcuError("no slip angles to sweep")
-    measured = _measured_reference(args.measured_csv, args.measured_e3_mNm)
-    expectations, jobs = {}, []
-    for st in args.set:
-        # sets 16..255 exist only in SAT_SLIP_CMD (uint8): the protocol answers result 2
-        params = ecu.read_set(st, timeout=args.timeout) if st < 16 else None
-        for model in args.model:
-            expectations[(st, model)] = sw.expectation(params, model,
-                                                       measured if st in args.measured_set else None)
-            jobs.append(sw.Job(st, model, slips))
-    res = sw.run_sweep(ecu, jobs, expectations, window=args.window, answer_timeout=args.timeout,
-                       progress=args.progress)
-    print(sw.report(res))
-    out = pathlib.Path(args.out)
-    sw.write_csv(res, out / "sweep.csv")
-    pngs = [] if args.no_plot else sw.plot(res, expectations, out, SET_TITLES)
+    # the reference of each set 0..15 is what the ECU holds (sets 16..255 hold nothing)
+    plan = sweep_plan.plan_sweep(args.set, args.model, args.slips_mdeg,
+                                 lambda st: ecu.read_set(st, timeout=args.timeout),
+                                 args.measured_ref, args.measured_set)
+    res = sweep_engine.run_sweep(ecu, plan.jobs, plan.expectations, window=args.window,
+                                 answer_timeout=args.timeout, progress=args.progress)
+    print(sweep_report.report(res))
+    out = args.out_dir
+    _write_csv(res, out / "sweep.csv")
+    pngs = []
+    if not args.no_plot:
+        from . import sweep_plot
+        try:
+            pngs = sweep_plot.plot(res, plan.expectations, out, SET_TITLES)
+        except OSError as exc:
+            raise EcuError(f"cannot write the plots into {out}: {exc.strerror or exc}") from None
     print(f"wrote {out / 'sweep.csv'}" + "".join(f", {p}" for p in pngs))
     if res.answers == 0:
         raise NoAnswer(f"no SAT_TORQUE answer from the ECU within {args.timeout:g} s")
@@ -143,11 +169,17 @@ def cmd_check(args) -> int:
     missing answer."""
     from . import check
     msgs = check.read_log(args.file)
-    measured = _measured_reference(args.measured_csv, args.measured_e3_mNm)
+    measured = _measured_reference(args)
+    out_csv = None
+    if args.out_csv:  # before the work: a file that cannot be written is refused in one line
+        out_csv = pathlib.Path(args.out_csv)
+        _output_folder(out_csv.parent, f"--out-csv {args.out_csv}")
+        if out_csv.is_dir():
+            raise EcuError(f"--out-csv {args.out_csv}: is a folder")
     res = check.check_log(msgs, measured, set(args.measured_set))
-    print(sw.report(res))
-    if args.out_csv:
-        sw.write_csv(res, pathlib.Path(args.out_csv))
+    print(sweep_report.report(res))
+    if out_csv is not None:
+        _write_csv(res, out_csv)
         print(f"wrote {args.out_csv}")
     e2e = sum(res.e2e_dropped.values())
     wrong = sum(1 for p in res.mismatches if p.result is not None)  # the report lists both
@@ -158,25 +190,62 @@ def cmd_check(args) -> int:
 
 
 def _parse_assignments(items: list[str]) -> dict[int, int]:
-    """name=value in SI units (the catalogue's keys, e.g. theta_a_deg=5) or raw=param_id:value."""
+    """name=value in SI units (the catalogue's keys, e.g. theta_a_deg=5) or raw=param_id:value.
+    A value must fit SAT_PARAM_WRITE (param_id and value as the DBC gives them); whether it
+    is in the parameter's range is the ECU's to say (its ack)."""
     by_key = {s.toml_key: s for s in PARAMS}
+    id_lo, id_hi = signal_range("SAT_PARAM_WRITE", "param_id")
+    v_lo, v_hi = signal_range("SAT_PARAM_WRITE", "value")
     out = {}
     for item in items:
         key, _, value = item.partition("=")
         try:
             if key in by_key:
                 spec = by_key[key]
-                out[spec.param_id] = round(float(value) / spec.si_per_lsb)
-                continue
-            if key == "raw":
-                pid, _, v = value.partition(":")
-                out[int(pid)] = int(v)
-                continue
+                pid, raw = spec.param_id, round(float(value) / spec.si_per_lsb)
+            elif key == "raw":
+                text_id, _, text_value = value.partition(":")
+                pid, raw = int(text_id), int(text_value)
+            else:
+                raise EcuError(f"unknown parameter {key!r}; one of {', '.join(by_key)} or raw=ID:VALUE")
         except (ValueError, OverflowError):
             raise EcuError(f"--param {item}: not a number") from None
-        else:
-            raise EcuError(f"unknown parameter {key!r}; one of {', '.join(by_key)} or raw=ID:VALUE")
+        if not id_lo <= pid <= id_hi:
+            raise EcuError(f"--param {item}: param_id must be {id_lo}..{id_hi}")
+        if not v_lo <= raw <= v_hi:
+            raise EcuError(f"--param {item}: {raw} (protocol units) does not fit SAT_PARAM_WRITE's "
+                           f"value, {v_lo}..{v_hi}")
+        out[pid] = raw
     return out
+
+
+def _tire_values(text: str) -> dict[int, int]:
+    """--tire: every parameter of a tire file or catalogue name, by param_id."""
+    try:
+        tire = load_tire(_tire_path(text))
+    except (OSError, ValueError, TypeError) as exc:  # unreadable, bad TOML or values (tomllib's too)
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise EcuError(f"--tire {text}: {reason}") from None
+    return {s.param_id: getattr(tire.params, s.field) for s in PARAMS}
+
+
+def prepare_config(args) -> None:
+    """Every input of `config` read and checked before a bus is opened: the tire file, the
+    --param assignments, and options that only `write` takes."""
+    write_only = [opt for opt, given in (("--tire", args.tire), ("--param", args.assign),
+                                         ("--no-commit", args.no_commit),
+                                         ("--commit-only", args.commit_only)) if given]
+    if args.action != "write" and write_only:
+        raise EcuError(f"config {args.action} takes no {', '.join(write_only)} (config write does)")
+    if args.commit_only and (args.tire or args.assign):
+        raise EcuError("config write --commit-only commits what is staged: no --tire or --param with it")
+    values: dict[int, int] = {}
+    if args.tire:
+        values.update(_tire_values(args.tire))
+    values.update(_parse_assignments(args.assign))
+    if args.action == "write" and not values and not args.commit_only:
+        raise EcuError("config write: nothing to write (give --tire FILE and/or --param NAME=VALUE)")
+    args.values = values
 
 
 def cmd_config(ecu: Ecu, args) -> int:
@@ -187,27 +256,19 @@ def cmd_config(ecu: Ecu, args) -> int:
             return 0
         for spec in PARAMS:
             v = getattr(params, spec.field)
-            print(f"set {args.set} {spec.param_id} {spec.toml_key:<22} {v * spec.si_per_lsb:g}  (raw {v}, {spec.lsb})")
+            print(f"set {args.set} {spec.param_id} {spec.toml_key:<22} {v * spec.si_per_lsb:g}  "
+                  f"(raw {v}, {spec.lsb})")
         return 0
     if args.action == "discard":
         ack = ecu.param(args.set, proto.Op.DISCARD, timeout=args.timeout)
         print(f"set {args.set}: discard: {proto.AckResult(ack['result']).name}")
         return 0 if ack["result"] == 0 else 1
-    values: dict[int, int] = {}
-    if args.tire:
-        try:
-            tire = load_tire(_tire_path(args.tire))
-        except (OSError, ValueError) as exc:  # unreadable, bad TOML or values (tomllib's too)
-            raise EcuError(f"--tire {args.tire}: {exc}") from None
-        values.update({s.param_id: getattr(tire.params, s.field) for s in PARAMS})
-    values.update(_parse_assignments(args.assign))
-    if not values and not args.commit_only:
-        raise EcuError("config write: nothing to write (give --tire FILE and/or --param NAME=VALUE)")
     failed = 0
-    for pid, value in sorted(values.items()):
+    for pid, value in sorted(args.values.items()):
         ack = ecu.param(args.set, proto.Op.STAGE, pid, value, timeout=args.timeout)
         name = PARAM_BY_ID[pid].toml_key if pid in PARAM_BY_ID else f"param {pid}"
-        print(f"set {args.set}: stage {name} = {value}: {proto.AckResult(ack['result']).name} (value {ack['value']})")
+        print(f"set {args.set}: stage {name} = {value}: {proto.AckResult(ack['result']).name} "
+              f"(value {ack['value']})")
         failed += ack["result"] != 0
     if args.no_commit:
         return 1 if failed else 0
@@ -234,13 +295,28 @@ def cmd_monitor(ecu: Ecu, args) -> int:
                   f"{' (range)' if s['range_fl'] else ''} fr={s['torque_fr'] / 10:.1f} N·m"
                   f"{' (range)' if s['range_fr'] else ''}{' degraded' if s['degraded'] else ''}", flush=True)
         elif frame_id == proto.ID_PARAM_ACK:
-            print(f"ACK     set={s['param_set']} param={s['param_id']} result={s['result']} value={s['value']}", flush=True)
+            print(f"ACK     set={s['param_set']} param={s['param_id']} result={s['result']} "
+                  f"value={s['value']}", flush=True)
     dropped = ecu.rx.dropped_total
     print(f"monitor: {seen} frames accepted, {dropped} dropped by the E2E rules"
           + (f" {({k.value: v for k, v in ecu.rx.dropped.items()})}" if dropped else ""))
     if seen == 0:
         raise NoAnswer(f"no frame from the ECU within {args.duration:g} s")
     return 0
+
+
+def _seconds(what: str, zero_ok: bool):
+    """argparse type: a finite number of seconds, > 0 (or >= 0 when zero_ok)."""
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what}: not a number: {text!r}") from None
+        if not math.isfinite(v) or v < 0 or (v == 0 and not zero_ok):
+            raise argparse.ArgumentTypeError(
+                f"{what} must be a finite number of seconds {'>=' if zero_ok else '>'} 0, got {text}")
+        return v
+    return parse
 
 
 def _int_in(lo: int, hi: int, what: str):
@@ -273,6 +349,9 @@ def bus_options(args: argparse.Namespace) -> dict:
     merged in, the named options winning)."""
     out = dict(getattr(args, "bus_kwargs", None) or {})
     out.update({k: getattr(args, k) for k in BUS_OPTIONS if getattr(args, k, None) is not None})
+    for k in ("bitrate", "data_bitrate"):
+        if k in out and not (isinstance(out[k], int) and out[k] > 0):
+            raise EcuError(f"--{k.replace('_', '-')} must be a positive number of bit/s, got {out[k]}")
     if args.context is not None:
         out["context"] = args.context
     return out
@@ -288,20 +367,25 @@ def parser() -> argparse.ArgumentParser:
     bus_group.add_argument("--context", metavar="SECTION",
                     help="the section of python-can's config file to read (default: [default])")
     ap.add_argument("--log", help="write all traffic to FILE (.log candump, .asc Vector)")
-    ap.add_argument("--timeout", type=float, default=1.0, help="seconds to wait for an answer (1)")
+    ap.add_argument("--timeout", type=_seconds("timeout", zero_ok=False), default=1.0,
+                    help="seconds to wait for an answer, > 0 (1)")
     sub = ap.add_subparsers(dest="command", required=True)
     s = sub.add_parser("sweep", help="slip angles to the ECU, answers against the reference")
-    s.add_argument("--set", type=_int_in(0, 255, "param_set"), nargs="+", default=[0, 1],
+    s.add_argument("--set", type=_int_in(0, sweep_plan.SET_MAX, "param_set"), nargs="+",
+                   default=list(sweep_plan.DEFAULT_SETS),
                    help="parameter sets 0..255 (default 0 1; 2..15 as committed, 16..255 never exist)")
-    s.add_argument("--model", type=_int_in(0, 15, "model"), nargs="+", default=[0, 1, 2, 3],
+    s.add_argument("--model", type=_int_in(0, sweep_plan.MODEL_MAX, "model"), nargs="+",
+                   default=list(sweep_plan.DEFAULT_MODELS),
                    help="models 0..15 (default 0 1 2 3; 4..15 are unknown models: result 1)")
     g = s.add_mutually_exclusive_group()
-    g.add_argument("--range", type=float, nargs=3, metavar=("A", "B", "STEP"), default=[-30.0, 30.0, 0.01],
-                   help="slip angles A..B deg in steps of STEP (default -30 30 0.01)")
+    g.add_argument("--range", type=float, nargs=3, metavar=("A", "B", "STEP"),
+                   default=list(sweep_plan.DEFAULT_RANGE_DEG),
+                   help="slip angles A..B deg in steps of STEP >= 0.001, within -32.768..32.767 "
+                        "(default -30 30 0.01)")
     g.add_argument("--slips", nargs="+", help="a list of slip angles, deg")
     g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
-    s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to --measured-set: "
-                   "model 3's reference there; measured_example.csv (not a file here) is the "
+    s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to "
+                   "--measured-set: model 3's reference there; measured_example.csv (not a file here) is the "
                    "package's copy of the data of the table eps-sim --attach-measured attaches")
     s.add_argument("--measured-set", type=_int_in(0, 15, "param_set"), nargs="*", default=[],
                    help="sets that carry the measured table")
@@ -320,8 +404,9 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
     c.add_argument("--tire", help="a tire TOML file (the catalogue's format), or the name of a "
                    "catalogue tire: vi3, rhs")
-    c.add_argument("--no-commit", action="store_true", help="only stage")
-    c.add_argument("--commit-only", action="store_true", help="commit what is staged")
+    commit = c.add_mutually_exclusive_group()
+    commit.add_argument("--no-commit", action="store_true", help="only stage")
+    commit.add_argument("--commit-only", action="store_true", help="commit what is staged")
     c.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
                    help="a value in SI units with the catalogue's names (e.g. k_t=1.36, "
                         "theta_a_deg=5), or raw=ID:VALUE in protocol units; repeatable")
@@ -335,7 +420,8 @@ def parser() -> argparse.ArgumentParser:
     k.add_argument("--measured-e3-mNm", type=float, metavar="E3", help="as for sweep")
     k.add_argument("--out-csv", metavar="FILE", help="write every point as sweep.csv does")
     m = sub.add_parser("monitor", help="decode the ECU's frames live")
-    m.add_argument("--duration", type=float, default=0.0, help="seconds (0 = until Ctrl-C)")
+    m.add_argument("--duration", type=_seconds("duration", zero_ok=True), default=0.0,
+                   help="seconds (0 = until Ctrl-C)")
     return ap
 
 
@@ -345,22 +431,24 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "check":
             return cmd_check(args)
-        if args.command == "sweep" and not args.no_plot:
-            sw.pyplot()  # before any traffic: without the extra [plot], one line and exit 2
+        if args.command == "sweep":
+            prepare_sweep(args)
+        elif args.command == "config":
+            prepare_config(args)
         config = bus_config(**bus_options(args))
-        bus = open_configured_bus(config)
-        print(f"sat-host: bus {describe_bus(config)}", file=sys.stderr, flush=True)
-        if args.log:
+        if args.log:  # before the bus: a log that cannot be written is refused first
             try:
                 logger = can.Logger(args.log)
             except (ValueError, OSError) as exc:
                 raise EcuError(f"cannot write log {args.log}: {exc}") from None
+        bus = open_configured_bus(config)
+        print(f"sat-host: bus {describe_bus(config)}", file=sys.stderr, flush=True)
         ecu = Ecu(bus, logger)
         return {"sweep": cmd_sweep, "config": cmd_config, "monitor": cmd_monitor}[args.command](ecu, args)
     except NoAnswer as exc:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 3
-    except EcuError as exc:
+    except (EcuError, sweep_plan.PlanError) as exc:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -58,7 +58,7 @@ class CParams(ctypes.Structure):
     _fields_ = [(s.field, ctypes.c_int32) for s in PARAMS]
 
     @classmethod
-    def of(cls, p: TireParams) -> "CParams":
+    def of(cls, p: TireParams) -> CParams:
         return cls(*p.values())
 
 
@@ -97,13 +97,29 @@ class SatLib:
 
     def __init__(self, path: str | os.PathLike | None = None):
         """The library at path, else the one find_library() finds. LibraryNotFound
-        (FileNotFoundError) without a file, OSError when it cannot be loaded, RuntimeError when
-        its structs differ from the ctypes mirrors; each with a one-line message."""
+        (FileNotFoundError) without a file, OSError when it cannot be loaded or is another
+        library (a symbol of libsat_py.so missing), RuntimeError when its structs differ from
+        the ctypes mirrors; each with a one-line message."""
         path = pathlib.Path(path) if path else find_library()
         if not path.is_file():
             raise LibraryNotFound(f"{path}: no such file")
         self.path = path
-        self._lib = lib = ctypes.CDLL(str(path))
+        # an absolute name: dlopen looks a bare name up in the library path, not here
+        self._lib = lib = ctypes.CDLL(str(path.absolute()))
+        try:
+            self._bind(lib)
+            builtin = (CParams * 2).in_dll(lib, "sat_builtin_params")
+        except (AttributeError, ValueError) as exc:  # ctypes: "PATH: undefined symbol: NAME"
+            raise OSError(f"{exc} (not a libsat_py.so?)") from None
+        bad = layout_mismatches(lib)
+        if bad:
+            raise RuntimeError(f"{path}: the ctypes mirrors of clib.py do not match the C structs: "
+                               + "; ".join(bad))
+        self.builtin = [TireParams(*[getattr(b, s.field) for s in PARAMS]) for b in builtin]
+
+    @staticmethod
+    def _bind(lib: ctypes.CDLL) -> None:
+        """The argument and result types of every entry point used."""
         i32, i64p = ctypes.c_int32, ctypes.POINTER(ctypes.c_int64)
         pp = ctypes.POINTER(CParams)
         lib.sat_params_validate.argtypes = [pp]
@@ -125,12 +141,6 @@ class SatLib:
         lib.sat_py_lut_at.restype = i32
         lib.sat_py_layout.argtypes = [i32]
         lib.sat_py_layout.restype = i32
-        bad = layout_mismatches(lib)
-        if bad:
-            raise RuntimeError(f"{path}: the ctypes mirrors of clib.py do not match the C structs: "
-                               + "; ".join(bad))
-        self.builtin = [TireParams(*[getattr(b, s.field) for s in PARAMS])
-                        for b in (CParams * 2).in_dll(lib, "sat_builtin_params")]
 
     def validate(self, p: TireParams) -> Status:
         return Status(self._lib.sat_params_validate(ctypes.byref(CParams.of(p))))

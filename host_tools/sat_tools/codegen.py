@@ -35,7 +35,7 @@ import importlib.resources
 import pathlib
 import sys
 
-from . import params, resources, tables
+from . import bench_csv, lut_build, lut_render, params, resources
 
 _PACKAGE_DIR = pathlib.Path(str(importlib.resources.files(__package__)))
 EXAMPLE_CSV = resources.data_file("measured_example.csv")
@@ -114,24 +114,24 @@ def _rel(path: pathlib.Path, root: pathlib.Path | None) -> str:
 
 
 def render_tables() -> str:
-    gens = [tables.normalized_table(c, TABLE_MAX_ERROR) for c in tables.CURVES]
-    return tables.render_normalized(gens, tables.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
+    gens = [lut_build.normalized_table(c, TABLE_MAX_ERROR) for c in lut_build.CURVES]
+    return lut_render.render_normalized(gens, lut_build.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
 
 
 def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
                     max_error_Nm: float | None, command: str, source: str | None = None) -> str:
     """A measured table; the target is max_error_Nm, else max_error * max |torque|. source
     names the CSV in the file's header (default: csv_path as given)."""
-    probe = tables.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
+    probe = bench_csv.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
     full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
     target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
-    m = tables.read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
-    g = tables.measured_table(m, name, target_Nm * 1000.0)
-    return tables.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
-                                  [f"target: {target_Nm:.6g} N·m"
-                                   + ("" if max_error_Nm is not None else
-                                      f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| "
-                                      f"{full_scale_Nm:.6g} N·m")])
+    m = bench_csv.read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
+    g = lut_build.measured_table(m, name, target_Nm * 1000.0)
+    target_text = f"target: {target_Nm:.6g} N·m" + (
+        "" if max_error_Nm is not None else
+        f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| {full_scale_Nm:.6g} N·m")
+    return lut_render.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
+                                      [target_text])
 
 
 def _load_dbc(root: pathlib.Path):
@@ -239,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError("--to-deg and --step-deg must be > 0, --noise-Nm >= 0")
             cmd = (f"sat-gen synthetic-csv -o {args.output} --tire {args.tire} --to-deg {args.to_deg:g} "
                    f"--step-deg {args.step_deg:g} --noise-Nm {args.noise_Nm:g} --seed {args.seed}")
-            text = tables.synthetic_csv(tires[args.tire], args.to_deg, args.step_deg,
+            text = bench_csv.synthetic_csv(tires[args.tire], args.to_deg, args.step_deg,
                                         args.noise_Nm, args.seed, cmd)
             return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
         root = args.root.resolve() if args.root else REPO_ROOT
@@ -253,7 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print(f"sat-gen: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
-    except ValueError as exc:  # a bad catalogue file, CSV (tables.CsvError included) or DBC
+    except ValueError as exc:  # a bad catalogue file, CSV (bench_csv.CsvError included) or DBC
         print(f"sat-gen: {exc}", file=sys.stderr)
         return 2
     return 0 if ok else 1

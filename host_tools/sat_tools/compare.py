@@ -8,7 +8,8 @@ out-of-range / saturated flags equal to the reference's.
 
 The C library is found as clib.find_library() says: --lib, else $SAT_PY_LIB, else the copy in
 the installed package, else the checkout's build/host/host_tools/libsat_py.so; the one used is
-printed on stderr. Without one: a one-line message saying how to get it, exit 2.
+printed on stderr. Without one: a one-line message saying how to get it, exit 2. Bad input (an
+option's value, a file that is not a loadable libsat_py.so) is one line on stderr, exit 2.
 """
 from __future__ import annotations
 
@@ -93,7 +94,8 @@ def random_valid_sets(n: int, seed: int) -> list[TireParams]:
             values[s.field] = v
         if values["theta_a_mdeg"] >= values["theta_b_mdeg"]:
             a, b = sorted((values["theta_a_mdeg"], values["theta_b_mdeg"]))
-            values["theta_a_mdeg"], values["theta_b_mdeg"] = (a, b) if a < b else (a - 1 if a > 1 else 1, max(b, 2))
+            values["theta_a_mdeg"], values["theta_b_mdeg"] = ((a, b) if a < b
+                                                              else (a - 1 if a > 1 else 1, max(b, 2)))
         p = TireParams(**values)
         if p.validate() == 0:
             out.append(p)
@@ -111,7 +113,7 @@ def report(builtin: list[SetResult], rand: list[SetResult], seed: int) -> str:
              f"every slip code -32768..32767 mdeg ({len(SLIP_CODES)} per set)", ""]
     lines.append("| set | M_tmax N·m | max |error| mN·m | at slip mdeg | RMS mN·m | bound mN·m | flags |")
     lines.append("|---|---|---|---|---|---|---|")
-    for name, r in zip(("0 VI-3", "1 RHS"), builtin):
+    for name, r in zip(("0 VI-3", "1 RHS"), builtin, strict=False):
         lines.append(f"| {name} | {reference.mtmax(r.params):.1f} | {r.max_err_mNm:.4f} | "
                      f"{r.at_code} | {r.rms_err_mNm:.4f} | {r.bound_mNm:g} | "
                      f"{'ok' if r.flag_mismatches == 0 else r.flag_mismatches} |")
@@ -121,18 +123,41 @@ def report(builtin: list[SetResult], rand: list[SetResult], seed: int) -> str:
         failed = [r for r in rand if not r.ok]
         lines += ["", f"{len(rand)} random valid sets (seed {seed}), {sum(r.count for r in rand)} points:",
                   f"- largest error / bound: {worst.max_err_mNm:.4f} mN·m of {worst.bound_mNm:g} "
-                  f"({worst.max_err_mNm / worst.bound_mNm:.3f}) at slip {worst.at_code} mdeg, set {worst.params}",
+                  f"({worst.max_err_mNm / worst.bound_mNm:.3f}) at slip {worst.at_code} mdeg, "
+                  f"set {worst.params}",
                   f"- largest absolute error: {worst_abs.max_err_mNm:.4f} mN·m at slip "
                   f"{worst_abs.at_code} mdeg, M_tmax {reference.mtmax(worst_abs.params):.6g} N·m",
                   f"- sets outside the bound or with a flag mismatch: {len(failed)}"]
     return "\n".join(lines)
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line on stderr, exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
+def _count(what: str):
+    """argparse type: an integer >= 0."""
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what}: not an integer: {text!r}") from None
+        if v < 0:
+            raise argparse.ArgumentTypeError(f"{what} must be >= 0, got {v}")
+        return v
+    return parse
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="sat-compare", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--random-sets", type=int, default=1000)
-    ap.add_argument("--seed", type=int, default=20261214)
+    ap = _Parser(prog="sat-compare", description=__doc__,
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--random-sets", type=_count("random-sets"), default=1000,
+                    help="random valid sets besides the built-in ones, >= 0 (1000)")
+    ap.add_argument("--seed", type=_count("seed"), default=20261214,
+                    help="the seed of the random sets, >= 0 (20261214)")
     ap.add_argument("--lib", help="path of libsat_py.so (default: $SAT_PY_LIB, else the "
                     "package's copy, else the checkout's build/host/host_tools/libsat_py.so)")
     args = ap.parse_args(argv)

@@ -4,6 +4,7 @@ of CAN protocol v1 (slip commands, parameter writes) as methods.
 """
 from __future__ import annotations
 
+import configparser
 import time
 from collections.abc import Callable
 
@@ -11,6 +12,12 @@ import can
 
 from . import protocol as proto
 from .params import PARAMS, TireParams
+
+
+def signal_range(frame: str, signal: str) -> tuple[int, int]:
+    """The range of a signal in raw units (protocol units), from the DBC's [min|max] and scale."""
+    sig = proto.database().get_message_by_name(frame).get_signal_by_name(signal)
+    return round(sig.minimum / sig.scale), round(sig.maximum / sig.scale)
 
 
 class EcuError(Exception):
@@ -27,9 +34,19 @@ def bus_config(interface: str | None = None, channel=None, *, context: str | Non
     given (interface, channel, bitrate, fd, ... and any keyword for the bus class), then
     python-can's CAN_* environment and config file (section `context`, else [default]);
     with no interface anywhere socketcan, and on socketcan without a channel vcan0.
-    Raises EcuError with a clear message."""
+    Raises EcuError with a clear message, also for a context that neither the config files
+    nor the environment define."""
     given = {k: v for k, v in dict(kwargs, interface=interface, channel=channel).items()
              if v is not None}
+    if context is not None:
+        try:
+            defined = can.util.load_file_config(section=context) or can.util.load_environment_config(context)
+        except (ValueError, OSError, configparser.Error) as exc:  # a broken file, CAN_CONFIG_* not JSON
+            raise EcuError(f"bad CAN bus configuration: {exc}") from None
+        if not defined:
+            raise EcuError(f"no section [{context}] in python-can's config files "
+                           f"({', '.join(can.util.CONFIG_FILES)}) and no CAN_*_{context} "
+                           "environment variables")
     try:
         try:
             config = dict(can.util.load_config(config=given, context=context))

@@ -39,7 +39,7 @@ _IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class Signal:
-    def __init__(self, frame: "Frame", sig):
+    def __init__(self, frame: Frame, sig):
         where = f"{DBC}: {frame.dbc_name}.{sig.name}"
         if not _IDENT.match(sig.name):
             raise ValueError(f"{where}: not a C identifier")

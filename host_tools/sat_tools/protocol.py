@@ -153,7 +153,8 @@ def decode(frame_id: int, data: bytes) -> dict:
 _TORQUE = database().get_message_by_name("SAT_TORQUE").get_signal_by_name("torque_fl")
 TORQUE_LSB_MNM = round(_TORQUE.scale * 1000)  # 0.1 N·m -> 100 mN·m
 TORQUE_CODE_MAX = (1 << (_TORQUE.length - 1)) - 1  # symmetric: -TORQUE_CODE_MAX is the least
-SLIP_LSB_MDEG = round(database().get_message_by_name("SAT_SLIP_CMD").get_signal_by_name("slip_fl").scale * 1000)
+SLIP_LSB_MDEG = round(database().get_message_by_name("SAT_SLIP_CMD").get_signal_by_name("slip_fl").scale
+                      * 1000)
 
 
 def torque_code(torque_mNm: float) -> int:

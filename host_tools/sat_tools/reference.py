@@ -170,7 +170,7 @@ def model2_smiley_horne(p: TireParams, slip_deg):
 
 def model3_measured(slip_mdeg_points, torque_mNm_points, slip_deg):
     """Model 3: measured bench points (slip 0..max mdeg, torque mN·m, as read by
-    tables.read_measured_csv), linear between points, odd, clamped beyond the last point
+    bench_csv.read_measured_csv), linear between points, odd, clamped beyond the last point
     with the out-of-range flag; -> (torque N·m, out_of_range)."""
     xs = np.asarray(slip_mdeg_points, dtype=float) / 1000.0
     ys = np.asarray(torque_mNm_points, dtype=float) / 1000.0

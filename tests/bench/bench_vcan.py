@@ -12,12 +12,11 @@ import multiprocessing as mp
 import pathlib
 import subprocess
 import sys
-import time
 
 import numpy as np
 
 from sat_tools import protocol as proto
-from sat_tools import sweep as sw
+from sat_tools import sweep_engine, sweep_plan, sweep_rule
 from sat_tools.ecu import Ecu, open_bus
 from sat_tools.params import builtin_tires
 
@@ -44,9 +43,11 @@ def echo_responder(channel: str, ready, stop) -> None:
 def measure(ecu: Ecu, n_points: int, window: int, check: bool) -> dict:
     p = builtin_tires()[0].params
     slips = list(np.linspace(-14000, 14000, n_points).astype(int))
-    exp = sw.expectation(p, 0) if check else sw.Expectation(proto.TorqueResult.OK,
-                                                            lambda d: (np.zeros_like(d), d != d), 1e12)
-    res = sw.run_sweep(ecu, [sw.Job(0, 0, slips)], {(0, 0): exp}, window=window, progress=False)
+    plan = sweep_plan.plan_sweep([0], [0], slips, {0: p})
+    if not check:  # the echo's answers are all 0: a reference that passes them
+        plan.expectations[(0, 0)] = sweep_rule.Expectation(
+            proto.TorqueResult.OK, lambda d: (np.zeros_like(d), d != d), 1e12)
+    res = sweep_engine.run_sweep(ecu, plan.jobs, plan.expectations, window=window, progress=False)
     lat = np.array([q.latency_s for q in res.points if q.latency_s is not None])
     return {"rt_per_s": res.answers / res.elapsed_s, "p50_ms": np.percentile(lat, 50) * 1e3,
             "p99_ms": np.percentile(lat, 99) * 1e3, "missing": res.missing,
@@ -81,7 +82,8 @@ def main() -> int:
     finally:
         stop.set()
         echo.join()
-    print(f"## bench_vcan: sweep of {args.points} points ({args.points // 2} round trips), window {args.window}\n")
+    print(f"## bench_vcan: sweep of {args.points} points ({args.points // 2} round trips), "
+          f"window {args.window}\n")
     print("| responder | round trips/s | latency p50 ms | p99 ms | missing | mismatches |")
     print("|---|---|---|---|---|---|")
     for name, r in rows:

@@ -77,7 +77,7 @@ def cmd_exclude(report_path, out_path):
     files = {f["file"]: f for f in report["files"]}
     errors = []
     for path, number, reason in unreachable_lines():
-        lines = {l["line_number"]: l for l in files.get(path, {"lines": []})["lines"]}
+        lines = {ln["line_number"]: ln for ln in files.get(path, {"lines": []})["lines"]}
         line = lines.get(number)
         if line is None or not counted(line):
             errors.append(f"{path}:{number} is listed as unreachable but is no counted line")

@@ -101,7 +101,7 @@ def seeds():
         + [vcmd(pset=5, seq=12 + i, tick=True) for i in range(8)]
         + [vset(0, b5=0xFF), vcmd(seq=30, tick=True), vcmd(seq=31, tick=True)])
     yield "param_ops", cfg() + b"".join(
-        [vpw(3, pid, 0, v) for pid, v in zip(range(1, 8), VI3)]
+        [vpw(3, pid, 0, v) for pid, v in zip(range(1, 8), VI3, strict=False)]
         + [vpw(3, 1, 1, 0), vpw(3, 0, 2, 0, tick=True), vpw(3, 1, 1, 0), vpw(3, 2, 0, 4000),
            vpw(3, 0, 3, 0), vpw(3, 8, 0, 1), vpw(3, 1, 9, 5), vpw(3, 0, 2, 0, tick=True),
            vcmd(pset=3, model=2, tick=True), vcmd(pset=1, model=2, seq=1, tick=True)])

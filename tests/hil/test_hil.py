@@ -2,45 +2,34 @@
 can-utils. Expected answers come from the protocol text and the double reference."""
 from __future__ import annotations
 
-import subprocess
-import time
-
-import can
-import numpy as np
 import pytest
 
 from sat_tools import protocol as proto
 from sat_tools import reference as ref
-from sat_tools import sweep as sw
-from sat_tools.ecu import Ecu, EcuError
+from sat_tools import sweep_engine, sweep_plan, sweep_report
 from sat_tools.params import PARAMS, TireParams, builtin_tires
-
-from hilsim import CHANNEL
 
 VI3, RHS = (t.params for t in builtin_tires())
 
 
 def sweep(sim, sets, models, slips_mdeg, measured=None, measured_sets=(), params_of=None):
-    """The host tool's sweep, against the reference of the given parameters (params_of[set]),
-    else of each set's read-back parameters."""
-    exps, jobs = {}, []
-    for st in sets:
-        params = params_of[st] if params_of else sim.ecu.read_set(st)
-        for m in models:
-            exps[(st, m)] = sw.expectation(params, m, measured if st in measured_sets else None)
-            jobs.append(sw.Job(st, m, slips_mdeg))
-    return sw.run_sweep(sim.ecu, jobs, exps, progress=False), exps
+    """The host tool's sweep, planned as `sat-host sweep` plans it, against the reference of the
+    given parameters (params_of[set]), else of each set's read-back parameters."""
+    plan = sweep_plan.plan_sweep(sets, models, slips_mdeg, params_of or sim.ecu.read_set,
+                                 measured, measured_sets)
+    return sweep_engine.run_sweep(sim.ecu, plan.jobs, plan.expectations, progress=False), plan.expectations
 
 
 def test_sweep_every_model_both_builtin_sets(sim):
-    slips = list(range(-30000, 30001, 50))  # -30..30 deg: every zone, both ends, beyond
+    slips = sweep_plan.slip_range_mdeg(-30, 30, 0.05)  # every zone, both ends, beyond
     # the reference of the catalogue's tires, not of what the ECU says it holds...
-    res, exps = sweep(sim, [0, 1], [0, 1, 2, 3], slips, params_of={0: VI3, 1: RHS})
+    res, exps = sweep(sim, sweep_plan.DEFAULT_SETS, sweep_plan.DEFAULT_MODELS, slips,
+                      params_of={0: VI3, 1: RHS})
     # ...and the ECU's built-in sets are the catalogue's
     assert sim.ecu.read_set(0) == VI3 and sim.ecu.read_set(1) == RHS
-    print("\n" + sw.report(res))
+    print("\n" + sweep_report.report(res))
     assert res.missing == 0 and res.unexpected_answers == 0
-    assert res.mismatches == [], sw.report(res)
+    assert res.mismatches == [], sweep_report.report(res)
     # the protocol's results: model 2 needs a (RHS has none), model 3 has no table attached
     want = {(0, 0): 0, (0, 1): 0, (0, 2): 0, (0, 3): 3, (1, 0): 0, (1, 1): 0, (1, 2): 3, (1, 3): 3}
     got = {(p.param_set, p.model): p.result for p in res.points}
@@ -75,7 +64,8 @@ def test_every_torque_result_code(sim, model, param_set, result):
         assert s["torque_fl"] == proto.torque_code(ref.model0_analytic(VI3, 2.5)[0] * 1000)
         assert (s["torque_fr"], s["range_fr"], s["range_fl"]) == (0, 1, 0)
     else:
-        assert (s["torque_fl"], s["torque_fr"], s["range_fl"], s["range_fr"], s["degraded"]) == (0, 0, 0, 0, 1)
+        answer = (s["torque_fl"], s["torque_fr"], s["range_fl"], s["range_fr"], s["degraded"])
+        assert answer == (0, 0, 0, 0, 1)
 
 
 def test_every_ack_result_code(sim):
@@ -88,7 +78,7 @@ def test_every_ack_result_code(sim):
     ack = e.param(4, proto.Op.READ, 1)
     assert (ack["result"], ack["value"]) == (proto.AckResult.SET_EMPTY, 0)
     # a set with theta_A >= theta_B is refused at commit and stays empty
-    bad = dict(zip((s.param_id for s in PARAMS), VI3.values()))
+    bad = dict(zip((s.param_id for s in PARAMS), VI3.values(), strict=False))
     bad[2], bad[3] = 13000, 5000
     for pid, v in bad.items():
         assert e.param(4, proto.Op.STAGE, pid, v)["result"] == proto.AckResult.OK
@@ -105,8 +95,8 @@ def test_parameter_configuration_and_sweep_of_the_new_set(sim):
     new = TireParams(**{**VI3.__dict__, "k_t_e4": 13600, "theta_b_mdeg": 15000})
     sim.ecu.write_set(5, new)
     assert sim.ecu.read_set(5) == new
-    res, _ = sweep(sim, [5], [0, 1, 2], list(range(-20000, 20001, 100)))
-    assert res.missing == 0 and res.mismatches == [], sw.report(res)
+    res, _ = sweep(sim, [5], [0, 1, 2], sweep_plan.slip_range_mdeg(-20, 20, 0.1))
+    assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
     # built-in sets may be overwritten in RAM
     sim.ecu.write_set(1, new)
     assert sim.ecu.read_set(1) == new

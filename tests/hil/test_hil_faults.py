@@ -3,7 +3,7 @@ falls silent, and bursts at and beyond the per-tick limit. Every case checks thr
 
 - no accepted command is lost within the per-tick limit: every SAT_SLIP_CMD sent while the
   bus is up gets its SAT_TORQUE with the right seq, correct against the double reference
-  (sat_tools.sweep's acceptance rule, as test_hil.py's sweeps), and eps-sim's stop line
+  (sat_tools.sweep_rule's acceptance rule, as test_hil.py's sweeps), and eps-sim's stop line
   agrees: SAT_TORQUE sent = answers the host accepted, commands = SAT_TORQUE + overload_drops;
 - the fault is counted, in eps-sim's stop line on stderr (hilsim.parse_stop_line), and
   nothing else is;
@@ -41,11 +41,10 @@ import can
 import numpy as np
 import pytest
 
-from sat_tools import protocol as proto
-from sat_tools import sweep as sw
-from sat_tools.ecu import Ecu
-
 from hilsim import CHANNEL
+from sat_tools import protocol as proto
+from sat_tools import sweep_rule
+from sat_tools.ecu import Ecu
 from test_hil import VI3
 
 # linux/can/error.h: error classes (can_id bits) and the detail bytes used here
@@ -92,7 +91,8 @@ def error_frames_reach_other_sockets():
         rx.setsockopt(socket.SOL_CAN_RAW, CAN_RAW_ERR_FILTER, struct.pack("=I", ERR_TRX))
         rx.bind((CHANNEL,))
         tx.bind((CHANNEL,))
-        frame = struct.pack("=IB3x8s", CAN_ERR_FLAG | ERR_TRX, 8, bytes([0, 0, 0, 0, TRX_CANH_NO_WIRE, 0, 0, 0]))
+        frame = struct.pack("=IB3x8s", CAN_ERR_FLAG | ERR_TRX, 8,
+                            bytes([0, 0, 0, 0, TRX_CANH_NO_WIRE, 0, 0, 0]))
         try:
             tx.send(frame)
         except OSError as exc:
@@ -175,13 +175,14 @@ class Traffic:
             return
         self.answered.append((stamp, s["seq"]))
         model, fl, fr = want
-        exp = sw.expectation(VI3, model)
+        exp = sweep_rule.expectation(VI3, model)
         torque_nm, oor = exp.curve(np.array([fl, fr], dtype=float) / 1000.0)
         for i, (wheel, slip) in enumerate((("fl", fl), ("fr", fr))):
-            pt = sw.Point(0, model, wheel, slip, result=s["result"], torque_code=s[f"torque_{wheel}"],
-                          range_flag=s[f"range_{wheel}"], degraded=s["degraded"],
-                          expected_result=int(exp.result), ref_mNm=float(torque_nm[i]) * 1000.0,
-                          expected_range=int(bool(oor[i])), tolerance_mNm=exp.tolerance_mNm)
+            pt = sweep_rule.Point(0, model, wheel, slip, result=s["result"],
+                                  torque_code=s[f"torque_{wheel}"], range_flag=s[f"range_{wheel}"],
+                                  degraded=s["degraded"], expected_result=int(exp.result),
+                                  ref_mNm=float(torque_nm[i]) * 1000.0,
+                                  expected_range=int(bool(oor[i])), tolerance_mNm=exp.tolerance_mNm)
             if pt.mismatch is not None:
                 self.mismatches.append(f"seq {s['seq']} model {model} {wheel} {slip} mdeg: {pt.mismatch}")
 
@@ -390,8 +391,8 @@ def _ticks_run(pid: int) -> int:
 def test_interface_down_and_up(start_sim, timeout_ms, times_out):
     """`ip link set vcan0 down`, >= 200 ms, `up`: eps-sim keeps running, every write while
     down fails (ENETDOWN: tx_errors, one per SAT_STATUS due), its socket's pending ENETDOWN
-    is taken once (by a read: rx_errors 1, or by a write); TIMEOUT after up if the outage outlasted the timeout, NORMAL
-    if not; answering again after up."""
+    is taken once (by a read: rx_errors 1, or by a write); TIMEOUT after up if the outage
+    outlasted the timeout, NORMAL if not; answering again after up."""
     sim = start_sim("--timeout-ms", str(timeout_ms))
     tr = Traffic(sim)
     tr.recovered()  # NORMAL, commands answered

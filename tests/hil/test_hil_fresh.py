@@ -9,12 +9,11 @@ import time
 import can
 import pytest
 
+from hilsim import CHANNEL
 from sat_tools import protocol as proto
 from sat_tools import reference as ref
 from sat_tools.ecu import Ecu, EcuError
 from sat_tools.params import TireParams
-
-from hilsim import CHANNEL
 from test_hil import VI3, _slip_cmd
 
 
@@ -59,13 +58,14 @@ def test_e2e_drops(start_sim):
     _raw(sim, proto.ID_SLIP_CMD, frame(3, 2)); assert not _answered(sim, 2)        # repeat
     _raw(sim, proto.ID_SLIP_CMD, frame(6, 3)); assert _accepted(sim, 3)            # delta 3: accepted
     _raw(sim, proto.ID_SLIP_CMD, frame(7, 4, crc_ok=False)); assert not _answered(sim, 4)  # bad CRC
-    _raw(sim, proto.ID_SLIP_CMD, frame(12, 5)); assert not _answered(sim, 5)       # delta 6 (>3): dropped, resync
+    _raw(sim, proto.ID_SLIP_CMD, frame(12, 5)); assert not _answered(sim, 5)       # delta 6: dropped, resync
     _raw(sim, proto.ID_SLIP_CMD, frame(13, 6)); assert _accepted(sim, 6)           # delta 1 from the resync
     _raw(sim, proto.ID_SLIP_CMD, bytes(frame(15, 7)))                              # counter 15: dropped
     assert not _answered(sim, 7)
     _raw(sim, proto.ID_SLIP_CMD, frame(14, 8), dlc=7); assert not _answered(sim, 8)  # DLC 7
     _raw(sim, proto.ID_SLIP_CMD, frame(14, 9), is_remote_frame=True)               # RTR
-    sim.ecu.send_raw(can.Message(arbitration_id=proto.ID_SLIP_CMD, data=frame(14, 10), is_extended_id=True))  # 29-bit: ignored, not counted
+    sim.ecu.send_raw(can.Message(arbitration_id=proto.ID_SLIP_CMD, data=frame(14, 10),
+                                 is_extended_id=True))                          # 29-bit: ignored, not counted
     _raw(sim, proto.ID_TORQUE, frame(14, 11))                                    # its own tx id: ignored
     assert not _answered(sim, 9) and not _answered(sim, 10)
     _raw(sim, proto.ID_SLIP_CMD, frame(14, 12)); assert _accepted(sim, 12)         # delta 1 from 13
@@ -131,7 +131,7 @@ def test_burst_beyond_the_per_tick_limit(start_sim):
 
 
 def test_can_utils_interop(start_sim, tmp_path):
-    sim = start_sim()
+    start_sim()
     db = proto.database().get_message_by_name("SAT_SLIP_CMD")
     data = bytearray(db.encode({"crc": 0, "counter": 0, "model": 0, "slip_fl": 2500,
                                 "slip_fr": -6000, "param_set": 0, "seq": 200}, scaling=False))
@@ -169,25 +169,28 @@ def test_can_utils_interop(start_sim, tmp_path):
 def test_measured_table_attached_by_option(start_sim):
     """eps-sim --attach-measured 0: model 3 on set 0 answers from the example table, which
     must match the bench points it was made from (linear between them)."""
-    from sat_tools import sweep as sw
-    from sat_tools.tables import read_measured_csv
     from hilsim import ROOT
+    from sat_tools import sweep_engine, sweep_plan, sweep_report, sweep_rule
+    from sat_tools.bench_csv import read_measured_csv
     sim = start_sim("--attach-measured", "0")
     m = read_measured_csv(ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv",
                           zero_tol_Nm=float("inf"))
-    exp = sw.expectation(VI3, 3, sw.measured_reference(m))  # E3: the generator's default target
-    slips = list(range(-16000, 16001, 25))
-    res = sw.run_sweep(sim.ecu, [sw.Job(0, 3, slips), sw.Job(1, 3, [1000, 2000])],
-                       {(0, 3): exp, (1, 3): sw.expectation(VI3, 3)}, progress=False)
-    assert res.missing == 0 and res.mismatches == [], sw.report(res)
+    measured = sweep_rule.measured_reference(m)  # E3: the generator's default target
+    params = {0: VI3, 1: VI3}
+    plan = (sweep_plan.plan_sweep([0], [3], sweep_plan.slip_range_mdeg(-16, 16, 0.025), params,
+                                  measured, measured_sets=[0])
+            + sweep_plan.plan_sweep([1], [3], [1000, 2000], params))  # set 1: no table attached
+    res = sweep_engine.run_sweep(sim.ecu, plan.jobs, plan.expectations, progress=False)
+    assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
     assert {p.result for p in res.points if p.param_set == 0} == {0}
     assert {p.result for p in res.points if p.param_set == 1} == {3}  # set 1 has none attached
     assert any(p.range_flag for p in res.points if p.param_set == 0)  # beyond the data: flagged
 
 
 def _sat_host(*args, timeout=120):
-    from hilsim import ROOT
     import os
+
+    from hilsim import ROOT
     # the VM's root filesystem is read-only: matplotlib's cache goes to build/ (kept between runs)
     env = {**os.environ, "MPLCONFIGDIR": str(ROOT / "build" / "matplotlib")}
     t0 = time.monotonic()

@@ -82,12 +82,12 @@ class EpsLib:
         arr = (ctypes.c_int64 * len(names))()
         if self._lib.eps_py_unpack(frame_id, self._buf(data), arr) != len(names):
             raise ValueError(f"unknown frame id {frame_id:#x}")
-        return dict(zip(names, arr))
+        return dict(zip(names, arr, strict=False))
 
     def trunc_mNm_to_dNm(self, trunc_mNm: int) -> int:
         return self._lib.eps_py_trunc_mNm_to_dNm(trunc_mNm)
 
-    def sim(self, **kw) -> "Sim":
+    def sim(self, **kw) -> Sim:
         return Sim(self, **kw)
 
 

@@ -1,11 +1,13 @@
 """The fixed-point C library against the double reference: exhaustive over every slip code,
 for both built-in sets and 1000 random valid sets; plus the paper's numbers through C."""
+import os
 import pathlib
 
 import numpy as np
 import pytest
 
-from sat_tools import compare, reference as ref
+from sat_tools import compare
+from sat_tools import reference as ref
 from sat_tools.params import PARAMS, Status, TireParams, check_value
 
 REPORT = pathlib.Path(__file__).resolve().parents[2] / "build" / "reports" / "c_vs_reference.md"
@@ -120,3 +122,33 @@ def test_validation_agrees_with_python(clib):
 
 def test_builtin_sets_are_the_catalogue(clib, vi3, rhs):
     assert clib.builtin == [vi3, rhs]
+
+
+# sat-compare's options and its library: out of range, not numbers, a file that is no
+# libsat_py.so (another library of the build: the firmware core's). The C library is $SAT_PY_LIB
+# (or the checkout's) where a case does not name one.
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+EPS_PY_LIB = os.environ.get("EPS_PY_LIB", str(ROOT / "build" / "host" / "firmware" / "libeps_py.so"))
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--random-sets", "-1"], "--random-sets: random-sets must be >= 0, got -1"),
+    (["--random-sets", "abc"], "--random-sets: random-sets: not an integer: 'abc'"),
+    (["--random-sets", "1", "--seed", "-1"], "--seed: seed must be >= 0, got -1"),
+    (["--seed", "1.5"], "--seed: seed: not an integer: '1.5'"),
+    (["--lib", "missing.so"], "missing.so: no such file"),
+    (["--lib", "text.so"], "text.so: invalid ELF header"),
+    (["--lib", EPS_PY_LIB, "--random-sets", "0"], "undefined symbol: sat_py_analytic_sweep"),
+    (["--nonsense"], "unrecognized arguments: --nonsense"),
+])
+def test_sat_compare_refuses_bad_input_in_one_line(tmp_path, monkeypatch, capsys, argv, says):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "text.so").write_text("not a shared library\n" * 8)
+    try:
+        code = compare.main(argv)
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2, out + err
+    assert says in err and "Traceback" not in err, err
+    assert len(err.strip().splitlines()) == 1 and out == "", err

@@ -57,7 +57,8 @@ def test_the_dbc_param_ids_must_match_the_parameter_table(tmp_path, capsys):
     root = _tree(tmp_path, gen_params.TYPES_H, gen_params.RULES_H, gen_params.PROTOCOL_MD)
     assert codegen.main(["params", "--check", "--root", str(root)]) == 0
     dbc = root / "firmware" / "can" / "sat_ecu.dbc"
-    dbc.write_text(dbc.read_text().replace('VAL_ 289 param_id 1 "C_THETA"', 'VAL_ 289 param_id 1 "C_THETA_X"'))
+    dbc.write_text(dbc.read_text().replace('VAL_ 289 param_id 1 "C_THETA"',
+                                           'VAL_ 289 param_id 1 "C_THETA_X"'))
     assert codegen.main(["params", "--check", "--root", str(root)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "SAT_PARAM_ACK.param_id value table" in err

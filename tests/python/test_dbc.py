@@ -12,9 +12,8 @@ import re
 import cantools
 import pytest
 
-from sat_tools import protocol as proto
-
 from eps_ctypes import SIGNALS, EpsLib
+from sat_tools import protocol as proto
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"

@@ -6,9 +6,8 @@ import random
 import e2e.p01 as p01
 import pytest
 
-from sat_tools import protocol as proto
-
 from eps_ctypes import EpsLib
+from sat_tools import protocol as proto
 
 IDS = tuple(sorted(proto.ECU_RX_IDS + proto.ECU_TX_IDS))  # the five frames, from the DBC
 
@@ -79,8 +78,9 @@ def test_loop_frames_pass_package_check(eps):
     counters = {i: [] for i in IDS}
     cmd_counter = 0
     for k in range(400):
-        data = bytearray(eps.pack(proto.ID_SLIP_CMD, dict(crc=0, counter=cmd_counter, model=0, slip_fl=1000 + k,
-                                              slip_fr=-k, param_set=k % 3, seq=k & 0xFF)))
+        data = bytearray(eps.pack(proto.ID_SLIP_CMD, dict(crc=0, counter=cmd_counter, model=0,
+                                                          slip_fl=1000 + k, slip_fr=-k,
+                                                          param_set=k % 3, seq=k & 0xFF)))
         sim.push(proto.ID_SLIP_CMD, eps.protect(bytes(data), proto.ID_SLIP_CMD))
         cmd_counter = (cmd_counter + 1) % 15
         for fid, d in sim.tick(k * 1000):

@@ -16,7 +16,9 @@ import numpy as np
 import pytest
 
 from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR, EpsLib
-from sat_tools import cli, codegen, protocol as proto, reference as ref, sweep as sw, tables
+from sat_tools import bench_csv, cli, codegen, lut_build, sweep_engine, sweep_plan, sweep_report, sweep_rule
+from sat_tools import protocol as proto
+from sat_tools import reference as ref
 from sat_tools.params import builtin_tires
 
 TIRES = [t.params for t in builtin_tires()]
@@ -204,7 +206,8 @@ def test_config_read(fake, capsys):
 
 
 def test_bad_usage_is_a_clean_error(capsys):
-    code, _, err = run(capsys, "--interface", "virtual", "--channel", "x", "sweep", "--range", "5", "1", "0.1")
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "x", "sweep",
+                       "--range", "5", "1", "0.1")
     assert code == 2 and "needs A <= B" in err
 
 
@@ -230,7 +233,7 @@ def test_config_write_takes_a_catalogue_name(fake, capsys, tmp_path, monkeypatch
     code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
                        "--set", "6", "--tire", "nosuch")
     assert code == 2 and "no tire 'nosuch' in the catalogue (it holds: rhs, vi3)" in err
-    assert len(err.strip().splitlines()) == 2  # the bus line, then the error
+    assert len(err.strip().splitlines()) == 1  # the error, before a bus is opened
 
 
 @pytest.mark.parametrize("argv,words", [
@@ -251,6 +254,101 @@ def test_bad_input_is_a_one_line_error_not_a_traceback(fake, capsys, argv, words
     assert code == 2 and words in err and "Traceback" not in err
 
 
+# every subcommand and option of sat-host: files that cannot be read or written, values out of
+# their range or the protocol's, options that contradict each other. The ECU answers, so that
+# nothing but the bad input can stop a run; the refusal comes before a bus is opened (no bus
+# line). LOG is a clean recorded sweep.
+_SWEEP = ["sweep", "--set", "0", "--model", "0", "--no-plot", "--out", "out"]
+_WRITE = ["config", "write", "--set", "3"]
+
+
+@pytest.mark.parametrize("argv, says", [
+    ([*_SWEEP, "--csv", "missing.csv"], "--csv missing.csv: No such file or directory"),
+    ([*_SWEEP, "--csv", "a_folder"], "--csv a_folder: Is a directory"),
+    ([*_SWEEP, "--csv", "binary.csv"], "--csv binary.csv: not a CSV text file"),
+    ([*_SWEEP, "--csv", "beyond.csv"], "beyond.csv:3: 99 deg is outside the protocol's slip range"),
+    ([*_SWEEP, "--csv", "infinite.csv"], "infinite.csv:3: inf is not a slip angle"),
+    ([*_SWEEP, "--csv", "empty.csv"], "no slip angles to sweep"),
+    ([*_SWEEP, "--slips", "1e400"], "--slips: inf is not a slip angle"),
+    ([*_SWEEP, "--slips", "nan"], "--slips: nan is not a slip angle"),
+    ([*_SWEEP, "--slips", "40"], "--slips: 40 deg is outside the protocol's slip range -32.768..32.767 deg"),
+    ([*_SWEEP, "--slips", "-32.769"], "--slips: -32.769 deg is outside the protocol's slip range"),
+    ([*_SWEEP, "--range", "nan", "1", "0.1"], "--range A B STEP needs finite numbers"),
+    ([*_SWEEP, "--range", "0", "inf", "0.1"], "--range A B STEP needs finite numbers"),
+    ([*_SWEEP, "--range", "0", "1", "nan"], "--range A B STEP needs finite numbers"),
+    ([*_SWEEP, "--range", "0", "1", "0"], "needs A <= B and STEP > 0"),
+    ([*_SWEEP, "--range", "0", "1", "0.0001"], "STEP >= 0.001 deg, the protocol's slip resolution"),
+    ([*_SWEEP, "--range", "-40", "40", "1"], "--range: -40 deg is outside the protocol's slip range"),
+    ([*_SWEEP, "--range", "0", "1e12", "0.001"], "--range: 1e+12 deg is outside the protocol's slip range"),
+    (["sweep", "--set", "0", "--model", "0", "--slips", "1", "--no-plot", "--out", "a_file/sub"],
+     "--out a_file/sub: cannot make the folder a_file/sub"),
+    (["sweep", "--set", "0", "--model", "0", "--slips", "1", "--no-plot", "--out", "a_file"],
+     "--out a_file: a_file is not a folder"),
+    ([*_SWEEP, "--slips", "1", "--measured-set", "0"], "--measured-set needs --measured-csv"),
+    ([*_SWEEP, "--slips", "1", "--measured-csv", "missing.csv", "--measured-set", "0"],
+     "--measured-csv missing.csv: No such file or directory"),
+    ([*_SWEEP, "--slips", "1", "--measured-csv", "binary.csv", "--measured-set", "0"],
+     "--measured-csv binary.csv: not a CSV text file"),
+    ([*_SWEEP, "--slips", "1", "--measured-csv", "measured_example.csv", "--measured-set", "0",
+      "--measured-e3-mNm", "nan"], "E3 must be a finite bound >= 0 mN·m"),
+    (["--timeout", "-1", "config", "read", "--set", "0"], "timeout must be a finite number of seconds > 0"),
+    (["--timeout", "0", "config", "read", "--set", "0"], "timeout must be a finite number of seconds > 0"),
+    (["--timeout", "nan", *_SWEEP, "--slips", "1"], "timeout must be a finite number of seconds > 0"),
+    (["--log", "a_file/x.log", "monitor", "--duration", "0.1"], "cannot write log a_file/x.log"),
+    (["--log", "traffic.xyz", "monitor", "--duration", "0.1"], "cannot write log traffic.xyz"),
+    (["--bitrate", "-5", "monitor", "--duration", "0.1"], "--bitrate must be a positive number of bit/s"),
+    (["--context", "nosuch", "monitor", "--duration", "0.1"], "no section [nosuch] in python-can's config"),
+    (["monitor", "--duration", "-1"], "duration must be a finite number of seconds >= 0"),
+    (["monitor", "--duration", "nan"], "duration must be a finite number of seconds >= 0"),
+    ([*_WRITE, "--tire", "missing.toml"], "no such file, and no tire 'missing.toml' in the catalogue"),
+    ([*_WRITE, "--tire", "listed.toml"], "--tire listed.toml: float() argument must be"),
+    ([*_WRITE, "--tire", "binary.csv"], "--tire binary.csv: 'utf-8' codec can't decode"),
+    ([*_WRITE, "--param", "k_t=1e12"], "--param k_t=1e12: 10000000000000000 (protocol units) does not fit"),
+    ([*_WRITE, "--param", "raw=1:99999999999"], "does not fit SAT_PARAM_WRITE's value"),
+    ([*_WRITE, "--param", "raw=999:1"], "--param raw=999:1: param_id must be 0..255"),
+    ([*_WRITE, "--param", "k_t=inf"], "--param k_t=inf: not a number"),
+    ([*_WRITE, "--param", "raw=1"], "--param raw=1: not a number"),
+    ([*_WRITE, "--param", "stiffness=1"], "unknown parameter 'stiffness'"),
+    ([*_WRITE, "--no-commit", "--commit-only"], "--commit-only: not allowed with argument --no-commit"),
+    ([*_WRITE, "--commit-only", "--param", "k_t=1.36"], "--commit-only commits what is staged"),
+    ([*_WRITE], "nothing to write"),
+    (["config", "read", "--set", "3", "--param", "k_t=1.36"], "config read takes no --param"),
+    (["config", "discard", "--set", "3", "--tire", "vi3"], "config discard takes no --tire"),
+    (["check", "missing.log"], "cannot read log missing.log: no such file"),
+    (["check", "a_folder"], "cannot read log a_folder: a folder"),
+    (["check", "binary.csv"], "cannot read log binary.csv"),
+    (["check", "LOG", "--out-csv", "a_file/x.csv"], "--out-csv a_file/x.csv: a_file is not a folder"),
+    (["check", "LOG", "--out-csv", "a_folder"], "--out-csv a_folder: is a folder"),
+    (["check", "LOG", "--measured-set", "0"], "--measured-set needs --measured-csv"),
+    (["check", "LOG", "--measured-csv", "empty.csv"], "empty.csv: no header row; 0 points: at least 3"),
+])
+def test_every_subcommand_refuses_bad_input_in_one_line(fake, capsys, tmp_path, monkeypatch,
+                                                        no_can_config, argv, says):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "binary.csv").write_bytes(b"\xff\xfe\x00 not text\n")
+    (tmp_path / "beyond.csv").write_text("slip_deg\n1\n99\n")
+    (tmp_path / "infinite.csv").write_text("slip_deg\n1\ninf\n")
+    (tmp_path / "empty.csv").write_text("# nothing\n")
+    (tmp_path / "a_file").write_text("not a folder\n")
+    (tmp_path / "a_folder").mkdir()
+    vi3 = builtin_tires()[0].source.read_text()
+    (tmp_path / "listed.toml").write_text(re.sub(r"(?m)^k_t = .*$", "k_t = [1.36]", vi3))
+    ch = fake()
+    if "LOG" in argv:
+        assert run(capsys, "--log", "clean.log", "-i", "virtual", "-c", ch, "sweep", "--set", "0",
+                   "--model", "0", "--slips", "1", "--no-plot", "--out", "made")[0] == 0
+        argv = ["clean.log" if a == "LOG" else a for a in argv]
+    try:
+        code = cli.main(["--interface", "virtual", "--channel", ch, *argv])
+    except SystemExit as exc:  # argparse's own refusals
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2, out + err
+    assert says in err and "Traceback" not in err, err
+    assert len(err.strip().splitlines()) == 1, err  # the refusal alone: no bus line before it
+    assert not (tmp_path / "out" / "sweep.csv").exists()
+
+
 def test_sets_beyond_15_and_unknown_models_expect_the_protocol_results(fake, capsys, tmp_path):
     ch = fake()
     code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "20",
@@ -261,7 +359,7 @@ def test_sets_beyond_15_and_unknown_models_expect_the_protocol_results(fake, cap
 
 def test_mismatch_uses_the_int16_saturated_reference():
     # a torque beyond int16 codes: the ECU saturates to 32767, which is no mismatch
-    p = sw.Point(0, 0, "fl", 5000, result=0, torque_code=32767, range_flag=0, degraded=0,
+    p = sweep_rule.Point(0, 0, "fl", 5000, result=0, torque_code=32767, range_flag=0, degraded=0,
                  expected_result=0, ref_mNm=3_667_000.0, expected_range=0, tolerance_mNm=3.7)
     assert p.mismatch is None and p.err_codes == 0
     p.torque_code = 32766
@@ -275,7 +373,7 @@ def test_mismatch_uses_the_int16_saturated_reference():
     (0, TIRES[1], 0), (1, TIRES[1], 0), (2, TIRES[1], 3), (3, TIRES[1], 3),
 ])
 def test_expectation_follows_the_protocol_results(model, set_params, result):
-    assert sw.expectation(set_params, model).result == result
+    assert sweep_rule.expectation(set_params, model).result == result
 
 
 @pytest.mark.parametrize("model,inside_mdeg,outside_mdeg", [
@@ -284,22 +382,22 @@ def test_expectation_follows_the_protocol_results(model, set_params, result):
     (2, 23293, 23294),   # zero of (5): 2.925 phi R_N a / (2 C_theta) = 23.2931 deg
 ])
 def test_expectation_range_flags_at_the_ends(model, inside_mdeg, outside_mdeg):
-    exp = sw.expectation(TIRES[0], model)
+    exp = sweep_rule.expectation(TIRES[0], model)
     d = np.array([inside_mdeg, -inside_mdeg, outside_mdeg, -outside_mdeg]) / 1000.0
     _, oor = exp.curve(d)
     assert list(oor) == [False, False, True, True]
 
 
 def test_expectation_measured_needs_a_reference():
-    m = tables.Measured(np.array([0, 1000, 2000]), np.array([0.0, 100_000.0, 150_000.0]), [])
-    measured = sw.measured_reference(m, e3_mNm=3.0)
-    assert sw.expectation(VI3, 3, measured).result == 0
-    assert sw.expectation(VI3, 3).result == 3
-    assert sw.expectation(None, 3, measured).result == 2
+    m = bench_csv.Measured(np.array([0, 1000, 2000]), np.array([0.0, 100_000.0, 150_000.0]), [])
+    measured = sweep_rule.measured_reference(m, e3_mNm=3.0)
+    assert sweep_rule.expectation(VI3, 3, measured).result == 0
+    assert sweep_rule.expectation(VI3, 3).result == 3
+    assert sweep_rule.expectation(None, 3, measured).result == 2
     torque, oor = measured(np.array([0.5, -1.5, 2.0, 2.001]))  # linear between the points
     assert list(torque) == [50.0, -125.0, 150.0, 150.0] and list(oor) == [False, False, False, True]
     with pytest.raises(TypeError):  # a bare curve has no E3: no bound to judge model 3 by
-        sw.expectation(VI3, 3, lambda d: (np.zeros_like(d), np.zeros_like(d, dtype=bool)))
+        sweep_rule.expectation(VI3, 3, lambda d: (np.zeros_like(d), np.zeros_like(d, dtype=bool)))
 
 
 # --- the acceptance rule ------------------------------------------------------------------
@@ -308,8 +406,9 @@ def test_expectation_measured_needs_a_reference():
 
 def point(p, model, slip_mdeg, code, measured=None):
     """A point of a sweep of (p, model) at one slip, answered with `code` (result 0)."""
-    exp = sw.expectation(p, model, measured)
-    (job, [pt, _]), = sw.build_requests([sw.Job(0, model, [slip_mdeg, slip_mdeg])], {(0, model): exp})
+    exp = sweep_rule.expectation(p, model, measured)
+    (job, [pt, _]), = sweep_engine.build_requests([sweep_plan.Job(0, model, [slip_mdeg, slip_mdeg])],
+                                                  {(0, model): exp})
     pt.result, pt.torque_code, pt.range_flag, pt.degraded = 0, code, pt.expected_range, 0
     return pt
 
@@ -344,8 +443,8 @@ def test_model0_a_tie_within_the_margin_accepts_both_neighbours(slip_mdeg):
     sign = 1 if slip_mdeg > 0 else -1
     pt = point(RHS, 0, slip_mdeg, sign * 7342)
     q = abs(pt.ref_mNm) / 100
-    assert abs(q - 7342.5) <= sw.TIE_MARGIN_CODES
-    assert sw.nearest_codes(pt.ref_mNm) == tuple(sorted((sign * 7342, sign * 7343)))
+    assert abs(q - 7342.5) <= sweep_rule.TIE_MARGIN_CODES
+    assert sweep_rule.nearest_codes(pt.ref_mNm) == tuple(sorted((sign * 7342, sign * 7343)))
     for code, ok in ((7342, True), (7343, True), (7341, False), (7344, False)):
         pt.torque_code = sign * code
         assert (pt.mismatch is None) == ok, (code, pt.mismatch)
@@ -353,49 +452,50 @@ def test_model0_a_tie_within_the_margin_accepts_both_neighbours(slip_mdeg):
 
 def test_model0_tie_margin_is_1e9_code():
     half = 7342.5 * 100  # mN·m
-    assert sw.nearest_codes(half) == (7342, 7343)
-    assert sw.nearest_codes(half + 0.9e-7) == (7342, 7343)   # 0.9e-9 code above the half
-    assert sw.nearest_codes(half - 0.9e-7) == (7342, 7343)
-    assert sw.nearest_codes(half + 1.1e-7) == (7343,)        # 1.1e-9 code: no longer a tie
-    assert sw.nearest_codes(half - 1.1e-7) == (7342,)
-    assert sw.nearest_codes(-half - 1.1e-7) == (-7343,)
-    assert sw.nearest_codes(0.0) == (0,) and sw.nearest_codes(-49.0) == (0,)
+    assert sweep_rule.nearest_codes(half) == (7342, 7343)
+    assert sweep_rule.nearest_codes(half + 0.9e-7) == (7342, 7343)   # 0.9e-9 code above the half
+    assert sweep_rule.nearest_codes(half - 0.9e-7) == (7342, 7343)
+    assert sweep_rule.nearest_codes(half + 1.1e-7) == (7343,)        # 1.1e-9 code: no longer a tie
+    assert sweep_rule.nearest_codes(half - 1.1e-7) == (7342,)
+    assert sweep_rule.nearest_codes(-half - 1.1e-7) == (-7343,)
+    assert sweep_rule.nearest_codes(0.0) == (0,) and sweep_rule.nearest_codes(-49.0) == (0,)
     # saturated symmetrically to ±32767, ties at the limit included
-    assert sw.nearest_codes(3_276_650.0) == (32766, 32767)
-    assert sw.nearest_codes(3_276_750.0) == (32767,) and sw.nearest_codes(-1e9) == (-32767,)
+    assert sweep_rule.nearest_codes(3_276_650.0) == (32766, 32767)
+    assert sweep_rule.nearest_codes(3_276_750.0) == (32767,) and sweep_rule.nearest_codes(-1e9) == (-32767,)
 
 
 def test_table_tolerance_includes_the_1_mNm_term():
     # sat_lut.h: model 1 E1 M_tmax + 1 mN·m, model 2 E2 0.12 a phi R_N + 1 mN·m, model 3
     # E3 + 1 mN·m, E1, E2 <= 1e-4. VI-3: M_tmax = 1.1 * 267 * 5 / 3 = 489.5 N·m;
     # (6) = 0.12 * 0.225 * 0.7 * 27000 = 510.3 N·m. RHS: M_tmax = 979 N·m.
-    assert sw.tolerance_mNm(VI3, 1) == pytest.approx(1e-4 * 489_500 + 1)   # 49.95 mN·m
-    assert sw.tolerance_mNm(VI3, 2) == pytest.approx(1e-4 * 510_300 + 1)   # 52.03 mN·m
-    assert sw.tolerance_mNm(RHS, 1) == pytest.approx(1e-4 * 979_000 + 1)   # 98.9 mN·m
-    assert sw.tolerance_mNm(VI3, 0) == 0.0  # model 0: the nearest code, no tolerance
-    m = tables.read_measured_csv(codegen.EXAMPLE_CSV, zero_tol_Nm=float("inf"))
-    assert sw.tolerance_mNm(VI3, 3, sw.measured_reference(m, 2.954)) == pytest.approx(3.954)
+    assert sweep_rule.tolerance_mNm(VI3, 1) == pytest.approx(1e-4 * 489_500 + 1)   # 49.95 mN·m
+    assert sweep_rule.tolerance_mNm(VI3, 2) == pytest.approx(1e-4 * 510_300 + 1)   # 52.03 mN·m
+    assert sweep_rule.tolerance_mNm(RHS, 1) == pytest.approx(1e-4 * 979_000 + 1)   # 98.9 mN·m
+    assert sweep_rule.tolerance_mNm(VI3, 0) == 0.0  # model 0: the nearest code, no tolerance
+    m = bench_csv.read_measured_csv(codegen.EXAMPLE_CSV, zero_tol_Nm=float("inf"))
+    assert sweep_rule.tolerance_mNm(VI3, 3, sweep_rule.measured_reference(m, 2.954)) == pytest.approx(3.954)
     # without E3: the generator's default target, 1e-4 of the largest |torque| of the data
-    assert sw.measured_reference(m).e3_mNm == pytest.approx(1e-4 * np.max(np.abs(m.torque_mNm)))
-    assert sw.expectation(VI3, 1).tolerance_mNm == sw.tolerance_mNm(VI3, 1)
-    assert sw.expectation(VI3, 2).tolerance_mNm == sw.tolerance_mNm(VI3, 2)
+    assert sweep_rule.measured_reference(m).e3_mNm == pytest.approx(1e-4 * np.max(np.abs(m.torque_mNm)))
+    assert sweep_rule.expectation(VI3, 1).tolerance_mNm == sweep_rule.tolerance_mNm(VI3, 1)
+    assert sweep_rule.expectation(VI3, 2).tolerance_mNm == sweep_rule.tolerance_mNm(VI3, 2)
 
 
 def test_the_tool_uses_the_bounds_sat_lut_h_and_the_tables_document():
     """The bound terms of the tool are the ones lib/include/sat/sat_lut.h documents and the
-    generator (tables.py) states in every generated header."""
+    generator (lut_build, lut_render) states in every generated header."""
     doc = (codegen.REPO_ROOT / "lib" / "include" / "sat" / "sat_lut.h").read_text()
     assert re.search(r"model 1: \|M_lut - M_\(2\)\| <= E1 \* M_tmax \+ 1 mN·m, E1 <= 1e-4", doc)
-    assert re.search(r"model 2: \|M_lut - M_\(3\)-\(5\)\| <= E2 \* 0\.12 a phi R_N \+ 1 mN·m, E2 <= 1e-4", doc)
+    assert re.search(r"model 2: \|M_lut - M_\(3\)-\(5\)\| <= E2 \* 0\.12 a phi R_N \+ 1 mN·m, "
+                     r"E2 <= 1e-4", doc)
     assert re.search(r"model 3: \|M_lut - M_data\| <= E3 \+ 1 mN·m", doc)
-    assert sw.TABLE_MAX_ERROR == 1e-4 and sw.TABLE_ROUNDING_MNM == 1.0
+    assert sweep_rule.TABLE_MAX_ERROR == 1e-4 and sweep_rule.TABLE_ROUNDING_MNM == 1.0
     gen = codegen.TABLES_C.read_text()
     for name, scale in (("sat_lut_parabola_norm", "M_tmax"),
                         ("sat_lut_smiley_horne_norm", r"0\.12 a phi R_N \(6\)")):
         e = float(re.search(rf"bound {name}: \|error\| <= ([0-9.e+-]+) \* {scale} \+ 1 mN·m",
                             gen).group(1))
-        assert e <= sw.TABLE_MAX_ERROR, name
-    assert [c.scale for c in tables.CURVES] == [1.0, 0.12]  # M_tmax and 0.12 a phi R_N
+        assert e <= sweep_rule.TABLE_MAX_ERROR, name
+    assert [c.scale for c in lut_build.CURVES] == [1.0, 0.12]  # M_tmax and 0.12 a phi R_N
 
 
 @pytest.mark.parametrize("model,slip_mdeg,exact_codes,code", [
@@ -412,8 +512,8 @@ def test_the_tool_uses_the_bounds_sat_lut_h_and_the_tables_document():
 def test_a_table_answer_within_the_full_bound_passes(model, slip_mdeg, exact_codes, code):
     pt = point(VI3, model, slip_mdeg, code)
     assert pt.ref_mNm / 100 == pytest.approx(exact_codes, abs=5e-4)
-    without_1mNm = 0.5 + (sw.tolerance_mNm(VI3, model) - 1.0) / 100
-    assert without_1mNm < pt.err_codes <= 0.5 + sw.tolerance_mNm(VI3, model) / 100
+    without_1mNm = 0.5 + (sweep_rule.tolerance_mNm(VI3, model) - 1.0) / 100
+    assert without_1mNm < pt.err_codes <= 0.5 + sweep_rule.tolerance_mNm(VI3, model) / 100
     assert pt.mismatch is None
     pt.torque_code += 1 if code > exact_codes else -1  # one more code: beyond the bound
     assert pt.mismatch is not None
@@ -424,7 +524,7 @@ def test_the_report_states_the_rule(fake, capsys, tmp_path):
     code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
                        "--model", "0", "1", "--slips", "1", "--out", str(tmp_path), "--no-plot")
     assert code == 0
-    assert sw.ACCEPTANCE_RULE in out
+    assert sweep_report.ACCEPTANCE_RULE in out
     assert "model 0: the nearest code of the reference" in out and "1e-9 code" in out
     assert "0.5 code + the table's bound" in out and "+ 1 mN·m" in out
 
@@ -478,8 +578,9 @@ class ScriptedEcu:
 
 def scripted_sweep(ecu, commands, answer_timeout):
     slips = [1000] * (2 * commands)
-    return sw.run_sweep(ecu, [sw.Job(0, 0, slips)], {(0, 0): sw.expectation(VI3, 0)},
-                        answer_timeout=answer_timeout, progress=False)
+    return sweep_engine.run_sweep(ecu, [sweep_plan.Job(0, 0, slips)],
+                                  {(0, 0): sweep_rule.expectation(VI3, 0)},
+                                  answer_timeout=answer_timeout, progress=False)
 
 
 def test_a_lost_last_answer_ends_the_sweep_while_status_frames_flow():
@@ -503,7 +604,7 @@ def test_an_answer_queued_behind_a_status_frame_is_not_lost():
 def test_the_fake_ecu_does_not_answer_from_the_tools_reference(fake, capsys, tmp_path, monkeypatch):
     """A reference 0.3 N·m off makes every model-0 answer a mismatch: the answers come from
     the C code, not from the reference sat-host judges with (an ECU answering with
-    sw.expectation would agree with any reference, however wrong)."""
+    sweep_rule.expectation would agree with any reference, however wrong)."""
     ch = fake()
     real = ref.model0_analytic
     monkeypatch.setattr(ref, "model0_analytic", lambda p, d: (real(p, d)[0] + 0.3, real(p, d)[1]))

@@ -99,7 +99,8 @@ def test_the_package_runs_from_the_installed_wheel(venv):
     for key in ("pkg", "dbc", "lib", "csv"):
         assert pathlib.Path(got[key]).is_relative_to(site), (key, got[key])
     dbc = pathlib.Path(got["dbc"])
-    assert not dbc.is_symlink() and dbc.read_bytes() == (ROOT / "firmware" / "can" / "sat_ecu.dbc").read_bytes()
+    assert not dbc.is_symlink()
+    assert dbc.read_bytes() == (ROOT / "firmware" / "can" / "sat_ecu.dbc").read_bytes()
     assert [pathlib.Path(p).name for p in got["cat"]] == ["rhs.toml", "vi3.toml"]
     assert {"measured_example.csv", "sat_ecu.dbc"} <= set(got["data"])
     assert pathlib.Path(got["lib"]).name == "libsat_py.so"

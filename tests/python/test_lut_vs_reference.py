@@ -9,7 +9,8 @@ import re
 import numpy as np
 import pytest
 
-from sat_tools import codegen, compare, reference as ref, tables
+from sat_tools import bench_csv, codegen, compare, lut_build, lut_model
+from sat_tools import reference as ref
 from sat_tools.params import Status
 
 CODES = np.arange(-32768, 32768, dtype=np.int64)
@@ -101,7 +102,7 @@ def test_symmetry_every_code(clib, vi3):
 
 def test_table_level_bound_at_every_coordinate(clib):
     """The normalized tables themselves, through sat_lut_at(), against the exact curves."""
-    for curve in tables.CURVES:
+    for curve in lut_build.CURVES:
         t = clib.table_struct(curve.c_name)
         q = t.x_frac_bits
         if t.kind == 0:  # uniform: every coordinate
@@ -120,11 +121,11 @@ def test_table_level_bound_at_every_coordinate(clib):
 
 
 def test_bit_exact_model_matches_c_and_the_index(clib):
-    """tables.Table.at() (the model the proofs run on) is sat_lut_at() bit for bit, with the
+    """lut_model.Table.at() (the model the proofs run on) is sat_lut_at() bit for bit, with the
     bucket index it emits; the index finds the segments a binary search finds."""
     rng = np.random.default_rng(7)
-    for curve in tables.CURVES:
-        g = tables.normalized_table(curve, codegen.TABLE_MAX_ERROR)
+    for curve in lut_build.CURVES:
+        g = lut_build.normalized_table(curve, codegen.TABLE_MAX_ERROR)
         t = g.table
         c = np.concatenate([rng.integers(0, t.last_coord + 2, 2**18), t.breakpoints(),
                             t.breakpoints()[1:] - 1, [t.last_coord + 1, 2**32 - 1]])
@@ -132,10 +133,10 @@ def test_bit_exact_model_matches_c_and_the_index(clib):
         assert st == Status.OK
         assert np.array_equal(y, t.at(c)), curve.c_name
         if t.bucket is not None:
-            assert tables.buckets_ok(t.x, t.bucket, t.bucket_shift)
+            assert lut_model.buckets_ok(t.x, t.bucket, t.bucket_shift)
             bisect = dataclasses.replace(t, bucket=None, bucket_shift=0)
             assert np.array_equal(t.at(c), bisect.at(c)), curve.c_name
-    sh = tables.normalized_table(tables.CURVES[1], codegen.TABLE_MAX_ERROR).table
+    sh = lut_build.normalized_table(lut_build.CURVES[1], codegen.TABLE_MAX_ERROR).table
     assert sh.kind == "nonuniform" and sh.bucket is not None  # model 2: one compare, no bisection
 
 
@@ -149,8 +150,8 @@ def test_every_table_at_most_1KiB():
             assert int(m.group(2)) + 56 <= 1024, (path.name, m.group(0))
             seen += 1
     assert seen >= 3
-    for curve in tables.CURVES:
-        g = tables.normalized_table(curve, codegen.TABLE_MAX_ERROR)
+    for curve in lut_build.CURVES:
+        g = lut_build.normalized_table(curve, codegen.TABLE_MAX_ERROR)
         assert g.table.nbytes + 56 <= 1024, curve.c_name
 
 
@@ -174,7 +175,7 @@ def test_paper_smiley_horne_vi3_through_c(clib, vi3):
 
 
 def test_measured_example_every_code(clib, vi3, rhs):
-    m = tables.read_measured_csv(codegen.EXAMPLE_CSV, zero_tol_Nm=0.0)
+    m = bench_csv.read_measured_csv(codegen.EXAMPLE_CSV, zero_tol_Nm=0.0)
     want = np.sign(CODES) * np.interp(np.abs(CODES), m.slip_mdeg, m.torque_mNm)
     end = int(m.slip_mdeg[-1])
     bound = claimed("sat_lut_measured_example") + 1.0
@@ -216,8 +217,8 @@ def write(tmp_path, text: str) -> pathlib.Path:
 
 def test_csv_bad_rows_are_reported_with_line_numbers(tmp_path):
     p = write(tmp_path, "# a comment\nslip_deg,torque_Nm\n0,0\n1,abc\n2,5,7\n\n3,nan\n-1,2\n4,1\n")
-    with pytest.raises(tables.CsvError) as e:
-        tables.read_measured_csv(p, zero_tol_Nm=0.1)
+    with pytest.raises(bench_csv.CsvError) as e:
+        bench_csv.read_measured_csv(p, zero_tol_Nm=0.1)
     msg = str(e.value)
     for line in ("line 4: not a number", "line 5: expected 2 fields", "line 7: not finite",
                  "line 8: negative slip"):
@@ -236,15 +237,15 @@ def test_csv_structure_errors(tmp_path):
         "# only comments\n": "no header row",
     }
     for text, msg in cases.items():
-        with pytest.raises(tables.CsvError, match=re.escape(msg)):
-            tables.read_measured_csv(write(tmp_path, text), zero_tol_Nm=0.1)
+        with pytest.raises(bench_csv.CsvError, match=re.escape(msg)):
+            bench_csv.read_measured_csv(write(tmp_path, text), zero_tol_Nm=0.1)
 
 
 def test_csv_to_table_and_cli(tmp_path, capsys):
     # 1 deg steps of M = 10 d - d^2 N·m: a table through the data; (0, 0) added when missing
     rows = "\n".join(f"{d},{10 * d - d * d}" for d in range(1, 11))
     src = write(tmp_path, "slip_deg,torque_Nm\n" + rows + "\n")
-    m = tables.read_measured_csv(src, zero_tol_Nm=0.0)
+    m = bench_csv.read_measured_csv(src, zero_tol_Nm=0.0)
     assert m.slip_mdeg[0] == 0 and m.torque_mNm[0] == 0 and m.notes
     out = tmp_path / "t.c"
     args = ["measured", str(src), "--name", "sat_lut_test", "-o", str(out)]
@@ -264,6 +265,7 @@ def test_ctypes_mirrors_match_the_c_structs(clib):
     """clib.py's CParams and CLut have the C layout (SatLib refuses to load otherwise), and
     the check notices a mirror that lacks the last fields of sat_lut_t."""
     import ctypes
+
     from sat_tools import clib as clib_mod
     assert clib_mod.layout_mismatches(clib._lib) == []
     assert clib._lib.sat_py_layout(99) == -1
@@ -274,6 +276,6 @@ def test_ctypes_mirrors_match_the_c_structs(clib):
     assert any("sizeof(sat_lut_t)" in b for b in bad) and any("bucket_shift" in b for b in bad)
     # the mirror reads the index the generator emitted into the model 2 table
     t = clib.table_struct("sat_lut_smiley_horne_norm")
-    sh = tables.normalized_table(tables.CURVES[1], codegen.TABLE_MAX_ERROR).table
+    sh = lut_build.normalized_table(lut_build.CURVES[1], codegen.TABLE_MAX_ERROR).table
     assert (t.n_buckets, t.bucket_shift) == (len(sh.bucket), sh.bucket_shift)
     assert [t.bucket[i] for i in range(t.n_buckets)] == list(sh.bucket)

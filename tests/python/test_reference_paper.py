@@ -178,7 +178,8 @@ def test_model_rules_symmetry_and_clamp(vi3):
     assert list(m1) == pytest.approx([469.92, 469.92, 469.92, -469.92], abs=1e-9)
     # model 0 beyond theta_B and model 2 beyond the zero of (5): 0 with the flag
     m0, oor0 = ref.model0_analytic(vi3, np.array([2.5, -2.5, 14.0]))
-    assert list(m0) == pytest.approx([367.125, -367.125, 0.0], abs=1e-9) and list(oor0) == [False, False, True]
+    assert list(m0) == pytest.approx([367.125, -367.125, 0.0], abs=1e-9)
+    assert list(oor0) == [False, False, True]
     m2, oor2 = ref.model2_smiley_horne(vi3, np.array([-10.0, 30.0]))
     assert list(m2) == pytest.approx([-354.928125, 0.0], abs=1e-6) and list(oor2) == [False, True]
 

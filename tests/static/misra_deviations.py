@@ -214,7 +214,7 @@ def main(argv):
     if {key(f) for f in expected} != {key(f) for f in gated}:
         print("misra: cppcheck's suppressions and the deviations file disagree on:")
         for f in sorted({key(f) for f in expected} ^ {key(f) for f in gated}):
-            print("  %s:%d:%d: %s" % f)
+            print("  {}:{}:{}: {}".format(*f))
         status = 1
     for e in entries:
         if e.used == 0:

@@ -3,7 +3,7 @@
  * model 1 (2), model 2 (3)-(5) and model 3 (measured bench data).
  *
  * A table (struct sat_lut) is const data written by the generator (`sat-gen tables`,
- * host_tools/sat_tools/tables.py) into lib/src/generated/; the C code never builds one.
+ * host_tools/sat_tools/lut_build.py) into lib/src/generated/; the C code never builds one.
  *
  * Table coordinate c (uint32), the engine's input:
  *  - SAT_LUT_UNIFORM: breakpoints x_i = i * x_step (i = 0..n-1); c is the position in steps,
@@ -74,8 +74,8 @@ extern "C" {
     0x40000000L /**< 2^30: |y[i]| limit of every table (headroom for the interpolation) */
 #define SAT_LUT_N_MIN 2u
 #define SAT_LUT_N_MAX 4096u
-#define SAT_LUT_BUCKET_N_MAX 256u /**< n limit of a table with a bucket index (uint8_t segments)   \
-                                   */
+/** n limit of a table with a bucket index (uint8_t segments) */
+#define SAT_LUT_BUCKET_N_MAX 256u
 
 /** A const 1-D lookup table (struct sat_lut below); also model 3's measured-data table. */
 typedef struct sat_lut sat_lut_t;
