@@ -291,8 +291,9 @@ def cmd_monitor(ecu: Ecu, args) -> int:
                   f"overruns={s['overruns']} e2e_errors={s['e2e_errors']} "
                   f"overload_drops={s['overload_drops']} protocol=v{s['protocol_version']}", flush=True)
         elif frame_id == proto.ID_TORQUE:
-            print(f"TORQUE  seq={s['seq']} result={s['result']} fl={s['torque_fl'] / 10:.1f} N·m"
-                  f"{' (range)' if s['range_fl'] else ''} fr={s['torque_fr'] / 10:.1f} N·m"
+            fl, fr = (s[k] * proto.TORQUE_LSB_NM for k in ("torque_fl", "torque_fr"))
+            print(f"TORQUE  seq={s['seq']} result={s['result']} fl={fl:.1f} N·m"
+                  f"{' (range)' if s['range_fl'] else ''} fr={fr:.1f} N·m"
                   f"{' (range)' if s['range_fr'] else ''}{' degraded' if s['degraded'] else ''}", flush=True)
         elif frame_id == proto.ID_PARAM_ACK:
             print(f"ACK     set={s['param_set']} param={s['param_id']} result={s['result']} "

@@ -155,6 +155,9 @@ TORQUE_LSB_MNM = round(_TORQUE.scale * 1000)  # 0.1 N·m -> 100 mN·m
 TORQUE_CODE_MAX = (1 << (_TORQUE.length - 1)) - 1  # symmetric: -TORQUE_CODE_MAX is the least
 SLIP_LSB_MDEG = round(database().get_message_by_name("SAT_SLIP_CMD").get_signal_by_name("slip_fl").scale
                       * 1000)
+TORQUE_LSB_NM = TORQUE_LSB_MNM / 1000.0  # N·m per SAT_TORQUE code
+if SLIP_LSB_MDEG != 1:  # the host sends slip angles in mdeg, lib/'s unit, as the raw code
+    raise ImportError("the DBC's slip scale is not 0.001 deg, the unit of the host and lib/")
 
 
 def torque_code(torque_mNm: float) -> int:

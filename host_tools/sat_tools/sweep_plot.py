@@ -9,6 +9,7 @@ import pathlib
 
 import numpy as np
 
+from . import protocol as proto
 from .ecu import EcuError
 from .sweep_engine import SweepResult
 from .sweep_rule import MODEL_NAMES, Point
@@ -59,7 +60,8 @@ def plot(res: SweepResult, expectations: dict, outdir: pathlib.Path,
             for flag, marker, what in ((0, "o", "ECU over CAN"), (1, "x", "ECU, out of range")):
                 sel = [p for p in mp if p.range_flag == flag]
                 if sel:
-                    ax.plot([p.slip_mdeg / 1000 for p in sel], [p.torque_code / 10 for p in sel],
+                    ax.plot([p.slip_mdeg / 1000 for p in sel],
+                            [p.torque_code * proto.TORQUE_LSB_NM for p in sel],
                             marker, ms=3.5, mfc="none", color=line.get_color(),
                             label=f"({model}) {what}")
         ax.set_xlabel("slip angle δ, deg")

@@ -11,6 +11,7 @@ import pathlib
 
 import numpy as np
 
+from . import protocol as proto
 from .sweep_engine import SweepResult
 from .sweep_rule import MODEL_NAMES, TABLE_MAX_ERROR, TIE_MARGIN_CODES, Point
 
@@ -40,8 +41,8 @@ def report(res: SweepResult, max_listed: int = 20) -> str:
         errs = np.array([p.err_codes for p in pts if p.err_codes is not None], dtype=float)
         results = sorted({p.result for p in pts if p.result is not None})
         mx = f"{errs.max():.3f}" if errs.size else "-"
-        mxn = f"{errs.max() * 0.1:.4f}" if errs.size else "-"
-        rms = f"{np.sqrt(np.mean(errs ** 2)) * 0.1:.4f}" if errs.size else "-"
+        mxn = f"{errs.max() * proto.TORQUE_LSB_NM:.4f}" if errs.size else "-"
+        rms = f"{np.sqrt(np.mean(errs ** 2)) * proto.TORQUE_LSB_NM:.4f}" if errs.size else "-"
         oor = sum(1 for p in pts if p.range_flag)
         mm = sum(1 for p in pts if p.mismatch)
         name = MODEL_NAMES.get(model, f"unknown ({model})")
