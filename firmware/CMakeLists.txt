@@ -1,5 +1,5 @@
 # firmware/: the portable core (codec, E2E Profile 1, parameter slots, loop), its ports and
-# eps-sim. CAN protocol v1 is can/sat_ecu.dbc; the core depends on lib/ and port/eps_port.h.
+# eps-sim. CAN protocol v1 is can/sat_ecu.dbc; the core depends on lib/ and include/eps/eps_port.h.
 set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_e2e.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_codec.c
@@ -8,7 +8,7 @@ set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_loop.c
 )
 set(EPS_CORE_SOURCES ${EPS_CORE_SOURCES} PARENT_SCOPE)
-set(EPS_CORE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/port)
+set(EPS_CORE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(EPS_CORE_INCLUDE_DIRS ${EPS_CORE_INCLUDE_DIRS} PARENT_SCOPE)
 set(EPS_FAKE_PORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/port/fake/eps_port_fake.c PARENT_SCOPE)
 
@@ -29,7 +29,7 @@ sat_target_warnings(eps_core_no_os)
 # The RAM port of the tests, the fuzzer, the benchmark and the Python bindings.
 add_library(eps_port_fake STATIC port/fake/eps_port_fake.c)
 target_include_directories(eps_port_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
-                                                ${CMAKE_CURRENT_SOURCE_DIR}/port)
+                                                ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(eps_port_fake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 sat_target_warnings(eps_port_fake)
 

@@ -36,7 +36,7 @@
 #include "eps/eps_e2e.h"
 #include "eps/eps_params.h"
 #include "eps/eps_result.h"
-#include "eps_port.h"
+#include "eps/eps_port.h"
 #include "sat/sat.h"
 
 #ifdef __cplusplus

@@ -8,7 +8,7 @@
 
 #include <stdint.h>
 
-#include "eps_port.h"
+#include "eps/eps_port.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -8,7 +8,7 @@
 
 #include <stddef.h>
 
-#include "eps_port.h"
+#include "eps/eps_port.h"
 
 typedef struct {
     int fd;
