@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
-project(sat_ecu VERSION 0.1.0 LANGUAGES C)
+# The version's one source is lib/include/sat/sat.h (SAT_VERSION_MAJOR, _MINOR, _PATCH).
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/sat_version.cmake)
+sat_read_version(${CMAKE_CURRENT_LIST_DIR}/lib/include/sat/sat.h SAT_VERSION)
+project(sat_ecu VERSION ${SAT_VERSION} LANGUAGES C)
 
 # lib/ and the firmware core are C99 on every target; the host builds add tests and tools.
 set(CMAKE_C_STANDARD 99)
@@ -7,9 +10,21 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-include(cmake/sat_warnings.cmake)
+# SAT_IS_TOP_LEVEL, SAT_WARNINGS_AS_ERRORS, sat_target_warnings()
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/sat_warnings.cmake)
 
-option(SAT_BUILD_TESTS "Build the unit tests, the Python bindings and the benchmarks" ON)
+# As part of another project (FetchContent, add_subdirectory) the checkout builds sat::sat and
+# sat::eps only: no tests, no checks, no eps-sim, no install rules unless asked. Cross builds
+# have no tests by default (the tests and the Python bindings run on the host).
+if(SAT_IS_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
+  set(_sat_tests_default ON)
+else()
+  set(_sat_tests_default OFF)
+endif()
+option(SAT_BUILD_TESTS "Build the unit tests, the Python bindings and the benchmarks"
+       ${_sat_tests_default})
+option(SAT_INSTALL "Install sat::sat, sat::eps, their headers and the CMake package sat"
+       ${SAT_IS_TOP_LEVEL})
 option(SAT_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(SAT_COVERAGE "Build everything with gcov instrumentation, unoptimised (tests/coverage/run)" OFF)
 
@@ -31,6 +46,23 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(firmware)
+
+# --- MCU ports and on-target tests (firmware/port/{blank,mps2}, tests/target) ---------------
+# Both ports build in this repository's own builds, host and cross (cmake/toolchains/, presets
+# cortex-*); a cross build adds tests/target, the images ctest runs under QEMU.
+if(SAT_IS_TOP_LEVEL)
+  add_subdirectory(firmware/port/blank)
+  add_subdirectory(firmware/port/mps2)
+  if(CMAKE_CROSSCOMPILING)
+    enable_testing()
+    add_subdirectory(tests/target)
+  endif()
+endif()
+# --- end of the MCU ports block ------------------------------------------------------------
+
+if(SAT_INSTALL)
+  include(${CMAKE_CURRENT_LIST_DIR}/cmake/sat_package.cmake)
+endif()
 
 if(SAT_BUILD_TESTS)
   enable_testing()

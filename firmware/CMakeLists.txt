@@ -1,5 +1,12 @@
 # firmware/: the portable core (codec, E2E Profile 1, parameter slots, loop), its ports and
 # eps-sim. CAN protocol v1 is can/sat_ecu.dbc; the core depends on lib/ and include/eps/eps_port.h.
+# Works on its own as well (another project's add_subdirectory(), after lib/ or without it: then
+# it adds lib/ itself); it uses nothing of the top-level CMakeLists.txt, only ../cmake/ and ../lib/.
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/sat_warnings.cmake)
+if(NOT TARGET sat)
+  add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../lib ${CMAKE_CURRENT_BINARY_DIR}/sat_lib)
+endif()
+
 set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_e2e.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_codec.c
@@ -12,17 +19,28 @@ set(EPS_CORE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(EPS_CORE_INCLUDE_DIRS ${EPS_CORE_INCLUDE_DIRS} PARENT_SCOPE)
 set(EPS_FAKE_PORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/port/fake/eps_port_fake.c PARENT_SCOPE)
 
+# sat::eps: the loop core without a port (the integrator's port implements eps/eps_port.h);
+# the same name here, in a project that adds firmware/ or the checkout, and from the installed
+# package. Position-independent only if the consumer asks (libeps_py.so compiles the sources).
 add_library(eps_core STATIC ${EPS_CORE_SOURCES})
-target_include_directories(eps_core PUBLIC ${EPS_CORE_INCLUDE_DIRS})
+add_library(sat::eps ALIAS eps_core)
+target_include_directories(eps_core PUBLIC $<BUILD_INTERFACE:${EPS_CORE_INCLUDE_DIRS}>)
 target_link_libraries(eps_core PUBLIC sat)
-set_target_properties(eps_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_features(eps_core PUBLIC c_std_99)
+set_target_properties(eps_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                          EXPORT_NAME eps)
 sat_target_warnings(eps_core)
+
+# The rest is for this repository's own build and tests, not for a project that adds it.
+if(NOT (SAT_IS_TOP_LEVEL OR SAT_BUILD_TESTS))
+  return()
+endif()
 
 # Proof that the core uses no float, malloc, stdio, sockets or OS clock: the same sources
 # compiled with those names poisoned (part of `all`). The link-level check is in tests/firmware.
 add_library(eps_core_no_os OBJECT ${EPS_CORE_SOURCES})
 target_include_directories(eps_core_no_os PRIVATE ${EPS_CORE_INCLUDE_DIRS}
-                                                  ${PROJECT_SOURCE_DIR}/lib/include)
+                                                  ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include)
 target_compile_options(eps_core_no_os PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_no_os.h)
 sat_target_warnings(eps_core_no_os)
 
@@ -30,7 +48,6 @@ sat_target_warnings(eps_core_no_os)
 add_library(eps_port_fake STATIC port/fake/eps_port_fake.c)
 target_include_directories(eps_port_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
                                                 ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set_target_properties(eps_port_fake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 sat_target_warnings(eps_port_fake)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
@@ -43,8 +60,13 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 
 if(SAT_BUILD_TESTS)
-  # libeps_py.so: the core and the fake port for pytest (tests/python/eps_ctypes.py).
-  add_library(eps_py SHARED py/eps_py.c)
-  target_link_libraries(eps_py PRIVATE eps_core eps_port_fake)
+  # libeps_py.so: the core, lib/ and the fake port for pytest (tests/python/eps_ctypes.py),
+  # compiled here as position-independent code (sat::sat and sat::eps are not).
+  add_library(eps_py SHARED py/eps_py.c ${EPS_CORE_SOURCES} ${SAT_LIB_SOURCES}
+                            port/fake/eps_port_fake.c)
+  target_include_directories(eps_py PRIVATE ${EPS_CORE_INCLUDE_DIRS}
+                             ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
+                             ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include
+                             ${CMAKE_CURRENT_SOURCE_DIR}/../lib/src)
   sat_target_warnings(eps_py)
 endif()

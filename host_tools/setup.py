@@ -5,7 +5,8 @@ wheel built from the checkout). Everything else is in pyproject.toml.
    build_py compiles host_tools/native/sat_py.c and lib/'s sources into the package as
    sat_tools/libsat_py.so, where clib.find_library() finds it. Sources, include folders and
    warning options are read from the CMake build itself (lib/CMakeLists.txt, host_tools/
-   CMakeLists.txt, cmake/sat_warnings.cmake: -Wall -Wextra ... -Werror), with -std=c99 -O2
+   CMakeLists.txt, SAT_WARNING_FLAGS of cmake/sat_warnings.cmake: -Wall -Wextra ..., and
+   -Werror as in the project's own build), with -std=c99 -O2
    -DNDEBUG -fPIC -shared (the host preset's flags, without -g). The compiler is $CC, else cc.
    Such a wheel is tagged py3-none-<platform>: it holds a C library, not a Python extension.
    An editable install (host_tools/setup) compiles nothing: in the checkout clib uses the
@@ -18,10 +19,15 @@ wheel built from the checkout). Everything else is in pyproject.toml.
 3. The build folder is a new temporary one per run, removed at exit (the default would be
    host_tools/build/ in the checkout): nothing stale from an earlier build ends up in a wheel,
    and builds running at the same time in one checkout share nothing.
+4. The version (pyproject.toml: dynamic). Its one source is lib/include/sat/sat.h
+   (SAT_VERSION_MAJOR/_MINOR/_PATCH, read by sat_tools/version.py, loaded here on its own);
+   the build writes it into the package's metadata, where an installed package finds it. A
+   build without lib/ (from an sdist) takes the version its PKG-INFO records.
 """
 from __future__ import annotations
 
 import atexit
+import importlib.util
 import os
 import pathlib
 import re
@@ -86,14 +92,13 @@ def c_build() -> tuple[list[pathlib.Path], list[pathlib.Path], list[str]]:
     sources = [pathlib.Path(s) if os.path.isabs(s) else tools_dir / s for s in sources]
     inc = _cmake_words(tools_dir / "CMakeLists.txt", "target_include_directories", "sat_py", dirs)
     includes = [pathlib.Path(w) for w in inc if w not in ("PRIVATE", "PUBLIC", "INTERFACE")]
-    warn = _cmake_words(ROOT / "cmake" / "sat_warnings.cmake", "target_compile_options",
-                        "${target}", {})
+    warn = _cmake_words(ROOT / "cmake" / "sat_warnings.cmake", "set", "SAT_WARNING_FLAGS", {})
     warnings = [w for w in warn if w.startswith("-W")]
     bad = [str(p) for p in sources + includes if "${" in str(p) or not p.exists()]
-    if bad or "-Werror" not in warnings:
+    if bad or not warnings:
         raise BuildError("cannot read the C build from CMake: "
-                         + (f"unknown or missing {', '.join(bad)}" if bad else "no -Werror"))
-    return sources, includes, warnings
+                         + (f"unknown or missing {', '.join(bad)}" if bad else "no warning flags"))
+    return sources, includes, warnings + ["-Werror"]
 
 
 def compile_library(out: pathlib.Path) -> None:
@@ -121,6 +126,19 @@ def package_dbc(target: pathlib.Path) -> None:
     if (target.is_symlink() or not target.is_file()
             or not target.read_bytes().lstrip().startswith(b"VERSION")):
         raise BuildError(f"{target}: not a DBC (data/sat_ecu.dbc must be firmware/can/sat_ecu.dbc)")
+
+
+def package_version() -> str:
+    """The version of the package (see the module docstring, 4.): sat_tools/version.py's
+    build_version(), that file loaded on its own (the package is not importable yet)."""
+    spec = importlib.util.spec_from_file_location("_sat_tools_version",
+                                                  HERE / "sat_tools" / "version.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    try:
+        return module.build_version(HERE)
+    except ValueError as exc:
+        raise SystemExit(f"sat-tools build: {exc}") from None
 
 
 class BuildPy(build_py):
@@ -164,5 +182,6 @@ class BdistWheel(bdist_wheel):
 _build_base = tempfile.mkdtemp(prefix="sat-tools-build-")
 atexit.register(shutil.rmtree, _build_base, ignore_errors=True)
 
-setup(distclass=BinaryDistribution, cmdclass={"build_py": BuildPy, "bdist_wheel": BdistWheel},
+setup(version=package_version(), distclass=BinaryDistribution,
+      cmdclass={"build_py": BuildPy, "bdist_wheel": BdistWheel},
       options={"build": {"build_base": _build_base}})

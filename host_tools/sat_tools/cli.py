@@ -38,8 +38,8 @@ import time
 import can
 import can.cli
 
+from . import __version__, resources, sweep_engine, sweep_plan, sweep_report, sweep_rule
 from . import protocol as proto
-from . import resources, sweep_engine, sweep_plan, sweep_report, sweep_rule
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus, signal_range
 from .params import PARAM_BY_ID, PARAMS, load_tire
 
@@ -361,6 +361,7 @@ def bus_options(args: argparse.Namespace) -> dict:
 def parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="sat-host", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     title = ("bus options (python-can's; default: python-can's config file and CAN_* "
              "environment, else socketcan on vcan0)")
     can.cli.add_bus_arguments(ap, group_title=title)

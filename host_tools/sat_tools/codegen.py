@@ -35,7 +35,7 @@ import importlib.resources
 import pathlib
 import sys
 
-from . import bench_csv, lut_build, lut_render, params, resources
+from . import __version__, bench_csv, lut_build, lut_render, params, resources
 
 _PACKAGE_DIR = pathlib.Path(str(importlib.resources.files(__package__)))
 EXAMPLE_CSV = resources.data_file("measured_example.csv")
@@ -189,6 +189,7 @@ def _parser() -> argparse.ArgumentParser:
                            "checkout of this package, else the current directory)")
     ap = _Parser(prog="sat-gen", description=__doc__, parents=[common, repo],
                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = ap.add_subparsers(dest="job", parser_class=_Parser, metavar="JOB")
     helps = {"protocol": "the firmware's protocol header and codec from the DBC",
              "params": "lib/'s parameter table, result codes and the docs' table",

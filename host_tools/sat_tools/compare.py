@@ -19,7 +19,7 @@ import sys
 
 import numpy as np
 
-from . import reference
+from . import __version__, reference
 from .clib import SatLib
 from .params import PARAMS, TireParams
 
@@ -154,6 +154,7 @@ def _count(what: str):
 def main(argv: list[str] | None = None) -> int:
     ap = _Parser(prog="sat-compare", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     ap.add_argument("--random-sets", type=_count("random-sets"), default=1000,
                     help="random valid sets besides the built-in ones, >= 0 (1000)")
     ap.add_argument("--seed", type=_count("seed"), default=20261214,

@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "eps_sim_args.h"
+#include "sat/sat.h"
 #include "sat/sat_lut.h"
 
 static eps_config_t cfg;
@@ -116,6 +117,27 @@ static void test_help(void **state)
     expect_bad_line(PARSE("--help=1"), "--help takes no value", NULL);
 }
 
+static void test_version(void **state)
+{
+    (void)state;
+    /* one line "eps-sim MAJOR.MINOR.PATCH" from sat.h's three numbers, nothing on err */
+    char want[64];
+    (void)snprintf(want, sizeof want, "eps-sim %d.%d.%d\n", SAT_VERSION_MAJOR, SAT_VERSION_MINOR,
+                   SAT_VERSION_PATCH);
+    assert_int_equal(PARSE("--version"), EPS_SIM_ARGS_VERSION);
+    assert_string_equal(out_text, want);
+    assert_string_equal(err_text, "");
+    assert_null(ifname);
+    /* in order, as --help: first wins; it is listed in the usage and takes no value */
+    assert_int_equal(PARSE("--can", "vcan0", "--version", "--bogus"), EPS_SIM_ARGS_VERSION);
+    assert_string_equal(out_text, want);
+    expect_bad_line(PARSE("--bogus", "--version"), "unknown option '--bogus'", NULL);
+    expect_bad_line(PARSE("--version=1"), "--version takes no value", NULL);
+    expect_bad_line(PARSE("--vers"), "unknown option '--vers'", NULL);
+    assert_int_equal(PARSE("--help"), EPS_SIM_ARGS_HELP);
+    assert_non_null(strstr(out_text, "  --version "));
+}
+
 static void test_bad_values_name_option_and_reason(void **state)
 {
     (void)state;
@@ -175,6 +197,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_and_every_option),
         cmocka_unit_test(test_help),
+        cmocka_unit_test(test_version),
         cmocka_unit_test(test_bad_values_name_option_and_reason),
         cmocka_unit_test(test_unknown_incomplete_and_operands),
     };

@@ -3,7 +3,8 @@
 # they do not define themselves and that is not in the allow-list, printing the offenders.
 nm=$1; shift
 # _GLOBAL_OFFSET_TABLE_: made by the linker itself when PIC code reads a global of another
-# object (lib/ is PIC for libsat_py.so; sat_empirical.c reads the const tables): no dependency.
+# object (lib/ built as PIC, as a consumer's CMAKE_POSITION_INDEPENDENT_CODE may ask;
+# sat_empirical.c reads the const tables): no dependency.
 allowed='^(memset|memcpy|_GLOBAL_OFFSET_TABLE_)$'
 # nm's own failure (a missing file, a list passed as one argument) fails the check
 if ! def_out=$("$nm" -g --defined-only "$@") || ! undef_out=$("$nm" -u "$@"); then

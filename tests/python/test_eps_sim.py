@@ -96,6 +96,20 @@ def test_help_comes_first_only_in_order():
     one_line_error(run("--bogus", "--help"), "unknown option '--bogus'")
 
 
+def test_version_is_the_one_of_sat_h():
+    """--version: one line "eps-sim MAJOR.MINOR.PATCH" with the numbers of lib/'s sat.h (the
+    repository's version), exit 0, before anything after it; it takes no value."""
+    import re
+    header = (ROOT / "lib" / "include" / "sat" / "sat.h").read_text()
+    version = ".".join(re.search(rf"^#define SAT_VERSION_{part} (\d+)$", header, re.M).group(1)
+                       for part in ("MAJOR", "MINOR", "PATCH"))
+    r = run("--version")
+    assert (r.returncode, r.stdout, r.stderr) == (0, f"eps-sim {version}\n", "")
+    assert run("--version", "--bogus").stdout == f"eps-sim {version}\n"
+    assert "--version" in run("--help").stdout
+    one_line_error(run("--version=1"), "--version takes no value")
+
+
 def test_max_per_tick_limit_is_the_firmware_s():
     """--max-per-tick takes 1..EPS_MAX_PER_TICK_LIMIT (eps_loop.h), no more."""
     import re

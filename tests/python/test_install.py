@@ -114,6 +114,25 @@ def test_console_script_help(venv, script):
     assert r.stdout.startswith(f"usage: {script}")
 
 
+def _sat_h_version() -> str:
+    import re
+    text = (ROOT / "lib" / "include" / "sat" / "sat.h").read_text(encoding="utf-8")
+    return ".".join(re.search(rf"^#define SAT_VERSION_{p} (\d+)$", text, re.M).group(1)
+                    for p in ("MAJOR", "MINOR", "PATCH"))
+
+
+def test_the_version_is_in_the_installed_metadata(venv):
+    """The build wrote sat.h's version into the metadata: outside the checkout it is all the
+    installed package has, for importlib.metadata, sat_tools.__version__ and --version."""
+    v = _sat_h_version()
+    r = venv.run("python", "-c", "import importlib.metadata as m, sat_tools; "
+                 "print(m.version('sat-tools'), sat_tools.__version__)")
+    assert (r.returncode, r.stdout) == (0, f"{v} {v}\n"), r.stderr
+    for script in SCRIPTS:
+        r = venv.run(script, "--version")
+        assert (r.returncode, r.stdout) == (0, f"{script} {v}\n"), r.stderr
+
+
 def test_sat_gen_without_a_checkout(venv):
     """The jobs that need no repository: synthetic bench points from the packaged catalogue,
     and a measured table from them and from the packaged example data."""

@@ -7,7 +7,8 @@
  * back to them unchanged. Nothing else crosses the boundary: no allocation, no OS calls.
  *
  * Ports in the tree: port/linux/ (SocketCAN, eps-sim), port/fake/ (queues in RAM for the
- * tests, the fuzzer, the benchmark and the Python bindings).
+ * tests, the fuzzer, the benchmark and the Python bindings), port/blank/ (the template a new
+ * port starts from), port/mps2/ (QEMU's Arm MPS2 boards, for the target tests).
  */
 #ifndef EPS_PORT_H
 #define EPS_PORT_H

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sat/sat.h"
 #include "sat/sat_lut.h"
 
 /* getopt_long's codes of the options that take a value (outside the range of characters) */
@@ -22,6 +23,7 @@
 #define OPT_MAX_PER_TICK 259
 #define OPT_RAMP_NM_PER_S 260
 #define OPT_ATTACH_MEASURED 261
+#define OPT_VERSION 262 /* no value */
 
 static const struct option long_options[] = {
     {"can", required_argument, NULL, OPT_CAN},
@@ -31,6 +33,7 @@ static const struct option long_options[] = {
     {"ramp-nm-per-s", required_argument, NULL, OPT_RAMP_NM_PER_S},
     {"attach-measured", required_argument, NULL, OPT_ATTACH_MEASURED},
     {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0},
 };
 
@@ -61,11 +64,12 @@ static void usage(FILE *out)
         "  --attach-measured SLOT  attach the example measured-data table\n"
         "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
         "                       as its model 3 (slots 2..15 still need a committed set)\n"
-        "  -h, --help           this text\n\n"
+        "  -h, --help           this text\n"
+        "  --version            the version: one line, eps-sim MAJOR.MINOR.PATCH\n\n"
         "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
-        "exit status: 0 stopped by a signal, or --help; 2 bad or unknown option, an\n"
-        "operand, no such interface, or no SocketCAN in the kernel (one-line message on\n"
-        "stderr); 1 other failure.\n",
+        "exit status: 0 stopped by a signal, or --help or --version; 2 bad or unknown\n"
+        "option, an operand, no such interface, or no SocketCAN in the kernel (one-line\n"
+        "message on stderr); 1 other failure.\n",
         EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US, EPS_TIMEOUT_US_MAX / 1000u,
         EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
         EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
@@ -223,6 +227,10 @@ eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *c
         if (c == (int)'h') {
             usage(out);
             return EPS_SIM_ARGS_HELP;
+        }
+        if (c == OPT_VERSION) {
+            (void)fprintf(out, "eps-sim %s\n", SAT_VERSION_STRING);
+            return EPS_SIM_ARGS_VERSION;
         }
         if (li < 0) { /* not reached: -h is the only short option */
             (void)fprintf(err, "eps-sim: unknown option '%s' (see --help)\n", word);

@@ -11,20 +11,22 @@
 
 /** Results of eps_sim_parse_args(); 0 = run. */
 typedef enum {
-    EPS_SIM_ARGS_RUN = 0,  /**< every option valid and --can given: run (exit 0 on a signal) */
-    EPS_SIM_ARGS_HELP = 1, /**< --help or -h: the usage is on out; exit status 0 */
-    EPS_SIM_ARGS_BAD = 2   /**< a bad value, an unknown or incomplete option, an operand, or
-                                no --can: one line "eps-sim: ..." on err; exit status 2 */
+    EPS_SIM_ARGS_RUN = 0,    /**< every option valid and --can given: run (exit 0 on a signal) */
+    EPS_SIM_ARGS_HELP = 1,   /**< --help or -h: the usage is on out; exit status 0 */
+    EPS_SIM_ARGS_BAD = 2,    /**< a bad value, an unknown or incomplete option, an operand, or
+                                  no --can: one line "eps-sim: ..." on err; exit status 2 */
+    EPS_SIM_ARGS_VERSION = 3 /**< --version: one line "eps-sim MAJOR.MINOR.PATCH" (sat.h's
+                                  SAT_VERSION_STRING) on out; exit status 0 */
 } eps_sim_args_result_t;
 
 /**
  * Reads the options of argv[1..argc-1] in order into *cfg (start it from
  * eps_loop_config_default) and *ifname (NULL until --can; it then points into argv), and stops
- * at the first that is bad or at --help. Options: --can IFNAME (required), --period-us N,
- * --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --attach-measured SLOT, -h/--help; each
- * value as "--opt VALUE" or "--opt=VALUE", names in full (no abbreviations), "--" ends the
- * options, eps-sim takes no operands. Ranges: those of eps_loop_init (eps_loop.h). Uses
- * getopt_long (resets it first: optind = 0), so not reentrant.
+ * at the first that is bad or at --help or --version. Options: --can IFNAME (required),
+ * --period-us N, --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --attach-measured SLOT,
+ * -h/--help, --version; each value as "--opt VALUE" or "--opt=VALUE", names in full (no
+ * abbreviations), "--" ends the options, eps-sim takes no operands. Ranges: those of
+ * eps_loop_init (eps_loop.h). Uses getopt_long (resets it first: optind = 0), so not reentrant.
  */
 eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
                                          const char **ifname, FILE *out, FILE *err);

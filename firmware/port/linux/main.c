@@ -55,6 +55,7 @@ int main(int argc, char **argv)
     case EPS_SIM_ARGS_RUN:
         break;
     case EPS_SIM_ARGS_HELP:
+    case EPS_SIM_ARGS_VERSION:
         return 0;
     default: /* EPS_SIM_ARGS_BAD: its line is on stderr */
         return 2;

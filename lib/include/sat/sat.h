@@ -32,6 +32,17 @@
 extern "C" {
 #endif
 
+/*
+ * The version of the library and of the whole repository, MAJOR.MINOR.PATCH (semantic
+ * versioning; while MAJOR is 0 a MINOR step may change the API). The one place it is written:
+ * the top-level CMakeLists.txt (project VERSION, the CMake package sat) and the Python package
+ * sat-tools (host_tools/setup.py) read these lines. SAT_VERSION_STRING spells the three.
+ */
+#define SAT_VERSION_MAJOR 0
+#define SAT_VERSION_MINOR 2
+#define SAT_VERSION_PATCH 0
+#define SAT_VERSION_STRING "0.2.0"
+
 /**
  * Checks one value against its own range (the rule applied when a value is staged).
  * @retval SAT_OK                the value is in range for that parameter
