@@ -29,12 +29,16 @@ uint8_t eps_e2e_p01_crc(uint16_t data_id, const uint8_t data[8])
         0x7F, 0x62, 0x45, 0x58, 0x0B, 0x16, 0x31, 0x2C, 0x97, 0x8A, 0xAD, 0xB0, 0xE3, 0xFE, 0xD9,
         0xC4,
     };
+    /* Data ID low byte, high byte, bytes 1..7: written out, no loop counter */
     uint8_t c = crc8_1d[(uint8_t)(data_id & 0xFFu)];
     c = crc8_1d[(uint8_t)(c ^ (uint8_t)(data_id >> 8))];
-    for (unsigned i = 1u; i < 8u; i++) {
-        c = crc8_1d[(uint8_t)(c ^ data[i])];
-    }
-    return c;
+    c = crc8_1d[(uint8_t)(c ^ data[1])];
+    c = crc8_1d[(uint8_t)(c ^ data[2])];
+    c = crc8_1d[(uint8_t)(c ^ data[3])];
+    c = crc8_1d[(uint8_t)(c ^ data[4])];
+    c = crc8_1d[(uint8_t)(c ^ data[5])];
+    c = crc8_1d[(uint8_t)(c ^ data[6])];
+    return crc8_1d[(uint8_t)(c ^ data[7])];
 }
 
 void eps_e2e_p01_protect(uint8_t data[8], uint16_t data_id)
@@ -70,9 +74,12 @@ eps_e2e_result_t eps_e2e_rx_check(eps_e2e_rx_t *st, uint16_t data_id, const uint
         st->last_counter = c;
         return EPS_E2E_OK_FIRST;
     }
-    /* both counters are 0..14, so c + 15 - last is 1..29 and the mod-15 delta is 0..14 */
-    uint8_t delta = (uint8_t)((uint8_t)(c + (EPS_E2E_COUNTER_MAX + 1u) - st->last_counter) %
-                              (EPS_E2E_COUNTER_MAX + 1u));
+    /* both counters are 0..14, so c + 15 - last is 1..29 and the mod-15 delta is 0..14: one
+     * subtraction of 15 at most, no division */
+    uint8_t delta = (uint8_t)(c + (EPS_E2E_COUNTER_MAX + 1u) - st->last_counter);
+    if (delta > EPS_E2E_COUNTER_MAX) {
+        delta = (uint8_t)(delta - (EPS_E2E_COUNTER_MAX + 1u));
+    }
     if (delta == 0u) {
         return EPS_E2E_REPEATED;
     }

@@ -55,7 +55,10 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
         (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
         return EPS_ERR_CONFIG;
     }
-    l->cfg = *cfg;
+    l->cfg.period_us = cfg->period_us;
+    l->cfg.timeout_us = cfg->timeout_us;
+    l->cfg.max_per_tick = cfg->max_per_tick;
+    l->cfg.max_rx_per_tick = cfg->max_rx_per_tick;
     l->port = *port;
     if (eps_params_init(&l->params, cfg->measured) != EPS_OK) {
         (void)memset(l, 0, sizeof *l);
@@ -73,15 +76,14 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     return EPS_OK;
 }
 
-static void transmit(eps_loop_t *l, uint32_t id, const uint8_t data[8])
+/* Sends f, whose data the caller packed: identifier, DLC 8, the E2E CRC into data[0]. */
+static void transmit(eps_loop_t *l, eps_can_frame_t *f, uint32_t id)
 {
-    eps_can_frame_t f;
-    f.id = id;
-    f.flags = 0u;
-    f.dlc = EPS_FRAME_DLC;
-    (void)memcpy(f.data, data, sizeof f.data);
-    eps_e2e_p01_protect(f.data, (uint16_t)id);
-    eps_port_tx_t r = l->port.tx(l->port.ctx, &f);
+    f->id = id;
+    f->flags = 0u;
+    f->dlc = EPS_FRAME_DLC;
+    eps_e2e_p01_protect(f->data, (uint16_t)id);
+    eps_port_tx_t r = l->port.tx(l->port.ctx, f);
     if (r == EPS_PORT_TX_FULL) {
         stat_add(&l->stats.tx_full, 1u);
     } else if (r != EPS_PORT_TX_OK) {
@@ -91,52 +93,63 @@ static void transmit(eps_loop_t *l, uint32_t id, const uint8_t data[8])
     }
 }
 
+/* data: a kept frame read as 8 bytes (see EPS_KEPT_FRAME_BYTES): crc and counter are not
+ * looked at. */
 static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
 {
     eps_slip_cmd_t c;
     eps_unpack_slip_cmd(data, &c);
-    eps_torque_t a;
-    (void)memset(&a, 0, sizeof a);
-    a.seq = c.seq;
     sat_torque_t fl = {0, 0u, 0u};
     sat_torque_t fr = {0, 0u, 0u};
+    uint8_t result;
     const sat_tire_t *t = eps_params_tire(&l->params, c.param_set);
     if (c.model >= (uint8_t)SAT_MODEL_COUNT) {
-        a.result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_MODEL;
+        result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_MODEL;
     } else if (t == NULL) {
-        a.result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_PARAM_SET;
+        result = (uint8_t)EPS_TORQUE_RESULT_UNKNOWN_PARAM_SET;
     } else if ((sat_tire_eval(t, c.model, c.slip_fl_mdeg, &fl) != SAT_OK) ||
                (sat_tire_eval(t, c.model, c.slip_fr_mdeg, &fr) != SAT_OK)) {
         /* SAT_ERR_NOT_AVAILABLE; the model id was checked above */
-        a.result = (uint8_t)EPS_TORQUE_RESULT_MODEL_NOT_AVAILABLE;
+        result = (uint8_t)EPS_TORQUE_RESULT_MODEL_NOT_AVAILABLE;
     } else {
-        a.result = (uint8_t)EPS_TORQUE_RESULT_OK;
+        result = (uint8_t)EPS_TORQUE_RESULT_OK;
     }
-    if (a.result == (uint8_t)EPS_TORQUE_RESULT_OK) {
+    eps_torque_t a;
+    a.crc = 0u;
+    a.counter = l->tx_counter_torque;
+    a.reserved = 0u;
+    a.seq = c.seq;
+    a.result = result;
+    if (result == (uint8_t)EPS_TORQUE_RESULT_OK) {
         /* rounded once, from the truncated torque (see sat_torque_t) */
         a.torque_fl_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fl));
         a.torque_fr_dNm = eps_torque_trunc_mNm_to_dNm(sat_torque_trunc_mNm(&fr));
         a.range_fl = ((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.range_fr = ((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
+        a.degraded = 0u;
         l->target.fl_mNm = fl.torque_mNm;
         l->target.fr_mNm = fr.torque_mNm;
         l->target_valid = 1u;
     } else {
         /* no torque to hand on: like a timeout, ramp to 0 rather than step */
+        a.torque_fl_dNm = 0;
+        a.torque_fr_dNm = 0;
+        a.range_fl = 0u;
+        a.range_fr = 0u;
         a.degraded = 1u;
         l->target.fl_mNm = 0;
         l->target.fr_mNm = 0;
         l->target_valid = 0u;
         l->tracking = 0u;
     }
-    a.counter = l->tx_counter_torque;
     l->tx_counter_torque = eps_e2e_next_counter(l->tx_counter_torque);
-    uint8_t out[8];
-    eps_pack_torque(&a, out);
-    transmit(l, EPS_ID_TORQUE, out);
+    eps_can_frame_t f;
+    eps_pack_torque(&a, f.data);
+    transmit(l, &f, EPS_ID_TORQUE);
     stat_add(&l->stats.cmds_answered, 1u);
 }
 
+/* data: as answer_slip_cmd's */
 static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
 {
     eps_param_write_t w;
@@ -146,9 +159,9 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     eps_params_write(&l->params, &w, &a);
     a.counter = l->tx_counter_ack;
     l->tx_counter_ack = eps_e2e_next_counter(l->tx_counter_ack);
-    uint8_t out[8];
-    eps_pack_param_ack(&a, out);
-    transmit(l, EPS_ID_PARAM_ACK, out);
+    eps_can_frame_t f;
+    eps_pack_param_ack(&a, f.data);
+    transmit(l, &f, EPS_ID_PARAM_ACK);
     stat_add(&l->stats.acks_answered, 1u);
 }
 
@@ -206,10 +219,17 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
         return;
     }
     (*n)++;
-    /* n_cmd, n_param <= max_per_tick <= EPS_MAX_PER_TICK_LIMIT: the index is in kept[] */
-    eps_kept_frame_t *k = &l->kept[l->n_cmd + l->n_param - 1u];
-    k->is_cmd = is_cmd;
-    (void)memcpy(k->data, f->data, sizeof k->data);
+    /* n_cmd, n_param <= max_per_tick <= EPS_MAX_PER_TICK_LIMIT: the frame is in kept[] */
+    const size_t n_kept = (size_t)l->n_cmd + l->n_param - 1u;
+    uint8_t *k = &l->kept[1u + (EPS_KEPT_FRAME_BYTES * n_kept)];
+    /* byte by byte: a call of memcpy on the cores without unaligned word access */
+    k[0] = (uint8_t)((f->data[1] & 0xF0u) | is_cmd);
+    k[1] = f->data[2];
+    k[2] = f->data[3];
+    k[3] = f->data[4];
+    k[4] = f->data[5];
+    k[5] = f->data[6];
+    k[6] = f->data[7];
 }
 
 /* Moves v toward target by the whole mN·m of allowance (2^-16 mN·m) = this tick's earned
@@ -266,9 +286,9 @@ static void send_status(eps_loop_t *l)
     s.e2e_errors = saturate_u8(l->stats.e2e_errors);
     s.overload_drops = saturate_u8(l->stats.overload_drops);
     s.protocol_version = EPS_PROTOCOL_VERSION;
-    uint8_t out[8];
-    eps_pack_status(&s, out);
-    transmit(l, EPS_ID_STATUS, out);
+    eps_can_frame_t f;
+    eps_pack_status(&s, f.data);
+    transmit(l, &f, EPS_ID_STATUS);
     stat_add(&l->stats.status_sent, 1u);
     l->window_exec_us = 0u;
 }
@@ -293,7 +313,15 @@ static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
     }
     uint32_t periods = 0u;
     if (time_is_reached(start, l->release_us)) {
-        periods = ((uint32_t)(start - l->release_us) + (period / 2u)) / period;
+        /* the nearest grid point, floor((elapsed + period / 2) / period): 1 when
+         * period - half <= elapsed < 2 period - half (every tick on time, no division) */
+        const uint32_t elapsed = start - l->release_us;
+        const uint32_t half = period / 2u;
+        if ((elapsed >= (period - half)) && (elapsed < ((2u * period) - half))) {
+            periods = 1u;
+        } else {
+            periods = (elapsed + half) / period;
+        }
     }
     if (periods > 1u) {
         stat_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
@@ -327,10 +355,12 @@ static void answer_kept(eps_loop_t *l)
 {
     const uint32_t n = (uint32_t)l->n_cmd + (uint32_t)l->n_param;
     for (uint32_t i = 0u; i < n; i++) {
-        if (l->kept[i].is_cmd != 0u) {
-            answer_slip_cmd(l, l->kept[i].data);
+        /* frame i as 8 bytes: data[1..7] are the kept ones (see EPS_KEPT_FRAME_BYTES) */
+        const uint8_t *data = &l->kept[EPS_KEPT_FRAME_BYTES * (size_t)i];
+        if ((data[1] & 0x0Fu) != 0u) {
+            answer_slip_cmd(l, data);
         } else {
-            answer_param_write(l, l->kept[i].data);
+            answer_param_write(l, data);
         }
     }
 }
@@ -380,7 +410,9 @@ void eps_loop_tick(eps_loop_t *l)
     }
     steer(l, periods);
     status_if_due(l, start);
-    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
+    if (l->params.pending != 0u) { /* a commit this tick: the switch (else a no-op) */
+        stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
+    }
     stat_add(&l->stats.ticks, 1u);
     measure(l, start);
 }

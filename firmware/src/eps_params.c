@@ -7,10 +7,82 @@
 #include <stddef.h>
 #include <string.h>
 
-/* the values the staging copy starts from / is reset to: the latest committed set */
-static const sat_params_t *committed(const eps_param_slot_t *s)
+/*
+ * eps_params_packed_t: word 0 holds C_theta (bits 0..26), theta_A (27..42), theta_B (43..58);
+ * word 1 K_t (0..14), a (15..29), phi (30..43), R_N (44..63). Every value a slot holds is in
+ * its parameter's range (sat_param_check() before a stage, sat_params_validate() before a
+ * commit, the built-in sets, 0 in an empty slot), so it fits its field; the checks below
+ * hold the table to the ranges of sat/sat_types.h.
+ */
+#if (SAT_PARAM_C_THETA_MIN < 0) || (SAT_PARAM_C_THETA_MAX >= (1L << 27)) ||                        \
+    (SAT_PARAM_THETA_A_MIN < 0) || (SAT_PARAM_THETA_A_MAX >= (1L << 16)) ||                        \
+    (SAT_PARAM_THETA_B_MIN < 0) || (SAT_PARAM_THETA_B_MAX >= (1L << 16)) ||                        \
+    (SAT_PARAM_K_T_MIN < 0) || (SAT_PARAM_K_T_MAX >= (1L << 15)) ||                                \
+    (SAT_PARAM_CONTACT_LEN_MIN < 0) || (SAT_PARAM_CONTACT_LEN_MAX >= (1L << 15)) ||                \
+    (SAT_PARAM_PHI_MIN < 0) || (SAT_PARAM_PHI_MAX >= (1L << 14)) || (SAT_PARAM_R_N_MIN < 0) ||     \
+    (SAT_PARAM_R_N_MAX >= (1L << 20))
+#error "a parameter range no longer fits its field of eps_params_packed_t"
+#endif
+
+/* per parameter id (1..7): word, first bit and width of its field */
+static const uint8_t field_word[SAT_PARAM_ID_MAX + 1] = {0u, 0u, 0u, 0u, 1u, 1u, 1u, 1u};
+static const uint8_t field_shift[SAT_PARAM_ID_MAX + 1] = {0u, 0u, 27u, 43u, 0u, 15u, 30u, 44u};
+static const uint8_t field_bits[SAT_PARAM_ID_MAX + 1] = {0u, 27u, 16u, 16u, 15u, 15u, 14u, 20u};
+
+/* the value of a known parameter id */
+static int32_t packed_get(const eps_params_packed_t *q, uint8_t id)
 {
-    return (s->pending != 0u) ? &s->next : &s->active;
+    const uint64_t mask = (1ULL << field_bits[id]) - 1u;
+    const uint64_t v = (q->w[field_word[id]] >> field_shift[id]) & mask; /* < 2^27 */
+    return (int32_t)v;
+}
+
+/* a value of a known parameter id, within its range (so 0..2^bits - 1) */
+static void packed_set(eps_params_packed_t *q, uint8_t id, int32_t value)
+{
+    const uint64_t mask = ((1ULL << field_bits[id]) - 1u) << field_shift[id];
+    const uint64_t v = (uint64_t)(uint32_t)value << field_shift[id];
+    q->w[field_word[id]] = (q->w[field_word[id]] & ~mask) | (v & mask);
+}
+
+static void pack(const sat_params_t *p, eps_params_packed_t *q)
+{
+    q->w[0] = 0u;
+    q->w[1] = 0u;
+    packed_set(q, (uint8_t)SAT_PARAM_C_THETA, p->c_theta_mNm_per_deg);
+    packed_set(q, (uint8_t)SAT_PARAM_THETA_A, p->theta_a_mdeg);
+    packed_set(q, (uint8_t)SAT_PARAM_THETA_B, p->theta_b_mdeg);
+    packed_set(q, (uint8_t)SAT_PARAM_K_T, p->k_t_e4);
+    packed_set(q, (uint8_t)SAT_PARAM_CONTACT_LEN, p->contact_len_e4_m);
+    packed_set(q, (uint8_t)SAT_PARAM_PHI, p->phi_e4);
+    packed_set(q, (uint8_t)SAT_PARAM_R_N, p->r_n_N);
+}
+
+static void unpack(const eps_params_packed_t *q, sat_params_t *p)
+{
+    p->c_theta_mNm_per_deg = packed_get(q, (uint8_t)SAT_PARAM_C_THETA);
+    p->theta_a_mdeg = packed_get(q, (uint8_t)SAT_PARAM_THETA_A);
+    p->theta_b_mdeg = packed_get(q, (uint8_t)SAT_PARAM_THETA_B);
+    p->k_t_e4 = packed_get(q, (uint8_t)SAT_PARAM_K_T);
+    p->contact_len_e4_m = packed_get(q, (uint8_t)SAT_PARAM_CONTACT_LEN);
+    p->phi_e4 = packed_get(q, (uint8_t)SAT_PARAM_PHI);
+    p->r_n_N = packed_get(q, (uint8_t)SAT_PARAM_R_N);
+}
+
+/* the bit of slot i (0..15) in valid and pending */
+static uint32_t slot_bit(uint32_t i)
+{
+    return (uint32_t)1u << (i & 0x0Fu);
+}
+
+/* staging := the latest committed values (next while pending, else active) */
+static void reset_staging(const eps_params_t *ps, eps_param_slot_t *s, uint32_t i)
+{
+    if ((ps->pending & slot_bit(i)) != 0u) {
+        s->staging = s->next;
+    } else {
+        pack(&s->active, &s->staging);
+    }
 }
 
 eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS])
@@ -23,18 +95,19 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
         if (s->measured != NULL) {
             /* sat_tire_init refuses a malformed table; try it once with a valid set so that a
              * bad table is a configuration error now, not a failed commit later */
-            sat_tire_t probe;
-            if (sat_tire_init(&probe, &sat_builtin_params[0], s->measured) != SAT_OK) {
+            if (sat_tire_init(&s->tire, &sat_builtin_params[0], s->measured) != SAT_OK) {
                 s->measured = NULL;
                 result = EPS_ERR_CONFIG;
             }
+            (void)memset(&s->tire, 0, sizeof s->tire);
         }
         if (i < (uint32_t)SAT_BUILTIN_COUNT) {
             s->active = sat_builtin_params[i];
-            s->active_valid =
-                (sat_tire_init(&s->tire, &s->active, s->measured) == SAT_OK) ? 1u : 0u;
+            if (sat_tire_init(&s->tire, &s->active, s->measured) == SAT_OK) {
+                ps->valid |= slot_bit(i);
+            }
         }
-        s->staging = s->active;
+        pack(&s->active, &s->staging);
     }
     return result;
 }
@@ -46,8 +119,9 @@ static bool param_id_is_known(uint8_t id)
 
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack)
 {
-    eps_param_slot_t *s = &ps->slot[w->param_set & 0x0Fu];
-    ack->param_set = (uint8_t)(w->param_set & 0x0Fu);
+    const uint32_t i = (uint32_t)w->param_set & 0x0Fu;
+    eps_param_slot_t *s = &ps->slot[i];
+    ack->param_set = (uint8_t)i;
     ack->param_id = w->param_id;
     ack->value = w->value;
     if (w->op > (uint8_t)EPS_PARAM_WRITE_OP_DISCARD) {
@@ -65,32 +139,38 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
     }
     switch (w->op) {
     case EPS_PARAM_WRITE_OP_STAGE:
-        ack->result = (sat_params_set(&s->staging, w->param_id, w->value) == SAT_OK)
-                          ? (uint8_t)EPS_PARAM_ACK_RESULT_OK
-                          : (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
+        /* sat_params_set()'s rule: the value's range, then the field */
+        if (sat_param_check(w->param_id, w->value) == SAT_OK) {
+            packed_set(&s->staging, w->param_id, w->value);
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
+        } else {
+            ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
+        }
         break;
     case EPS_PARAM_WRITE_OP_READ:
         ack->value = 0;
-        if (s->active_valid == 0u) {
+        if ((ps->valid & slot_bit(i)) == 0u) {
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_SET_EMPTY;
         } else {
             (void)sat_params_get(&s->active, w->param_id, &ack->value);
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         }
         break;
-    case EPS_PARAM_WRITE_OP_COMMIT:
-        if (sat_params_validate(&s->staging) == SAT_OK) {
+    case EPS_PARAM_WRITE_OP_COMMIT: {
+        sat_params_t staged;
+        unpack(&s->staging, &staged);
+        if (sat_params_validate(&staged) == SAT_OK) {
             s->next = s->staging;
-            s->pending = 1u;
-            ps->any_pending = 1u;
+            ps->pending |= slot_bit(i);
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         } else {
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_SET_INCONSISTENT;
         }
-        s->staging = *committed(s);
+        reset_staging(ps, s, i);
         break;
+    }
     default: /* EPS_PARAM_WRITE_OP_DISCARD */
-        s->staging = *committed(s);
+        reset_staging(ps, s, i);
         ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         break;
     }
@@ -99,24 +179,29 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
 uint32_t eps_params_switch(eps_params_t *ps)
 {
     uint32_t failed = 0u;
-    if (ps->any_pending == 0u) {
+    if (ps->pending == 0u) {
         return 0u;
     }
-    ps->any_pending = 0u;
     for (uint32_t i = 0u; i < EPS_PARAM_SLOTS; i++) {
         eps_param_slot_t *s = &ps->slot[i];
-        if (s->pending == 0u) {
+        if ((ps->pending & slot_bit(i)) == 0u) {
             continue;
         }
-        s->pending = 0u;
-        sat_tire_t t;
-        if (sat_tire_init(&t, &s->next, s->measured) == SAT_OK) {
-            s->active = s->next;
-            s->tire = t;
-            s->active_valid = 1u;
+        ps->pending &= ~slot_bit(i);
+        sat_params_t next;
+        unpack(&s->next, &next);
+        /* the models in place, no second tire: a committed set passed sat_params_validate()
+         * and the slot's table sat_tire_init() at eps_params_init, so this cannot fail */
+        if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
+            s->active = next;
+            ps->valid |= slot_bit(i);
         } else {
             failed++;
-            s->staging = s->active; /* it was based on the set that did not become active */
+            /* the previous models again, as they were (a function of the same set and table) */
+            if ((ps->valid & slot_bit(i)) != 0u) {
+                (void)sat_tire_init(&s->tire, &s->active, s->measured);
+            }
+            pack(&s->active, &s->staging); /* it was based on the set that did not become active */
         }
         /* else staging already holds next plus whatever was staged after the commit */
     }
@@ -125,7 +210,7 @@ uint32_t eps_params_switch(eps_params_t *ps)
 
 const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index)
 {
-    if ((index >= EPS_PARAM_SLOTS) || (ps->slot[index].active_valid == 0u)) {
+    if ((index >= EPS_PARAM_SLOTS) || ((ps->valid & slot_bit(index)) == 0u)) {
         return NULL;
     }
     return &ps->slot[index].tire;
@@ -133,7 +218,7 @@ const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index)
 
 const sat_params_t *eps_params_active(const eps_params_t *ps, uint32_t index)
 {
-    if ((index >= EPS_PARAM_SLOTS) || (ps->slot[index].active_valid == 0u)) {
+    if ((index >= EPS_PARAM_SLOTS) || ((ps->valid & slot_bit(index)) == 0u)) {
         return NULL;
     }
     return &ps->slot[index].active;

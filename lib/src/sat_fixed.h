@@ -8,7 +8,8 @@
  *   sat/sat_torque.h      <stdint.h>: sat_torque_t, SAT_FLAG_*, sat_torque_trunc_mNm()
  *   sat/sat_lut.h         sat_types.h, sat_torque.h: the table types, engine, models 1..3
  *   sat/sat.h             sat_types.h, sat_torque.h, sat_lut.h: the whole public API
- *   lib/src/sat_model.h   sat/sat.h: the common start of a model init (private)
+ *   lib/src/sat_model.h   sat/sat.h: the common start of a model init and the short paths of
+ *                         the evaluations (private)
  *   lib/src/generated/sat_param_rules.h  sat/sat_types.h (generated): the range table,
  *                         for sat_params.c only
  * This header is included by sat_params.c, sat_analytic.c, sat_lut.c, sat_empirical.c.
@@ -104,6 +105,23 @@ static inline void sat_ratio_to_gain64_ceil(uint64_t num, uint64_t den, uint64_t
     }
     *gain = q + ((r != 0u) ? 1u : 0u);
     *shift = s;
+}
+
+/**
+ * ceil(r / den * 2^64), the fraction r / den as 64 bits rounded up, by restoring long division.
+ * Preconditions: r < den < 2^56 (then r / den <= 1 - 2^-56 and the result is below 2^64).
+ */
+static inline uint64_t sat_frac64_ceil(uint64_t r, uint64_t den)
+{
+    uint64_t rem = r;
+    uint64_t q = 0u;
+    for (uint32_t i = 0u; i < 64u; i++) {
+        rem <<= 1; /* rem < den < 2^56 */
+        const uint64_t bit = (rem >= den) ? (uint64_t)1u : (uint64_t)0u;
+        q = (q << 1) | bit;
+        rem -= bit * den;
+    }
+    return q + ((rem != 0u) ? (uint64_t)1u : (uint64_t)0u);
 }
 
 #endif /* SAT_FIXED_H */

@@ -1,9 +1,10 @@
 /*
  * sat_lut.c - the lookup-table engine: table check, interpolation at a table coordinate, and
  * a table bound to one tire (slip mdeg -> coordinate -> mN·m). See sat/sat_lut.h for the
- * formats. Init does every division; eval is compare, multiply, add and shift. A non-uniform
- * table with a bucket index (emitted by the generator) finds its segment with one load and
- * one compare instead of a binary search.
+ * formats. Init does every division; eval is compare, multiply, add and shift (its short
+ * path is sat_lut_model_short() in sat_model.h, shared with sat_tire_eval()). A
+ * non-uniform table with a bucket index (emitted by the generator) finds its segment with one
+ * load and one compare instead of a binary search.
  */
 #include "sat/sat_lut.h"
 
@@ -12,6 +13,7 @@
 #include <string.h>
 
 #include "sat_fixed.h"
+#include "sat_model.h"
 
 /* round(v / 2^shift), half away from zero, for |v| < 2^63 and 1 <= shift <= 62; written on
  * magnitudes because >> of a negative signed value is implementation-defined in C99. */
@@ -104,7 +106,7 @@ sat_status_t sat_lut_check(const sat_lut_t *lut)
 }
 
 /* The table's value at c, for a table that passed sat_lut_check() (see sat_lut_at). */
-static inline int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
+static int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
 {
     if (lut->kind == SAT_LUT_UNIFORM) {
         const uint32_t last = (uint32_t)lut->n - 1u;
@@ -194,6 +196,95 @@ static unsigned sat_bit_length(uint64_t v)
     return b;
 }
 
+/* |v| of an int32 as uint32, INT32_MIN included */
+static uint32_t sat_abs_u32(int32_t v)
+{
+    return (v < 0) ? (0u - (uint32_t)v) : (uint32_t)v;
+}
+
+/*
+ * Whether the short path of sat_lut_model_short() applies to the table (see
+ * sat_lut_model_init in sat/sat_lut.h), and the largest |y| its interpolation can give.
+ */
+static bool sat_lut_fast_table(const sat_lut_t *lut, uint32_t *y_bound)
+{
+    const uint32_t n = lut->n;
+    uint32_t y_max = 0u;
+    if (lut->kind == SAT_LUT_UNIFORM) {
+        /* the interpolation lies between y[i] and y[i + 1] */
+        for (uint32_t i = 0u; i < n; i++) {
+            const uint32_t ay = sat_abs_u32(lut->y[i]);
+            y_max = (ay > y_max) ? ay : y_max;
+            const int64_t dy =
+                ((i + 1u) < n) ? ((int64_t)lut->y[i + 1u] - (int64_t)lut->y[i]) : (int64_t)0;
+            if ((dy >= (int64_t)INT32_MAX) || (dy <= -(int64_t)INT32_MAX)) {
+                return false; /* |y[i + 1] - y[i]| must be below 2^31 - 1 */
+            }
+        }
+        *y_bound = y_max;
+        return true;
+    }
+    const uint32_t ss = lut->slope_shift;
+    if ((lut->bucket == NULL) || (ss > 32u)) {
+        return false;
+    }
+    for (uint32_t i = 0u; (i + 1u) < n; i++) {
+        /* dx <= x[i + 1] - x[i] - 1 < 2^ss; the step y[i] + round(slope * dx / 2^ss) */
+        const uint64_t dx_max = (uint64_t)lut->x[i + 1u] - lut->x[i] - 1u;
+        const uint32_t half_bit = ss - 1u;
+        const uint64_t half = (uint64_t)1u << half_bit;
+        const uint64_t prod = (uint64_t)sat_abs_u32(lut->slope[i]) * dx_max;
+        const uint64_t step = (prod + half) >> ss;
+        const uint64_t bound = (uint64_t)sat_abs_u32(lut->y[i]) + step;
+        if (((dx_max >> ss) != 0u) || (bound > (uint64_t)INT32_MAX)) {
+            return false;
+        }
+        y_max = ((uint32_t)bound > y_max) ? (uint32_t)bound : y_max;
+    }
+    const uint32_t y_last = sat_abs_u32(lut->y[n - 1u]); /* the value at and beyond the end */
+    *y_bound = (y_last > y_max) ? y_last : y_max;
+    return true;
+}
+
+/* The short path's shifts and its end, fast_end (0: none), of an initialised m. */
+static void sat_lut_fast_init(sat_lut_model_t *m)
+{
+    m->in_pre = (m->in_shift < 32u) ? (uint8_t)(32u - m->in_shift) : 0u;
+    m->in_post = (m->in_shift > 32u) ? (uint8_t)(m->in_shift - 32u) : 0u;
+    m->out_pre = (m->out_shift < 33u) ? (uint8_t)(33u - m->out_shift) : 0u;
+    m->out_post = (m->out_shift > 33u) ? (uint8_t)(m->out_shift - 33u) : 0u;
+    uint32_t y_max = 0u;
+    if ((m->in_shift == 0u) || (m->out_shift < 2u) || !sat_lut_fast_table(m->lut, &y_max) ||
+        (((uint64_t)y_max << m->out_pre) > 0xFFFFFFFFu) ||
+        (((((uint64_t)y_max * m->out_gain) + (1ULL << (m->out_shift - 1u))) >> m->out_shift) >
+         (uint64_t)INT32_MAX)) {
+        return;
+    }
+    /* the first |slip| beyond the range or (in_shift < 32) at 2^in_shift, then the first
+     * that maps to c_end or beyond (the coordinate does not decrease with |slip|) */
+    uint64_t end = (uint64_t)m->end_mdeg + 1u;
+    if ((m->in_shift < 32u) && (end > (1ULL << m->in_shift))) {
+        end = 1ULL << m->in_shift;
+    }
+    uint64_t lo = 0u;
+    uint64_t hi = end;
+    while (lo < hi) {
+        const uint64_t mid = (lo + hi) >> 1; /* < 2^32: mid * in_gain < 2^64 */
+        if (((mid * m->in_gain) >> m->in_shift) >= m->c_end) {
+            hi = mid;
+        } else {
+            lo = mid + 1u;
+        }
+    }
+    m->fast_end = (uint32_t)lo;
+    /* a non-uniform table of the short path has slope_shift 1..32 */
+    m->dx_pre = (m->lut->kind == SAT_LUT_UNIFORM) ? 0u : (uint8_t)(32u - m->lut->slope_shift);
+    /* the table's end: the last breakpoint, as a coordinate */
+    const uint32_t last =
+        (m->lut->kind == SAT_LUT_UNIFORM) ? (((uint32_t)m->lut->n - 1u) << 16) : m->lut->x_end;
+    m->end_last = ((m->fast_end > 0u) && (m->c_end >= last)) ? 1u : 0u;
+}
+
 sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
                                 sat_ratio_t end, sat_ratio_t mNm_per_y)
 {
@@ -255,20 +346,20 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
     } /* else only slip 0 is inside: in_gain 0 maps it to coordinate 0 */
     sat_ratio_to_gain(mNm_per_y.num, mNm_per_y.den << yq, &m->out_gain, &m->out_shift);
     m->lut = lut;
-    m->valid = 1u;
+    sat_lut_fast_init(m);
     return SAT_OK;
 }
 
-sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
+/* The whole evaluation, every case (the short path's values where it applies). */
+static sat_torque_t sat_lut_model_eval_any(const sat_lut_model_t *m, int32_t slip_mdeg)
 {
     sat_torque_t out = {0, 0u, 0u};
-    /* init sets lut (with valid) only on success, and zero-fills m on every failure */
+    /* init sets lut only on success, and zero-fills m on every failure */
     if ((m == NULL) || (m->lut == NULL)) {
         out.flags = SAT_FLAG_INVALID;
         return out;
     }
-    /* |slip| without overflow, INT32_MIN included */
-    const uint32_t d = (slip_mdeg < 0) ? 0u - (uint32_t)slip_mdeg : (uint32_t)slip_mdeg;
+    const uint32_t d = sat_slip_abs(slip_mdeg);
     uint32_t c = m->c_end;
     if (d > m->end_mdeg) {
         out.flags = SAT_FLAG_OUT_OF_RANGE; /* the value at the end of the range */
@@ -280,13 +371,18 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
         }
     }
     const int32_t y = sat_lut_value(m->lut, c);
-    /* |y| <= 2^31, gain < 2^32: |y| * gain + half < 2^63 */
+    /* |y| <= 2^31, gain < 2^32: |y| * gain < 2^63 */
     const uint64_t ay = (y < 0) ? 0u - (uint64_t)(int64_t)y : (uint64_t)y;
     const uint64_t prod = ay * m->out_gain;
-    /* + half an LSB of the result: 2^(out_shift - 1), or 0 when out_shift is 0 */
-    uint64_t mag = (prod + ((1ULL << m->out_shift) >> 1)) >> m->out_shift;
-    /* 1 when mag is the table's value truncated + 1 */
-    out.rounded_away = (uint8_t)(mag - (prod >> m->out_shift));
+    /* floor(prod / 2^(out_shift - 1)); out_shift 0: 2 prod. The value rounded to nearest,
+     * floor((prod + 2^(out_shift - 1)) / 2^out_shift), is (halves + 1) / 2, and the rounding
+     * went away from zero when halves is odd. */
+    uint64_t halves = prod << 1;
+    if (m->out_shift != 0u) {
+        halves = prod >> (m->out_shift - 1u);
+    }
+    uint64_t mag = (halves + 1u) >> 1;
+    out.rounded_away = (uint8_t)(halves & 1u);
     if (mag > (uint64_t)INT32_MAX) {
         mag = (uint64_t)INT32_MAX; /* and the truncated value >= INT32_MAX: the same value */
         out.flags |= SAT_FLAG_SATURATED;
@@ -295,4 +391,24 @@ sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
     const bool negative = (y < 0) != (slip_mdeg < 0);
     out.torque_mNm = negative ? -(int32_t)mag : (int32_t)mag;
     return out;
+}
+
+sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg)
+{
+    const uint32_t d = sat_slip_abs(slip_mdeg);
+    if (m != NULL) {
+        if (d < m->fast_end) {
+            return sat_lut_model_short(m, d, slip_mdeg);
+        }
+        if ((m->end_last != 0u) && (d > m->end_mdeg)) {
+            return sat_lut_model_end(m, slip_mdeg);
+        }
+    }
+    return sat_lut_model_eval_any(m, slip_mdeg);
+}
+
+sat_status_t sat_lut_model_eval_long(const sat_lut_model_t *m, int32_t slip_mdeg, sat_torque_t *out)
+{
+    *out = sat_lut_model_eval_any(m, slip_mdeg);
+    return SAT_OK;
 }

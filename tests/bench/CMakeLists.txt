@@ -23,3 +23,12 @@ add_custom_target(bench_vcan
           ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/bench_vcan.py
   DEPENDS eps-sim WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL
   COMMENT "bench_vcan: sweep against eps-sim vs a python-can echo responder")
+
+# lib/ and the loop tick on emulated Cortex-M cores (unicorn): instructions, a Cortex-M4 cycle
+# estimate, stack and footprint. tests/bench/target/run compiles what it measures itself with
+# arm-none-eabi-gcc (no cross preset needed); `cmake --build --preset host --target
+# bench_target` runs it with its objects in this build directory.
+add_custom_target(bench_target
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/target/run --build-dir ${CMAKE_CURRENT_BINARY_DIR}/target
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} USES_TERMINAL
+  COMMENT "bench_target: lib/ and the loop tick on emulated Cortex-M0+, M4F and M7")

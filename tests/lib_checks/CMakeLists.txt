@@ -10,7 +10,9 @@ set_tests_properties(lib_no_float_poison_rejects_double PROPERTIES WILL_FAIL TRU
 
 # Link-level proof (not in sanitizer or coverage builds, whose objects call the sanitizer or
 # gcov runtime): the only external symbols libsat.a needs are in an allow-list
-# (memset; nothing from libm, no malloc, no soft-float or 64-bit division helpers).
+# (memset; nothing from libm, no malloc, no soft-float or 64-bit division helpers). The
+# script's rules for 32-bit Arm (the AEABI helpers, divisions from init functions only) run
+# in tests/bench/target/run, on each core's build, with their negative control.
 if(NOT SAT_SANITIZE AND NOT SAT_COVERAGE)
 add_test(NAME lib_undefined_symbols
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.sh ${CMAKE_NM} $<TARGET_FILE:sat>)

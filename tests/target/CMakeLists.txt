@@ -28,7 +28,7 @@ else()
   set(tick_division ${any_division})
 endif()
 add_test(NAME target_eval_calls_no_division
-  COMMAND ${SAT_DIVISION_CHECK} "sat_analytic_eval|sat_lut_model_eval|sat_lut_at|sat_tire_eval"
+  COMMAND ${SAT_DIVISION_CHECK} "sat_analytic_eval[a-z_]*|sat_lut_model_eval[a-z_]*|sat_lut_at|sat_tire_eval"
           ${any_division} $<TARGET_FILE:sat>)
 add_test(NAME target_tick_calls_no_division
   COMMAND ${SAT_DIVISION_CHECK}

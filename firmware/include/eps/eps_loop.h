@@ -25,7 +25,7 @@
  * limit, however late or slowly the tick runs (sat-host's sweep window: 16 = the default).
  *
  * Storage is the caller's eps_loop_t; no malloc, no OS, one instance per CAN bus. Its size
- * grows by 18 bytes per unit of EPS_MAX_PER_TICK_LIMIT (the frames kept for answering).
+ * grows by 14 bytes per unit of EPS_MAX_PER_TICK_LIMIT (the frames kept for answering).
  */
 #ifndef EPS_LOOP_H
 #define EPS_LOOP_H
@@ -53,7 +53,7 @@ extern "C" {
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
 
 /* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
- * (2 * EPS_MAX_PER_TICK_LIMIT * 9 bytes in eps_loop_t). Override with -D, 1..32767, the
+ * (2 * EPS_MAX_PER_TICK_LIMIT * 7 bytes in eps_loop_t). Override with -D, 1..32767, the
  * same for every file that includes this header (it changes eps_loop_t's layout); a
  * 1 Mbit/s bus delivers at most ~8 frames per ms. */
 #ifndef EPS_MAX_PER_TICK_LIMIT
@@ -125,15 +125,22 @@ typedef struct {
     int32_t fr_mNm;
 } eps_steer_torque_t;
 
-/** An accepted frame a tick keeps for answering after its drain (private). */
+/** The values of eps_config_t a tick reads (private; the slots hold the measured tables). */
 typedef struct {
-    uint8_t is_cmd; /**< 1 SAT_SLIP_CMD, 0 SAT_PARAM_WRITE */
-    uint8_t data[8];
-} eps_kept_frame_t;
+    uint32_t period_us;
+    uint32_t timeout_us;
+    uint16_t max_per_tick;
+    uint16_t max_rx_per_tick;
+} eps_loop_cfg_t;
+
+/* The bytes of one accepted frame a tick keeps for answering after its drain: data[1..7] of
+ * the frame, the alive counter of data[1] (bits 0..3, used up by the E2E check) replaced by
+ * 1 for SAT_SLIP_CMD, 0 for SAT_PARAM_WRITE. Frame i is at kept[1 + 7 i] (private). */
+#define EPS_KEPT_FRAME_BYTES 7u
 
 /** The loop. Treat every field as private. */
 typedef struct {
-    eps_config_t cfg;
+    eps_loop_cfg_t cfg;
     eps_port_t port;
     eps_params_t params;
     eps_e2e_rx_t rx_cmd;
@@ -159,7 +166,9 @@ typedef struct {
     eps_steer_torque_t target;
     eps_steer_torque_t out;
     eps_stats_t stats;
-    eps_kept_frame_t kept[2u * EPS_MAX_PER_TICK_LIMIT]; /**< n_cmd + n_param, arrival order */
+    /** n_cmd + n_param frames, arrival order (see EPS_KEPT_FRAME_BYTES); kept[0] pads, so
+     *  that frame i read as 8 bytes from kept[7 i] stays inside the array */
+    uint8_t kept[1u + (2u * EPS_MAX_PER_TICK_LIMIT * EPS_KEPT_FRAME_BYTES)];
 } eps_loop_t;
 
 /** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables). */

@@ -24,21 +24,29 @@ extern "C" {
 
 #define EPS_PARAM_SLOTS 16u
 
+/**
+ * A parameter set in 16 bytes, for the two copies of a slot that no model reads (staging and
+ * next): every field of sat_params_t at its own bits of two 64-bit words, as wide as its
+ * range needs (eps_params.c). Private.
+ */
+typedef struct {
+    uint64_t w[2];
+} eps_params_packed_t;
+
 /** One slot. Treat as private; read through the functions below. */
 typedef struct {
-    sat_params_t active;       /**< all 0 while empty */
-    sat_params_t staging;      /**< starts as, and is reset to, the latest committed values */
-    sat_params_t next;         /**< committed, active from the next eps_params_switch() */
-    sat_tire_t tire;           /**< models of active; zero-filled while empty */
-    const sat_lut_t *measured; /**< model 3's table for this slot (NULL = none), for every
-                                    set ever committed here */
-    uint8_t active_valid;      /**< 0 = empty slot */
-    uint8_t pending;           /**< 1 = next waits for the switch */
+    sat_tire_t tire;             /**< models of active; zero-filled while empty */
+    eps_params_packed_t staging; /**< starts as, and is reset to, the latest committed values */
+    eps_params_packed_t next;    /**< committed, active from the next eps_params_switch() */
+    sat_params_t active;         /**< all 0 while empty */
+    const sat_lut_t *measured;   /**< model 3's table for this slot (NULL = none), for every
+                                      set ever committed here */
 } eps_param_slot_t;
 
 typedef struct {
     eps_param_slot_t slot[EPS_PARAM_SLOTS];
-    uint8_t any_pending; /**< 1 = some slot has a pending commit (saves the scan per tick) */
+    uint32_t valid;   /**< bit i set: slot i has an active set (clear = empty slot) */
+    uint32_t pending; /**< bit i set: slot i's next waits for the switch (0: none, no scan) */
 } eps_params_t;
 
 /**

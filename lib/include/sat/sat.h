@@ -121,25 +121,38 @@ sat_status_t sat_ks_eq10_mN_per_deg(int32_t c_theta_mNm_per_deg, int32_t contact
 /* The analytical model (13)-(14)                                                           */
 
 /**
+ * One zone of (13)-(14) as sat_analytic_eval() reads it (private; see sat_analytic_t).
+ * Short form (bit 31 of len2 clear): the gain of the zone is gain_hi:gain_lo * 2^-(65 + shift)
+ * mN·m per mdeg^2. Long form (bit 31 of len2 set; a zone with M_tmax / L^2 >= 1/2 mN·m per
+ * mdeg^2): shift:gain_hi:gain_lo * 2^-65, shift saturated at 2^32 - 1.
+ */
+typedef struct {
+    uint32_t len2;    /**< L^2 in mdeg^2 (< 2^31); bit 31: the long form */
+    uint32_t shift;   /**< short form: the shift beyond 65 (0..29); long form: bits 64..95 */
+    uint32_t gain_lo; /**< bits 0..31 of the gain */
+    uint32_t gain_hi; /**< bits 32..63 of the gain */
+} sat_analytic_zone_t;
+
+/**
  * Derived constants of (13)-(14) for one parameter set, written by sat_analytic_init().
  * Inside one zone the model is  M = M_tmax * (L^2 - e^2) / L^2  with
  *   zone A (13), 0 <= d <= theta_A:       L = theta_A,           e = theta_A - d
  *   zone B (14), theta_A < d <= theta_B:  L = theta_B - theta_A, e = d - theta_A
  * (d = |slip| in mdeg), so eval computes u = L^2 - e^2 (an exact integer < 2^31) and
- * P = u * gain / 2^shift mN·m, gain = ceil(M_tmax_mNm / L^2 * 2^shift) held in 64 bits with
- * shift (32..94) chosen so gain >= 2^63 (or shift = 94): P - M lies in [0, delta) with
- * delta = 2^-63 * max(M_tmax_mNm, 1), at most 3.3e-10 mN·m for the largest M_tmax.
+ * P = u * gain / 2^s mN·m, gain = ceil(M_tmax_mNm / L^2 * 2^s) with s = 65 + shift: the
+ * largest s <= 94 that keeps gain below 2^64 (then gain >= 2^63 unless s = 94), or s = 65 when
+ * M_tmax / L^2 >= 1/2 (gain >= 2^64, the long form). P - M lies in [0, delta) with
+ * delta = 2^-63 * max(M_tmax_mNm, 1), at most 3.3e-10 mN·m for the largest M_tmax. The
+ * short form puts bit s - 1 of P (the half) into the high word of u * gain: eval needs one
+ * 32 x 32 -> 64-bit product, one multiply-accumulate and 32-bit shifts, no 64-bit shift.
  * Treat the fields as private; a zero-filled struct evaluates to 0 with SAT_FLAG_INVALID.
  */
 typedef struct {
-    int32_t theta_a_mdeg;
-    int32_t theta_b_mdeg;
-    uint64_t gain_a; /**< M_tmax / theta_A^2, in 2^-shift_a mN·m per mdeg^2, rounded up */
-    uint64_t gain_b; /**< M_tmax / (theta_B - theta_A)^2, in 2^-shift_b mN·m per mdeg^2 */
-    uint8_t shift_a;
-    uint8_t shift_b;
-    uint8_t valid;     /**< 1 after a successful init */
-    int64_t mtmax_mNm; /**< M_tmax by (12), rounded, for information */
+    sat_analytic_zone_t zone[2]; /**< [0] zone A (13), [1] zone B (14) */
+    uint32_t fast_end;           /**< theta_B + 1 when both zones have the short form, else 0:
+                                      a |slip| below it takes the short path */
+    int32_t theta_a_mdeg;        /**< 0 when not initialised */
+    int64_t mtmax_mNm;           /**< M_tmax by (12), rounded, for information */
 } sat_analytic_t;
 
 /**
@@ -166,8 +179,11 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  *         floor(|M|) with the sign of M, exactly, unless |M| lies less than delta below a
  *         whole mN·m (then it may be one more). So a coarser code rounded once from
  *         the truncated torque (see sat_torque_t) is the nearest code of the exact M except where M
- * is within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code. No division, no loop;
- * constant time apart from the branch on the zone.
+ * is within delta below a half-way point: at most 3.3e-12 of a 0.1 N·m code. No division, no loop.
+ * Two paths: the short one (|slip| <= theta_B, both zones in the short form: every realistic
+ * tire, M_tmax / L^2 < 1/2 mN·m per mdeg^2) is inline, one 32 x 32 -> 64-bit product and one
+ * multiply-accumulate; a long-form zone or m not initialised take the long path of
+ * lib/src/sat_analytic.c, as exact.
  */
 sat_torque_t sat_analytic_eval(const sat_analytic_t *m, int32_t slip_mdeg);
 
@@ -186,7 +202,9 @@ typedef enum {
 
 /**
  * Every model of one parameter set, derived once by sat_tire_init(). Treat as private.
- * available has bit (1 << model) set for each model the set supports.
+ * available has bit (1 << model) set for each model the set supports, which then has its
+ * constants (models 1..3: lut not NULL, what sat_tire_eval() looks at); a tire that
+ * sat_tire_init() refused, or a zero-filled one, has none.
  */
 typedef struct {
     sat_analytic_t analytic;
@@ -220,7 +238,8 @@ sat_status_t sat_tire_init(sat_tire_t *t, const sat_params_t *p, const sat_lut_t
  * @retval SAT_ERR_UNKNOWN_MODEL  model is not a sat_model_id_t
  * @retval SAT_ERR_NOT_AVAILABLE  the set lacks what the model needs (protocol result 3)
  * @retval SAT_ERR_NULL           t or out NULL, or t not initialised
- * Checked in that order after the NULL checks. No division.
+ * Checked in that order after the NULL checks. No division. The short path of each model
+ * (see sat_analytic_eval(), sat_lut_model_eval()) is inline here: no call, no copy.
  */
 sat_status_t sat_tire_eval(const sat_tire_t *t, int32_t model, int32_t slip_mdeg,
                            sat_torque_t *out);

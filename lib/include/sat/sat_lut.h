@@ -105,18 +105,27 @@ struct sat_lut {
  * below, evaluated by sat_lut_model_eval(). |slip| in mdeg is mapped to the table's
  * coordinate c = floor(|slip| * in_gain / 2^in_shift), the table value y to mN·m by
  * round(|y| * out_gain / 2^out_shift). Every constant is derived at init (all divisions
- * there). Treat the fields as private; a zero-filled struct evaluates to 0 with
- * SAT_FLAG_INVALID.
+ * there). The short path of the evaluation (|slip| < fast_end) computes the same two
+ * products as high words of 32 x 32 -> 64-bit products, with the shifts split into a shift
+ * before the product and one after it: c = hi((|slip| << in_pre) * in_gain) >> in_post and
+ * h = hi((|y| << out_pre) * out_gain) >> out_post = floor(|y| * out_gain / 2^(out_shift - 1)).
+ * Treat the fields as private; a zero-filled struct evaluates to 0 with SAT_FLAG_INVALID.
  */
 typedef struct {
-    const sat_lut_t *lut; /**< the const table (normalized or measured) */
+    const sat_lut_t *lut; /**< the const table (normalized or measured); NULL: not initialised */
     uint32_t end_mdeg;    /**< last |slip| inside the validity range (floor of the end) */
     uint32_t c_end;       /**< table coordinate of the end of the validity range */
     uint32_t in_gain;     /**< table coordinate per mdeg, times 2^in_shift */
     uint32_t out_gain;    /**< mN·m per table LSB, times 2^out_shift */
+    uint32_t fast_end;    /**< a |slip| below it takes the short path (see sat_lut_model_init) */
     uint8_t in_shift;
     uint8_t out_shift;
-    uint8_t valid; /**< 1 after a successful init */
+    uint8_t in_pre; /**< in_shift = 32 - in_pre + in_post, one of the two 0 */
+    uint8_t in_post;
+    uint8_t out_pre; /**< out_shift = 33 - out_pre + out_post, one of the two 0 */
+    uint8_t out_post;
+    uint8_t dx_pre;   /**< non-uniform: 32 - slope_shift, for the short path */
+    uint8_t end_last; /**< 1: the short path's value beyond the range, the table's last y */
 } sat_lut_model_t;
 
 /**
@@ -157,6 +166,13 @@ typedef struct {
  *                    num / den < 2^31 * 2^30 (normalized) or < 2^31 (measured)
  * The products end.num * x_per_mdeg.den and end.den * x_per_mdeg.num must be < 2^64.
  * Mapping error: c is within 2 units of the exact coordinate (floor, and the 32-bit gain).
+ * The short path (fast_end > 0) needs: a uniform table with every |y[i+1] - y[i]| < 2^31, or
+ * a non-uniform one with a bucket index, slope_shift <= 32 and every segment narrower than
+ * 2^slope_shift x units; the largest |y| the interpolation can give, shifted by out_pre,
+ * below 2^32 and its torque not saturated. fast_end is then the first |slip| that is beyond
+ * the range, maps to c_end or beyond, or (in_shift < 32) reaches 2^in_shift; where such a
+ * table's c_end is its last breakpoint, beyond the range is the short path too (end_last).
+ * Checked here, with loops over the table (init time only).
  * @retval SAT_OK             m is ready for sat_lut_model_eval()
  * @retval SAT_ERR_NULL       m or lut NULL (m, if not NULL, is zero-filled)
  * @retval SAT_ERR_ARG_RANGE  lut fails sat_lut_check() or a ratio breaks its limits;
@@ -175,9 +191,11 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
  *         sat_torque_trunc_mNm() V truncated, both exactly, so a code rounded once from the
  *         truncated value (see sat_torque_t)
  *         is the nearest code of the table's own value.
- * No division, no float; one 64-bit multiply for the mapping, one for the interpolation,
- * one for the scaling; the non-uniform search is one bucket load and one compare with a
- * bucket index, else ceil(log2(n-1)) compares.
+ * No division, no float; one 32 x 32 -> 64-bit multiply for the mapping, one for the
+ * interpolation, one for the scaling; the non-uniform search is one bucket load and one
+ * compare with a bucket index, else ceil(log2(n-1)) compares. |slip| < fast_end takes the
+ * short path, inline here and in sat_tire_eval() (lib/src/sat_model.h); the rest
+ * sat_lut_model_eval_long(), the same values.
  */
 sat_torque_t sat_lut_model_eval(const sat_lut_model_t *m, int32_t slip_mdeg);
 

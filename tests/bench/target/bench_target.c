@@ -1,0 +1,251 @@
+/*
+ * bench_target.c - the harness that tests/bench/target/run compiles for each Cortex-M core
+ * together with lib/, the firmware core and the fake port. The script loads the image into
+ * an emulator, calls bench_setup() once and then one bench_* entry point per measurement;
+ * it counts the instructions of the measured function itself (from its first instruction to
+ * its return), not those of these wrappers. Nothing here runs on the host.
+ *
+ * The float and double formulas are (13)-(14) as in tests/bench/bench_eval.c: the same
+ * constants, the reciprocals precomputed, so that none of the three variants divides per
+ * call; the script writes the constants into bench_mf and bench_md (so that the harness does
+ * no floating point of its own). The wrappers convert the slip before the call, outside the
+ * measured function.
+ */
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "eps/eps_codec.h"
+#include "eps/eps_e2e.h"
+#include "eps/eps_loop.h"
+#include "eps_port_fake.h"
+#include "sat/sat.h"
+
+typedef struct {
+    float theta_a, theta_b, mtmax, inv_a2, inv_b2;
+} bench_model_float_t;
+
+typedef struct {
+    double theta_a, theta_b, mtmax, inv_a2, inv_b2;
+} bench_model_double_t;
+
+/* the state the script reads or that the entry points use (not static: the script finds them
+ * by name) */
+sat_analytic_t bench_analytic_model;
+sat_tire_t bench_tire;
+bench_model_float_t bench_mf;
+bench_model_double_t bench_md;
+eps_fake_port_t bench_fake;
+eps_port_t bench_port;
+eps_loop_t bench_loop;
+volatile int32_t bench_sink;
+volatile float bench_sink_f;
+volatile double bench_sink_d;
+volatile uint32_t bench_tx_frames;
+static uint8_t bench_counter;
+
+/* the measured functions of the float and double variants: the formula alone (slip in deg,
+ * torque in N·m), and as a drop-in for sat_analytic_eval (int32 mdeg in, the torque rounded
+ * to the nearest mN·m out, half away from zero) */
+__attribute__((noinline)) float bench_formula_float(const bench_model_float_t *m, float slip);
+__attribute__((noinline)) double bench_formula_double(const bench_model_double_t *m, double slip);
+__attribute__((noinline)) int32_t bench_float_mNm(const bench_model_float_t *m, int32_t slip_mdeg);
+__attribute__((noinline)) int32_t bench_double_mNm(const bench_model_double_t *m,
+                                                   int32_t slip_mdeg);
+int32_t bench_setup(void);
+void bench_analytic(int32_t slip_mdeg);
+void bench_tire_eval(int32_t model, int32_t slip_mdeg);
+void bench_lut_eval(int32_t model, int32_t slip_mdeg);
+void bench_float(int32_t slip_mdeg);
+void bench_double(int32_t slip_mdeg);
+void bench_float_drop_in(int32_t slip_mdeg);
+void bench_double_drop_in(int32_t slip_mdeg);
+void bench_tick(int32_t slip_mdeg, int32_t with_cmd);
+void Reset_Handler(void);
+
+static inline float formula_float(const bench_model_float_t *m, float slip)
+{
+    const float d = (slip < 0.0f) ? -slip : slip;
+    float t;
+    if (d > m->theta_b) {
+        t = 0.0f;
+    } else if (d <= m->theta_a) {
+        const float e = m->theta_a - d;
+        t = m->mtmax * (1.0f - e * e * m->inv_a2);
+    } else {
+        const float e = d - m->theta_a;
+        t = m->mtmax * (1.0f - e * e * m->inv_b2);
+    }
+    return (slip < 0.0f) ? -t : t;
+}
+
+static inline double formula_double(const bench_model_double_t *m, double slip)
+{
+    const double d = (slip < 0.0) ? -slip : slip;
+    double t;
+    if (d > m->theta_b) {
+        t = 0.0;
+    } else if (d <= m->theta_a) {
+        const double e = m->theta_a - d;
+        t = m->mtmax * (1.0 - e * e * m->inv_a2);
+    } else {
+        const double e = d - m->theta_a;
+        t = m->mtmax * (1.0 - e * e * m->inv_b2);
+    }
+    return (slip < 0.0) ? -t : t;
+}
+
+float bench_formula_float(const bench_model_float_t *m, float slip)
+{
+    return formula_float(m, slip);
+}
+
+double bench_formula_double(const bench_model_double_t *m, double slip)
+{
+    return formula_double(m, slip);
+}
+
+int32_t bench_float_mNm(const bench_model_float_t *m, int32_t slip_mdeg)
+{
+    const float t = formula_float(m, (float)slip_mdeg * 1e-3f) * 1000.0f;
+    return (int32_t)((t < 0.0f) ? (t - 0.5f) : (t + 0.5f));
+}
+
+int32_t bench_double_mNm(const bench_model_double_t *m, int32_t slip_mdeg)
+{
+    const double t = formula_double(m, (double)slip_mdeg * 1e-3) * 1000.0;
+    return (int32_t)((t < 0.0) ? (t - 0.5) : (t + 0.5));
+}
+
+int32_t bench_setup(void)
+{
+    const sat_params_t *p = &sat_builtin_params[SAT_BUILTIN_VI3];
+    if ((sat_analytic_init(&bench_analytic_model, p) != SAT_OK) ||
+        (sat_tire_init(&bench_tire, p, &sat_lut_measured_example) != SAT_OK)) {
+        return 1;
+    }
+    eps_fake_init(&bench_fake, &bench_port);
+    eps_config_t cfg;
+    eps_loop_config_default(&cfg);
+    return (eps_loop_init(&bench_loop, &cfg, &bench_port) == EPS_OK) ? 0 : 2;
+}
+
+void bench_analytic(int32_t slip_mdeg)
+{
+    const sat_torque_t t = sat_analytic_eval(&bench_analytic_model, slip_mdeg);
+    bench_sink = t.torque_mNm + (int32_t)t.flags + (int32_t)t.rounded_away;
+}
+
+void bench_tire_eval(int32_t model, int32_t slip_mdeg)
+{
+    sat_torque_t t;
+    const sat_status_t st = sat_tire_eval(&bench_tire, model, slip_mdeg, &t);
+    bench_sink = t.torque_mNm + (int32_t)t.flags + (int32_t)st;
+}
+
+void bench_lut_eval(int32_t model, int32_t slip_mdeg)
+{
+    const sat_lut_model_t *lm = (model == 1)   ? &bench_tire.parabola
+                                : (model == 2) ? &bench_tire.smiley_horne
+                                               : &bench_tire.measured;
+    const sat_torque_t t = sat_lut_model_eval(lm, slip_mdeg);
+    bench_sink = t.torque_mNm + (int32_t)t.flags + (int32_t)t.rounded_away;
+}
+
+void bench_float(int32_t slip_mdeg)
+{
+    bench_sink_f = bench_formula_float(&bench_mf, (float)slip_mdeg * 1e-3f);
+}
+
+void bench_double(int32_t slip_mdeg)
+{
+    bench_sink_d = bench_formula_double(&bench_md, (double)slip_mdeg * 1e-3);
+}
+
+void bench_float_drop_in(int32_t slip_mdeg)
+{
+    bench_sink = bench_float_mNm(&bench_mf, slip_mdeg);
+}
+
+void bench_double_drop_in(int32_t slip_mdeg)
+{
+    bench_sink = bench_double_mNm(&bench_md, slip_mdeg);
+}
+
+/* One period: with_cmd != 0 queues one SAT_SLIP_CMD (model 0, set 0, slip on the left wheel,
+ * its negative on the right) first; the clock advances by the default period. */
+void bench_tick(int32_t slip_mdeg, int32_t with_cmd)
+{
+    if (with_cmd != 0) {
+        eps_slip_cmd_t c;
+        (void)memset(&c, 0, sizeof c);
+        c.counter = bench_counter;
+        bench_counter = eps_e2e_next_counter(bench_counter);
+        c.model = 0u;
+        c.slip_fl_mdeg = (int16_t)slip_mdeg;
+        c.slip_fr_mdeg = (int16_t)-slip_mdeg;
+        c.param_set = 0u;
+        c.seq = bench_counter;
+        uint8_t data[8];
+        eps_pack_slip_cmd(&c, data);
+        eps_e2e_p01_protect(data, (uint16_t)EPS_ID_SLIP_CMD);
+        (void)eps_fake_push8(&bench_fake, EPS_ID_SLIP_CMD, data);
+    }
+    bench_fake.now_us += EPS_DEFAULT_PERIOD_US;
+    eps_fake_clear_tx(&bench_fake);
+    eps_loop_tick(&bench_loop);
+    bench_tx_frames = bench_fake.tx_count;
+}
+
+/*
+ * FNV-1a over every output of lib/'s evaluations for every int16 slip code: the analytic
+ * model alone and sat_tire_eval's models 0..3 (status, torque, flags, rounded_away) on one of
+ * four sets (the built-in VI-3 and RHS with the measured example attached, the largest valid
+ * set and the smallest, as tests/unit/test_sat_analytic.c has them). The script compares the
+ * hash between the cores: the integer code paths of the Cortex-M0+ (no 32 x 32 -> 64-bit
+ * multiply) against those of the others.
+ */
+static uint32_t fnv(uint32_t h, uint32_t v)
+{
+    uint32_t x = h;
+    for (uint32_t i = 0u; i < 4u; i++) {
+        x = (x ^ ((v >> (8u * i)) & 0xFFu)) * 16777619u;
+    }
+    return x;
+}
+
+uint32_t bench_hash(int32_t set);
+uint32_t bench_hash(int32_t set)
+{
+    static const sat_params_t extra[2] = {{100000000, 44999, 45000, 20000, 0, 15000, 0},
+                                          {1, 1, 45000, 5000, 0, 1, 0}};
+    const sat_params_t *p = (set < 2) ? &sat_builtin_params[set] : &extra[(set - 2) & 1];
+    static sat_tire_t t;
+    static sat_analytic_t a;
+    uint32_t h = 2166136261u;
+    if ((sat_tire_init(&t, p, &sat_lut_measured_example) != SAT_OK) ||
+        (sat_analytic_init(&a, p) != SAT_OK)) {
+        return 0u;
+    }
+    for (int32_t slip = -32768; slip <= 32767; slip++) {
+        const sat_torque_t x = sat_analytic_eval(&a, slip);
+        h = fnv(h, (uint32_t)x.torque_mNm);
+        h = fnv(h, (uint32_t)x.flags | ((uint32_t)x.rounded_away << 8));
+        for (int32_t model = 0; model < SAT_MODEL_COUNT; model++) {
+            sat_torque_t o;
+            const sat_status_t st = sat_tire_eval(&t, model, slip, &o);
+            h = fnv(h, (uint32_t)st);
+            h = fnv(h, (uint32_t)o.torque_mNm);
+            h = fnv(h, (uint32_t)o.flags | ((uint32_t)o.rounded_away << 8));
+        }
+    }
+    return h;
+}
+
+/* the entry of the image (the emulator calls the functions above directly) */
+void Reset_Handler(void)
+{
+    (void)bench_setup();
+    for (;;) {
+    }
+}

@@ -1,0 +1,974 @@
+"""Speed and footprint of lib/ and the firmware core on Cortex-M, measured in an emulator.
+
+tests/bench/target/run [--cores LIST] [--build-dir DIR] [--out FILE] [--only speed|footprint]
+
+Compiles lib/, the firmware core, the fake port and the harness bench_target.c for each core
+with arm-none-eabi-gcc (the flags of CORES and COMMON_FLAGS below, those of the cross presets),
+runs the image in unicorn (Thumb, M-class: UC_MODE_THUMB | UC_MODE_MCLASS) and counts the
+instructions each measured function executes from its first instruction to its return,
+callees included: sat_analytic_eval, sat_lut_model_eval and sat_tire_eval per model, the same
+formula (13)-(14) in float and in double (alone, and as a drop-in with sat_analytic_eval's
+interface), and eps_loop_tick through the fake port (a command tick and an idle one); the mean
+over the slips -14..14 deg. It also measures the stack of every call (the stack painted
+before each call, the lowest word written after it), estimates Cortex-M4 cycles from the
+executed instruction mix (CYCLE_MODEL), and checks that every fixed-point output is the same
+on every core and in a host build (bench_hash: every int16 slip of four sets). The footprint
+part reports text/data/bss per object, per archive and of two minimal images, the external
+symbols of libsat.a per target (tests/lib_checks/check_symbols.sh), the worst-case stack of
+each eval and of the tick from -fstack-usage and -fcallgraph-info=su (plus objdump for the
+precompiled helpers of libgcc and newlib), and the sizes of the caller-owned structs.
+Output: Markdown tables, with the goals and whether each is met. Needs arm-none-eabi-gcc with
+newlib-nano, the Python package unicorn (host_tools' [test] extra) and, for the host
+comparison, cc.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import pathlib
+import platform
+import re
+import struct
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+HERE = pathlib.Path(__file__).resolve().parent
+GCC = "arm-none-eabi-gcc"
+TOOL = "arm-none-eabi-"
+
+COMMON_FLAGS = ["-std=c99", "-O2", "-mthumb", "-ffunction-sections", "-fdata-sections"]
+# -g changes no code (it only adds the line table, for profiles)
+DEBUG_FLAGS = ["-g"]
+WARN_FLAGS = ["-Wall", "-Wextra", "-Wconversion", "-Wsign-conversion", "-Wshadow",
+              "-Wstrict-prototypes", "-Wmissing-prototypes", "-Wundef", "-Wcast-align", "-Werror"]
+INCLUDES = ["lib/include", "lib/src", "firmware/include", "firmware/port/fake"]
+
+# name: (gcc flags, unicorn CPU model name, label)
+CORES = {
+    "cortex-m0plus": (["-mcpu=cortex-m0plus", "-mfloat-abi=soft"], "UC_CPU_ARM_CORTEX_M0",
+                      "Cortex-M0+ (soft float)"),
+    "cortex-m3": (["-mcpu=cortex-m3", "-mfloat-abi=soft"], "UC_CPU_ARM_CORTEX_M3",
+                  "Cortex-M3 (soft float)"),
+    "cortex-m4f": (["-mcpu=cortex-m4", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"],
+                   "UC_CPU_ARM_CORTEX_M4", "Cortex-M4F (FPv4-SP, hard float)"),
+    "cortex-m7": (["-mcpu=cortex-m7", "-mfpu=fpv5-d16", "-mfloat-abi=hard"],
+                  "UC_CPU_ARM_CORTEX_M7", "Cortex-M7 (FPv5-D16, hard float)"),
+}
+DEFAULT_CORES = ["cortex-m0plus", "cortex-m4f", "cortex-m7"]
+CYCLE_CORE = "cortex-m4f"  # the core whose cycles are estimated
+
+# unicorn 2.1.4's Cortex-M7 has no double-precision FPU: its double formula is not run
+NO_DOUBLE = {"cortex-m7"}
+SLIPS = list(range(-14000, 14001, 100))  # mdeg: -14..14 deg in 0.1 deg steps
+FLASH, FLASH_SIZE = 0x00000000, 0x80000
+RAM, RAM_SIZE = 0x20000000, 0x40000
+RET = 0x0F000000  # the return address of every call from the script: emulation stops there
+PAINT, PAINT_BYTES = 0xA5, 8192
+
+CYCLE_MODEL = (
+    "Cortex-M4 cycles are an estimate from the executed instructions (ARM Cortex-M4 TRM, "
+    "ch. 3, zero-wait-state memory, no interrupts): 1 per instruction, except single loads "
+    "and stores 2 (1 when they follow another single load or store and do not use its result "
+    "as their address), LDRD/STRD 3, LDM/STM/PUSH/POP 1 + registers, MLA/MLS 2, other "
+    "multiplies (MUL, UMULL, UMLAL, UMAAL, SMULL, SMLAL) 1, UDIV/SDIV 12 (the TRM's upper "
+    "bound), VLDR/VSTR 2, VPUSH/VPOP/VLDM/VSTM 1 + words, VMLA/VFMA 3, VDIV/VSQRT 14, other "
+    "FPU instructions 1 (2 for a VMOV of two core registers); IT 1 (not folded); "
+    "every taken branch or other write of the PC adds a pipeline refill of P = 2 cycles "
+    "(the TRM's 1..3).")
+REFILL = 2
+
+GOALS = {
+    "analytic_m4_instr": 30,
+    "tire_overhead": 10,
+    "lut_ratio": 2.0,
+    "tick_m4_cycles": 1000,
+    "m0_speedup": 10.0,
+    "lib_text_m4": 4096,
+    "eval_stack": 64,
+    "tick_stack": 160,
+    "loop_bytes": 4096,
+}
+
+
+def die(msg: str) -> None:
+    print(f"bench_target: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def run(cmd: list[str], **kw) -> str:
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
+    if r.returncode != 0:
+        die(f"{' '.join(cmd[:3])} ... failed:\n{r.stdout}{r.stderr}")
+    return r.stdout
+
+
+# --------------------------------------------------------------------------------------------
+# build
+
+
+def sources() -> dict[str, list[pathlib.Path]]:
+    lib = sorted((ROOT / "lib/src").glob("*.c")) + sorted((ROOT / "lib/src/generated").glob("*.c"))
+    fw = sorted((ROOT / "firmware/src").glob("*.c")) + sorted(
+        (ROOT / "firmware/src/generated").glob("*.c"))
+    return {"lib": lib, "eps": fw, "fake": [ROOT / "firmware/port/fake/eps_port_fake.c"],
+            "harness": [HERE / "bench_target.c"]}
+
+
+class Build:
+    """The objects, archives and images of one core."""
+
+    def __init__(self, core: str, out: pathlib.Path):
+        self.core = core
+        self.flags = COMMON_FLAGS + CORES[core][0]
+        self.dir = out / core
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.objs: dict[str, list[pathlib.Path]] = {}
+        self.cc_flags = self.flags + DEBUG_FLAGS + WARN_FLAGS + [f"-I{ROOT / i}" for i in INCLUDES]
+
+    def compile(self, src: pathlib.Path, group: str, extra: list[str] | None = None,
+                name: str | None = None) -> pathlib.Path:
+        obj = self.dir / group / ((name or src.stem) + ".o")
+        obj.parent.mkdir(parents=True, exist_ok=True)
+        run([GCC, *self.cc_flags, *(extra or []), "-fstack-usage", "-fcallgraph-info=su",
+             "-c", str(src), "-o", str(obj)], cwd=obj.parent)
+        return obj
+
+    def build(self) -> None:
+        for group, srcs in sources().items():
+            self.objs[group] = [self.compile(s, group) for s in srcs]
+        for group in ("lib", "eps"):
+            ar = self.archive(group)
+            ar.unlink(missing_ok=True)
+            run([TOOL + "ar", "rcs", str(ar), *map(str, self.objs[group])])
+        # every object of the harness and the core kept: the script calls them by name
+        self.bench_elf = self.link("bench", self.objs["harness"] + self.objs["fake"]
+                                   + [self.archive("eps"), self.archive("lib")], gc=False)
+        self.min_elf = {}
+        for variant, extra in (("analytic", ["-DMIN_IMAGE_ANALYTIC"]), ("tire", [])):
+            obj = self.compile(HERE / "min_image.c", "min", extra, f"min_image_{variant}")
+            self.min_elf[variant] = self.link(f"min_{variant}", [obj, self.archive("lib")])
+
+    def archive(self, group: str) -> pathlib.Path:
+        return self.dir / f"lib{'sat' if group == 'lib' else 'eps_core'}.a"
+
+    def link(self, name: str, inputs: list[pathlib.Path], gc: bool = True) -> pathlib.Path:
+        elf = self.dir / f"{name}.elf"
+        run([GCC, *self.flags, "-nostartfiles", "--specs=nano.specs", "-T",
+             str(HERE / "cortex_m.ld"), *(["-Wl,--gc-sections"] if gc else []),
+             f"-Wl,-Map={elf.with_suffix('.map')}", "-o", str(elf), *map(str, inputs)])
+        return elf
+
+
+# --------------------------------------------------------------------------------------------
+# ELF: symbols, segments, disassembly
+
+
+def symbols(elf: pathlib.Path) -> dict[str, tuple[int, int]]:
+    """name -> (address, size), functions with the Thumb bit cleared."""
+    out = {}
+    for line in run([TOOL + "nm", "-S", "--defined-only", str(elf)]).splitlines():
+        f = line.split()
+        if len(f) == 4:
+            addr, size = int(f[0], 16), int(f[1], 16)
+            out[f[3]] = (addr & ~1 if f[2] in "tTwW" else addr, size)
+    return out
+
+
+def load_segments(elf: pathlib.Path) -> list[tuple[int, bytes, int]]:
+    data = elf.read_bytes()
+    phoff, = struct.unpack_from("<I", data, 28)
+    phentsize, phnum = struct.unpack_from("<HH", data, 42)
+    segs = []
+    for i in range(phnum):
+        p_type, p_offset, p_vaddr, _, p_filesz, p_memsz, _, _ = struct.unpack_from(
+            "<8I", data, phoff + i * phentsize)
+        if p_type == 1:
+            segs.append((p_vaddr, data[p_offset:p_offset + p_filesz], p_memsz))
+    return segs
+
+
+INSN = re.compile(r"^\s*([0-9a-f]+):\s+((?:[0-9a-f]{4}\s?){1,2})\s+(\S+)\s*(.*)$")
+
+
+def disassemble(elf: pathlib.Path) -> dict[int, tuple[str, str, int]]:
+    """address -> (mnemonic, operands, size in bytes) of every instruction of the image."""
+    out = {}
+    for line in run([TOOL + "objdump", "-d", str(elf)]).splitlines():
+        m = INSN.match(line)
+        if m:
+            raw = m.group(2).split()
+            size = 2 * len(raw) if all(len(w) == 4 for w in raw) else 4
+            ops = m.group(4).split(";")[0].split("@")[0].strip()
+            out[int(m.group(1), 16)] = (m.group(3), ops, size)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# instruction classes and the Cortex-M4 cycle model
+
+CONDS = {"eq", "ne", "cs", "hs", "cc", "lo", "mi", "pl", "vs", "vc", "hi", "ls", "ge", "lt",
+         "gt", "le", "al"}
+MULS = {"mul", "muls", "mla", "mls", "umull", "smull", "umlal", "smlal", "umaal", "smmul",
+        "smmla", "smulbb", "smulbt", "smultb", "smultt", "smlabb", "smulwb", "smulwt"}
+BRANCHES = {"b", "bl", "blx", "bx", "cbz", "cbnz", "tbb", "tbh"}
+
+
+def base_mnemonic(mn: str) -> str:
+    m = mn.split(".")[0]
+    for known in (BRANCHES | MULS | {"udiv", "sdiv"}):
+        if m == known:
+            return m
+    if len(m) > 2 and m[-2:] in CONDS and m not in ("bls", "bhs", "bcs", "bcc", "bvs", "bvc"):
+        stem = m[:-2]
+        if stem in ("b", "bx") or stem.startswith(("ld", "st", "mov", "add", "sub", "rsb", "orr",
+                                                    "and", "eor", "bic", "mvn", "neg", "cmp",
+                                                    "lsl", "lsr", "asr", "mul", "mla", "um",
+                                                    "sm", "cmn", "tst", "adc", "sbc")):
+            return stem
+    if m[0] == "b" and m[1:] in CONDS:
+        return "b"
+    return m
+
+
+def reg_count(ops: str) -> int:
+    m = re.search(r"\{([^}]*)\}", ops)
+    if not m:
+        return 1
+    n = 0
+    for part in m.group(1).split(","):
+        part = part.strip()
+        if "-" in part:
+            a, b = part.split("-")
+            n += int(b[1:]) - int(a[1:]) + 1
+        elif part:
+            n += 1
+    return n
+
+
+def classify(mn: str, ops: str) -> tuple[str, int]:
+    """-> (class, cycles before a refill) for the cycle model."""
+    b = base_mnemonic(mn)
+    if b.startswith("v"):
+        if b in ("vldr", "vstr"):
+            return "ls", 2
+        if b in ("vpush", "vpop", "vldmia", "vstmia", "vstmdb", "vldmdb"):
+            words = reg_count(ops) * (2 if "{d" in ops else 1)
+            return "ls", 1 + words
+        if b in ("vmla", "vmls", "vnmla", "vnmls", "vfma", "vfms", "vfnma", "vfnms"):
+            return "fp", 3
+        if b in ("vdiv", "vsqrt"):
+            return "fp", 14
+        if b == "vmov" and ops.count("r") >= 2 and ("d" in ops.split(",")[-1] or ops.count(",") >= 3):
+            return "fp", 2
+        return "fp", 1
+    if b in BRANCHES or (b[0] == "b" and b[1:] in CONDS):
+        return "branch", 2 if b in ("tbb", "tbh") else 1
+    if b in ("ldrd", "strd"):
+        return "ls", 3
+    if b in ("push", "pop") or b.startswith(("ldm", "stm")):
+        return "ls", 1 + reg_count(ops)
+    if b.startswith(("ldr", "str")):
+        return "ls1", 2
+    if b in ("mla", "mls"):
+        return "mul", 2
+    if b in MULS:
+        return "mul", 1
+    if b in ("udiv", "sdiv"):
+        return "div", 12
+    return "alu", 1
+
+
+def load_dest_and_base(ops: str) -> tuple[str, str]:
+    m = re.match(r"\s*(\w+),\s*\[(\w+)", ops)
+    return (m.group(1), m.group(2)) if m else ("", "")
+
+
+# --------------------------------------------------------------------------------------------
+# the emulator
+
+
+class Emu:
+    def __init__(self, build: Build):
+        import unicorn
+        from unicorn import arm_const
+
+        self.uc_mod, self.arm = unicorn, arm_const
+        self.syms = symbols(build.bench_elf)
+        self.insns = disassemble(build.bench_elf)
+        self.func_starts = sorted((a, n) for n, (a, s) in self.syms.items()
+                                  if a < FLASH + FLASH_SIZE and s > 0 and a in self.insns)
+        uc = unicorn.Uc(unicorn.UC_ARCH_ARM, unicorn.UC_MODE_THUMB | unicorn.UC_MODE_MCLASS)
+        uc.ctl_set_cpu_model(getattr(arm_const, CORES[build.core][1]))
+        uc.mem_map(FLASH, FLASH_SIZE)
+        uc.mem_map(RAM, RAM_SIZE)
+        uc.mem_map(RET, 0x1000)
+        for addr, blob, _ in load_segments(build.bench_elf):
+            uc.mem_write(addr, blob)
+        self.uc = uc
+        self.sp_top = RAM + RAM_SIZE - 64
+        self.trace: list[int] = []
+        self.recording = False
+        self.target = 0
+        self.entry_sp = 0
+        self.ret = -1
+        self.hook = uc.hook_add(unicorn.UC_HOOK_CODE, self._hook)
+        self.classes: dict[int, tuple[str, int, str, str, int]] = {}
+
+    def _hook(self, uc, addr, size, _user):
+        if self.recording:
+            if addr == self.ret:
+                self.recording = False
+                return
+            self.trace.append(addr)
+            if addr == self.inner and self.inner_ret < 0:
+                self.inner_ret = uc.reg_read(self.arm.UC_ARM_REG_LR) & ~1
+                self.inner_start = len(self.trace) - 1
+            elif addr == self.inner_ret:
+                self.inner_n += len(self.trace) - 1 - self.inner_start
+                self.inner_ret = -1
+        elif addr == self.target and self.ret < 0:
+            self.recording = True
+            self.entry_sp = uc.reg_read(self.arm.UC_ARM_REG_SP)
+            self.ret = uc.reg_read(self.arm.UC_ARM_REG_LR) & ~1
+            self.trace.append(addr)
+
+    def call(self, func: str, *args: int, target: str | None = None,
+             inner: str | None = None) -> dict:
+        """Calls func(args) and measures target (default func) inside it; inner: a function
+        target calls, whose instructions (callees included) are counted apart."""
+        uc, arm = self.uc, self.arm
+        self.trace = []
+        self.recording = False
+        self.ret = -1
+        self.target = self.syms[target or func][0]
+        self.inner = self.syms[inner][0] if inner else -1
+        self.inner_ret = -1
+        self.inner_n = 0
+        sp = self.sp_top
+        uc.mem_write(sp - PAINT_BYTES, bytes([PAINT]) * PAINT_BYTES)
+        for i, a in enumerate(args):
+            uc.reg_write(arm.UC_ARM_REG_R0 + i, a & 0xFFFFFFFF)
+        uc.reg_write(arm.UC_ARM_REG_SP, sp)
+        uc.reg_write(arm.UC_ARM_REG_LR, RET | 1)
+        uc.emu_start(self.syms[func][0] | 1, RET, count=5_000_000)
+        if uc.reg_read(arm.UC_ARM_REG_PC) != RET:
+            die(f"{func} did not return")
+        if not self.trace:
+            die(f"{target or func} was not called by {func}")
+        if self.inner_ret == self.ret:  # inner was tail-called: it returned for target
+            self.inner_n += len(self.trace) - self.inner_start
+        painted = bytes(uc.mem_read(sp - PAINT_BYTES, PAINT_BYTES))
+        untouched = (len(painted) - len(painted.lstrip(bytes([PAINT])))) // 4 * 4
+        lowest = sp - PAINT_BYTES + untouched
+        return {"trace": self.trace, "stack": self.entry_sp - lowest, "inner": self.inner_n,
+                "r0": uc.reg_read(arm.UC_ARM_REG_R0)}
+
+    def run_plain(self, func: str, *args: int) -> int:
+        """Calls func(args) without the instruction hook (fast); returns r0."""
+        uc, arm = self.uc, self.arm
+        uc.hook_del(self.hook)
+        try:
+            for i, a in enumerate(args):
+                uc.reg_write(arm.UC_ARM_REG_R0 + i, a & 0xFFFFFFFF)
+            uc.reg_write(arm.UC_ARM_REG_SP, self.sp_top)
+            uc.reg_write(arm.UC_ARM_REG_LR, RET | 1)
+            uc.emu_start(self.syms[func][0] | 1, RET)
+        finally:
+            self.hook = uc.hook_add(self.uc_mod.UC_HOOK_CODE, self._hook)
+        return uc.reg_read(arm.UC_ARM_REG_R0)
+
+    def read_u32(self, name: str, offset: int = 0) -> int:
+        return struct.unpack("<I", self.uc.mem_read(self.syms[name][0] + offset, 4))[0]
+
+    def function_of(self, addr: int) -> str:
+        lo, hi = 0, len(self.func_starts)
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if self.func_starts[mid][0] <= addr:
+                lo = mid
+            else:
+                hi = mid
+        return self.func_starts[lo][1]
+
+    def mix(self, trace: list[int], ret: int) -> dict:
+        """Instruction classes, taken branches and the Cortex-M4 cycle estimate of one trace."""
+        counts = collections.Counter()
+        cycles = 0
+        prev_ls_dest = None
+        for i, addr in enumerate(trace):
+            mn, ops, size = self.insns[addr]
+            cls, cyc = classify(mn, ops)
+            nxt = trace[i + 1] if i + 1 < len(trace) else ret
+            taken = nxt != addr + size
+            if cls == "ls1":
+                dest, base = load_dest_and_base(ops)
+                if prev_ls_dest is not None and base != prev_ls_dest:
+                    cyc = 1
+                prev_ls_dest = dest if base_mnemonic(mn).startswith("ldr") else ""
+                cls = "ls"
+            else:
+                prev_ls_dest = None
+            if taken:
+                cyc += REFILL
+                counts["taken"] += 1
+            counts[cls] += 1
+            cycles += cyc
+        counts["cycles"] = cycles
+        return counts
+
+
+# --------------------------------------------------------------------------------------------
+# speed
+
+
+def measure_speed(build: Build) -> dict:
+    emu = Emu(build)
+    r = emu.call("bench_setup")
+    if r["r0"] != 0:
+        die(f"{build.core}: bench_setup failed ({r['r0']})")
+    # the constants of the float and double formulas, as tests/bench/bench_eval.c derives them
+    c_theta, theta_a, theta_b, k_t = struct.unpack(
+        "<4i", emu.uc.mem_read(emu.syms["sat_builtin_params"][0], 16))  # set 0, VI-3
+    ta, tb = theta_a * 1e-3, theta_b * 1e-3
+    mt = k_t * 1e-4 * c_theta * 1e-3 * ta / 3.0
+    consts = (ta, tb, mt, 1.0 / (ta * ta), 1.0 / ((tb - ta) * (tb - ta)))
+    emu.uc.mem_write(emu.syms["bench_md"][0], struct.pack("<5d", *consts))
+    emu.uc.mem_write(emu.syms["bench_mf"][0], struct.pack("<5f", *consts))
+    with_double = build.core not in NO_DOUBLE
+    cycle = build.core == CYCLE_CORE
+    res: dict[str, dict] = {}
+    outputs: dict[str, list[int]] = {}
+
+    def record(key: str, result: dict, out: int | None = None):
+        d = res.setdefault(key, {"n": [], "stack": 0, "mix": collections.Counter(), "inner": []})
+        d["n"].append(len(result["trace"]))
+        d["stack"] = max(d["stack"], result["stack"])
+        if cycle:
+            d["mix"] += emu.mix(result["trace"], -1)
+        d["inner"].append(result["inner"])
+        if out is not None:
+            outputs.setdefault(key, []).append(out)
+
+    for s in SLIPS:
+        r = emu.call("bench_analytic", s, target="sat_analytic_eval")
+        record("analytic", r, out=emu.read_u32("bench_sink"))
+        record("float", emu.call("bench_float", s, target="bench_formula_float"))
+        record("float_mNm", emu.call("bench_float_drop_in", s, target="bench_float_mNm"),
+               out=emu.read_u32("bench_sink"))
+        if with_double:
+            record("double", emu.call("bench_double", s, target="bench_formula_double"))
+            record("double_mNm", emu.call("bench_double_drop_in", s, target="bench_double_mNm"))
+        for model in range(4):
+            r = emu.call("bench_tire_eval", model, s, target="sat_tire_eval")
+            record(f"tire{model}", r, out=emu.read_u32("bench_sink"))
+            if model > 0:
+                r = emu.call("bench_lut_eval", model, s, target="sat_lut_model_eval")
+                record(f"lut{model}", r, out=emu.read_u32("bench_sink"))
+    # the loop: settle (first tick sends SAT_STATUS; tracking starts at the first answer of 0)
+    for _ in range(3):
+        emu.call("bench_tick", 0, 1, target="eps_loop_tick")
+    for s in SLIPS:
+        for with_cmd in (1, 0):
+            r = emu.call("bench_tick", s, with_cmd, target="eps_loop_tick", inner="sat_tire_eval")
+            frames = emu.read_u32("bench_tx_frames")
+            if with_cmd and frames == 0:
+                die(f"{build.core}: a command tick sent nothing")
+            key = ("tick_cmd" if frames == 1 else "tick_cmd_status") if with_cmd else (
+                "tick_idle" if frames == 0 else "tick_idle_status")
+            record(key, r)
+    # every int16 slip of four sets, all models: the hash of the outputs (see bench_hash)
+    hashes = [emu.run_plain("bench_hash", k) for k in range(4)]
+    return {"res": res, "outputs": outputs, "hashes": hashes}
+
+
+def mean(v: list[int]) -> float:
+    return sum(v) / len(v) if v else 0.0
+
+
+# --------------------------------------------------------------------------------------------
+# footprint
+
+
+def sizes_of(files: list[pathlib.Path]) -> list[tuple[str, int, int, int]]:
+    out = []
+    for line in run([TOOL + "size", *map(str, files)]).splitlines()[1:]:
+        f = line.split()
+        out.append((pathlib.Path(f[5]).name, int(f[0]), int(f[1]), int(f[2])))
+    return out
+
+
+def rodata_of(obj: pathlib.Path) -> int:
+    n = 0
+    for line in run([TOOL + "size", "-A", str(obj)]).splitlines():
+        f = line.split()
+        if len(f) >= 2 and f[0].startswith(".rodata") and f[1].isdigit():
+            n += int(f[1])
+    return n
+
+
+STRUCTS = ["sat_analytic_t", "sat_lut_model_t", "sat_tire_t", "sat_torque_t", "sat_params_t",
+           "eps_param_slot_t", "eps_params_t", "eps_config_t", "eps_stats_t", "eps_loop_t",
+           "eps_fake_port_t"]
+
+
+def struct_sizes(build: Build) -> dict[str, int]:
+    src = build.dir / "struct_sizes.c"
+    src.write_text("#include \"sat/sat.h\"\n#include \"eps/eps_loop.h\"\n#include \"eps_port_fake.h\"\n"
+                   + "".join(f"unsigned char sizeof_{s}[sizeof({s})];\n" for s in STRUCTS))
+    obj = build.dir / "struct_sizes.o"
+    run([GCC, *build.flags, *[f"-I{ROOT / i}" for i in INCLUDES], "-fcommon", "-c", str(src),
+         "-o", str(obj)])
+    out = {}
+    for line in run([TOOL + "nm", "-S", str(obj)]).splitlines():
+        f = line.split()
+        if len(f) == 4 and f[3].startswith("sizeof_"):
+            out[f[3][len("sizeof_"):]] = int(f[1], 16)
+    return out
+
+
+CI_NODE = re.compile(r'node: \{ title: "([^"]+)" label: "[^"\\]*(?:\\n[^"\\]*)*?\\n(\d+) bytes')
+CI_EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
+
+
+def call_graph(build: Build) -> tuple[dict[str, int], dict[str, set[str]]]:
+    frames: dict[str, int] = {}
+    edges: dict[str, set[str]] = collections.defaultdict(set)
+    for ci in build.dir.glob("*/*.ci"):
+        if ci.parent.name in ("min", "harness"):
+            continue
+        text = ci.read_text()
+        for m in CI_NODE.finditer(text):
+            frames[short(m.group(1))] = int(m.group(2))
+        for m in CI_EDGE.finditer(text):
+            edges[short(m.group(1))].add(short(m.group(2)))
+    # precompiled helpers (libgcc, newlib) reached from lib/ and the core: objdump
+    dis = run([TOOL + "objdump", "-d", str(build.bench_elf)])
+    helper_frames, helper_edges = objdump_frames(dis)
+    build.tail_only = tail_calls(dis)
+    pending = [t for s in list(edges.values()) for t in s if t not in frames]
+    while pending:
+        t = pending.pop()
+        if t in frames or t == "__indirect_call":
+            continue
+        frames[t] = helper_frames.get(t, 0)
+        for c in helper_edges.get(t, ()):
+            edges[t].add(c)
+            pending.append(c)
+    return frames, edges
+
+
+def short(title: str) -> str:
+    return title.rsplit(":", 1)[-1]
+
+
+def objdump_frames(dis: str) -> tuple[dict[str, int], dict[str, set[str]]]:
+    """Stack bytes of each function of a disassembly (every push, vpush and sub sp added up:
+    an upper bound) and the functions it calls or tail-calls by name."""
+    frames: dict[str, int] = {}
+    calls: dict[str, set[str]] = collections.defaultdict(set)
+    fn = None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            fn = m.group(1)
+            frames[fn] = 0
+            continue
+        m = INSN.match(line)
+        if not m or fn is None:
+            continue
+        mn, ops = m.group(3), m.group(4)
+        b = mn.split(".")[0]
+        if b in ("push", "stmdb") and (b == "push" or ops.startswith("sp!")):
+            frames[fn] += 4 * reg_count(ops)
+        elif b == "vpush":
+            frames[fn] += 4 * reg_count(ops) * (2 if "{d" in ops else 1)
+        elif b in ("sub", "subw") and ops.startswith("sp, sp, #") or (b == "sub" and ops.startswith("sp, #")):
+            frames[fn] += int(ops.split("#")[1].split()[0], 0)
+        t = re.search(r"<([^>+]+)>", ops)
+        if t and (b in ("bl", "blx") or (b.startswith("b") and t.group(1) != fn)):
+            calls[fn].add(t.group(1))
+    return frames, calls
+
+
+def tail_calls(dis: str) -> set[tuple[str, str]]:
+    """(caller, callee) pairs of the image that are only ever tail calls (a branch, no link):
+    the caller's frame is gone when the callee runs."""
+    linked: set[tuple[str, str]] = set()
+    branched: set[tuple[str, str]] = set()
+    fn = None
+    for line in dis.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            fn = m.group(1)
+            continue
+        m = INSN.match(line)
+        if not m or fn is None:
+            continue
+        b = m.group(3).split(".")[0]
+        t = re.search(r"<([^>+]+)>", m.group(4))
+        if not t or t.group(1) == fn:
+            continue
+        if b in ("bl", "blx"):
+            linked.add((fn, t.group(1)))
+        elif b[0] == "b" and (b == "b" or b[1:] in CONDS):
+            branched.add((fn, t.group(1)))
+    return branched - linked
+
+
+def worst_stack(frames: dict[str, int], edges: dict[str, set[str]], root: str,
+                indirect: set[str], tail_only: set[tuple[str, str]]) -> tuple[int, list[str]]:
+    memo: dict[str, tuple[int, list[str]]] = {}
+
+    def go(fn: str, path: tuple[str, ...]) -> tuple[int, list[str]]:
+        if fn in path:
+            die(f"recursion in the call graph: {' -> '.join(path + (fn,))}")
+        if fn in memo:
+            return memo[fn]
+        own = frames.get(fn, 0)
+        best = (own, [fn])
+        for c in edges.get(fn, ()):
+            # the port's functions are the loop's only indirect calls; the fake port's own
+            # (its on_tx hook) is not set in the benchmark
+            targets = {c}
+            if c == "__indirect_call":
+                targets = set() if fn.startswith("fake_") else indirect
+            for cc in targets:
+                d, p = go(cc, path + (fn,))
+                # a tail call runs in the caller's place, the others below its frame
+                depth = d if (fn, cc) in tail_only else own + d
+                if depth > best[0]:
+                    best = (depth, [fn] + p)
+        memo[fn] = best
+        return memo[fn]
+
+    return go(root, ())
+
+
+# --------------------------------------------------------------------------------------------
+# report
+
+
+def fmt(x: float, nd: int = 1) -> str:
+    return f"{x:,.{nd}f}" if nd else f"{x:,.0f}"
+
+
+def met(ok: bool) -> str:
+    return "met" if ok else "NOT met"
+
+
+ROWS = [
+    ("analytic", "`sat_analytic_eval` (fixed point)"),
+    ("float", "same formula, `float` (deg in, N·m out)"),
+    ("float_mNm", "same formula, `float`, as a drop-in (int32 mdeg in, rounded mN·m out)"),
+    ("double", "same formula, `double` (deg in, N·m out)"),
+    ("double_mNm", "same formula, `double`, as a drop-in"),
+    ("lut1", "`sat_lut_model_eval` model 1 (table of (2))"),
+    ("lut2", "`sat_lut_model_eval` model 2 (table of (3)-(5))"),
+    ("lut3", "`sat_lut_model_eval` model 3 (measured table)"),
+    ("tire0", "`sat_tire_eval` model 0 (analytic)"),
+    ("tire1", "`sat_tire_eval` model 1 (table, (2))"),
+    ("tire2", "`sat_tire_eval` model 2 (table, (3)-(5))"),
+    ("tire3", "`sat_tire_eval` model 3 (measured table)"),
+    ("tick_cmd", "`eps_loop_tick`, 1 SAT_SLIP_CMD in, 1 SAT_TORQUE out"),
+    ("tick_idle", "`eps_loop_tick`, idle (nothing in, nothing out)"),
+    ("tick_cmd_status", "`eps_loop_tick`, command tick that also sends SAT_STATUS"),
+    ("tick_idle_status", "`eps_loop_tick`, idle tick that sends SAT_STATUS"),
+]
+
+
+def report_speed(cores: list[str], speed: dict[str, dict], lines: list[str],
+                 host: list[int] | None) -> dict:
+    import unicorn
+
+    lines.append("## Speed on emulated Cortex-M cores")
+    lines.append("")
+    lines.append(f"unicorn {unicorn.__version__}, `UC_MODE_THUMB | UC_MODE_MCLASS`, CPU models "
+                 + ", ".join(f"{c}: {CORES[c][1]}" for c in cores)
+                 + f"; {compiler()} `{' '.join(COMMON_FLAGS)}` plus per core: "
+                 + "; ".join(f"{c} `{' '.join(CORES[c][0])}`" for c in cores)
+                 + f". Instructions executed per call, from the function's first instruction to "
+                 f"its return (callees included), mean over the slips -14..14 deg in 0.1 deg steps "
+                 f"({len(SLIPS)} slips; the tick: one command per slip, model 0 on both wheels, "
+                 "then one idle tick, state NORMAL, tracking); in brackets min-max. Stack: bytes "
+                 "below the caller's stack pointer written during the call, the largest over "
+                 "the calls (the stack painted before each call).")
+    lines.append("")
+    hdr = "| function |"
+    sep = "|---|"
+    for c in cores:
+        hdr += f" {CORES[c][2]}: instructions | stack B |"
+        sep += "---|---|"
+        if c == CYCLE_CORE:
+            hdr += " M4 loads+stores / mul / div / taken branches | M4 cycles (estimate) |"
+            sep += "---|---|"
+    lines += [hdr, sep]
+    for key, label in ROWS:
+        if not any(key in speed[c]["res"] for c in cores):
+            continue
+        row = f"| {label} |"
+        for c in cores:
+            d = speed[c]["res"].get(key)
+            if d is None:
+                row += " - | - |" + (" - | - |" if c == CYCLE_CORE else "")
+                continue
+            row += f" {fmt(mean(d['n']))} ({min(d['n'])}-{max(d['n'])}) | {d['stack']} |"
+            if c == CYCLE_CORE:
+                k = len(d["n"])
+                mx = d["mix"]
+                row += (f" {mx['ls'] / k:.1f} / {mx['mul'] / k:.1f} / {mx['div'] / k:.1f} / "
+                        f"{mx['taken'] / k:.1f} | {fmt(mx['cycles'] / k)} |")
+        lines.append(row)
+    lines.append("")
+    lines.append(CYCLE_MODEL)
+    lines.append("")
+    # bit-exactness across cores
+    outs = [speed[c]["outputs"] for c in cores]
+    hashes = [speed[c]["hashes"] for c in cores]
+    same = all(o == outs[0] for o in outs[1:]) and all(h == hashes[0] for h in hashes[1:])
+    lines.append("Fixed-point results identical on every core: "
+                 f"{'yes' if same else 'NO'} (the grid above, and every int16 slip code of four "
+                 "sets through `sat_analytic_eval` and `sat_tire_eval` models 0..3: FNV-1a "
+                 + ", ".join(f"{h:08x}" for h in hashes[0]) + ").")
+    if host is not None:
+        lines.append(f"The same hashes from a host build (cc, {platform.machine()}) of the same sources: "
+                     f"{'yes' if host == hashes[0] else 'NO'}.")
+    lines.append("")
+    if not same or (host is not None and host != hashes[0]):
+        die("the fixed-point results differ between cores or from the host")
+    return {}
+
+
+HOST_HASH_MAIN = """#include <stdint.h>
+#include <stdio.h>
+uint32_t bench_hash(int32_t set);
+int main(void)
+{
+    for (int32_t k = 0; k < 4; k++) {
+        printf("%08x\\n", (unsigned)bench_hash(k));
+    }
+    return 0;
+}
+"""
+
+
+def host_hashes(out: pathlib.Path) -> list[int] | None:
+    """bench_hash() of a host build (cc) of the same sources, or None without a cc."""
+    import shutil
+
+    cc = shutil.which("cc")
+    if cc is None:
+        return None
+    d = out / "host"
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "hash_main.c").write_text(HOST_HASH_MAIN)
+    srcs = [s for group in sources().values() for s in group]
+    run([cc, "-std=c99", "-O2", *[f"-I{ROOT / i}" for i in INCLUDES], "-o", str(d / "hash"),
+         str(d / "hash_main.c"), *map(str, srcs)])
+    return [int(x, 16) for x in run([str(d / "hash")]).split()]
+
+
+def compiler() -> str:
+    v = run([GCC, "--version"]).splitlines()[0]
+    m = re.search(r"(\d+\.\d+\.\d+)", v)
+    return f"arm-none-eabi-gcc {m.group(1) if m else v}"
+
+
+def report_footprint(cores: list[str], builds: dict[str, Build], lines: list[str]) -> dict:
+    out = {}
+    lines.append("## Footprint")
+    lines.append("")
+    lines.append(f"{compiler()} `{' '.join(COMMON_FLAGS)}` (as above); text = code + constants "
+                 "(.text + .rodata), bytes. Archives: every object of lib/ (all models, the "
+                 "tables, the built-in sets) and of firmware/src/. Minimal images (linked with "
+                 "`--gc-sections`, newlib-nano): a vector table, a reset handler and a main that "
+                 "initialises the VI-3 set and evaluates it forever; bss is its own model state.")
+    lines.append("")
+    hdr = "| object |" + "".join(f" {c} text (of it const) / data / bss |" for c in cores)
+    lines += [hdr, "|---|" + "---|" * len(cores)]
+    per = {c: {} for c in cores}
+    for c in cores:
+        b = builds[c]
+        for group in ("lib", "eps"):
+            for obj in b.objs[group]:
+                name, t, d, z = sizes_of([obj])[0]
+                per[c][f"{group}/{name}"] = (t, rodata_of(obj), d, z)
+    for key in per[cores[0]]:
+        row = f"| {key.split('/', 1)[1]} |"
+        for c in cores:
+            t, r, d, z = per[c][key]
+            row += f" {t} ({r}) / {d} / {z} |"
+        lines.append(row)
+    totals = {}
+    for label, group in (("**libsat.a** (lib/)", "lib"), ("**libeps_core.a** (firmware/src)", "eps")):
+        row = f"| {label} |"
+        for c in cores:
+            vals = [v for k, v in per[c].items() if k.startswith(group + "/")]
+            t, r, d, z = (sum(v[i] for v in vals) for i in range(4))
+            totals[(c, group)] = (t, d, z)
+            row += f" **{t}** ({r}) / {d} / {z} |"
+        lines.append(row)
+    for variant, label in (("analytic", "minimal image, model 0 only"),
+                           ("tire", "minimal image, `sat_tire_init` + `sat_tire_eval`")):
+        row = f"| {label} |"
+        for c in cores:
+            _, t, d, z = sizes_of([builds[c].min_elf[variant]])[0]
+            row += f" {t} / {d} / {z} |"
+        lines.append(row)
+    lines.append("")
+    out["totals"] = totals
+    # the undefined symbols of libsat.a per target (tests/lib_checks/check_symbols.sh)
+    check = ROOT / "tests/lib_checks/check_symbols.sh"
+    lines.append("External symbols libsat.a needs (`tests/lib_checks/check_symbols.sh`, its "
+                 "32-bit Arm rules: the listed AEABI helpers, the division helpers from init, "
+                 "validation and estimator functions only; negative control: an evaluation that "
+                 "divides, `tests/lib_checks/eval_divides.c`, must be refused):")
+    lines.append("")
+    lines.append("| core | check | needs | negative control |")
+    lines.append("|---|---|---|---|")
+    for c in cores:
+        b = builds[c]
+        r = subprocess.run([str(check), TOOL + "nm", str(b.archive("lib"))], capture_output=True,
+                           text=True)
+        bad = b.compile(ROOT / "tests/lib_checks/eval_divides.c", "checks")
+        rn = subprocess.run([str(check), TOOL + "nm", str(bad)], capture_output=True, text=True)
+        text = " ".join(r.stdout.split())
+        needs = text.split(":", 1)[-1].strip() if r.returncode == 0 else text
+        lines.append(f"| {c} | {'pass' if r.returncode == 0 else 'FAIL'} | {needs} | "
+                     f"{'refused' if rn.returncode == 1 else 'NOT refused'} |")
+        out.setdefault("symbols", {})[c] = (r.returncode == 0, rn.returncode == 1)
+    lines.append("")
+    # stack
+    lines.append("Worst-case stack (bytes) from `-fstack-usage` and the call graph of "
+                 "`-fcallgraph-info=su` (precompiled libgcc/newlib helpers: every push and "
+                 "`sub sp` of their disassembly; a call that is only ever a tail call, a branch "
+                 "without link in the image, does not add its caller's frame); the tick through "
+                 "the fake port (its rx, tx and clock are the indirect calls):")
+    lines.append("")
+    lines.append("| root |" + "".join(f" {c} |" for c in cores) + " deepest path (" + cores[-1] + ") |")
+    lines.append("|---|" + "---|" * len(cores) + "---|")
+    stacks = {}
+    roots = ["sat_analytic_eval", "sat_lut_model_eval", "sat_tire_eval", "eps_loop_tick",
+             "sat_tire_init", "eps_loop_init"]
+    for c in cores:
+        frames, edges = call_graph(builds[c])
+        for r in roots:
+            stacks[(c, r)] = worst_stack(frames, edges, r, {"fake_rx", "fake_tx", "fake_now_us"},
+                                         builds[c].tail_only)
+    for r in roots:
+        row = f"| `{r}` |" + "".join(f" {stacks[(c, r)][0]} |" for c in cores)
+        row += " " + " > ".join(stacks[(cores[-1], r)][1]) + " |"
+        lines.append(row)
+    lines.append("")
+    out["stacks"] = stacks
+    # structs
+    lines.append("Caller-owned structs, `sizeof` in bytes:")
+    lines.append("")
+    lines.append("| struct |" + "".join(f" {c} |" for c in cores))
+    lines.append("|---|" + "---|" * len(cores))
+    ss = {c: struct_sizes(builds[c]) for c in cores}
+    for s in STRUCTS:
+        lines.append(f"| `{s}` |" + "".join(f" {ss[c][s]:,} |" for c in cores))
+    lines.append("")
+    out["structs"] = ss
+    return out
+
+
+def report_goals(cores: list[str], speed: dict | None, foot: dict | None, lines: list[str]) -> None:
+    lines.append("## Goals")
+    lines.append("")
+    lines.append("| goal | measured | |")
+    lines.append("|---|---|---|")
+    g = GOALS
+    if speed and CYCLE_CORE in speed:
+        r = speed[CYCLE_CORE]["res"]
+        a = mean(r["analytic"]["n"])
+        f = mean(r["float"]["n"])
+        fd = mean(r["float_mNm"]["n"])
+        lines.append(f"| M4F: `sat_analytic_eval` <= {g['analytic_m4_instr']} instructions | {a:.1f} "
+                     f"| {met(a <= g['analytic_m4_instr'])} |")
+        lines.append(f"| M4F: fewer instructions than the same formula in `float` with the FPU | "
+                     f"{a:.1f} vs {fd:.1f} as a drop-in (int32 mdeg in, rounded mN·m out), vs "
+                     f"{f:.1f} for the formula alone (float deg in, float N·m out) | "
+                     f"{met(a < fd)} against the drop-in; {met(a < f)} against the formula alone |")
+        own = {0: a, **{k: mean(r[f"lut{k}"]["n"]) for k in (1, 2, 3)}}
+        over = {k: mean(r[f"tire{k}"]["n"]) - own[k] for k in range(4)}
+        worst = max(over.values())
+        lines.append(f"| M4F: `sat_tire_eval` <= {g['tire_overhead']} instructions over the model's "
+                     f"own eval (`sat_analytic_eval`, `sat_lut_model_eval`) | "
+                     + ", ".join(f"model {k}: {v:+.1f}" for k, v in over.items())
+                     + f" | {met(worst <= g['tire_overhead'])} |")
+        lut = max(own[k] for k in (1, 2, 3)) / a
+        lines.append(f"| M4F: every table model <= {g['lut_ratio']:g} x the analytic eval "
+                     f"(`sat_lut_model_eval` / `sat_analytic_eval`) | "
+                     + ", ".join(f"model {k}: {own[k] / a:.2f} x" for k in (1, 2, 3))
+                     + f" | {met(lut <= g['lut_ratio'])} |")
+        k = len(r["tick_cmd"]["n"])
+        cyc = r["tick_cmd"]["mix"]["cycles"] / k
+        lines.append(f"| M4: command tick <= {g['tick_m4_cycles']} cycles (estimate) | {cyc:.0f} | "
+                     f"{met(cyc <= g['tick_m4_cycles'])} |")
+    if speed and "cortex-m0plus" in speed:
+        r = speed["cortex-m0plus"]["res"]
+        a = mean(r["analytic"]["n"])
+        f = mean(r["float"]["n"])
+        fd = mean(r["float_mNm"]["n"])
+        lines.append(f"| M0+: `sat_analytic_eval` >= {g['m0_speedup']:g} x faster than soft float | "
+                     f"{fd / a:.1f} x the drop-in ({a:.0f} vs {fd:.0f} instructions; double "
+                     f"{mean(r['double_mNm']['n']):.0f}), {f / a:.1f} x the formula alone ({f:.0f}) | "
+                     f"{met(fd / a >= g['m0_speedup'])} against the drop-in; "
+                     f"{met(f / a >= g['m0_speedup'])} against the formula alone |")
+    if foot and CYCLE_CORE in cores:
+        t, d, z = foot["totals"][(CYCLE_CORE, "lib")]
+        lines.append(f"| M4F: libsat.a <= 4 KiB text with every model and table, no .data/.bss | "
+                     f"{t} B text, {d} data, {z} bss | {met(t <= g['lib_text_m4'] and d == 0 and z == 0)} |")
+        ev = max(foot["stacks"][(CYCLE_CORE, r)][0] for r in
+                 ("sat_analytic_eval", "sat_lut_model_eval", "sat_tire_eval"))
+        lines.append(f"| M4F: eval stack <= {g['eval_stack']} B (worst of the evals) | {ev} B | "
+                     f"{met(ev <= g['eval_stack'])} |")
+        tk = foot["stacks"][(CYCLE_CORE, "eps_loop_tick")][0]
+        lines.append(f"| M4F: tick stack <= {g['tick_stack']} B | {tk} B | {met(tk <= g['tick_stack'])} |")
+        lb = max(foot["structs"][c]["eps_loop_t"] for c in cores)
+        lines.append(f"| `eps_loop_t` <= 4 KiB (every core measured) | {lb:,} B | "
+                     f"{met(lb <= g['loop_bytes'])} |")
+    lines.append("")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="tests/bench/target/run", description=__doc__.split("\n")[0])
+    ap.add_argument("--cores", default=",".join(DEFAULT_CORES),
+                    help=f"comma-separated, of {', '.join(CORES)} (default {','.join(DEFAULT_CORES)})")
+    ap.add_argument("--build-dir", default=str(ROOT / "build/bench-target"))
+    ap.add_argument("--only", choices=["speed", "footprint"])
+    ap.add_argument("--out", help="also write the Markdown to this file")
+    args = ap.parse_args(argv)
+    cores = [c.strip() for c in args.cores.split(",") if c.strip()]
+    for c in cores:
+        if c not in CORES:
+            die(f"unknown core {c} (known: {', '.join(CORES)})")
+    try:
+        import unicorn  # noqa: F401
+    except ImportError:
+        die("the Python package unicorn is missing (pip install 'sat-tools[test]')")
+    builds = {}
+    for c in cores:
+        b = Build(c, pathlib.Path(args.build_dir))
+        b.build()
+        builds[c] = b
+    lines = ["# Speed and footprint on Cortex-M (tests/bench/target/run)", ""]
+    speed = foot = None
+    if args.only != "footprint":
+        speed = {c: measure_speed(builds[c]) for c in cores}
+        report_speed(cores, speed, lines, host_hashes(pathlib.Path(args.build_dir)))
+    if args.only != "speed":
+        foot = report_footprint(cores, builds, lines)
+    report_goals(cores, speed, foot, lines)
+    text = "\n".join(lines)
+    print(text)
+    if args.out:
+        pathlib.Path(args.out).write_text(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
