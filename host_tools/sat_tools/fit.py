@@ -8,7 +8,11 @@ for comparison, (2) (model 1) and (3)-(5) (model 2) to the same points.
             [--png FILE.png]               data, fits and residuals (matplotlib, the extra [plot])
 
 The CSV is the one `sat-gen measured` reads (bench_csv.read_measured_csv: a header row, `#`
-comments, slip angle deg, torque N·m, slips strictly increasing from 0). (12)-(14) depend on
+comments, slip angle deg, torque N·m, slips strictly increasing from 0), optionally with
+further columns (load, surface, ...): then the rows are grouped by the text of those cells
+(bench_csv.read_grouped_csv) and each group is fitted on its own, with its own report; -o and
+--png then write one file per group, FILE.<column>-<cell>_....EXT, with consecutive slots
+from --slot (nothing is written unless every group fits). (12)-(14) depend on
 K_t and C_theta only through their product K_t C_theta, so one of the two is given and the
 other fitted. Each model is fitted with the reference's own function (sat_tools.reference:
 model0_analytic, model1_parabola, model2_smiley_horne, with their range rules: beyond the
@@ -47,6 +51,7 @@ import numpy as np
 from . import __version__, bench_csv, params, reference
 
 MIN_POINTS = 5
+SLOT_MAX = 15  # parameter sets 0..15 hold a set (SAT_PARAM_WRITE)
 FIT_EXTRA = "pip install 'sat-tools[fit]'"
 PLOT_EXTRA = "pip install 'sat-tools[plot]'"
 SPEC = {s.field: s for s in params.PARAMS}
@@ -62,6 +67,11 @@ class Points:
     torque: np.ndarray  # N·m
     lines: list[int]  # the CSV line of each point
     notes: list[str]
+    group: tuple[tuple[str, str], ...] = ()  # ((column, cell), ...) of a grouped CSV, else ()
+
+    @property
+    def label(self) -> str:
+        return ", ".join(f"{c}={v}" for c, v in self.group)
 
 
 @dataclasses.dataclass
@@ -117,41 +127,42 @@ def _pyplot():
 
 # --- the points --------------------------------------------------------------------------------
 
-def read_points(path: pathlib.Path) -> Points:
-    """The CSV by bench_csv's rules plus the fit's: >= 5 points with slip > 0 and the torque
-    maximum neither at the first nor at the last point. FitError (one line) otherwise."""
-    text = pathlib.Path(path).read_text()
-    data_lines = [n for n, line in enumerate(text.splitlines(), start=1)
-                  if line.strip() and not line.strip().startswith("#")][1:]  # less the header
+def read_groups(path: pathlib.Path) -> list[Points]:
+    """The CSV's groups (bench_csv.read_grouped_csv: one for a two-column CSV, one per distinct
+    set of extra cells otherwise), each by bench_csv's rules plus the fit's: >= 5 points with
+    slip > 0 and the torque maximum neither at the first nor at the last point with slip > 0.
+    FitError (one line, every problem with its line and group) otherwise."""
     try:
-        m = bench_csv.read_measured_csv(path, zero_tol_Nm=math.inf)
+        groups = bench_csv.read_grouped_csv(path, zero_tol_Nm=math.inf, min_positive=MIN_POINTS)
     except bench_csv.CsvError as exc:
-        problems = [p for p in exc.problems if not re.fullmatch(r"\d+ points: at least 3 are needed", p)]
-        if problems:
-            raise FitError(f"{path}: " + "; ".join(problems)) from None
-        raise FitError(_too_few(path, data_lines, len(data_lines))) from None
-    # m's points are the file's data rows in order, less none, plus an added origin (first)
-    lines = data_lines if len(m.slip_mdeg) == len(data_lines) else [0] + data_lines
-    slip = m.slip_mdeg.astype(float) / 1000.0
-    torque = m.torque_mNm / 1000.0
-    keep = slip > 0
-    if int(keep.sum()) < MIN_POINTS:
-        raise FitError(_too_few(path, data_lines, int(keep.sum())))
-    pts = Points(slip[keep], torque[keep], [n for n, k in zip(lines, keep, strict=True) if k],
-                 list(m.notes))
-    peak = int(np.argmax(pts.torque))
-    if peak in (0, len(pts.torque) - 1):
-        where = "first" if peak == 0 else "last"
-        raise FitError(f"{path}: line {pts.lines[peak]}: no peak inside the data: the torque "
-                       f"maximum {pts.torque[peak]:g} N·m is at the {where} point with slip > 0 "
-                       f"(slip {pts.slip[peak]:g} deg)")
-    return pts
+        raise FitError(exc.one_line()) from None
+    out, problems = [], []
+    for g in groups:
+        m = g.measured
+        slip = m.slip_mdeg.astype(float) / 1000.0
+        keep = slip > 0
+        pts = Points(slip[keep], m.torque_mNm[keep] / 1000.0,
+                     [n for n, k in zip(m.lines, keep, strict=True) if k], list(m.notes), g.key)
+        peak = int(np.argmax(pts.torque))
+        if peak in (0, len(pts.torque) - 1):
+            where = "first" if peak == 0 else "last"
+            group = f"group {g.label}: " if g.key else ""
+            problems.append(f"{group}line {pts.lines[peak]}: no peak inside the data: the torque "
+                            f"maximum {pts.torque[peak]:g} N·m is at the {where} point with "
+                            f"slip > 0 (slip {pts.slip[peak]:g} deg)")
+        out.append(pts)
+    if problems:
+        raise FitError(f"{path}: " + "; ".join(problems))
+    return out
 
 
-def _too_few(path, data_lines: list[int], n: int) -> str:
-    last = f"line {data_lines[-1]}" if data_lines else "end of file"
-    return (f"{path}: {last}: {n} points with slip > 0: at least {MIN_POINTS} are needed "
-            "to fit (13)-(14)")
+def read_points(path: pathlib.Path) -> Points:
+    """The points of a CSV without grouping columns (read_groups' rules)."""
+    groups = read_groups(path)
+    if groups[0].group:
+        raise FitError(f"{path}: has grouping columns ({', '.join(c for c, _ in groups[0].group)}): "
+                       "use read_groups")
+    return groups[0]
 
 
 # --- the fits ----------------------------------------------------------------------------------
@@ -316,7 +327,7 @@ def _lsb_text(field: str, value: float) -> tuple[str, int]:
 
 
 def catalogue_toml(fit0: Fit, fit2: Fit, c_theta, k_t, phi, r_n, name: str, slot: int,
-                   source: str, command: str) -> str:
+                   source: str, command: str, group: tuple = ()) -> str:
     """Model 0's set as a catalogue file, and a [fit] table of its provenance."""
     si = {"c_theta_mNm_per_deg": c_theta, "k_t_e4": k_t, "phi_e4": phi, "r_n_N": r_n or 0.0,
           "contact_len_e4_m": 0.0 if fit2.skipped else fit2.value("contact_len_e4_m")}
@@ -333,7 +344,8 @@ def catalogue_toml(fit0: Fit, fit2: Fit, c_theta, k_t, phi, r_n, name: str, slot
            f"name = {q(name)}", f"slot = {slot}"]
     out += [f"{SPEC[f].toml_key} = {values[f][0]}" for f in SPEC]
     out += ["", "[fit]  # not read by params.load_tire(): the fit's provenance and uncertainties",
-            f"source = {q(source)}", f"model = {q(fit0.model)}", f"points = {len(fit0.residual)}",
+            f"source = {q(source)}", f"model = {q(fit0.model)}",
+            *([f"group = {{{', '.join(f'{q(c)} = {q(v)}' for c, v in group)}}}"] if group else []), f"points = {len(fit0.residual)}",
             f"rms_N_m = {fit0.rms:.6g}", f"max_abs_residual_N_m = {fit0.max_abs:.6g}",
             "fitted = [" + ", ".join(q(SPEC[p.field].toml_key) for p in fit0.params) + "]"]
     if not fit2.skipped:
@@ -423,6 +435,42 @@ def _check_options(args) -> None:
         raise FitError("-o needs --phi: the catalogue's phi has no 'unknown' value")
     if (args.name is not None or args.slot is not None) and args.output is None:
         raise FitError("--name and --slot go with -o")
+    if args.slot is not None and not 0 <= args.slot <= SLOT_MAX:
+        raise FitError(f"--slot {args.slot} outside the parameter sets 0..{SLOT_MAX}")
+
+
+def group_path(path: pathlib.Path, pts: Points) -> pathlib.Path:
+    """-o / --png of one group: FILE.EXT -> FILE.<column>-<cell>_<column>-<cell>.EXT (characters
+    other than letters, digits, '.', '-' and '+' become '_'); the path itself without groups."""
+    if not pts.group:
+        return path
+    slug = "_".join(re.sub(r"[^A-Za-z0-9.+-]", "_", f"{c}-{v}") for c, v in pts.group)
+    return path.with_name(f"{path.stem}.{slug}{path.suffix}")
+
+
+def _fit_group(args, pts: Points, slot: int, argv) -> tuple[str, str | None, bytes | None]:
+    """One group: (report, catalogue TOML or None, PNG or None)."""
+    c_theta = None if args.fit_c_theta else args.c_theta
+    k_t = args.k_t if args.fit_c_theta else None
+    fits = [fit_model0(pts, c_theta, k_t), fit_model1(pts, c_theta, k_t),
+            fit_model2(pts, c_theta, args.phi, args.r_n_N)]
+    given = {"C_theta (N·m/deg)": c_theta} if c_theta is not None else {"K_t": k_t}
+    given.update({k: v for k, v in (("phi", args.phi), ("R_N (N)", args.r_n_N)) if v is not None})
+    text = report(fits, pts, given)
+    if pts.group:
+        text = f"== group {pts.label}\n" + text
+    name = (args.name or f"fit of {args.csv.name}") + (f" ({pts.label})" if pts.group else "")
+    toml = png = None
+    if args.output is not None:
+        f0 = fits[0]
+        ct = c_theta if c_theta is not None else f0.value("c_theta_mNm_per_deg")
+        kt = k_t if k_t is not None else f0.value("k_t_e4")
+        command = "sat-fit " + " ".join(sys.argv[1:] if argv is None else argv)
+        toml = catalogue_toml(f0, fits[2], ct, kt, args.phi, args.r_n_N, name, slot,
+                              str(args.csv), command, pts.group)
+    if args.png is not None:
+        png = render_png(fits, pts, f"sat-fit: {args.csv.name}" + (f", {pts.label}" if pts.group else ""))
+    return text, toml, png
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -432,36 +480,37 @@ def main(argv: list[str] | None = None) -> int:
         _scipy()
         if args.png is not None:
             _pyplot()
-        pts = read_points(args.csv)
-        c_theta = None if args.fit_c_theta else args.c_theta
-        k_t = args.k_t if args.fit_c_theta else None
-        fits = [fit_model0(pts, c_theta, k_t), fit_model1(pts, c_theta, k_t),
-                fit_model2(pts, c_theta, args.phi, args.r_n_N)]
-        given = {"C_theta (N·m/deg)": c_theta} if c_theta is not None else {"K_t": k_t}
-        given.update({k: v for k, v in (("phi", args.phi), ("R_N (N)", args.r_n_N)) if v is not None})
-        text = report(fits, pts, given)
-        toml = png = None
-        if args.output is not None:
-            f0 = fits[0]
-            ct = c_theta if c_theta is not None else f0.value("c_theta_mNm_per_deg")
-            kt = k_t if k_t is not None else f0.value("k_t_e4")
-            slot = args.slot if args.slot is not None else len(params.builtin_tires())
-            command = "sat-fit " + " ".join(sys.argv[1:] if argv is None else argv)
-            toml = catalogue_toml(f0, fits[2], ct, kt, args.phi, args.r_n_N,
-                                  args.name or f"fit of {args.csv.name}", slot, str(args.csv), command)
-        if args.png is not None:
-            png = render_png(fits, pts, f"sat-fit: {args.csv.name}")
-        if toml is not None:
-            args.output.write_text(toml)
-        if png is not None:
-            args.png.write_bytes(png)
+        groups = read_groups(args.csv)
+        first = args.slot if args.slot is not None else len(params.builtin_tires())
+        if args.output is not None and first + len(groups) - 1 > SLOT_MAX:
+            raise FitError(f"{len(groups)} groups from slot {first}: slots end at {SLOT_MAX}")
+        outputs: list[tuple[pathlib.Path, str | bytes]] = []
+        texts = []
+        for i, pts in enumerate(groups):  # everything fitted before anything is written
+            text, toml, png = _fit_group(args, pts, first + i, argv)
+            texts.append(text)
+            if toml is not None:
+                outputs.append((group_path(args.output, pts), toml))
+            if png is not None:
+                outputs.append((group_path(args.png, pts), png))
+        paths = [str(o[0]) for o in outputs]
+        if len(set(paths)) != len(paths):
+            raise FitError("two groups give the same output file name: "
+                           + next(x for x in paths if paths.count(x) > 1))
+        for path, data in outputs:
+            if isinstance(data, bytes):
+                path.write_bytes(data)
+            else:
+                path.write_text(data)
     except OSError as exc:
         print(f"sat-fit: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     except ValueError as exc:  # FitError, a CsvError of the reader
         print(f"sat-fit: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
-    sys.stdout.write(text)
+    sys.stdout.write("\n".join(texts))
+    for path, _ in outputs:
+        print(f"wrote {path}")
     return 0
 
 

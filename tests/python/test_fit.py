@@ -181,3 +181,75 @@ def test_version_and_entry_point(capsys):
     assert capsys.readouterr().out.startswith("sat-fit ")
     scripts = tomllib.loads((ROOT / "host_tools" / "pyproject.toml").read_text())["project"]["scripts"]
     assert scripts["sat-fit"] == "sat_tools.fit:main"
+
+
+def _grouped_csv(path: pathlib.Path, groups: dict[tuple[str, str], tuple]) -> pathlib.Path:
+    """Rows of every group interleaved (group after group at each slip): slip, torque, load,
+    surface; each group from model 0 of its tire plus noise."""
+    slip = np.round(np.arange(57) * 0.25, 3)
+    cols = {}
+    for key, (c_theta, theta_a, theta_b, k_t, seed) in groups.items():
+        t = reference.model0_analytic(_tire(c_theta, theta_a, theta_b, k_t), slip)[0]
+        t = t + np.random.default_rng(seed).normal(0.0, NOISE_NM, slip.size)
+        t[0] = 0.0
+        cols[key] = t
+    rows = [f"{s:.3f},{cols[k][i]:.4f},{k[0]},{k[1]}" for i, s in enumerate(slip) for k in cols]
+    path.write_text("# two loads\nslip_deg,torque_Nm,load_N,surface\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def test_one_fit_per_group(tmp_path, capsys):
+    groups = {("27000", "dry"): TIRES[0], ("40000", "wet asphalt"): TIRES[1]}
+    src = _grouped_csv(tmp_path / "loads.csv", groups)
+    read = fit.read_groups(src)
+    assert [p.group for p in read] == [(("load_N", k[0]), ("surface", k[1])) for k in groups]
+    assert all(len(p.slip) == 56 for p in read)
+    toml, png = tmp_path / "fit.toml", tmp_path / "fit.png"
+    rc, out, err = _run(capsys, src, "--c-theta", 300, "--phi", 0.7, "-o", toml, "--slot", 6,
+                        "--png", png)
+    assert rc == 0, err
+    assert out.count("== group ") == 2 and "== group load_N=40000, surface=wet asphalt" in out
+    for i, ((load, surface), (_, theta_a, theta_b, _, _)) in enumerate(groups.items()):
+        stem = f"fit.load_N-{load}_surface-{surface.replace(' ', '_')}"
+        tire = params.load_tire(tmp_path / f"{stem}.toml")
+        assert tire.slot == 6 + i and tire.name == f"fit of loads.csv (load_N={load}, surface={surface})"
+        assert abs(tire.params.theta_a - theta_a) <= TOL_THETA_DEG
+        assert abs(tire.params.theta_b - theta_b) <= TOL_THETA_DEG
+        data = tomllib.loads((tmp_path / f"{stem}.toml").read_text())
+        assert data["fit"]["group"] == {"load_N": load, "surface": surface}
+        assert (tmp_path / f"{stem}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not toml.exists() and not png.exists()
+    # each group's fit is the fit of its rows alone (C_theta given, K_t fitted)
+    for pts, (_, theta_a, theta_b, _, _) in zip(read, groups.values(), strict=True):
+        ta, tb, _ = fit.fit_model0(pts, 300.0, None).params
+        assert abs(ta.value - theta_a) <= TOL_THETA_DEG and abs(tb.value - theta_b) <= TOL_THETA_DEG
+
+
+GROUP_HEAD = "slip_deg,torque_Nm,load_N\n"
+GOOD_A = [f"{r},A" for r in ROWS_OK]
+
+
+@pytest.mark.parametrize("text, argv, expect", [
+    (GROUP_HEAD + "\n".join(GOOD_A + ["1,50,B", "2,80,B"]) + "\n", [],
+     "group load_N=B: line 10: 2 points with slip > 0: at least 5"),
+    (GROUP_HEAD + "\n".join(GOOD_A + ["1,50,"]) + "\n", [], "line 9: empty grouping cell"),
+    (GROUP_HEAD + "\n".join(GOOD_A + ["1,50"]) + "\n", [], "line 9: expected 3 fields, got 2"),
+    ("slip_deg,torque_Nm,slip_deg\n" + "\n".join(GOOD_A) + "\n", [], "line 1: column names repeat"),
+    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ROWS_OK[:4]] + ["2.5,1,B"] + [f"{r},B" for r in ROWS_OK[5:]])
+     + "\n", [], "group load_N=B: line 13: slip 2.5 deg does not increase"),
+    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ["0,0", "1,10", "2,20", "3,30", "4,40", "5,50"]])
+     + "\n", [], "group load_N=B: line 14: no peak inside the data"),
+    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},a b" for r in ROWS_OK] + [f"{r},a_b" for r in ROWS_OK]) + "\n",
+     [], "two groups give the same output file name"),
+    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ROWS_OK]) + "\n", ["--slot", "15"],
+     "2 groups from slot 15: slots end at 15"),
+    (GROUP_HEAD + "\n".join(GOOD_A) + "\n", ["--slot", "16"], "--slot 16 outside the parameter sets 0..15"),
+])
+def test_bad_groups_exit_2_and_write_nothing(tmp_path, capsys, text, argv, expect):
+    src = tmp_path / "g.csv"
+    src.write_text(text)
+    toml, png = tmp_path / "o.toml", tmp_path / "o.png"
+    rc, out, err = _run(capsys, src, "--c-theta", 267, "--phi", 0.7, "-o", toml, "--png", png, *argv)
+    assert rc == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("sat-fit: ") and expect in err, err
+    assert list(tmp_path.iterdir()) == [src]  # no group's file, not even a good group's

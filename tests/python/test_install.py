@@ -24,7 +24,7 @@ from sat_tools import cli
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONSTRAINTS = ROOT / "host_tools" / "constraints.txt"
-SCRIPTS = ("sat-gen", "sat-compare", "sat-host")
+SCRIPTS = ("sat-gen", "sat-compare", "sat-host", "sat-fit")
 NO_NETWORK = ("NewConnectionError", "Failed to establish a new connection",
               "Temporary failure in name resolution", "Name or service not known",
               "Network is unreachable", "No route to host", "Connection refused",
@@ -147,6 +147,17 @@ def test_sat_gen_without_a_checkout(venv):
     r = venv.run("sat-gen", "measured", csv, "--name", "sat_lut_ex", "-o", "ex.c")
     assert r.returncode == 0, r.stderr
     assert "53 points" in (venv.work / "ex.c").read_text()
+
+
+def test_sat_fit_without_its_extra(venv):
+    """The install has no extras: sat-fit names the extra it needs in one line, exit 2, and
+    writes nothing (the fit itself is tested in test_fit.py, with scipy)."""
+    r = venv.run("sat-gen", "synthetic-csv", "-o", "fit-bench.csv", "--tire", "0")
+    assert r.returncode == 0, r.stderr
+    r = venv.run("sat-fit", "fit-bench.csv", "--c-theta", "267", "--phi", "0.7", "-o", "fit.toml")
+    assert (r.returncode, r.stdout) == (2, ""), r.stderr
+    assert r.stderr == "sat-fit: the fit needs scipy, which is not installed: pip install 'sat-tools[fit]'\n"
+    assert not (venv.work / "fit.toml").exists()
 
 
 def test_sat_gen_checks_a_checkout_from_the_installed_package(venv):
