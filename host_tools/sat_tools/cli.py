@@ -1,6 +1,7 @@
 """`sat-host`: the host tool of the SAT ECU, on python-can and cantools (CAN protocol v1).
 
-  sat-host [bus options] sweep   [--set N ...] [--model M ...] [--range A B STEP | --slips ... | --csv F]
+  sat-host [bus options] sweep   [--set N ...] [--model M ...]
+                                 [--range A B STEP | --slips ... | --csv F | --bench-csv F]
   sat-host [bus options] config  read|write|discard --set N [--tire F.toml|NAME] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
   sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
@@ -48,11 +49,14 @@ SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
 
 
 def _slips(args) -> list[int]:
-    """The slips of `sweep` as codes: --slips, --csv or --range, by sweep_plan's rules."""
+    """The slips of `sweep` as codes: --slips, --csv, --bench-csv or --range, by sweep_plan's
+    rules."""
     if args.slips:
         return sweep_plan.slips_from_deg(args.slips)
     if args.csv:
         return sweep_plan.slips_from_csv(args.csv)
+    if args.bench_csv:
+        return [int(s) for s in args.bench.slip_mdeg]
     return sweep_plan.slip_range_mdeg(*args.range)
 
 
@@ -104,6 +108,19 @@ def _measured_reference(args) -> sweep_rule.MeasuredReference | None:
         raise EcuError(str(exc)) from None
 
 
+def _bench(path: str):
+    """The points of --bench-csv (bench_csv.read_measured_csv's rules; any torque at slip 0)."""
+    from .bench_csv import CsvError, read_measured_csv
+    try:
+        return read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
+    except OSError as exc:
+        raise EcuError(f"--bench-csv {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise EcuError(f"--bench-csv {path}: not a CSV text file ({exc})") from None
+    except CsvError as exc:
+        raise EcuError(exc.one_line()) from None
+
+
 def _output_folder(path: pathlib.Path, what: str) -> pathlib.Path:
     """A folder to write into, made now (before any traffic) so that one that cannot be is
     refused in one line; `what` names the option and its value in the message."""
@@ -127,6 +144,7 @@ def prepare_sweep(args) -> None:
     """Every input of `sweep` read and checked before a bus is opened: the slips, model 3's
     reference, the output folder, matplotlib unless --no-plot (without the extra [plot]: one
     line and exit 2 before any traffic)."""
+    args.bench = _bench(args.bench_csv) if args.bench_csv else None
     args.slips_mdeg = _slips(args)
     args.measured_ref = _measured_reference(args)
     sweep_plan.check_plan(args.set, args.model, args.slips_mdeg, args.measured_ref,
@@ -145,6 +163,9 @@ def cmd_sweep(ecu: Ecu, args) -> int:
     res = sweep_engine.run_sweep(ecu, plan.jobs, plan.expectations, window=args.window,
                                  answer_timeout=args.timeout, progress=args.progress)
     print(sweep_report.report(res))
+    if args.bench is not None:
+        residuals = sweep_report.bench_residuals(res, args.bench.slip_mdeg, args.bench.torque_mNm)
+        print(sweep_report.bench_report(residuals, args.bench_csv))
     out = args.out_dir
     _write_csv(res, out / "sweep.csv")
     pngs = []
@@ -386,6 +407,9 @@ def parser() -> argparse.ArgumentParser:
                         "(default -30 30 0.01)")
     g.add_argument("--slips", nargs="+", help="a list of slip angles, deg")
     g.add_argument("--csv", help="slip angles (deg) from the first column of a CSV")
+    g.add_argument("--bench-csv", metavar="F", help="bench data (slip deg, torque N·m, the "
+                   "format sat-fit and sat-gen measured read): its slips, and the answers' "
+                   "residuals against its torques printed after the report")
     s.add_argument("--measured-csv", help="bench data (CSV) of the measured table attached to "
                    "--measured-set: model 3's reference there; measured_example.csv (not a file here) is the "
                    "package's copy of the data of the table eps-sim --attach-measured attaches")

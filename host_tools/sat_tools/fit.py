@@ -345,7 +345,8 @@ def catalogue_toml(fit0: Fit, fit2: Fit, c_theta, k_t, phi, r_n, name: str, slot
     out += [f"{SPEC[f].toml_key} = {values[f][0]}" for f in SPEC]
     out += ["", "[fit]  # not read by params.load_tire(): the fit's provenance and uncertainties",
             f"source = {q(source)}", f"model = {q(fit0.model)}",
-            *([f"group = {{{', '.join(f'{q(c)} = {q(v)}' for c, v in group)}}}"] if group else []), f"points = {len(fit0.residual)}",
+            *([f"group = {{{', '.join(f'{q(c)} = {q(v)}' for c, v in group)}}}"] if group else []),
+            f"points = {len(fit0.residual)}",
             f"rms_N_m = {fit0.rms:.6g}", f"max_abs_residual_N_m = {fit0.max_abs:.6g}",
             "fitted = [" + ", ".join(q(SPEC[p.field].toml_key) for p in fit0.params) + "]"]
     if not fit2.skipped:

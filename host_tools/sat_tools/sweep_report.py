@@ -83,3 +83,38 @@ def write_csv(res: SweepResult, path: pathlib.Path) -> None:
                         "" if p.err_codes is None else f"{p.err_codes:.4f}", p.range_flag,
                         p.expected_range, p.degraded,
                         "" if p.latency_s is None else f"{p.latency_s * 1e3:.3f}", p.mismatch or ""])
+
+
+def bench_residuals(res: SweepResult, slip_mdeg, torque_mNm) -> dict[tuple[int, int], dict]:
+    """The answers of result 0 at the bench points' slips against the bench torques (a bench
+    CSV: slip_mdeg >= 0 and torque_mNm, as bench_csv.Measured holds them; a negative slip
+    against minus the torque at its magnitude, as the model is odd), per (set, model):
+    {"n", "rms_Nm", "max_Nm", "at_slip_deg"}. Answers at other slips are not counted."""
+    bench = {int(s): float(t) for s, t in zip(slip_mdeg, torque_mNm, strict=True)}
+    diffs: dict[tuple[int, int], list[tuple[float, int]]] = {}
+    for p in res.points:
+        if p.result != 0 or p.torque_code is None or abs(p.slip_mdeg) not in bench:
+            continue
+        want = bench[abs(p.slip_mdeg)] * (1 if p.slip_mdeg >= 0 else -1)
+        diffs.setdefault((p.param_set, p.model), []).append(
+            (p.torque_code * proto.TORQUE_LSB_MNM - want, p.slip_mdeg))
+    out = {}
+    for key, d in sorted(diffs.items()):
+        r = np.array([x for x, _ in d]) / 1000.0
+        i = int(np.argmax(np.abs(r)))
+        out[key] = {"n": len(d), "rms_Nm": float(np.sqrt(np.mean(r ** 2))),
+                    "max_Nm": float(abs(r[i])), "at_slip_deg": d[i][1] / 1000.0}
+    return out
+
+
+def bench_report(residuals: dict[tuple[int, int], dict], source: str) -> str:
+    """bench_residuals() as a table (information: it does not judge the ECU)."""
+    lines = [f"against the bench data of {source} (answer - bench torque, answers of result 0):",
+             "| set | model | points | RMS N·m | max N·m | at slip deg |", "|---|---|---|---|---|---|"]
+    for (st, model), r in residuals.items():
+        name = MODEL_NAMES.get(model, f"unknown ({model})")
+        lines.append(f"| {st} | {model} {name} | {r['n']} | {r['rms_Nm']:.4f} | {r['max_Nm']:.4f} "
+                     f"| {r['at_slip_deg']:g} |")
+    if not residuals:
+        lines.append("(no answer of result 0 at a bench slip)")
+    return "\n".join(lines)

@@ -6,6 +6,7 @@ import os
 import pathlib
 import re
 import subprocess
+import time
 
 import can
 
@@ -119,3 +120,16 @@ class Sim:
         if code != 0:
             raise AssertionError(f"eps-sim exited {code}: {err}")
         return parse_stop_line(err)
+
+
+def sat_host(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    """The checkout's `sat-host` on CHANNEL (socketcan) as a user runs it, from the checkout;
+    prints how long it took (each start imports python-can and cantools: ~12 s in the TCG VM)."""
+    # the VM's root filesystem is read-only: matplotlib's cache goes to build/ (kept between runs)
+    env = {**os.environ, "MPLCONFIGDIR": str(ROOT / "build" / "matplotlib")}
+    t0 = time.monotonic()
+    r = subprocess.run([str(ROOT / ".venv" / "bin" / "sat-host"), "--interface", "socketcan",
+                        "--channel", CHANNEL, *map(str, args)], capture_output=True, text=True,
+                       timeout=timeout, cwd=ROOT, env=env)
+    print(f"sat-host {args[0]}: {time.monotonic() - t0:.1f} s")
+    return r

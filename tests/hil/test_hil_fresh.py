@@ -9,7 +9,7 @@ import time
 import can
 import pytest
 
-from hilsim import CHANNEL
+from hilsim import CHANNEL, sat_host
 from sat_tools import protocol as proto
 from sat_tools import reference as ref
 from sat_tools.ecu import Ecu, EcuError
@@ -187,20 +187,6 @@ def test_measured_table_attached_by_option(start_sim):
     assert any(p.range_flag for p in res.points if p.param_set == 0)  # beyond the data: flagged
 
 
-def _sat_host(*args, timeout=120):
-    import os
-
-    from hilsim import ROOT
-    # the VM's root filesystem is read-only: matplotlib's cache goes to build/ (kept between runs)
-    env = {**os.environ, "MPLCONFIGDIR": str(ROOT / "build" / "matplotlib")}
-    t0 = time.monotonic()
-    r = subprocess.run([str(ROOT / ".venv" / "bin" / "sat-host"), "--interface", "socketcan",
-                        "--channel", CHANNEL, *args], capture_output=True, text=True,
-                       timeout=timeout, cwd=ROOT, env=env)
-    print(f"sat-host {args[0]}: {time.monotonic() - t0:.1f} s")
-    return r
-
-
 # three sat-host processes: each start costs ~12 s of imports in the TCG VM, and under a
 # loaded host up to ~50 s (measured): more than the suite's 120 s per test
 @pytest.mark.timeout(600)
@@ -210,21 +196,21 @@ def test_sat_host_command_line_runs_back_to_back(start_sim, tmp_path):
     from hilsim import ROOT
     sim = start_sim()
     tire = ROOT / "host_tools" / "sat_tools" / "catalogue" / "vi3.toml"
-    r = _sat_host("config", "write", "--set", "6", "--tire", str(tire), "--param", "k_t=1.36")
+    r = sat_host("config", "write", "--set", "6", "--tire", str(tire), "--param", "k_t=1.36")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "commit: OK" in r.stdout
     from sat_tools.params import load_tire
     want = load_tire(tire).params
     assert sim.ecu.read_set(6) == TireParams(**{**want.__dict__, "k_t_e4": 13600})
     log = tmp_path / "sweep.asc"
-    r = _sat_host("--log", str(log), "sweep", "--set", "6", "0", "--model", "0", "1", "2",
+    r = sat_host("--log", str(log), "sweep", "--set", "6", "0", "--model", "0", "1", "2",
                   "--range", "-25", "25", "0.5", "--out", str(tmp_path), "--no-plot")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "mismatches: 0" in r.stdout and "missing 0" in r.stdout
     assert (tmp_path / "sweep.csv").exists()
     frames = list(can.LogReader(str(log)))
     assert sum(f.arbitration_id == proto.ID_TORQUE for f in frames) >= 3 * 2 * 51 // 2
-    r = _sat_host("monitor", "--duration", "0.6")
+    r = sat_host("monitor", "--duration", "0.6")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "STATUS  state=" in r.stdout and "dropped by the E2E rules" in r.stdout
     # each later run's synchronising frames may cost the ECU an E2E error; never an answer

@@ -235,7 +235,8 @@ GOOD_A = [f"{r},A" for r in ROWS_OK]
     (GROUP_HEAD + "\n".join(GOOD_A + ["1,50,"]) + "\n", [], "line 9: empty grouping cell"),
     (GROUP_HEAD + "\n".join(GOOD_A + ["1,50"]) + "\n", [], "line 9: expected 3 fields, got 2"),
     ("slip_deg,torque_Nm,slip_deg\n" + "\n".join(GOOD_A) + "\n", [], "line 1: column names repeat"),
-    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ROWS_OK[:4]] + ["2.5,1,B"] + [f"{r},B" for r in ROWS_OK[5:]])
+    (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ROWS_OK[:4]] + ["2.5,1,B"]
+                            + [f"{r},B" for r in ROWS_OK[5:]])
      + "\n", [], "group load_N=B: line 13: slip 2.5 deg does not increase"),
     (GROUP_HEAD + "\n".join(GOOD_A + [f"{r},B" for r in ["0,0", "1,10", "2,20", "3,30", "4,40", "5,50"]])
      + "\n", [], "group load_N=B: line 14: no peak inside the data"),

@@ -884,3 +884,50 @@ def test_a_bad_interface_in_the_config_file_exits_2_with_one_line(capsys, no_can
     code, _, err = run(capsys, "monitor", "--duration", "0.1")
     assert code == 2 and 'Unknown interface type "nosuchbus"' in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_bench_csv_sweep_prints_the_residuals_against_the_bench(fake, capsys, tmp_path):
+    """--bench-csv: the sweep runs at the bench slips, and the residuals (answer - bench) per
+    (set, model) are those of the reference within the sweep's own tolerance: |RMS(answer -
+    bench) - RMS(reference - bench)| <= max |answer - reference| (the triangle inequality of
+    the RMS norm), for the example (VI-3 plus noise) against set 0 (VI-3)."""
+    ch = fake()
+    example = codegen.EXAMPLE_CSV
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                         "--model", "0", "--bench-csv", str(example), "--out", str(tmp_path), "--no-plot")
+    assert code == 0, out + err
+    m = bench_csv.read_measured_csv(example, zero_tol_Nm=float("inf"))
+    line = next(ln for ln in out.splitlines() if ln.startswith("| 0 | 0 ") and ln.count("|") == 7)
+    n, rms, mx = (float(x) for x in line.split("|")[3:6])
+    slips = m.slip_mdeg.astype(float) / 1000.0
+    diff_Nm = (ref.model0_analytic(VI3, slips)[0] * 1000 - m.torque_mNm) / 1000
+    ref_rms = float(np.sqrt(np.mean(diff_Nm ** 2)))
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()[1:]
+    max_err_Nm = max(float(r.split(",")[9]) for r in rows) * proto.TORQUE_LSB_NM
+    assert n == len(m.slip_mdeg)  # every bench slip once (two a request: FL and FR)
+    assert abs(rms - ref_rms) <= max_err_Nm + 5e-5  # + the report's rounding to 1e-4
+    assert 0 < rms < 3.0 and mx >= rms  # the example's noise: sigma 2 N·m
+
+
+def test_bench_residuals_pair_answers_with_bench_points():
+    """Odd symmetry, result 0 only, slips the bench lacks left out."""
+    pts = [sweep_rule.Point(0, 0, "FL", 1000, result=0, torque_code=1010),
+           sweep_rule.Point(0, 0, "FR", -1000, result=0, torque_code=-1000),
+           sweep_rule.Point(0, 0, "FL", 1500, result=0, torque_code=5),  # not a bench slip
+           sweep_rule.Point(0, 1, "FL", 2000, result=3, torque_code=0),  # refused: not counted
+           sweep_rule.Point(0, 1, "FL", 2000, result=0, torque_code=1970)]
+    res = sweep_engine.SweepResult(pts, 1.0, 3, 3, 0, {})
+    got = sweep_report.bench_residuals(res, [0, 1000, 2000], [0.0, 100_000.0, 200_000.0])
+    assert got[(0, 0)] == {"n": 2, "rms_Nm": pytest.approx(np.sqrt((1.0 ** 2 + 0.0) / 2)),
+                           "max_Nm": pytest.approx(1.0), "at_slip_deg": 1.0}
+    assert got[(0, 1)] == {"n": 1, "rms_Nm": pytest.approx(3.0), "max_Nm": pytest.approx(3.0),
+                           "at_slip_deg": 2.0}
+    assert "| 0 | 1 " in sweep_report.bench_report(got, "b.csv")
+
+
+def test_bench_csv_refused_before_traffic(capsys, tmp_path):
+    bad = tmp_path / "b.csv"
+    bad.write_text("slip_deg,torque_Nm\n0,0\n1,x\n")
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "sweep",
+                       "--bench-csv", str(bad), "--no-plot")
+    assert code == 2 and err.count("\n") == 1 and "line 3: not a number" in err, err
