@@ -102,3 +102,16 @@ def test_parameter_configuration_and_sweep_of_the_new_set(sim):
     assert sim.ecu.read_set(1) == new
     sim.ecu.write_set(1, RHS)
     assert sim.ecu.read_set(1) == RHS
+
+
+def test_paper_figures_from_eps_sim(sim, tmp_path):
+    """The paper's Fig. 1 and Fig. 2 with eps-sim's answers over vcan0 laid over the double
+    reference of the catalogue: every drawn answer on its curve (exit 0), every curve drawn."""
+    from sat_tools import paper_figures
+    res, _ = sweep(sim, [0, 1], [0, 1, 2], sweep_plan.slip_range_mdeg(0, 14, 0.25),
+                   params_of={0: VI3, 1: RHS})
+    assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
+    sweep_report.write_csv(res, tmp_path / "sweep.csv")
+    assert paper_figures.main([str(tmp_path / "sweep.csv")]) == 0
+    assert (tmp_path / "fig1_vi3.png").stat().st_size > 10_000
+    assert (tmp_path / "fig2_rhs.png").stat().st_size > 10_000

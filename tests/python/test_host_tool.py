@@ -931,3 +931,85 @@ def test_bench_csv_refused_before_traffic(capsys, tmp_path):
     code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "sweep",
                        "--bench-csv", str(bad), "--no-plot")
     assert code == 2 and err.count("\n") == 1 and "line 3: not a number" in err, err
+
+
+def _figure_sweep(fake, capsys, tmp_path) -> pathlib.Path:
+    """The sweep the figures need, answered by the firmware core: sets 0 and 1, models 0..2,
+    0..14 deg every 0.25 deg."""
+    ch = fake()
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0", "1",
+                         "--model", "0", "1", "2", "--range", "0", "14", "0.25", "--out", str(tmp_path),
+                         "--no-plot")
+    assert code == 0, out + err
+    return tmp_path / "sweep.csv"
+
+
+def test_paper_figures_from_a_sweep(fake, capsys, tmp_path):
+    from sat_tools import paper_figures
+    csv_path = _figure_sweep(fake, capsys, tmp_path)
+    figs = tmp_path / "figs"
+    assert paper_figures.main([str(csv_path), "--out", str(figs)]) == 0
+    out = capsys.readouterr().out
+    # every curve with every answer the paper's range has: 0..14 deg (57 slips), (2) 0..6 deg
+    # (1.2 theta_A: 25); Fig. 2 has no (3)-(5) (no contact length for the RHS)
+    rows = [ln.split("|")[1:4] for ln in out.splitlines() if ln.startswith("| Fig.")]
+    assert [(f.strip(), c.strip(), int(n)) for f, c, n in rows] == [
+        ("Fig. 1", "(2)", 25), ("Fig. 1", "(3)-(5)", 57), ("Fig. 1", "(13), (14)", 57),
+        ("Fig. 2", "(2)", 25), ("Fig. 2", "(13), (14)", 57)]
+    for name in ("fig1_vi3.png", "fig2_rhs.png"):
+        assert (figs / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _edit_row(csv_path: pathlib.Path, pick, edit) -> None:
+    lines = csv_path.read_text().splitlines()
+    head = lines[0].split(",")
+    for i, ln in enumerate(lines[1:], start=1):
+        cells = dict(zip(head, ln.split(","), strict=True))
+        if pick(cells):
+            edit(cells)
+            lines[i] = ",".join(cells[h] for h in head)
+            break
+    else:
+        raise AssertionError("no row picked")
+    csv_path.write_text("\n".join(lines) + "\n")
+
+
+def test_paper_figures_refuse_an_answer_off_its_curve(fake, capsys, tmp_path):
+    from sat_tools import paper_figures
+    csv_path = _figure_sweep(fake, capsys, tmp_path)
+    at_3deg = (lambda c: c["set"] == "0" and c["model"] == "0" and c["slip_mdeg"] == "3000")
+    _edit_row(csv_path, at_3deg, lambda c: c.update(torque_code=str(int(c["torque_code"]) + 1)))
+    assert paper_figures.main([str(csv_path), "--out", str(tmp_path)]) == 1
+    err = capsys.readouterr().err
+    assert "Fig. 1 (13), (14): slip 3000 mdeg" in err, err
+    # an answer the sweep judged a mismatch is refused even when it is on the curve
+    csv_path = _figure_sweep(fake, capsys, tmp_path / "b")
+    at_2deg = (lambda c: c["set"] == "1" and c["model"] == "1" and c["slip_mdeg"] == "2000")
+    _edit_row(csv_path, at_2deg, lambda c: c.update(mismatch="made up"))
+    assert paper_figures.main([str(csv_path)]) == 1
+    assert "Fig. 2 (2): slip 2000 mdeg" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("text, expect", [
+    ("set,model,slip_mdeg\n0,0,1000\n", "line 1: not a sweep.csv of sat-host (missing columns: result"),
+    ("set,model,slip_mdeg,result,torque_code,mismatch\n0,0,x,0,5,\n", "line 2: not a row of sweep.csv"),
+    ("set,model,slip_mdeg,result,torque_code,mismatch\n0,0,1000\n", "line 2: not a row of sweep.csv"),
+])
+def test_paper_figures_bad_input_exit_2(capsys, tmp_path, text, expect):
+    from sat_tools import paper_figures
+    src = tmp_path / "s.csv"
+    src.write_text(text)
+    assert paper_figures.main([str(src), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and expect in err, err
+    assert not (tmp_path / "o").exists()
+    assert paper_figures.main([str(tmp_path / "none.csv")]) == 2
+    assert "none.csv" in capsys.readouterr().err
+
+
+def test_paper_figures_a_curve_without_answers_fails(capsys, tmp_path):
+    from sat_tools import paper_figures
+    src = tmp_path / "s.csv"
+    src.write_text("set,model,slip_mdeg,result,torque_code,mismatch\n")
+    assert paper_figures.main([str(src)]) == 1
+    assert "no eps-sim answer" in capsys.readouterr().err
