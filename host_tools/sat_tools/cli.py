@@ -94,29 +94,23 @@ def _measured_reference(args) -> sweep_rule.MeasuredReference | None:
         if args.measured_set:
             raise EcuError("--measured-set needs --measured-csv (model 3's reference on those sets)")
         return None
-    from .bench_csv import CsvError, read_measured_csv
+    m = _bench(path, "--measured-csv")
     try:
-        m = read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
         return sweep_rule.measured_reference(m, e3_mNm)
-    except OSError as exc:
-        raise EcuError(f"--measured-csv {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise EcuError(f"--measured-csv {path}: not a CSV text file ({exc})") from None
-    except CsvError as exc:
-        raise EcuError(exc.one_line()) from None
     except ValueError as exc:  # E3
         raise EcuError(str(exc)) from None
 
 
-def _bench(path: str):
-    """The points of --bench-csv (bench_csv.read_measured_csv's rules; any torque at slip 0)."""
+def _bench(path: str, option: str = "--bench-csv"):
+    """The points of a bench CSV given by option (bench_csv.read_measured_csv's rules; any
+    torque at slip 0); EcuError (one line) otherwise."""
     from .bench_csv import CsvError, read_measured_csv
     try:
         return read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
     except OSError as exc:
-        raise EcuError(f"--bench-csv {path}: {exc.strerror or exc}") from None
+        raise EcuError(f"{option} {path}: {exc.strerror or exc}") from None
     except UnicodeDecodeError as exc:
-        raise EcuError(f"--bench-csv {path}: not a CSV text file ({exc})") from None
+        raise EcuError(f"{option} {path}: not a CSV text file ({exc})") from None
     except CsvError as exc:
         raise EcuError(exc.one_line()) from None
 

@@ -48,12 +48,12 @@ import sys
 
 import numpy as np
 
-from . import __version__, bench_csv, params, reference
+from . import __version__, bench_csv, params, plotting, reference
 
 MIN_POINTS = 5
 SLOT_MAX = 15  # parameter sets 0..15 hold a set (SAT_PARAM_WRITE)
 FIT_EXTRA = "pip install 'sat-tools[fit]'"
-PLOT_EXTRA = "pip install 'sat-tools[plot]'"
+PLOT_EXTRA = plotting.PLOT_EXTRA
 SPEC = {s.field: s for s in params.PARAMS}
 
 
@@ -116,13 +116,7 @@ def _scipy():
 
 
 def _pyplot():
-    try:
-        import matplotlib
-    except ImportError:
-        raise FitError(f"--png needs matplotlib, which is not installed: {PLOT_EXTRA}") from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+    return plotting.pyplot(FitError, "--png needs")
 
 
 # --- the points --------------------------------------------------------------------------------

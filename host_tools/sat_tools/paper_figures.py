@@ -36,11 +36,10 @@ import sys
 
 import numpy as np
 
-from . import __version__, params, reference
+from . import __version__, params, plotting, reference
 from . import protocol as proto
 from .sweep_rule import TABLE_MAX_ERROR
 
-PLOT_EXTRA = "pip install 'sat-tools[plot]'"
 SLIP_MAX_MDEG = 14_000
 MARKER_STEP_MDEG = 250
 COLUMNS = ("set", "model", "slip_mdeg", "result", "torque_code", "mismatch")
@@ -157,13 +156,7 @@ def overlay(fig: Figure, p: params.TireParams, answers: dict) -> list[tuple[Curv
 
 
 def _pyplot():
-    try:
-        import matplotlib
-    except ImportError:
-        raise FigureError(f"the figures need matplotlib, which is not installed: {PLOT_EXTRA}") from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+    return plotting.pyplot(FigureError, "the figures need")
 
 
 def render(fig: Figure, p: params.TireParams, drawn) -> bytes:

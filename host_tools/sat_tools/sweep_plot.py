@@ -9,25 +9,19 @@ import pathlib
 
 import numpy as np
 
+from . import plotting
 from . import protocol as proto
 from .ecu import EcuError
 from .sweep_engine import SweepResult
 from .sweep_rule import MODEL_NAMES, Point
 
-PLOT_EXTRA = "pip install 'sat-tools[plot]'"
+PLOT_EXTRA = plotting.PLOT_EXTRA
 
 
 def pyplot():
     """matplotlib.pyplot on the Agg backend (files only, no display). EcuError (one line:
     sat-host exits 2) when matplotlib, the extra [plot], is not installed."""
-    try:
-        import matplotlib
-    except ImportError:
-        raise EcuError(f"the plots need matplotlib, which is not installed: {PLOT_EXTRA} "
-                       "(or --no-plot)") from None
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
+    return plotting.pyplot(EcuError, "the plots need", " (or --no-plot)")
 
 
 def plot(res: SweepResult, expectations: dict, outdir: pathlib.Path,
