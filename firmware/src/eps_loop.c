@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "eps/eps_xcp.h"
+
 /* The ramp allowance that covers any distance between two int32 torques (< 2^32 mN·m). */
 #define EPS_RAMP_ALLOWANCE_MAX_Q16 (1ULL << 48)
 
@@ -36,6 +38,16 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->max_per_tick = EPS_DEFAULT_MAX_PER_TICK;
     cfg->max_rx_per_tick = EPS_DEFAULT_MAX_RX_PER_TICK;
     cfg->ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    cfg->xcp = NULL;
+    cfg->xcp_cmd_id = (uint16_t)EPS_DEFAULT_XCP_CMD_ID;
+    cfg->xcp_res_id = (uint16_t)EPS_DEFAULT_XCP_RES_ID;
+}
+
+/* true for an 11-bit identifier that no frame of the protocol uses */
+static bool xcp_id_is_free(uint16_t id)
+{
+    return (id <= EPS_XCP_ID_MAX) && (id != EPS_ID_SLIP_CMD) && (id != EPS_ID_TORQUE) &&
+           (id != EPS_ID_STATUS) && (id != EPS_ID_PARAM_WRITE) && (id != EPS_ID_PARAM_ACK);
 }
 
 eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port)
@@ -53,6 +65,11 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
         (cfg->max_per_tick == 0u) || (cfg->max_per_tick > EPS_MAX_PER_TICK_LIMIT) ||
         (cfg->max_rx_per_tick == 0u) || (cfg->ramp_Nm_per_s == 0u) ||
         (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
+        return EPS_ERR_CONFIG;
+    }
+    if ((cfg->xcp != NULL) &&
+        (!xcp_id_is_free(cfg->xcp_cmd_id) || !xcp_id_is_free(cfg->xcp_res_id) ||
+         (cfg->xcp_cmd_id == cfg->xcp_res_id))) {
         return EPS_ERR_CONFIG;
     }
     l->cfg.period_us = cfg->period_us;
@@ -73,6 +90,11 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     l->ramp_max_periods = (max_periods > UINT32_MAX) ? UINT32_MAX : (uint32_t)max_periods;
     l->state = (uint8_t)EPS_STATUS_STATE_INIT;
     l->started = 0u;
+    eps_xcp_t *const x = cfg->xcp;
+    if (x != NULL) {
+        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id);
+        l->xcp = x;
+    }
     return EPS_OK;
 }
 
@@ -192,6 +214,10 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
 {
     if ((f->flags & EPS_CAN_FLAG_EXT) != 0u) {
         return; /* 29-bit: not ours, not counted */
+    }
+    if ((l->xcp != NULL) && (f->id == l->xcp->cmd_id)) {
+        eps_xcp_receive(l->xcp, f); /* kept (one per tick) or dropped and counted there */
+        return;
     }
     const uint8_t is_cmd = (f->id == EPS_ID_SLIP_CMD) ? 1u : 0u;
     if ((is_cmd == 0u) && (f->id != EPS_ID_PARAM_WRITE)) {
@@ -404,12 +430,18 @@ void eps_loop_tick(eps_loop_t *l)
     l->tick_start_us = start;
     drain(l);
     answer_kept(l);
+    if (l->xcp != NULL) {
+        eps_xcp_answer(l->xcp, l); /* the tick's one XCP command, after the loop's answers */
+    }
     if ((l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
         ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us)) {
         l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
     }
     steer(l, periods);
     status_if_due(l, start);
+    if (l->xcp != NULL) {
+        eps_xcp_event(l->xcp, l, start); /* DAQ of event channel 0, when due */
+    }
     if (l->params.pending != 0u) { /* a commit this tick: the switch (else a no-op) */
         stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
     }

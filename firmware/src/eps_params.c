@@ -223,3 +223,12 @@ const sat_params_t *eps_params_active(const eps_params_t *ps, uint32_t index)
     }
     return &ps->slot[index].active;
 }
+
+void eps_params_staged(const eps_params_t *ps, uint32_t index, sat_params_t *out)
+{
+    if (index >= EPS_PARAM_SLOTS) {
+        (void)memset(out, 0, sizeof *out);
+        return;
+    }
+    unpack(&ps->slot[index].staging, out);
+}

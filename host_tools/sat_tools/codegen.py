@@ -10,6 +10,10 @@ ones are fresh. One subcommand per job, each with its own --help:
                                           sat_param_rules.h and the parameter table of
                                           docs/protocol.md from data/sat_params.toml; checks
                                           the DBC's param_id value tables against it
+    sat-gen xcp [--check]                 firmware/include/eps/eps_xcp_layout.h, firmware/src/
+                                          generated/eps_xcp_layout.c and the address map of
+                                          docs/xcp.md from data/sat_params.toml ([xcp], the
+                                          XCP slave's memory map, and the parameter rows)
     sat-gen builtins [--check]            lib/src/generated/sat_builtin_params.c from the tire
                                           catalogue (catalogue/*.toml)
     sat-gen tables [--check]              lib/src/generated/sat_lut_tables.c (models 1, 2, from
@@ -162,6 +166,13 @@ def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]
         return [(root / gen_params.TYPES_H, gen_params.render_types_h()),
                 (root / gen_params.RULES_H, gen_params.render_rules_h()),
                 (md, gen_params.splice_md(md.read_text(encoding="utf-8")))]
+    if job == "xcp":
+        md = root / gen_params.XCP_MD
+        if not md.is_file():
+            raise ValueError(f"{md}: missing")
+        return [(root / gen_params.XCP_LAYOUT_H, gen_params.render_xcp_layout_h()),
+                (root / gen_params.XCP_LAYOUT_C, gen_params.render_xcp_layout_c()),
+                (md, gen_params.splice_xcp_md(md.read_text(encoding="utf-8")))]
     if job == "builtins":
         return [(root / BUILTINS_REL, render_builtins(params.builtin_tires()))]
     if job == "tables":
@@ -171,7 +182,7 @@ def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]
     raise AssertionError(job)
 
 
-REPO_JOBS = ("protocol", "params", "builtins", "tables")
+REPO_JOBS = ("protocol", "params", "xcp", "builtins", "tables")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -193,6 +204,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="job", parser_class=_Parser, metavar="JOB")
     helps = {"protocol": "the firmware's protocol header and codec from the DBC",
              "params": "lib/'s parameter table, result codes and the docs' table",
+             "xcp": "the XCP slave's address map: its C layout and the docs' table",
              "builtins": "the built-in parameter sets from the tire catalogue",
              "tables": "the lookup tables of models 1, 2 and the measured example",
              "all": "every job above (the default)"}

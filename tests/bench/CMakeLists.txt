@@ -16,6 +16,17 @@ add_custom_target(bench_tick_run
   COMMENT "bench_tick: cost of one firmware loop tick (instructions by callgrind, ns on the host)")
 add_dependencies(bench bench_tick_run)
 
+# The XCP slave's ticks: `cmake --build --preset host --target bench_xcp_run` (also run by
+# `bench`): a command of each kind, the DAQ event with every ODT, both at once (docs/xcp.md).
+add_executable(bench_xcp bench_xcp.c)
+target_link_libraries(bench_xcp PRIVATE eps_core eps_port_fake)
+sat_target_warnings(bench_xcp)
+add_custom_target(bench_xcp_run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_bench_xcp.sh $<TARGET_FILE:bench_xcp>
+  DEPENDS bench_xcp USES_TERMINAL
+  COMMENT "bench_xcp: the loop ticks of the XCP slave (instructions by callgrind)")
+add_dependencies(bench bench_xcp_run)
+
 # Round trips per second and latency of the sweep against eps-sim on vcan0, next to a
 # python-can echo responder (the transport's ceiling); vcan0 natively or in a VM.
 add_custom_target(bench_vcan

@@ -32,8 +32,14 @@ add_test(NAME target_eval_calls_no_division
           ${any_division} $<TARGET_FILE:sat>)
 add_test(NAME target_tick_calls_no_division
   COMMAND ${SAT_DIVISION_CHECK}
-          "eps_loop_tick|eps_e2e_[a-z0-9_]+|eps_(pack|unpack)_[a-z0-9_]+|eps_params_(write|switch|tire)|eps_torque_trunc_mNm_to_dNm"
+          "eps_loop_tick|eps_e2e_[a-z0-9_]+|eps_(pack|unpack)_[a-z0-9_]+|eps_params_(write|switch|tire|active|staged)|eps_torque_trunc_mNm_to_dNm|eps_xcp_[a-z0-9_]+"
           ${tick_division} $<TARGET_FILE:eps_core>)
+# Every function of the XCP slave runs in a tick (eps_xcp.c and its generated layout): none
+# divides either.
+add_test(NAME target_xcp_calls_no_division
+  COMMAND ${SAT_DIVISION_CHECK} "[a-z_0-9]+" ${tick_division}
+          "$<FILTER:$<TARGET_OBJECTS:eps_core>,INCLUDE,eps_xcp>"
+  COMMAND_EXPAND_LISTS)
 add_library(target_divides OBJECT divides.c)
 sat_target_warnings(target_divides)
 add_test(NAME target_division_check_sees_a_division
@@ -73,7 +79,7 @@ foreach(suite params tire lut lut_model_limits)
   sat_target_test(test_sat_${suite} ${PROJECT_SOURCE_DIR}/tests/unit/test_sat_${suite}.c
                   LIBS sat sat_target_cmocka)
 endforeach()
-foreach(suite e2e codec params loop measured)
+foreach(suite e2e codec params loop measured xcp)
   sat_target_test(test_eps_${suite} ${PROJECT_SOURCE_DIR}/tests/firmware/test_eps_${suite}.c
                   LIBS eps_core eps_port_fake sat_target_cmocka)
   target_include_directories(test_eps_${suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)

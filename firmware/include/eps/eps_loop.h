@@ -10,7 +10,10 @@
  * in arrival order; updates the state
  * (INIT / NORMAL / TIMEOUT) and the torque handed to the steering controller; sends
  * SAT_STATUS when due (first tick, then every 100 ms); makes committed parameter sets active;
- * measures its own execution time and deadline overruns.
+ * measures its own execution time and deadline overruns. With an XCP slave (cfg.xcp,
+ * eps/eps_xcp.h) the drain also keeps its first command frame of the tick, which is executed
+ * and answered after the loop's own answers, and event channel 0 sends its DAQ frames after
+ * SAT_STATUS, before the switch of the committed sets.
  *
  * Time: µs from eps_port_t.now_us, wrapping modulo 2^32; all differences are modular, so
  * any interval below 2^31 µs (35 minutes) is handled across the wrap.
@@ -51,6 +54,12 @@ extern "C" {
 #define EPS_DEFAULT_MAX_PER_TICK 16u
 #define EPS_DEFAULT_MAX_RX_PER_TICK 256u
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
+#define EPS_DEFAULT_XCP_CMD_ID 0x7F0u /**< XCP host -> ECU (docs/xcp.md) */
+#define EPS_DEFAULT_XCP_RES_ID 0x7F1u /**< XCP ECU -> host */
+#define EPS_XCP_ID_MAX 0x7FFu         /**< the XCP identifiers are 11-bit */
+
+/* The XCP slave's state (eps/eps_xcp.h); the loop holds a pointer to it only. */
+struct eps_xcp;
 
 /* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
  * (2 * EPS_MAX_PER_TICK_LIMIT * 7 bytes in eps_loop_t). Override with -D, 1..32767, the
@@ -84,6 +93,12 @@ typedef struct {
                                    an upper bound for every period (see
                                    eps_loop_steering_torque) */
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
+    struct eps_xcp *xcp; /**< the XCP slave's storage (eps/eps_xcp.h), NULL (default) = no
+                              XCP slave: the XCP identifiers are then ignored like any other */
+    uint16_t xcp_cmd_id; /**< with xcp: its identifier host -> ECU, 0..EPS_XCP_ID_MAX, none of
+                              the protocol's, default EPS_DEFAULT_XCP_CMD_ID (0x7F0) */
+    uint16_t xcp_res_id; /**< with xcp: ECU -> host, as xcp_cmd_id and different from it,
+                              default EPS_DEFAULT_XCP_RES_ID (0x7F1) */
 } eps_config_t;
 
 /**
@@ -142,6 +157,8 @@ typedef struct {
 typedef struct {
     eps_loop_cfg_t cfg;
     eps_port_t port;
+    struct eps_xcp *xcp; /**< cfg.xcp (NULL = none); no size on Cortex-M: the padding before
+                              params */
     eps_params_t params;
     eps_e2e_rx_t rx_cmd;
     eps_e2e_rx_t rx_param;
@@ -171,14 +188,18 @@ typedef struct {
     uint8_t kept[1u + (2u * EPS_MAX_PER_TICK_LIMIT * EPS_KEPT_FRAME_BYTES)];
 } eps_loop_t;
 
-/** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables). */
+/** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables, no XCP
+ *  slave, XCP identifiers 0x7F0 and 0x7F1). */
 void eps_loop_config_default(eps_config_t *cfg);
 
 /**
  * Prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
- * state INIT, counters 0. The port's functions are first called by the first eps_loop_tick().
- * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, or a measured table that
- *         sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does nothing
+ * state INIT, counters 0, and with cfg->xcp the XCP slave (eps_xcp_init: disconnected). The
+ * port's functions are first called by the first eps_loop_tick().
+ * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, an XCP identifier above
+ *         EPS_XCP_ID_MAX, equal to the other or to one of the protocol's, or a measured table
+ *         that sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does
+ *         nothing
  */
 eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port);
 

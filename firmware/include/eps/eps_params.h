@@ -85,6 +85,13 @@ const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index);
 /** The active set of slot index, or NULL if index >= 16 or the slot is empty. */
 const sat_params_t *eps_params_active(const eps_params_t *ps, uint32_t index);
 
+/**
+ * Writes the staging copy of slot index into *out, in the units of sat_params_t: the latest
+ * committed set with every value staged since (what a commit now would validate); all 0 if
+ * index >= 16. Every value is within its parameter's range (0 in an empty slot).
+ */
+void eps_params_staged(const eps_params_t *ps, uint32_t index, sat_params_t *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -8,7 +8,8 @@
  *   eps/eps_e2e.h     eps_result.h
  *   eps/eps_params.h  the frame codec, sat/sat.h, eps_result.h
  *   eps/eps_loop.h    eps_result.h, eps_e2e.h, eps_params.h, eps_port.h, the frame codec,
- *                     sat/sat.h
+ *                     sat/sat.h (and a forward declaration of the XCP slave's struct eps_xcp)
+ *   eps/eps_xcp.h     eps_loop.h, eps_port.h, eps_xcp_layout.h (generated: sat/sat.h)
  * The outcome of the E2E receiver rule (eps_e2e_result_t) and the port's rx/tx results
  * (eps_port.h) are value sets of their own, not results of this kind.
  */

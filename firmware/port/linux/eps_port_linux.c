@@ -113,8 +113,8 @@ static uint32_t linux_now_us(void *ctx)
     return (uint32_t)(((uint64_t)ts.tv_sec * 1000000u) + ((uint64_t)ts.tv_nsec / 1000u));
 }
 
-eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, eps_port_t *port,
-                                      char *err, size_t err_len)
+eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, uint32_t xcp_cmd_id,
+                                      eps_port_t *port, char *err, size_t err_len)
 {
     c->fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
     if (c->fd < 0) {
@@ -133,14 +133,18 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ep
         eps_linux_can_close(c);
         return EPS_LINUX_NO_INTERFACE;
     }
-    /* only our two receive identifiers, standard frames (RTR passes: the core counts it) */
-    struct can_filter filters[2] = {
+    /* only our receive identifiers, standard frames (RTR passes: the core counts it): the
+     * protocol's two, and XCP's command identifier when the loop has an XCP slave */
+    struct can_filter filters[3] = {
         {EPS_ID_SLIP_CMD, CAN_EFF_FLAG | CAN_SFF_MASK},
         {EPS_ID_PARAM_WRITE, CAN_EFF_FLAG | CAN_SFF_MASK},
+        {xcp_cmd_id & CAN_SFF_MASK, CAN_EFF_FLAG | CAN_SFF_MASK},
     };
+    const socklen_t filters_len =
+        (socklen_t)(((xcp_cmd_id == EPS_LINUX_NO_XCP) ? 2u : 3u) * sizeof filters[0]);
     can_err_mask_t err_mask = EPS_LINUX_ERR_MASK;
     int on = 1;
-    if ((setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, sizeof filters) != 0) ||
+    if ((setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, filters_len) != 0) ||
         (setsockopt(c->fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)) {
         (void)snprintf(err, err_len, "setsockopt(CAN_RAW_FILTER): %s", strerror(errno));
         eps_linux_can_close(c);

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "eps/eps_loop.h"
+#include "eps/eps_xcp.h"
 #include "eps_port_linux.h"
 #include "eps_sim_args.h"
 
@@ -61,10 +62,12 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    static eps_xcp_t xcp; /* the XCP slave (docs/xcp.md), on the default identifiers */
+    cfg.xcp = &xcp;
     eps_linux_can_t can;
     eps_port_t port;
     char err[256];
-    if (eps_linux_can_open(&can, ifname, &port, err, sizeof err) != EPS_LINUX_OK) {
+    if (eps_linux_can_open(&can, ifname, cfg.xcp_cmd_id, &port, err, sizeof err) != EPS_LINUX_OK) {
         return fail(err);
     }
     static eps_loop_t loop; /* large: not on the stack */
@@ -81,9 +84,11 @@ int main(int argc, char **argv)
     (void)sigaction(SIGINT, &sa, NULL);
     (void)sigaction(SIGTERM, &sa, NULL);
 
-    (void)fprintf(stderr, "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick\n",
+    (void)fprintf(stderr,
+                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, XCP on "
+                  "0x%03X/0x%03X\n",
                   ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
-                  (unsigned)cfg.max_per_tick);
+                  (unsigned)cfg.max_per_tick, (unsigned)cfg.xcp_cmd_id, (unsigned)cfg.xcp_res_id);
 
     const uint64_t period_ns = (uint64_t)cfg.period_us * 1000u;
     struct timespec next;
@@ -110,13 +115,16 @@ int main(int argc, char **argv)
         "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
         "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
         "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
-        "bus_off %u, tx_full %u, tx_errors %u\n",
+        "bus_off %u, tx_full %u, tx_errors %u, xcp_cmds %u, xcp_errors %u, xcp_rx_dropped %u, "
+        "xcp_daq_frames %u, xcp_tx_refused %u\n",
         (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
         (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
         (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
         (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
         (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
-        (unsigned)s->tx_full, (unsigned)s->tx_errors);
+        (unsigned)s->tx_full, (unsigned)s->tx_errors, (unsigned)eps_xcp_stats(&xcp)->cmds,
+        (unsigned)eps_xcp_stats(&xcp)->errors, (unsigned)eps_xcp_stats(&xcp)->rx_dropped,
+        (unsigned)eps_xcp_stats(&xcp)->daq_frames, (unsigned)eps_xcp_stats(&xcp)->tx_refused);
     eps_linux_can_close(&can);
     return 0;
 }

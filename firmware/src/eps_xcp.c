@@ -1,0 +1,982 @@
+/*
+ * eps_xcp.c - the XCP-on-CAN slave (eps/eps_xcp.h, docs/xcp.md): the commands, the virtual
+ * address map, calibration through eps_params_write(), DAQ on event channel 0.
+ *
+ * Every handler checks everything before it changes anything: a command answered with an
+ * error has changed nothing but, for a value or set the parameter rules refuse, the slot's
+ * result byte (and, for a refused commit, the staging copy, reset as by SAT_PARAM_WRITE).
+ */
+#include "eps/eps_xcp.h"
+
+#include <stddef.h>
+#include <string.h>
+
+/* A handler's result when it succeeded (0x00 is ERR_CMD_SYNCH, so not 0) */
+#define XCP_NO_ERROR 0xFFu
+
+/* The regions of the address map (eps/eps_xcp_layout.h), indices of regions[] */
+#define XCP_REGION_CAL 0u
+#define XCP_REGION_CTRL 1u
+#define XCP_REGION_ACTIVE 2u
+#define XCP_REGION_MEAS 3u
+#define XCP_REGION_ID_TEXT 4u
+#define XCP_REGION_A2L_NAME 5u
+#define XCP_REGION_EVENT_NAME 6u
+#define XCP_REGIONS 7u
+#define XCP_REGION_NONE 0xFFu
+
+/* eps_xcp_daq_list_t.flags */
+#define XCP_LIST_MODE_SET 0x01u /* SET_DAQ_LIST_MODE done: the list is on event channel 0 */
+#define XCP_LIST_SELECTED 0x02u /* START_STOP_DAQ_LIST select, for START_STOP_SYNCH */
+#define XCP_LIST_RUNNING 0x04u
+
+/* eps_xcp_t.daq_state, the allocation sequence: FREE_DAQ, ALLOC_DAQ, ALLOC_ODT..., then
+ * ALLOC_ODT_ENTRY...; a command out of this order is ERR_SEQUENCE */
+#define XCP_DAQ_FREE 0u
+#define XCP_DAQ_LISTS 1u
+#define XCP_DAQ_ODTS 2u
+#define XCP_DAQ_ENTRIES 3u
+
+/* The answer of CONNECT: RESOURCE = CAL/PAG | DAQ, COMM_MODE_BASIC = Intel, byte granularity,
+ * no slave block mode, OPTIONAL (GET_COMM_MODE_INFO), MAX_CTO, MAX_DTO (WORD), protocol layer
+ * and transport layer versions 1 */
+#define XCP_RESOURCE 0x05u
+#define XCP_COMM_MODE_BASIC 0x80u
+#define XCP_LAYER_VERSION 0x01u
+
+/* GET_DAQ_PROCESSOR_INFO: DAQ_PROPERTIES = dynamic configuration | prescaler; DAQ_KEY_BYTE =
+ * absolute ODT number as identification, one address extension for all entries of a list */
+#define XCP_DAQ_PROPERTIES 0x03u
+#define XCP_DAQ_KEY_BYTE 0x30u
+/* GET_DAQ_EVENT_INFO: DAQ_EVENT_PROPERTIES = DAQ | consistency on the event channel; time unit
+ * 1 ms (EVENT_CHANNEL_TIME_UNIT 6) */
+#define XCP_EVENT_PROPERTIES 0x84u
+#define XCP_EVENT_TIME_UNIT_1MS 6u
+#define XCP_EVENT_PERIOD_US (EPS_XCP_EVENT_PERIOD_MS * 1000u)
+/* GET_STATUS: CURRENT_SESSION_STATUS bit DAQ_RUNNING */
+#define XCP_SESSION_DAQ_RUNNING 0x40u
+/* SET_CAL_PAGE mode bits: ECU access, XCP access, all segments */
+#define XCP_PAGE_MODE_ECU 0x01u
+#define XCP_PAGE_MODE_XCP 0x02u
+#define XCP_PAGE_MODE_ALL 0x80u
+/* WRITE_DAQ: bit offset "not used" */
+#define XCP_BIT_OFFSET_NONE 0xFFu
+/* The most data bytes of one DAQ frame (after its packet id) and of one UPLOAD, and of one
+ * DOWNLOAD (after its length byte) */
+#define XCP_DTO_DATA_BYTES (EPS_XCP_MAX_DTO - 1u)
+#define XCP_UPLOAD_BYTES (EPS_XCP_MAX_CTO - 1u)
+#define XCP_DOWNLOAD_BYTES (EPS_XCP_MAX_CTO - 2u)
+
+#if EPS_XCP_MEAS_SIZE > 255u
+#error "the measurement area must fit the 8-bit offsets of eps_xcp_odt_entry_t"
+#endif
+#if (EPS_XCP_SLOT_STRIDE < EPS_XCP_SLOT_PARAM_BYTES) || (EPS_XCP_CTRL_STRIDE < 4u)
+#error "the layout's strides do not hold a slot"
+#endif
+
+typedef struct {
+    uint32_t base;
+    uint32_t size;
+} xcp_region_t;
+
+static const xcp_region_t regions[XCP_REGIONS] = {
+    {EPS_XCP_CAL_BASE, EPS_XCP_CAL_SIZE},
+    {EPS_XCP_CTRL_BASE, EPS_XCP_CTRL_SIZE},
+    {EPS_XCP_ACTIVE_BASE, EPS_XCP_CAL_SIZE},
+    {EPS_XCP_MEAS_BASE, EPS_XCP_MEAS_SIZE},
+    /* the strings without their terminating 0 */
+    {EPS_XCP_ID_TEXT_ADDR, (uint32_t)(sizeof(EPS_XCP_ID_TEXT)) - 1u},
+    {EPS_XCP_A2L_NAME_ADDR, (uint32_t)(sizeof(EPS_XCP_A2L_NAME)) - 1u},
+    {EPS_XCP_EVENT_NAME_ADDR, (uint32_t)(sizeof(EPS_XCP_EVENT_NAME)) - 1u},
+};
+
+/* Counters saturate at UINT32_MAX (as eps_stats_t's). */
+static void stat_inc(uint32_t *counter)
+{
+    if (*counter < UINT32_MAX) {
+        (*counter)++;
+    }
+}
+
+static uint16_t xcp_get_u16(const uint8_t *p)
+{
+    return (uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8));
+}
+
+static uint32_t xcp_get_u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+
+static void xcp_put_u16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+}
+
+static void xcp_put_u32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    p[2] = (uint8_t)((v >> 16) & 0xFFu);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+/* true when the modular time now is at or after t (their distance below 2^31 µs). */
+static bool xcp_time_is_reached(uint32_t now, uint32_t t)
+{
+    return (uint32_t)(now - t) < 0x80000000u;
+}
+
+/* One frame on the answer identifier, DLC 8; a refusal is counted, never retried. */
+static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
+{
+    f->id = x->res_id;
+    f->flags = 0u;
+    f->dlc = EPS_XCP_MAX_CTO;
+    if (l->port.tx(l->port.ctx, f) != EPS_PORT_TX_OK) {
+        stat_inc(&x->stats.tx_refused);
+    }
+}
+
+/* --- the address map -------------------------------------------------------------------- */
+
+/* The region holding all of [addr, addr + n), n >= 1, and the offset of addr in it; else
+ * XCP_REGION_NONE. */
+static uint8_t find_region(uint32_t addr, uint32_t n, uint32_t *off)
+{
+    for (uint8_t r = 0u; r < XCP_REGIONS; r++) {
+        const uint32_t o = addr - regions[r].base; /* modular: above size when addr < base */
+        if ((o < regions[r].size) && (n <= (regions[r].size - o))) {
+            *off = o;
+            return r;
+        }
+    }
+    return XCP_REGION_NONE;
+}
+
+/* The bytes of one slot of the calibration segment (the page XCP accesses) or of the active
+ * sets: every parameter as an int32 at 4 (param_id - 1), the rest 0. */
+static void slot_image(const eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint32_t slot,
+                       uint8_t img[EPS_XCP_SLOT_STRIDE])
+{
+    sat_params_t staged;
+    const sat_params_t *p = NULL;
+    if (region == XCP_REGION_ACTIVE) {
+        p = eps_params_active(&l->params, slot); /* NULL while empty */
+    } else if (x->xcp_page == 0u) {
+        eps_params_staged(&l->params, slot, &staged);
+        p = &staged;
+    } else if (slot < (uint32_t)SAT_BUILTIN_COUNT) {
+        p = &sat_builtin_params[slot]; /* the reference page: the sets at start */
+    } else {
+        /* the reference page of slots 2..15: empty */
+    }
+    (void)memset(img, 0, EPS_XCP_SLOT_STRIDE);
+    if (p != NULL) {
+        eps_xcp_layout_slot(p, img);
+    }
+}
+
+/* A byte of the control region: command (reads 0), result, flags, reserved. */
+static uint8_t ctrl_byte(const eps_xcp_t *x, const eps_loop_t *l, uint32_t off)
+{
+    const uint32_t slot = off / EPS_XCP_CTRL_STRIDE;
+    const uint32_t k = off % EPS_XCP_CTRL_STRIDE;
+    if (k == EPS_XCP_CTRL_RESULT) {
+        return x->cal_result[slot];
+    }
+    if (k == EPS_XCP_CTRL_FLAGS) {
+        return (eps_params_active(&l->params, slot) != NULL) ? 1u : 0u;
+    }
+    return 0u;
+}
+
+/* n bytes from offset off of region (the caller checked that they lie inside it) to dst. */
+static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint32_t off, uint32_t n,
+                        uint8_t *dst)
+{
+    switch (region) {
+    case XCP_REGION_CAL:
+    case XCP_REGION_ACTIVE: {
+        uint32_t done = 0u;
+        while (done < n) {
+            const uint32_t pos = off + done;
+            const uint32_t in = pos % EPS_XCP_SLOT_STRIDE;
+            const uint32_t left = n - done;
+            const uint32_t room = EPS_XCP_SLOT_STRIDE - in;
+            const uint32_t k = (room < left) ? room : left;
+            uint8_t img[EPS_XCP_SLOT_STRIDE];
+            slot_image(x, l, region, pos / EPS_XCP_SLOT_STRIDE, img);
+            (void)memcpy(&dst[done], &img[in], k);
+            done += k;
+        }
+        break;
+    }
+    case XCP_REGION_CTRL:
+        for (uint32_t i = 0u; i < n; i++) {
+            dst[i] = ctrl_byte(x, l, off + i);
+        }
+        break;
+    case XCP_REGION_MEAS:
+        eps_xcp_layout_meas(l, x, x->meas);
+        (void)memcpy(dst, &x->meas[off], n);
+        break;
+    case XCP_REGION_ID_TEXT:
+        (void)memcpy(dst, &EPS_XCP_ID_TEXT[off], n);
+        break;
+    case XCP_REGION_A2L_NAME:
+        (void)memcpy(dst, &EPS_XCP_A2L_NAME[off], n);
+        break;
+    default: /* XCP_REGION_EVENT_NAME */
+        (void)memcpy(dst, &EPS_XCP_EVENT_NAME[off], n);
+        break;
+    }
+}
+
+/* Reads n (1..7) bytes at addr into dst: XCP_NO_ERROR, or ERR_ACCESS_DENIED (nothing read)
+ * when they are not inside one region. */
+static uint8_t read_mem(eps_xcp_t *x, const eps_loop_t *l, uint32_t addr, uint32_t n, uint8_t *dst)
+{
+    uint32_t off = 0u;
+    const uint8_t region = find_region(addr, n, &off);
+    if (region == XCP_REGION_NONE) {
+        return EPS_XCP_ERR_ACCESS_DENIED;
+    }
+    read_region(x, l, region, off, n, dst);
+    return XCP_NO_ERROR;
+}
+
+/* One SAT_PARAM_WRITE operation on slot, as the protocol's own frame would run it; the result
+ * goes to the slot's result byte. XCP_NO_ERROR, or ERR_OUT_OF_RANGE for any result but OK. */
+static uint8_t param_op(eps_xcp_t *x, eps_loop_t *l, uint32_t slot, uint8_t op, uint8_t param_id,
+                        int32_t value)
+{
+    eps_param_write_t w;
+    eps_param_ack_t a;
+    (void)memset(&w, 0, sizeof w);
+    (void)memset(&a, 0, sizeof a);
+    w.param_set = (uint8_t)slot;
+    w.param_id = param_id;
+    w.op = op;
+    w.value = value;
+    eps_params_write(&l->params, &w, &a);
+    x->cal_result[slot] = a.result;
+    return (a.result == (uint8_t)EPS_PARAM_ACK_RESULT_OK) ? XCP_NO_ERROR : EPS_XCP_ERR_OUT_OF_RANGE;
+}
+
+/* DOWNLOAD's write of n (1..6) bytes at addr: a stage of one whole parameter of the working
+ * page, or a command to a slot's command byte; everything else is refused untouched. */
+static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
+                         const uint8_t *data)
+{
+    uint32_t off = 0u;
+    const uint8_t region = find_region(addr, n, &off);
+    if (region == XCP_REGION_NONE) {
+        return EPS_XCP_ERR_ACCESS_DENIED;
+    }
+    if ((region == XCP_REGION_CAL) && (x->xcp_page == 0u)) {
+        const uint32_t in = off % EPS_XCP_SLOT_STRIDE;
+        if ((in + n) > EPS_XCP_SLOT_PARAM_BYTES) {
+            return EPS_XCP_ERR_WRITE_PROTECTED; /* a reserved byte of the slot */
+        }
+        if (((in % 4u) != 0u) || (n != 4u)) {
+            return EPS_XCP_ERR_OUT_OF_RANGE; /* a parameter is written whole */
+        }
+        return param_op(x, l, off / EPS_XCP_SLOT_STRIDE, (uint8_t)EPS_PARAM_WRITE_OP_STAGE,
+                        (uint8_t)((in / 4u) + 1u), (int32_t)xcp_get_u32(data));
+    }
+    if (region == XCP_REGION_CTRL) {
+        if (((off % EPS_XCP_CTRL_STRIDE) != EPS_XCP_CTRL_COMMAND) || (n != 1u)) {
+            return EPS_XCP_ERR_WRITE_PROTECTED; /* result, flags, reserved */
+        }
+        const uint32_t slot = off / EPS_XCP_CTRL_STRIDE;
+        if (data[0] == EPS_XCP_CTRL_COMMIT) {
+            return param_op(x, l, slot, (uint8_t)EPS_PARAM_WRITE_OP_COMMIT, 0u, 0);
+        }
+        if (data[0] == EPS_XCP_CTRL_DISCARD) {
+            return param_op(x, l, slot, (uint8_t)EPS_PARAM_WRITE_OP_DISCARD, 0u, 0);
+        }
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    /* the reference page, the active sets, the measurement area, the strings */
+    return EPS_XCP_ERR_WRITE_PROTECTED;
+}
+
+/* --- DAQ --------------------------------------------------------------------------------- */
+
+static bool daq_is_running(const eps_xcp_t *x)
+{
+    for (uint32_t i = 0u; i < x->daq_count; i++) {
+        if ((x->list[i].flags & XCP_LIST_RUNNING) != 0u) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* FREE_DAQ: every list stopped and freed, the allocation sequence from its start. */
+static void daq_free(eps_xcp_t *x)
+{
+    (void)memset(x->list, 0, sizeof x->list);
+    (void)memset(x->odt, 0, sizeof x->odt);
+    (void)memset(x->entry, 0, sizeof x->entry);
+    x->daq_state = XCP_DAQ_FREE;
+    x->daq_count = 0u;
+    x->odt_used = 0u;
+    x->entry_used = 0u;
+    x->ptr_valid = 0u;
+}
+
+/* A list that can start: on the event channel, with ODTs whose every entry is written. */
+static bool list_is_complete(const eps_xcp_t *x, const eps_xcp_daq_list_t *d)
+{
+    if (((d->flags & XCP_LIST_MODE_SET) == 0u) || (d->odt_count == 0u)) {
+        return false;
+    }
+    for (uint32_t j = 0u; j < d->odt_count; j++) {
+        const eps_xcp_odt_t *o = &x->odt[(uint32_t)d->first_odt + j];
+        if (o->entry_count == 0u) {
+            return false;
+        }
+        for (uint32_t k = 0u; k < o->entry_count; k++) {
+            if (x->entry[(uint32_t)o->first_entry + k].size == 0u) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+static void list_start(eps_xcp_daq_list_t *d)
+{
+    d->flags = (uint8_t)((d->flags | XCP_LIST_RUNNING) & (uint8_t)~XCP_LIST_SELECTED);
+    d->events = 0u;
+}
+
+/* The byte map of an ODT: the offsets of its entries' bytes, the entries end to end. */
+static void odt_map(const eps_xcp_t *x, eps_xcp_odt_t *o)
+{
+    uint32_t n = 0u;
+    for (uint32_t k = 0u; k < o->entry_count; k++) {
+        const eps_xcp_odt_entry_t *e = &x->entry[(uint32_t)o->first_entry + k];
+        for (uint32_t i = 0u; i < e->size; i++) { /* at most 7 in all (WRITE_DAQ) */
+            o->src[n] = (uint8_t)((uint32_t)e->offset + i);
+            n++;
+        }
+    }
+    o->bytes = (uint8_t)n;
+}
+
+/* One DAQ frame: the ODT's absolute number, its entries' bytes from the image, 0x00 after. */
+static void send_dto(eps_xcp_t *x, const eps_loop_t *l, uint32_t odt)
+{
+    eps_can_frame_t f;
+    (void)memset(&f, 0, sizeof f);
+    f.data[0] = (uint8_t)odt;
+    const eps_xcp_odt_t *o = &x->odt[odt];
+    for (uint32_t i = 0u; i < o->bytes; i++) { /* bytes <= 7 (WRITE_DAQ) */
+        f.data[1u + i] = x->meas[o->src[i]];
+    }
+    xcp_transmit(x, l, &f);
+    stat_inc(&x->stats.daq_frames);
+}
+
+/* --- the commands: each gets a frame of at least its length (min_len) --------------------- */
+
+static uint8_t cmd_connect(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+{
+    if (c[1] != 0u) {
+        return EPS_XCP_ERR_OUT_OF_RANGE; /* normal mode only */
+    }
+    if (x->connected == 0u) {
+        /* a new session: nothing of an earlier one remains */
+        daq_free(x);
+        x->mta = 0u;
+        x->xcp_page = 0u;
+        (void)memset(x->cal_result, 0, sizeof x->cal_result);
+        x->connected = 1u;
+    }
+    res[1] = XCP_RESOURCE;
+    res[2] = XCP_COMM_MODE_BASIC;
+    res[3] = EPS_XCP_MAX_CTO;
+    xcp_put_u16(&res[4], EPS_XCP_MAX_DTO);
+    res[6] = XCP_LAYER_VERSION;
+    res[7] = XCP_LAYER_VERSION;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_get_id(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+{
+    uint32_t addr = 0u;
+    uint32_t len = 0u;
+    if (c[1] == 0u) {
+        addr = regions[XCP_REGION_ID_TEXT].base;
+        len = regions[XCP_REGION_ID_TEXT].size;
+    } else if (c[1] == 1u) {
+        addr = regions[XCP_REGION_A2L_NAME].base;
+        len = regions[XCP_REGION_A2L_NAME].size;
+    } else {
+        /* no identification of this type: length 0, the MTA unchanged */
+    }
+    if (len != 0u) {
+        x->mta = addr; /* mode 0: the master uploads it from the MTA */
+    }
+    xcp_put_u32(&res[4], len);
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_set_mta(eps_xcp_t *x, const uint8_t *c)
+{
+    if (c[3] != 0u) {
+        return EPS_XCP_ERR_OUT_OF_RANGE; /* address extension 0 only */
+    }
+    x->mta = xcp_get_u32(&c[4]);
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_upload(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, uint8_t *res)
+{
+    const uint32_t n = c[1];
+    if ((n == 0u) || (n > XCP_UPLOAD_BYTES)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    const uint8_t err = read_mem(x, l, x->mta, n, &res[1]);
+    if (err == XCP_NO_ERROR) {
+        x->mta += n;
+    }
+    return err;
+}
+
+static uint8_t cmd_short_upload(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, uint8_t *res)
+{
+    const uint32_t n = c[1];
+    if ((n == 0u) || (n > XCP_UPLOAD_BYTES) || (c[3] != 0u)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    const uint32_t addr = xcp_get_u32(&c[4]);
+    const uint8_t err = read_mem(x, l, addr, n, &res[1]);
+    if (err == XCP_NO_ERROR) {
+        x->mta = addr + n;
+    }
+    return err;
+}
+
+/* XCP_ADD_44 over the block at the MTA: the sum of its 32-bit words, Intel order. */
+static uint8_t cmd_build_checksum(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, uint8_t *res)
+{
+    const uint32_t size = xcp_get_u32(&c[4]);
+    if (size > EPS_XCP_CHECKSUM_MAX_BYTES) {
+        xcp_put_u32(&res[4],
+                    EPS_XCP_CHECKSUM_MAX_BYTES); /* the largest block, as the standard has */
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    if ((size == 0u) || ((size % 4u) != 0u)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE; /* ADD_44 takes whole words */
+    }
+    uint32_t off = 0u;
+    const uint8_t region = find_region(x->mta, size, &off);
+    if (region == XCP_REGION_NONE) {
+        return EPS_XCP_ERR_ACCESS_DENIED;
+    }
+    uint32_t sum = 0u;
+    uint32_t shift = 0u; /* of the next byte in its word: the words start at the MTA */
+    uint32_t done = 0u;
+    while (done < size) {
+        /* in pieces that end on a slot's end, so each slot is read once */
+        const uint32_t in = (off + done) % EPS_XCP_SLOT_STRIDE;
+        const uint32_t left = size - done;
+        const uint32_t room = EPS_XCP_SLOT_STRIDE - in;
+        const uint32_t k = (room < left) ? room : left;
+        uint8_t buf[EPS_XCP_SLOT_STRIDE];
+        read_region(x, l, region, off + done, k, buf);
+        uint32_t i = 0u;
+        while (i < k) {
+            if ((shift == 0u) && ((k - i) >= 4u)) {
+                sum += xcp_get_u32(&buf[i]); /* a whole word */
+                i += 4u;
+            } else {
+                sum += (uint32_t)buf[i] << shift;
+                shift = (shift + 8u) & 31u;
+                i++;
+            }
+        }
+        done += k;
+    }
+    res[1] = EPS_XCP_CHECKSUM_ADD_44;
+    xcp_put_u32(&res[4], sum);
+    x->mta += size;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_download(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, uint8_t len)
+{
+    const uint32_t n = c[1];
+    if ((n == 0u) || (n > XCP_DOWNLOAD_BYTES)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    if ((uint32_t)len < (2u + n)) {
+        return EPS_XCP_ERR_CMD_SYNTAX; /* fewer data bytes than announced */
+    }
+    const uint8_t err = write_mem(x, l, x->mta, n, &c[2]);
+    if (err == XCP_NO_ERROR) {
+        x->mta += n;
+    }
+    return err;
+}
+
+static uint8_t cmd_set_cal_page(eps_xcp_t *x, const uint8_t *c)
+{
+    const uint8_t mode = c[1];
+    const uint8_t page = c[3];
+    if (((mode & (uint8_t) ~(XCP_PAGE_MODE_ECU | XCP_PAGE_MODE_XCP | XCP_PAGE_MODE_ALL)) != 0u) ||
+        ((mode & (XCP_PAGE_MODE_ECU | XCP_PAGE_MODE_XCP)) == 0u)) {
+        return EPS_XCP_ERR_MODE_NOT_VALID;
+    }
+    if (((mode & XCP_PAGE_MODE_ALL) == 0u) && (c[2] != 0u)) {
+        return EPS_XCP_ERR_SEGMENT_NOT_VALID;
+    }
+    if (page > 1u) {
+        return EPS_XCP_ERR_PAGE_NOT_VALID;
+    }
+    if (((mode & XCP_PAGE_MODE_ECU) != 0u) && (page != 0u)) {
+        return EPS_XCP_ERR_MODE_NOT_VALID; /* the ECU runs on the committed working page only */
+    }
+    if ((mode & XCP_PAGE_MODE_XCP) != 0u) {
+        x->xcp_page = page;
+    }
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_get_cal_page(const eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+{
+    if ((c[1] != XCP_PAGE_MODE_ECU) && (c[1] != XCP_PAGE_MODE_XCP)) {
+        return EPS_XCP_ERR_MODE_NOT_VALID;
+    }
+    if (c[2] != 0u) {
+        return EPS_XCP_ERR_SEGMENT_NOT_VALID;
+    }
+    res[3] = (c[1] == XCP_PAGE_MODE_XCP) ? x->xcp_page : 0u;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_alloc_daq(eps_xcp_t *x, const uint8_t *c)
+{
+    if (x->daq_state != XCP_DAQ_FREE) {
+        return EPS_XCP_ERR_SEQUENCE;
+    }
+    const uint16_t count = xcp_get_u16(&c[2]);
+    if (count > EPS_XCP_MAX_DAQ) {
+        return EPS_XCP_ERR_MEMORY_OVERFLOW;
+    }
+    x->daq_count = (uint8_t)count;
+    x->daq_state = XCP_DAQ_LISTS;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_alloc_odt(eps_xcp_t *x, const uint8_t *c)
+{
+    if ((x->daq_state != XCP_DAQ_LISTS) && (x->daq_state != XCP_DAQ_ODTS)) {
+        return EPS_XCP_ERR_SEQUENCE;
+    }
+    const uint16_t daq = xcp_get_u16(&c[2]);
+    const uint32_t count = c[4];
+    if ((daq >= x->daq_count) || (count == 0u)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    eps_xcp_daq_list_t *d = &x->list[daq];
+    if (d->odt_count != 0u) {
+        return EPS_XCP_ERR_SEQUENCE; /* a list gets its ODTs once */
+    }
+    if (count > (EPS_XCP_MAX_ODT - (uint32_t)x->odt_used)) {
+        return EPS_XCP_ERR_MEMORY_OVERFLOW;
+    }
+    d->first_odt = x->odt_used;
+    d->odt_count = (uint8_t)count;
+    x->odt_used = (uint8_t)((uint32_t)x->odt_used + count);
+    x->daq_state = XCP_DAQ_ODTS;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_alloc_odt_entry(eps_xcp_t *x, const uint8_t *c)
+{
+    if ((x->daq_state != XCP_DAQ_ODTS) && (x->daq_state != XCP_DAQ_ENTRIES)) {
+        return EPS_XCP_ERR_SEQUENCE;
+    }
+    const uint16_t daq = xcp_get_u16(&c[2]);
+    const uint32_t count = c[5];
+    if ((daq >= x->daq_count) || (c[4] >= x->list[daq].odt_count) || (count == 0u) ||
+        (count > XCP_DTO_DATA_BYTES)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    eps_xcp_odt_t *o = &x->odt[(uint32_t)x->list[daq].first_odt + c[4]];
+    if (o->entry_count != 0u) {
+        return EPS_XCP_ERR_SEQUENCE; /* an ODT gets its entries once */
+    }
+    if (count > (EPS_XCP_MAX_ODT_ENTRIES - (uint32_t)x->entry_used)) {
+        return EPS_XCP_ERR_MEMORY_OVERFLOW;
+    }
+    o->first_entry = x->entry_used;
+    o->entry_count = (uint8_t)count;
+    x->entry_used = (uint8_t)((uint32_t)x->entry_used + count);
+    x->daq_state = XCP_DAQ_ENTRIES;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_set_daq_ptr(eps_xcp_t *x, const uint8_t *c)
+{
+    const uint16_t daq = xcp_get_u16(&c[2]);
+    if ((daq >= x->daq_count) || (c[4] >= x->list[daq].odt_count) ||
+        (c[5] >= x->odt[(uint32_t)x->list[daq].first_odt + c[4]].entry_count)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    if ((x->list[daq].flags & XCP_LIST_RUNNING) != 0u) {
+        return EPS_XCP_ERR_DAQ_ACTIVE;
+    }
+    x->ptr_daq = (uint8_t)daq;
+    x->ptr_odt = c[4];
+    x->ptr_entry = c[5];
+    x->ptr_valid = 1u;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_write_daq(eps_xcp_t *x, const uint8_t *c)
+{
+    if (x->ptr_valid == 0u) {
+        return EPS_XCP_ERR_SEQUENCE; /* no SET_DAQ_PTR, or past the ODT's last entry */
+    }
+    const eps_xcp_daq_list_t *d = &x->list[x->ptr_daq];
+    if ((d->flags & XCP_LIST_RUNNING) != 0u) {
+        return EPS_XCP_ERR_DAQ_ACTIVE;
+    }
+    const uint32_t size = c[2];
+    if ((c[1] != XCP_BIT_OFFSET_NONE) || (size == 0u) || (size > XCP_DTO_DATA_BYTES) ||
+        (c[3] != 0u)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    uint32_t off = 0u;
+    if (find_region(xcp_get_u32(&c[4]), size, &off) != XCP_REGION_MEAS) {
+        return EPS_XCP_ERR_ACCESS_DENIED; /* DAQ samples the measurement area only */
+    }
+    eps_xcp_odt_t *o = &x->odt[(uint32_t)d->first_odt + x->ptr_odt];
+    uint32_t bytes = size;
+    for (uint32_t k = 0u; k < o->entry_count; k++) {
+        if (k != x->ptr_entry) {
+            bytes += x->entry[(uint32_t)o->first_entry + k].size;
+        }
+    }
+    if (bytes > XCP_DTO_DATA_BYTES) {
+        return EPS_XCP_ERR_DAQ_CONFIG; /* the ODT would not fit one DAQ frame */
+    }
+    eps_xcp_odt_entry_t *e = &x->entry[(uint32_t)o->first_entry + x->ptr_entry];
+    e->offset = (uint8_t)off;
+    e->size = (uint8_t)size;
+    odt_map(x, o);
+    x->ptr_entry++;
+    if (x->ptr_entry >= o->entry_count) {
+        x->ptr_valid = 0u;
+    }
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_set_daq_list_mode(eps_xcp_t *x, const uint8_t *c)
+{
+    const uint16_t daq = xcp_get_u16(&c[2]);
+    if (daq >= x->daq_count) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    eps_xcp_daq_list_t *d = &x->list[daq];
+    if ((d->flags & XCP_LIST_RUNNING) != 0u) {
+        return EPS_XCP_ERR_DAQ_ACTIVE;
+    }
+    if (c[1] != 0u) {
+        return EPS_XCP_ERR_MODE_NOT_VALID; /* no alternating, STIM, timestamp or PID_OFF */
+    }
+    if ((xcp_get_u16(&c[4]) != 0u) || (c[6] == 0u)) {
+        return EPS_XCP_ERR_OUT_OF_RANGE; /* event channel 0 only; prescaler >= 1 */
+    }
+    d->prescaler = c[6];
+    d->priority = c[7];
+    d->flags |= XCP_LIST_MODE_SET;
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_start_stop_daq_list(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+{
+    const uint8_t mode = c[1];
+    const uint16_t daq = xcp_get_u16(&c[2]);
+    if (mode > 2u) {
+        return EPS_XCP_ERR_MODE_NOT_VALID;
+    }
+    if (daq >= x->daq_count) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    eps_xcp_daq_list_t *d = &x->list[daq];
+    if ((mode != 0u) && !list_is_complete(x, d)) {
+        return EPS_XCP_ERR_DAQ_CONFIG;
+    }
+    if (mode == 0u) {
+        d->flags &= (uint8_t)~XCP_LIST_RUNNING;
+    } else if (mode == 1u) {
+        list_start(d);
+    } else {
+        d->flags |= XCP_LIST_SELECTED;
+    }
+    res[1] = d->first_odt; /* FIRST_PID */
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_start_stop_synch(eps_xcp_t *x, const uint8_t *c)
+{
+    const uint8_t mode = c[1];
+    if (mode > 2u) {
+        return EPS_XCP_ERR_MODE_NOT_VALID;
+    }
+    for (uint32_t i = 0u; i < x->daq_count; i++) {
+        eps_xcp_daq_list_t *d = &x->list[i];
+        const bool selected = (d->flags & XCP_LIST_SELECTED) != 0u;
+        if ((mode == 1u) && selected) {
+            list_start(d); /* start selected */
+        } else if ((mode == 0u) || ((mode == 2u) && selected)) {
+            d->flags &= (uint8_t) ~(XCP_LIST_RUNNING | XCP_LIST_SELECTED); /* stop all, selected */
+        } else {
+            /* not selected: unchanged */
+        }
+    }
+    return XCP_NO_ERROR;
+}
+
+static uint8_t cmd_get_daq_event_info(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+{
+    if (xcp_get_u16(&c[2]) != 0u) {
+        return EPS_XCP_ERR_OUT_OF_RANGE; /* event channel 0 only */
+    }
+    res[1] = XCP_EVENT_PROPERTIES;
+    res[2] = EPS_XCP_MAX_DAQ; /* MAX_DAQ_LIST */
+    res[3] = (uint8_t)regions[XCP_REGION_EVENT_NAME].size;
+    res[4] = EPS_XCP_EVENT_PERIOD_MS; /* EVENT_CHANNEL_TIME_CYCLE */
+    res[5] = XCP_EVENT_TIME_UNIT_1MS;
+    res[6] = 0u;                                  /* EVENT_CHANNEL_PRIORITY */
+    x->mta = regions[XCP_REGION_EVENT_NAME].base; /* the master uploads the name */
+    return XCP_NO_ERROR;
+}
+
+/* The shortest frame of each command of this slave, by its code; 0: not one of them. */
+static uint8_t min_len(uint8_t code)
+{
+    switch (code) {
+    case EPS_XCP_CMD_DISCONNECT:
+    case EPS_XCP_CMD_GET_STATUS:
+    case EPS_XCP_CMD_SYNCH:
+    case EPS_XCP_CMD_GET_COMM_MODE_INFO:
+    case EPS_XCP_CMD_FREE_DAQ:
+    case EPS_XCP_CMD_GET_DAQ_PROCESSOR_INFO:
+    case EPS_XCP_CMD_GET_DAQ_RESOLUTION_INFO:
+        return 1u;
+    case EPS_XCP_CMD_CONNECT:
+    case EPS_XCP_CMD_GET_ID:
+    case EPS_XCP_CMD_UPLOAD:
+    case EPS_XCP_CMD_DOWNLOAD: /* then 2 + n, checked by cmd_download */
+    case EPS_XCP_CMD_START_STOP_SYNCH:
+        return 2u;
+    case EPS_XCP_CMD_GET_CAL_PAGE:
+        return 3u;
+    case EPS_XCP_CMD_SET_CAL_PAGE:
+    case EPS_XCP_CMD_ALLOC_DAQ:
+    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
+    case EPS_XCP_CMD_GET_DAQ_EVENT_INFO:
+        return 4u;
+    case EPS_XCP_CMD_ALLOC_ODT:
+        return 5u;
+    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
+    case EPS_XCP_CMD_SET_DAQ_PTR:
+        return 6u;
+    case EPS_XCP_CMD_SET_MTA:
+    case EPS_XCP_CMD_SHORT_UPLOAD:
+    case EPS_XCP_CMD_BUILD_CHECKSUM:
+    case EPS_XCP_CMD_WRITE_DAQ:
+    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
+        return 8u;
+    default:
+        return 0u;
+    }
+}
+
+/* The commands that answer with fixed bytes, or only change the session. */
+static uint8_t cmd_simple(eps_xcp_t *x, uint8_t code, uint8_t *res)
+{
+    switch (code) {
+    case EPS_XCP_CMD_DISCONNECT:
+        daq_free(x); /* no DAQ list runs without a master */
+        x->connected = 0u;
+        return XCP_NO_ERROR;
+    case EPS_XCP_CMD_GET_STATUS:
+        res[1] = daq_is_running(x) ? XCP_SESSION_DAQ_RUNNING : 0u;
+        return XCP_NO_ERROR; /* no protection, state 0, session configuration id 0 */
+    case EPS_XCP_CMD_SYNCH:
+        return EPS_XCP_ERR_CMD_SYNCH;
+    case EPS_XCP_CMD_GET_COMM_MODE_INFO:
+        /* no master block mode, no interleaved mode; the driver version: sat.h's */
+        res[7] = (uint8_t)(((uint32_t)SAT_VERSION_MAJOR * 16u) + (uint32_t)SAT_VERSION_MINOR);
+        return XCP_NO_ERROR;
+    case EPS_XCP_CMD_FREE_DAQ:
+        daq_free(x);
+        return XCP_NO_ERROR;
+    case EPS_XCP_CMD_GET_DAQ_PROCESSOR_INFO:
+        res[1] = XCP_DAQ_PROPERTIES;
+        xcp_put_u16(&res[2], x->daq_count); /* MAX_DAQ = MIN_DAQ + DAQ_COUNT */
+        xcp_put_u16(&res[4], 1u);           /* MAX_EVENT_CHANNEL */
+        res[6] = 0u;                        /* MIN_DAQ: no predefined list */
+        res[7] = XCP_DAQ_KEY_BYTE;
+        return XCP_NO_ERROR;
+    default: /* EPS_XCP_CMD_GET_DAQ_RESOLUTION_INFO: byte granularity, entries up to 7 bytes,
+                no STIM, no timestamp */
+        res[1] = 1u;
+        res[2] = (uint8_t)XCP_DTO_DATA_BYTES;
+        res[3] = 1u;
+        return XCP_NO_ERROR;
+    }
+}
+
+/* The command kept in this tick (connected, or CONNECT): XCP_NO_ERROR with the positive
+ * response in res[1..7], or the error code (res[2..7] 0 but BUILD_CHECKSUM's largest block). */
+static uint8_t execute(eps_xcp_t *x, eps_loop_t *l, uint8_t *res)
+{
+    const uint8_t *c = x->cmd;
+    const uint8_t need = min_len(c[0]);
+    if (need == 0u) {
+        return EPS_XCP_ERR_CMD_UNKNOWN;
+    }
+    if (x->cmd_len < need) {
+        return EPS_XCP_ERR_CMD_SYNTAX;
+    }
+    switch (c[0]) {
+    case EPS_XCP_CMD_CONNECT:
+        return cmd_connect(x, c, res);
+    case EPS_XCP_CMD_GET_ID:
+        return cmd_get_id(x, c, res);
+    case EPS_XCP_CMD_SET_MTA:
+        return cmd_set_mta(x, c);
+    case EPS_XCP_CMD_UPLOAD:
+        return cmd_upload(x, l, c, res);
+    case EPS_XCP_CMD_SHORT_UPLOAD:
+        return cmd_short_upload(x, l, c, res);
+    case EPS_XCP_CMD_BUILD_CHECKSUM:
+        return cmd_build_checksum(x, l, c, res);
+    case EPS_XCP_CMD_DOWNLOAD:
+        return cmd_download(x, l, c, x->cmd_len);
+    case EPS_XCP_CMD_SET_CAL_PAGE:
+        return cmd_set_cal_page(x, c);
+    case EPS_XCP_CMD_GET_CAL_PAGE:
+        return cmd_get_cal_page(x, c, res);
+    case EPS_XCP_CMD_ALLOC_DAQ:
+        return cmd_alloc_daq(x, c);
+    case EPS_XCP_CMD_ALLOC_ODT:
+        return cmd_alloc_odt(x, c);
+    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
+        return cmd_alloc_odt_entry(x, c);
+    case EPS_XCP_CMD_SET_DAQ_PTR:
+        return cmd_set_daq_ptr(x, c);
+    case EPS_XCP_CMD_WRITE_DAQ:
+        return cmd_write_daq(x, c);
+    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
+        return cmd_set_daq_list_mode(x, c);
+    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
+        return cmd_start_stop_daq_list(x, c, res);
+    case EPS_XCP_CMD_START_STOP_SYNCH:
+        return cmd_start_stop_synch(x, c);
+    case EPS_XCP_CMD_GET_DAQ_EVENT_INFO:
+        return cmd_get_daq_event_info(x, c, res);
+    default:
+        return cmd_simple(x, c[0], res);
+    }
+}
+
+/* --- the interface of eps_xcp.h ---------------------------------------------------------- */
+
+const eps_xcp_stats_t *eps_xcp_stats(const eps_xcp_t *x)
+{
+    return &x->stats;
+}
+
+bool eps_xcp_is_connected(const eps_xcp_t *x)
+{
+    return x->connected != 0u;
+}
+
+void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id)
+{
+    (void)memset(x, 0, sizeof *x);
+    x->cmd_id = cmd_id;
+    x->res_id = res_id;
+}
+
+void eps_xcp_receive(eps_xcp_t *x, const eps_can_frame_t *f)
+{
+    if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc == 0u) ||
+        (f->dlc > EPS_XCP_MAX_CTO) || (x->have_cmd != 0u)) {
+        stat_inc(&x->stats.rx_dropped);
+        return;
+    }
+    (void)memset(x->cmd, 0, sizeof x->cmd);
+    (void)memcpy(x->cmd, f->data, f->dlc);
+    x->cmd_len = f->dlc;
+    x->have_cmd = 1u;
+}
+
+void eps_xcp_answer(eps_xcp_t *x, eps_loop_t *l)
+{
+    if (x->have_cmd == 0u) {
+        return;
+    }
+    x->have_cmd = 0u;
+    if ((x->connected == 0u) && (x->cmd[0] != EPS_XCP_CMD_CONNECT)) {
+        stat_inc(&x->stats.ignored); /* the standard: nothing but CONNECT before CONNECT */
+        return;
+    }
+    eps_can_frame_t f;
+    (void)memset(&f, 0, sizeof f);
+    f.data[0] = EPS_XCP_PID_RES;
+    const uint8_t err = execute(x, l, f.data);
+    if (err != XCP_NO_ERROR) {
+        f.data[0] = EPS_XCP_PID_ERR;
+        f.data[1] = err;
+        stat_inc(&x->stats.errors);
+    }
+    stat_inc(&x->stats.cmds);
+    xcp_transmit(x, l, &f);
+}
+
+void eps_xcp_event(eps_xcp_t *x, const eps_loop_t *l, uint32_t start_us)
+{
+    if (x->event_started == 0u) {
+        x->event_started = 1u;
+        x->next_event_us = start_us;
+    }
+    if (!xcp_time_is_reached(start_us, x->next_event_us)) {
+        return;
+    }
+    x->next_event_us += XCP_EVENT_PERIOD_US;
+    if (xcp_time_is_reached(start_us, x->next_event_us)) {
+        x->next_event_us = start_us + XCP_EVENT_PERIOD_US; /* after a stall: a new grid */
+    }
+    bool sampled = false;
+    for (uint32_t i = 0u; i < x->daq_count; i++) {
+        eps_xcp_daq_list_t *d = &x->list[i];
+        if ((d->flags & XCP_LIST_RUNNING) == 0u) {
+            continue;
+        }
+        d->events++;
+        if (d->events < d->prescaler) {
+            continue;
+        }
+        d->events = 0u;
+        if (!sampled) {
+            eps_xcp_layout_meas(l, x, x->meas); /* one image for every list of the event */
+            sampled = true;
+        }
+        for (uint32_t j = 0u; j < d->odt_count; j++) {
+            send_dto(x, l, (uint32_t)d->first_odt + j);
+        }
+    }
+}

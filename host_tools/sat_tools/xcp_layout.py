@@ -1,0 +1,212 @@
+"""The memory map of the firmware's XCP-on-CAN slave, from data/sat_params.toml ([xcp], the
+[[xcp.measurement]] rows and the [[param]] rows): one source for the firmware's generated
+layout (`sat-gen xcp`), the address map of docs/xcp.md and a host's A2L file.
+
+XCP addresses are virtual: address extension 0, byte granularity, Intel byte order. Every
+region below is one range [base, base + size); an access (UPLOAD, DOWNLOAD, a DAQ entry,
+BUILD_CHECKSUM) lies inside one region or is refused.
+
+    layout()                      the whole map (Layout)
+    Layout.cal_address(s, p)      calibration segment 0, slot s, param_id p (int32)
+    Layout.active_address(s, p)   the active set of slot s, param_id p (int32, read only)
+    Layout.control_address(s, k)  the control bytes of slot s (k: COMMAND, RESULT, FLAGS)
+    Layout.measurement            the measurement area's fields, each with its address
+"""
+from __future__ import annotations
+
+import dataclasses
+
+from .params import PARAMS, TABLE, ParamSpec
+
+SOURCE = "host_tools/sat_tools/data/sat_params.toml"
+SLOTS = 16  # the protocol's parameter slots (eps_params.h: EPS_PARAM_SLOTS)
+PARAM_BYTES = 4  # every parameter is an int32
+
+# A2L data types of the measurement area: (size in bytes, signed)
+TYPES = {"UBYTE": (1, False), "UWORD": (2, False), "ULONG": (4, False),
+         "SBYTE": (1, True), "SWORD": (2, True), "SLONG": (4, True)}
+
+# the bytes of a slot's control block, offsets in it
+COMMAND, RESULT, FLAGS, RESERVED = 0, 1, 2, 3
+CONTROL_BYTES = {COMMAND: "command: write 1 = commit the slot's staged set, 2 = discard the "
+                          "staged changes; reads 0",
+                 RESULT: "result of the slot's last XCP stage, commit or discard: a "
+                         "SAT_PARAM_ACK result (0 OK, 2 value out of range, 3 set "
+                         "inconsistent); 0 before the first; read only",
+                 FLAGS: "bit 0: the slot has an active set; read only",
+                 RESERVED: "reads 0; read only"}
+COMMAND_COMMIT, COMMAND_DISCARD = 1, 2
+
+
+@dataclasses.dataclass(frozen=True)
+class Field:
+    """One field of the measurement area."""
+
+    name: str
+    a2l_type: str
+    offset: int  # from the measurement area's base
+    address: int
+    unit: str
+    source: str  # the C expression the firmware samples
+    doc: str
+
+    @property
+    def size(self) -> int:
+        return TYPES[self.a2l_type][0]
+
+    @property
+    def signed(self) -> bool:
+        return TYPES[self.a2l_type][1]
+
+
+@dataclasses.dataclass(frozen=True)
+class Region:
+    """One range of the address space."""
+
+    name: str
+    base: int
+    size: int
+    access: str  # "read/write" (with its rules), "read only"
+    what: str
+
+
+@dataclasses.dataclass(frozen=True)
+class Layout:
+    cal_base: int
+    slot_stride: int
+    control_base: int
+    control_stride: int
+    active_base: int
+    meas_base: int
+    ident_base: int
+    ident_stride: int
+    id_text: str
+    a2l_name: str
+    event_name: str
+    event_period_ms: int
+    params: tuple[ParamSpec, ...]
+    measurement: tuple[Field, ...]
+
+    @property
+    def cal_size(self) -> int:
+        return SLOTS * self.slot_stride
+
+    @property
+    def control_size(self) -> int:
+        return SLOTS * self.control_stride
+
+    @property
+    def meas_size(self) -> int:
+        last = self.measurement[-1]
+        return last.offset + last.size
+
+    def param_offset(self, param_id: int) -> int:
+        """The offset of param_id in a slot (calibration segment and active sets)."""
+        if not any(p.param_id == param_id for p in self.params):
+            raise ValueError(f"no param_id {param_id}")
+        return PARAM_BYTES * (param_id - 1)
+
+    def cal_address(self, slot: int, param_id: int) -> int:
+        self._check_slot(slot)
+        return self.cal_base + self.slot_stride * slot + self.param_offset(param_id)
+
+    def active_address(self, slot: int, param_id: int) -> int:
+        self._check_slot(slot)
+        return self.active_base + self.slot_stride * slot + self.param_offset(param_id)
+
+    def control_address(self, slot: int, byte: int) -> int:
+        self._check_slot(slot)
+        if byte not in CONTROL_BYTES:
+            raise ValueError(f"no control byte {byte}")
+        return self.control_base + self.control_stride * slot + byte
+
+    def ident_address(self, k: int) -> int:
+        """k = 0: GET_ID type 0 (id_text and the version), 1: GET_ID type 1 (a2l_name),
+        2: the name of event channel 0."""
+        return self.ident_base + self.ident_stride * k
+
+    def field(self, name: str) -> Field:
+        return next(f for f in self.measurement if f.name == name)
+
+    def regions(self, version: str | None) -> tuple[Region, ...]:
+        """Every region, in address order; version is sat.h's, part of the text of GET_ID
+        type 0 (None: that region's size is -1 and its text names the version)."""
+        id_size = -1 if version is None else len(self.id_string(version))
+        return (
+            Region("calibration segment 0", self.cal_base, self.cal_size, "read/write (page 0)",
+                   "per slot the staging copy (page 0, RAM) or the built-in sets (page 1, "
+                   "read only)"),
+            Region("slot control", self.control_base, self.control_size, "command byte writable",
+                   "per slot: command, result, flags, reserved"),
+            Region("active sets", self.active_base, self.cal_size, "read only",
+                   "per slot the active set, laid out as the calibration segment"),
+            Region("measurement", self.meas_base, self.meas_size, "read only, DAQ",
+                   "loop state, steering torque, statistics, XCP counters"),
+            Region("GET_ID type 0", self.ident_address(0), id_size, "read only",
+                   f'"{self.id_string(version or "<version of sat.h>")}"'),
+            Region("GET_ID type 1", self.ident_address(1), len(self.a2l_name), "read only",
+                   f'"{self.a2l_name}": the A2L file name without extension'),
+            Region("event channel 0 name", self.ident_address(2), len(self.event_name),
+                   "read only", f'"{self.event_name}"'),
+        )
+
+    def id_string(self, version: str) -> str:
+        return f"{self.id_text} {version}"
+
+    @staticmethod
+    def _check_slot(slot: int) -> None:
+        if not 0 <= slot < SLOTS:
+            raise ValueError(f"slot {slot} outside 0..{SLOTS - 1}")
+
+
+def _fields(rows: list[dict], base: int) -> tuple[Field, ...]:
+    out, offset = [], 0
+    for r in rows:
+        if r["type"] not in TYPES:
+            raise ValueError(f"{SOURCE}: measurement {r['name']}: unknown type {r['type']}")
+        size = TYPES[r["type"]][0]
+        offset = (offset + size - 1) // size * size
+        out.append(Field(r["name"], r["type"], offset, base + offset, r["unit"], r["source"],
+                         r["doc"]))
+        offset += size
+    return tuple(out)
+
+
+def layout(table: dict | None = None) -> Layout:
+    """The map described by table (default: data/sat_params.toml); ValueError when it is not
+    one the firmware can serve (overlapping regions, a stride too small, ...)."""
+    table = TABLE if table is None else table
+    x = table["xcp"]
+    lay = Layout(x["cal_base"], x["slot_stride"], x["control_base"], x["control_stride"],
+                 x["active_base"], x["meas_base"], x["ident_base"], x["ident_stride"],
+                 x["id_text"], x["a2l_name"], x["event_name"], x["event_period_ms"], PARAMS,
+                 _fields(x["measurement"], x["meas_base"]))
+    _check(lay)
+    return lay
+
+
+def _check(lay: Layout) -> None:
+    ids = [p.param_id for p in lay.params]
+    if ids != list(range(1, len(ids) + 1)):
+        raise ValueError(f"{SOURCE}: param ids are not 1..{len(ids)}")
+    if lay.slot_stride < PARAM_BYTES * len(ids) or lay.slot_stride % PARAM_BYTES:
+        raise ValueError(f"{SOURCE}: slot_stride {lay.slot_stride} cannot hold {len(ids)} int32")
+    if lay.control_stride < len(CONTROL_BYTES):
+        raise ValueError(f"{SOURCE}: control_stride {lay.control_stride} < {len(CONTROL_BYTES)}")
+    if lay.meas_size > 255:
+        raise ValueError(f"{SOURCE}: the measurement area has {lay.meas_size} bytes (at most 255)")
+    if not 1 <= lay.event_period_ms <= 255:  # GET_DAQ_EVENT_INFO: one byte, unit 1 ms
+        raise ValueError(f"{SOURCE}: event_period_ms {lay.event_period_ms} outside 1..255")
+    longest = max(len(lay.id_string("99.99.99")), len(lay.a2l_name), len(lay.event_name))
+    if lay.ident_stride < longest or not (lay.a2l_name + lay.event_name + lay.id_text).isascii():
+        raise ValueError(f"{SOURCE}: the identification strings must be ASCII and fit ident_stride")
+    spans = sorted(r[:2] for r in ((lay.cal_base, lay.cal_size), (lay.control_base, lay.control_size),
+                                   (lay.active_base, lay.cal_size), (lay.meas_base, lay.meas_size),
+                                   (lay.ident_base, 3 * lay.ident_stride)))
+    if spans[0][0] == 0:
+        raise ValueError(f"{SOURCE}: address 0 must stay unmapped")
+    for (a, n), (b, _) in zip(spans, spans[1:], strict=False):
+        if a + n > b:
+            raise ValueError(f"{SOURCE}: the regions at 0x{a:08X} and 0x{b:08X} overlap")
+    if spans[-1][0] + spans[-1][1] > 0xFFFF_FFFF:
+        raise ValueError(f"{SOURCE}: a region ends beyond 0xFFFFFFFF")

@@ -1,0 +1,101 @@
+"""The XCP slave's address map (sat_tools.xcp_layout, from data/sat_params.toml): the rules it
+must meet, its generated C and docs (`sat-gen xcp`) fresh and following a changed table, and
+the measurement area covering what docs/xcp.md promises (state, steering torque, every counter
+of eps_stats_t, the execution time)."""
+import copy
+import pathlib
+import re
+import shutil
+
+import pytest
+
+from sat_tools import codegen, gen_params, params, xcp_layout
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def test_the_map_of_the_docs():
+    lay = xcp_layout.layout()
+    # the addresses docs/xcp.md and tests/firmware/test_eps_xcp.c use
+    assert lay.cal_address(0, 1) == 0x0001_0000
+    assert lay.cal_address(15, 7) == 0x0001_0000 + 32 * 15 + 24
+    assert lay.active_address(2, 4) == 0x0003_0000 + 64 + 12
+    assert lay.control_address(3, xcp_layout.COMMAND) == 0x0002_000C
+    assert lay.field("state").address == 0x0004_0000
+    assert lay.field("steer_fl_mNm").address == 0x0004_0004
+    assert lay.field("ticks").address == 0x0004_0018
+    assert lay.field("max_exec_us").address == 0x0004_0058
+    assert lay.meas_size == 116
+    assert [lay.ident_address(k) for k in range(3)] == [0x0005_0000, 0x0005_0040, 0x0005_0080]
+    # every parameter, in param_id order, one int32 each
+    assert [lay.param_offset(p.param_id) for p in params.PARAMS] == [0, 4, 8, 12, 16, 20, 24]
+    with pytest.raises(ValueError):
+        lay.cal_address(16, 1)
+    with pytest.raises(ValueError):
+        lay.param_offset(8)
+
+
+def test_regions_are_apart_and_aligned():
+    lay = xcp_layout.layout()
+    regions = sorted(lay.regions("0.2.0"), key=lambda r: r.base)
+    assert regions[0].base > 0  # address 0 is no datum
+    for a, b in zip(regions, regions[1:], strict=False):
+        assert a.base + a.size <= b.base, (a, b)
+    for f in lay.measurement:
+        assert f.offset % f.size == 0, f.name  # every field on its own alignment
+
+
+def test_the_measurement_area_has_every_counter():
+    header = (ROOT / "firmware/include/eps/eps_loop.h").read_text(encoding="utf-8")
+    body = header.split("} eps_stats_t;")[0].rsplit("typedef struct {", 1)[1]
+    stats = re.findall(r"^\s*uint32_t (\w+);", body, re.M)
+    assert len(stats) >= 18
+    sources = {f.source for f in xcp_layout.layout().measurement}
+    assert {f"l->stats.{s}" for s in stats} <= sources
+    assert {"l->state", "l->out.fl_mNm", "l->out.fr_mNm", "l->window_exec_us"} <= sources
+
+
+@pytest.mark.parametrize("change, says", [
+    (lambda x: x.update(active_base=x["cal_base"] + 256), "overlap"),
+    (lambda x: x.update(cal_base=0), "address 0"),
+    (lambda x: x.update(slot_stride=26), "slot_stride"),
+    (lambda x: x["measurement"].append(dict(x["measurement"][-1], type="FLOAT")), "unknown type"),
+    (lambda x: x.update(event_period_ms=256), "event_period_ms"),
+    (lambda x: x.update(a2l_name="é" * 3), "ASCII"),
+])
+def test_a_map_the_firmware_cannot_serve_is_refused(change, says):
+    table = copy.deepcopy(params.TABLE)
+    change(table["xcp"])
+    with pytest.raises(ValueError, match=says):
+        xcp_layout.layout(table)
+
+
+def test_a_stale_map_is_detected(tmp_path):
+    files = (gen_params.XCP_LAYOUT_H, gen_params.XCP_LAYOUT_C, gen_params.XCP_MD)
+    for r in ("firmware/can/sat_ecu.dbc", *files):
+        (tmp_path / r).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(ROOT / r, tmp_path / r)
+    (tmp_path / "lib" / "src").mkdir(parents=True, exist_ok=True)
+    args = ["xcp", "--check", "--root", str(tmp_path)]
+    assert codegen.main(args) == 0
+    md = tmp_path / gen_params.XCP_MD
+    good = md.read_text(encoding="utf-8")
+    md.write_text(good.replace("| 0x00040058 |", "| 0x00040059 |"), encoding="utf-8")
+    assert codegen.main(args) == 1
+    assert codegen.main(["xcp", "--root", str(tmp_path)]) == 0  # regenerates
+    assert md.read_text(encoding="utf-8") == good
+    header = tmp_path / gen_params.XCP_LAYOUT_H
+    header.write_text(header.read_text().replace("0x00040000u", "0x00040004u"))
+    assert codegen.main(args) == 1
+
+
+def test_the_generated_header_follows_the_table():
+    text = (ROOT / gen_params.XCP_LAYOUT_H).read_text(encoding="utf-8")
+    lay = xcp_layout.layout()
+    macros = dict(re.findall(r"^#define (EPS_XCP_\w+) (0x[0-9A-F]+|\d+)u$", text, re.M))
+    assert int(macros["EPS_XCP_CAL_BASE"], 0) == lay.cal_base
+    assert int(macros["EPS_XCP_MEAS_SIZE"], 0) == lay.meas_size
+    for p in params.PARAMS:
+        assert int(macros[f"EPS_XCP_CAL_{p.name}"], 0) == lay.param_offset(p.param_id)
+    for f in lay.measurement:
+        assert int(macros[f"EPS_XCP_MEAS_{f.name.upper()}"], 0) == f.offset
