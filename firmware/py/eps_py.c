@@ -11,6 +11,7 @@
 #include "eps/eps_codec.h"
 #include "eps/eps_e2e.h"
 #include "eps/eps_loop.h"
+#include "eps/eps_xcp.h"
 #include "eps_port_fake.h"
 
 void eps_py_protect(uint8_t *data, uint32_t data_id);
@@ -65,6 +66,7 @@ typedef struct {
     eps_loop_t loop;
     eps_fake_port_t fake;
     eps_port_t port;
+    eps_xcp_t xcp; /* the XCP slave on the default identifiers, as eps-sim has it */
 } sim_t;
 
 uint32_t eps_py_sim_size(void)
@@ -84,6 +86,7 @@ int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint
     cfg.timeout_us = timeout_us;
     cfg.max_per_tick = (uint16_t)max_per_tick;
     cfg.ramp_Nm_per_s = ramp_Nm_per_s;
+    cfg.xcp = &s->xcp;
     return (int32_t)eps_loop_init(&s->loop, &cfg, &s->port);
 }
 

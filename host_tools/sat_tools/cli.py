@@ -4,6 +4,8 @@
                                  [--range A B STEP | --slips ... | --csv F | --bench-csv F]
   sat-host [bus options] config  read|write|discard --set N [--tire F.toml|NAME] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
+  sat-host [bus options] xcp [--a2l F] read NAME ... | write --set N [--tire F] [--param K=V ...]
+                             | daq NAME ... [--duration S] [--csv F]
   sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
 
 Bus options, as python-can's own tools (can.logger, can.viewer) take them: -i/--interface,
@@ -16,7 +18,7 @@ check: a recorded log re-checked offline with sweep's rules and report: E2E of e
 answers paired with requests by seq, judged against the reference (the parameter sets the
 log shows committed, else the built-in ones).
 Exit status: 0 ok; 1 a mismatch or a missing answer (sweep, check), a refused request
-(config); 2 bad usage, no such CAN interface, an unreadable log (check); 3 the ECU did not
+(config, xcp); 2 bad usage, no such CAN interface, an unreadable log (check); 3 the ECU did not
 answer. Bad input (an option's value, a file that cannot be read or written, a slip outside
 the protocol's range, a parameter value that does not fit SAT_PARAM_WRITE) is one line on
 stderr and exit 2, found before a bus is opened wherever it can be (an output folder that
@@ -39,7 +41,7 @@ import time
 import can
 import can.cli
 
-from . import __version__, resources, sweep_engine, sweep_plan, sweep_report, sweep_rule
+from . import __version__, resources, sweep_engine, sweep_plan, sweep_report, sweep_rule, xcp_host
 from . import protocol as proto
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus, signal_range
 from .params import PARAM_BY_ID, PARAMS, load_tire
@@ -292,6 +294,88 @@ def cmd_config(ecu: Ecu, args) -> int:
     return 1 if failed or ack["result"] != 0 else 0
 
 
+def prepare_xcp(args) -> None:
+    """Every input of `xcp` checked before a bus is opened: pyxcp, the A2L, the names, the
+    values of write."""
+    xcp_host._pyxcp()
+    if args.log:
+        raise EcuError("--log records the protocol's frames: not with xcp")
+    if args.cmd_id == args.res_id:
+        raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
+    args.symbols = (xcp_host.symbols_from_a2l(args.a2l) if args.a2l
+                    else xcp_host.symbols_from_layout())
+    for name in getattr(args, "names", []):
+        if name not in args.symbols:
+            raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
+                           "set6.command, state, steer_fl_mNm)")
+    if args.xcp_action == "daq":
+        bad = [n for n in args.names if n.startswith(("set", "active"))]
+        if bad:
+            raise EcuError(f"{bad[0]}: DAQ takes measurements only (state, steer_fl_mNm, ...)")
+        if args.csv:
+            _output_folder(pathlib.Path(args.csv).parent, f"--csv {args.csv}")
+    if args.xcp_action == "write":
+        values: dict[int, int] = {}
+        if args.tire:
+            values.update(_tire_values(args.tire))
+        values.update(_parse_assignments(args.assign))
+        if not values:
+            raise EcuError("xcp write: nothing to write (give --tire FILE and/or --param NAME=VALUE)")
+        args.values = values
+
+
+def cmd_xcp(bus, args) -> int:
+    with xcp_host.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout) as x:
+        print(f"sat-host: XCP slave {x.identifier(0)!r} on 0x{args.cmd_id:03X}/0x{args.res_id:03X}",
+              file=sys.stderr, flush=True)
+        if args.xcp_action == "read":
+            for name in args.names:
+                sym = args.symbols[name]
+                raw = x.read_raw(name)
+                if sym.si_per_lsb is None:
+                    print(f"{name} = {raw}" + (f" {sym.unit}" if sym.unit else ""))
+                else:
+                    print(f"{name} = {raw * sym.si_per_lsb:g}" + (f" {sym.unit}" if sym.unit else "")
+                          + f"  (raw {raw})")
+            return 0
+        if args.xcp_action == "daq":
+            rows = x.daq(args.names, args.duration)
+            t0 = rows[0][0] if rows else 0.0
+            lines = [",".join(["t_s", *args.names])]
+            lines += [",".join([f"{t - t0:.4f}", *(str(v[n]) for n in args.names)]) for t, v in rows]
+            if args.csv:
+                pathlib.Path(args.csv).write_text("\n".join(lines) + "\n")
+            print("\n".join(lines[:1] + lines[1:11]) + ("\n..." if len(lines) > 11 else ""))
+            period = (rows[-1][0] - rows[0][0]) / (len(rows) - 1) * 1e3 if len(rows) > 1 else float("nan")
+            print(f"daq: {len(rows)} rows in {args.duration:g} s (every {period:.1f} ms)"
+                  + (f", wrote {args.csv}" if args.csv else ""))
+            return 0 if rows else 3
+        failed = 0
+        for pid, raw in sorted(args.values.items()):
+            spec = PARAM_BY_ID.get(pid)
+            name = f"set{args.set}.{spec.toml_key}" if spec else None
+            if name is None:
+                print(f"set {args.set}: param {pid}: no such parameter in the XCP map")
+                failed += 1
+                continue
+            try:
+                x.write_raw(name, raw)
+                print(f"{name} = {raw * spec.si_per_lsb:g}: staged (raw {raw})")
+            except xcp_host.XcpRefused as exc:
+                print(f"{name} = {raw}: {exc.name}, slot result "
+                      f"{xcp_host.RESULTS.get(x.read_raw(f'set{args.set}.result'), '?')}")
+                failed += 1
+        if args.no_commit:
+            return 1 if failed else 0
+        try:
+            x.commit(args.set)
+            print(f"set {args.set}: commit: OK")
+        except xcp_host.XcpRefused as exc:
+            print(f"set {args.set}: commit: {exc.name}, slot result {xcp_host.RESULTS.get(exc.result, '?')}")
+            failed += 1
+        return 1 if failed else 0
+
+
 def cmd_monitor(ecu: Ecu, args) -> int:
     end = time.monotonic() + args.duration if args.duration else None
     seen = 0
@@ -333,6 +417,16 @@ def _seconds(what: str, zero_ok: bool):
                 f"{what} must be a finite number of seconds {'>=' if zero_ok else '>'} 0, got {text}")
         return v
     return parse
+
+
+def _can_id(text: str) -> int:
+    try:
+        v = int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a CAN identifier: {text!r}") from None
+    if not 0 <= v <= 0x7FF:
+        raise argparse.ArgumentTypeError(f"{text}: an 11-bit identifier is 0..0x7FF")
+    return v
 
 
 def _int_in(lo: int, hi: int, what: str):
@@ -439,6 +533,27 @@ def parser() -> argparse.ArgumentParser:
                    help="sets that carry the measured table")
     k.add_argument("--measured-e3-mNm", type=float, metavar="E3", help="as for sweep")
     k.add_argument("--out-csv", metavar="FILE", help="write every point as sweep.csv does")
+    x = sub.add_parser("xcp", help="the ECU's XCP-on-CAN slave (pyxcp, the extra [xcp]): "
+                       "read, write and commit parameters by name, DAQ")
+    x.add_argument("--a2l", metavar="FILE", help="the addresses from this A2L (pya2ldb), as a "
+                   "calibration tool takes them (default: the package's copy of the address map)")
+    x.add_argument("--cmd-id", type=_can_id, default=0x7F0, help="host -> ECU identifier (0x7F0)")
+    x.add_argument("--res-id", type=_can_id, default=0x7F1, help="ECU -> host identifier (0x7F1)")
+    xs = x.add_subparsers(dest="xcp_action", required=True)
+    xr = xs.add_parser("read", help="values by name: set<S>.<key> (staged), active<S>.<key>, "
+                       "set<S>.command|result|flags, a measurement (state, steer_fl_mNm, ...)")
+    xr.add_argument("names", nargs="+", metavar="NAME")
+    xw = xs.add_parser("write", help="stage parameters of a slot and commit them (as config write)")
+    xw.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
+    xw.add_argument("--tire", help="a tire TOML file, or a catalogue name: vi3, rhs")
+    xw.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
+                    help="as for config write: SI with the catalogue's names, or raw=ID:VALUE")
+    xw.add_argument("--no-commit", action="store_true", help="only stage")
+    xd = xs.add_parser("daq", help="measurements by DAQ on the 10 ms event channel")
+    xd.add_argument("names", nargs="+", metavar="NAME")
+    xd.add_argument("--duration", type=_seconds("duration", zero_ok=False), default=1.0,
+                    help="seconds (1)")
+    xd.add_argument("--csv", metavar="FILE", help="write the rows (host time s, values) to FILE")
     m = sub.add_parser("monitor", help="decode the ECU's frames live")
     m.add_argument("--duration", type=_seconds("duration", zero_ok=True), default=0.0,
                    help="seconds (0 = until Ctrl-C)")
@@ -455,6 +570,8 @@ def main(argv: list[str] | None = None) -> int:
             prepare_sweep(args)
         elif args.command == "config":
             prepare_config(args)
+        elif args.command == "xcp":
+            prepare_xcp(args)
         config = bus_config(**bus_options(args))
         if args.log:  # before the bus: a log that cannot be written is refused first
             try:
@@ -463,11 +580,16 @@ def main(argv: list[str] | None = None) -> int:
                 raise EcuError(f"cannot write log {args.log}: {exc}") from None
         bus = open_configured_bus(config)
         print(f"sat-host: bus {describe_bus(config)}", file=sys.stderr, flush=True)
+        if args.command == "xcp":
+            return cmd_xcp(bus, args)
         ecu = Ecu(bus, logger)
         return {"sweep": cmd_sweep, "config": cmd_config, "monitor": cmd_monitor}[args.command](ecu, args)
     except NoAnswer as exc:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 3
+    except xcp_host.XcpRefused as exc:  # a request the ECU refused
+        print(f"sat-host: {exc}", file=sys.stderr)
+        return 1
     except (EcuError, sweep_plan.PlanError) as exc:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 2

@@ -160,6 +160,14 @@ def test_sat_fit_without_its_extra(venv):
     assert not (venv.work / "fit.toml").exists()
 
 
+def test_sat_host_xcp_without_its_extra(venv):
+    """sat-host xcp needs pyxcp (the extra [xcp], not installed here): one line, exit 2, before
+    any bus is opened."""
+    r = venv.run("sat-host", "-i", "virtual", "-c", "nobody", "xcp", "read", "state")
+    assert (r.returncode, r.stdout) == (2, ""), r.stderr
+    assert r.stderr == "sat-host: sat-host xcp needs pyxcp, which is not installed: pip install 'sat-tools[xcp]'\n"
+
+
 def test_sat_gen_checks_a_checkout_from_the_installed_package(venv):
     """The installed generator judges a repository given by --root: this checkout is fresh;
     outside any checkout and without --root, the repository jobs refuse in one line."""

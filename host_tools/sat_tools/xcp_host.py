@@ -1,0 +1,295 @@
+"""The XCP-on-CAN master of `sat-host xcp`, on pyxcp (the extra [xcp]): a session with the
+ECU's XCP slave (docs/xcp.md) that reads and writes by name.
+
+    with XcpSession(bus, symbols_from_layout()) as x:      # or symbols_from_a2l("eps-sim.a2l")
+        x.read_param(0, "theta_a_deg")                      # 5.0 (SI, the catalogue's unit)
+        x.stage_param(6, "theta_a_deg", 4.5)                # a DOWNLOAD into page 0 of slot 6
+        x.commit(6)                                         # set6.command = 1; XcpRefused if refused
+        x.read_set(6)                                       # TireParams of the active set
+        x.daq(["state", "ticks"], seconds=0.5)              # DAQ rows of event channel 0 (10 ms)
+
+Names (the A2L's, from the same map: sat_tools.xcp_layout): `set<S>.<key>` the staged value of
+parameter <key> (a catalogue TOML key: theta_a_deg, k_t, ...) of slot S (page 0; page 1 is the
+built-in sets, read only), `active<S>.<key>` the active set (read only), `set<S>.command`,
+`set<S>.result`, `set<S>.flags` the slot's control bytes, and every field of the measurement
+area by its name (`state`, `steer_fl_mNm`, `max_exec_us`, ...). symbols_from_a2l() takes the
+addresses from an A2L instead (pya2ldb), as a calibration tool does.
+
+Errors: XcpRefused (the slave's negative response: its code and name, e.g. ERR_WRITE_PROTECTED;
+a refused commit also carries the slot's result byte), NoAnswer (no response within the
+timeout), EcuError (bad names or values, pyxcp or pya2ldb missing: one line).
+"""
+from __future__ import annotations
+
+import dataclasses
+import logging
+import pathlib
+import struct
+import threading
+import time
+
+from . import xcp_layout
+from .ecu import EcuError, NoAnswer
+from .params import PARAMS, TireParams
+
+XCP_EXTRA = "pip install 'sat-tools[xcp]'"
+SLOTS = xcp_layout.SLOTS
+SPEC = {p.toml_key: p for p in PARAMS}
+# the slot's result byte: SAT_PARAM_ACK's results (docs/xcp.md)
+RESULTS = {0: "OK", 2: "value out of range", 3: "set inconsistent"}
+_FMT = {(1, False): "<B", (2, False): "<H", (4, False): "<I", (1, True): "<b", (2, True): "<h",
+        (4, True): "<i"}
+_DAQ_TYPE = {(1, False): "U8", (2, False): "U16", (4, False): "U32", (1, True): "I8",
+             (2, True): "I16", (4, True): "I32"}
+
+
+class XcpRefused(EcuError):
+    """A negative response of the slave."""
+
+    def __init__(self, what: str, code: int, name: str, result: int | None = None):
+        self.code, self.name, self.result = code, name, result
+        extra = f", slot result {result} ({RESULTS.get(result, '?')})" if result is not None else ""
+        super().__init__(f"{what}: refused with {name} (0x{code:02X}){extra}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Symbol:
+    name: str
+    address: int
+    size: int  # bytes
+    signed: bool
+    writable: bool
+    si_per_lsb: float | None = None  # a parameter's LSB in its SI unit; None: raw
+    unit: str = ""
+
+    def decode(self, data: bytes) -> int:
+        return struct.unpack(_FMT[(self.size, self.signed)], data)[0]
+
+    def encode(self, raw: int) -> bytes:
+        try:
+            return struct.pack(_FMT[(self.size, self.signed)], raw)
+        except struct.error:
+            raise EcuError(f"{self.name}: {raw} does not fit {self.size} byte(s)") from None
+
+
+def _unit(p) -> str:
+    """The SI unit of a parameter: its LSB's unit ("0.001 N·m/deg" -> "N·m/deg"; "" for 1)."""
+    parts = p.lsb.split(" ", 1)
+    return parts[1] if len(parts) == 2 else ""
+
+
+def symbols_from_layout() -> dict[str, Symbol]:
+    """Every name of the map, from sat_tools.xcp_layout (the package's own copy of the map the
+    firmware is generated from)."""
+    lay = xcp_layout.layout()
+    out: dict[str, Symbol] = {}
+    for s in range(SLOTS):
+        for p in PARAMS:
+            out[f"set{s}.{p.toml_key}"] = Symbol(f"set{s}.{p.toml_key}", lay.cal_address(s, p.param_id),
+                                                 4, True, True, p.si_per_lsb, _unit(p))
+            out[f"active{s}.{p.toml_key}"] = Symbol(f"active{s}.{p.toml_key}",
+                                                    lay.active_address(s, p.param_id), 4, True, False,
+                                                    p.si_per_lsb, _unit(p))
+        for k, name in ((xcp_layout.COMMAND, "command"), (xcp_layout.RESULT, "result"),
+                        (xcp_layout.FLAGS, "flags")):
+            out[f"set{s}.{name}"] = Symbol(f"set{s}.{name}", lay.control_address(s, k), 1, False,
+                                           k == xcp_layout.COMMAND)
+    for f in lay.measurement:
+        out[f.name] = Symbol(f.name, f.address, f.size, f.signed, False, None, f.unit)
+    return out
+
+
+def symbols_from_a2l(path) -> dict[str, Symbol]:
+    """The names of symbols_from_layout() with the addresses, sizes and write access an A2L
+    gives them (pya2ldb, the extra [xcp]). EcuError when the A2L cannot be read or lacks one."""
+    try:
+        import pya2l
+        from pya2l import model
+    except ImportError:
+        raise EcuError(f"--a2l needs pya2ldb, which is not installed: {XCP_EXTRA}") from None
+    if not pathlib.Path(path).is_file():
+        raise EcuError(f"cannot read the A2L {path}: no such file")
+    try:
+        session = pya2l.import_a2l(str(path), in_memory=True, progress_bar=False, loglevel="ERROR")
+    except Exception as exc:  # pya2ldb's own parse errors  # noqa: BLE001
+        raise EcuError(f"cannot read the A2L {path}: {exc}".replace("\n", " ")) from None
+    found: dict[str, tuple[int, bool]] = {}
+    for c in session.query(model.Characteristic).all():
+        found[c.name] = (int(c.address), not c.read_only)
+    for m in session.query(model.Measurement).all():
+        addr = m.ecu_address.address if m.ecu_address is not None else None
+        if addr is not None:
+            found[m.name] = (int(addr), False)
+    out = {}
+    for name, sym in symbols_from_layout().items():
+        if name not in found:
+            raise EcuError(f"the A2L {path} has no {name}")
+        address, writable = found[name]
+        out[name] = dataclasses.replace(sym, address=address, writable=writable and sym.writable)
+    return out
+
+
+def _pyxcp():
+    try:
+        from pyxcp.config import create_application_from_config
+        from pyxcp.master import Master
+        from pyxcp.types import XcpResponseError, XcpTimeoutError
+    except ImportError:
+        raise EcuError(f"sat-host xcp needs pyxcp, which is not installed: {XCP_EXTRA}") from None
+    return create_application_from_config, Master, XcpResponseError, XcpTimeoutError
+
+
+class XcpSession:
+    """One XCP session on an open python-can bus (the caller's: sat-host opens it from its bus
+    options). CONNECT on enter, DISCONNECT on exit."""
+
+    def __init__(self, bus, symbols: dict[str, Symbol], cmd_id: int = 0x7F0, res_id: int = 0x7F1,
+                 timeout: float = 1.0):
+        self.bus, self.symbols = bus, symbols
+        self.cmd_id, self.res_id, self.timeout = cmd_id, res_id, timeout
+        self.master = None
+        self._daq_policy = None
+
+    # --- the session -----------------------------------------------------------------------
+    def __enter__(self) -> XcpSession:
+        create_app, Master, self._XcpResponseError, self._XcpTimeoutError = _pyxcp()
+        logging.getLogger("pyxcp").setLevel(logging.ERROR)
+        app = create_app({"Transport": {"CAN": {"can_id_master": self.cmd_id,
+                                                "can_id_slave": self.res_id}},
+                          "General": {"disable_error_handling": True, "connect_retries": 0}},
+                         log_level=logging.ERROR)
+        app.transport.timeout = self.timeout
+        from pyxcp.config import set_application
+        from pyxcp.daq_stim import DaqOnlinePolicy
+        set_application(app)  # else pyxcp's DAQ classes make one of their own from sys.argv
+
+        class _Rows(DaqOnlinePolicy):  # DAQ rows into a list, nothing to disk
+            def __init__(self):
+                super().__init__([])
+                self.rows: list[tuple[float, list[int]]] = []
+                self.lock = threading.Lock()
+
+            def initialize(self):
+                pass
+
+            def finalize(self):
+                pass
+
+            def on_daq_list(self, daq_list, ts0, ts1, payload):
+                with self.lock:
+                    self.rows.append((time.monotonic(), list(payload)))
+
+        self._daq_policy = _Rows()
+        self.master = Master("can", config=app, policy=self._daq_policy, transport_layer_interface=self.bus)
+        self.master.transport.connect()  # the transport's listener on the bus (Master.__enter__)
+        self._call("CONNECT", self.master.connect)
+        self._call("GET_COMM_MODE_INFO", self.master.getCommModeInfo)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.master is not None:
+            try:
+                self.master.disconnect()
+            except Exception:  # the session ends either way; the exception in flight matters
+                pass
+            self.master.close()
+            self.master = None
+
+    def _call(self, what: str, fn, *args):
+        try:
+            return fn(*args)
+        except self._XcpResponseError as exc:
+            code = exc.args[0]
+            raise XcpRefused(what, int(code), str(code)) from None
+        except self._XcpTimeoutError:
+            raise NoAnswer(f"{what}: no XCP response within {self.timeout:g} s "
+                           f"(CAN ids 0x{self.cmd_id:03X}/0x{self.res_id:03X})") from None
+
+    def identifier(self, id_type: int = 0) -> str:
+        return self._call("GET_ID", self.master.identifier, id_type)
+
+    # --- by name ---------------------------------------------------------------------------
+    def symbol(self, name: str) -> Symbol:
+        try:
+            return self.symbols[name]
+        except KeyError:
+            raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
+                           "set6.command, state, steer_fl_mNm)") from None
+
+    def read_raw(self, name: str) -> int:
+        s = self.symbol(name)
+        data = self._call(f"SHORT_UPLOAD {name}", self.master.shortUpload, s.size, s.address)
+        return s.decode(bytes(data))
+
+    def write_raw(self, name: str, raw: int) -> None:
+        s = self.symbol(name)
+        self._call(f"DOWNLOAD {name}", self.master.push, s.address, 0, s.encode(raw))
+
+    def read(self, name: str) -> float | int:
+        """A value in its SI unit (parameters) or raw (everything else)."""
+        s = self.symbol(name)
+        raw = self.read_raw(name)
+        return raw if s.si_per_lsb is None else raw * s.si_per_lsb
+
+    # --- parameter sets --------------------------------------------------------------------
+    def _key(self, slot: int, key: str) -> str:
+        if not 0 <= slot < SLOTS:
+            raise EcuError(f"slot {slot}: the ECU has slots 0..{SLOTS - 1}")
+        if key not in SPEC:
+            raise EcuError(f"no parameter {key!r} (one of {', '.join(SPEC)})")
+        return f"{slot}.{key}"
+
+    def read_param(self, slot: int, key: str, active: bool = True) -> float:
+        return self.read(("active" if active else "set") + self._key(slot, key))
+
+    def stage_param(self, slot: int, key: str, value: float) -> int:
+        """Stages value (SI) rounded to its LSB; returns the raw value. XcpRefused with the
+        slot's result byte when the slave refuses it (out of range)."""
+        spec = SPEC[self._key(slot, key).split(".", 1)[1]]
+        raw = round(value / spec.si_per_lsb)
+        try:
+            self.write_raw(f"set{slot}.{key}", raw)
+        except XcpRefused as exc:
+            raise XcpRefused(f"stage set{slot}.{key} = {value:g}", exc.code, exc.name,
+                             self.read_raw(f"set{slot}.result")) from None
+        return raw
+
+    def commit(self, slot: int) -> None:
+        """set<S>.command = 1: the slot's staged set is validated and made active between
+        ticks. XcpRefused (with the slot's result byte) when it is refused: the old set stays."""
+        self._key(slot, PARAMS[0].toml_key)
+        try:
+            self.write_raw(f"set{slot}.command", xcp_layout.COMMAND_COMMIT)
+        except XcpRefused as exc:
+            raise XcpRefused(f"commit of set {slot}", exc.code, exc.name,
+                             self.read_raw(f"set{slot}.result")) from None
+
+    def read_set(self, slot: int, active: bool = True) -> TireParams | None:
+        """The slot's active (or staged) set as raw TireParams; None when it has no active set."""
+        if active and not self.read_raw(f"set{slot}.flags") & 1:
+            return None
+        pre = "active" if active else "set"
+        return TireParams(**{p.field: self.read_raw(f"{pre}{slot}.{p.toml_key}") for p in PARAMS})
+
+    # --- DAQ -------------------------------------------------------------------------------
+    def daq(self, names: list[str], seconds: float) -> list[tuple[float, dict[str, int]]]:
+        """One DAQ list on event channel 0 (10 ms) with the named measurements, run for
+        `seconds`: [(host receive time, {name: value})]."""
+        from pyxcp.daq_stim import DaqList
+        syms = [self.symbol(n) for n in names]
+        for s in syms:
+            if s.name.startswith(("set", "active")):
+                raise EcuError(f"{s.name}: DAQ takes measurements only (the measurement area)")
+        lst = DaqList(name="sat_host", event_num=0, stim=False, enable_timestamps=False,
+                      measurements=[(s.name, s.address, 0, _DAQ_TYPE[(s.size, s.signed)]) for s in syms],
+                      priority=0, prescaler=1)
+        pol = self._daq_policy
+        pol.daq_lists, pol.is_predefined = [lst], [False]
+        pol.rows.clear()
+        self._call("DAQ set-up", pol.setup)
+        self._call("START_STOP_SYNCH", pol.start)
+        time.sleep(seconds)
+        self._call("START_STOP_SYNCH stop", pol.stop)
+        order = [h[0] for h in lst.headers]  # pyxcp packs the ODTs in an order of its own
+        with pol.lock:
+            return [(t, dict(zip(order, vals, strict=True))) for t, vals in pol.rows]

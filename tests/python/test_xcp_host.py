@@ -1,0 +1,110 @@
+"""`sat-host xcp` (sat_tools.xcp_host on pyxcp) against the firmware core's XCP slave on
+python-can's virtual bus (the FakeEcu of test_host_tool: libeps_py.so, the loop on its fake
+port with an XCP slave on 0x7F0/0x7F1, as eps-sim has it). Expected values come from the
+catalogue, the parameter table and docs/xcp.md; eps-sim itself is tested over vcan in
+tests/hil/test_hil_xcp.py."""
+from __future__ import annotations
+
+import pytest
+
+from sat_tools import xcp_host, xcp_layout
+from sat_tools.params import PARAMS, TireParams, builtin_tires
+from test_host_tool import eps, fake, run  # noqa: F401  (fixtures)
+
+VI3, RHS = (t.params for t in builtin_tires())
+
+
+def _xcp(capsys, ch, *argv):
+    return run(capsys, "--interface", "virtual", "--channel", ch, "xcp", *argv)
+
+
+def test_read_every_parameter_of_the_builtin_sets(fake, capsys):
+    ch = fake()
+    names = [f"active{s}.{p.toml_key}" for s in (0, 1) for p in PARAMS]
+    code, out, err = _xcp(capsys, ch, "read", *names, "set0.flags", "set2.flags", "state")
+    assert code == 0, out + err
+    got = dict(line.split(" = ", 1) for line in out.splitlines())
+    for s, tire in ((0, VI3), (1, RHS)):
+        for p in PARAMS:
+            raw = getattr(tire, p.field)
+            assert got[f"active{s}.{p.toml_key}"].endswith(f"(raw {raw})"), (s, p.toml_key)
+    assert got["set0.flags"] == "1" and got["set2.flags"] == "0"  # bit 0: has an active set
+    assert got["state"] == "0"  # INIT: no command yet
+    assert "XCP slave 'SAT ECU " in err
+
+
+def test_write_commit_and_read_back(fake, capsys):
+    ch = fake()
+    code, out, err = _xcp(capsys, ch, "write", "--set", "6", "--tire", "vi3", "--param", "theta_a_deg=4.5")
+    assert code == 0, out + err
+    assert "set 6: commit: OK" in out
+    code, out, _ = _xcp(capsys, ch, "read", *[f"active6.{p.toml_key}" for p in PARAMS])
+    want = TireParams(**{**VI3.__dict__, "theta_a_mdeg": 4500})
+    for line, p in zip(out.splitlines(), PARAMS, strict=True):
+        assert line.endswith(f"(raw {getattr(want, p.field)})"), line
+
+
+def test_refusals(fake, capsys):
+    ch = fake()
+    # a value out of its range: refused at the stage (the result byte says so), nothing staged
+    code, out, _ = _xcp(capsys, ch, "write", "--set", "7", "--tire", "vi3", "--param", "k_t=0.4999")
+    assert code == 1
+    assert "set7.k_t = 4999: ERR_OUT_OF_RANGE, slot result value out of range" in out
+    # an inconsistent set (theta_A >= theta_B) is refused at commit, the slot stays empty
+    code, out, _ = _xcp(capsys, ch, "write", "--set", "8", "--tire", "vi3", "--param", "theta_a_deg=13")
+    assert code == 1 and "set 8: commit: ERR_OUT_OF_RANGE, slot result set inconsistent" in out
+    code, out, _ = _xcp(capsys, ch, "read", "set8.flags")
+    assert (code, out) == (0, "set8.flags = 0\n")
+    # the active sets and the measurement area are read only
+    bus = __import__("can").Bus(interface="virtual", channel=ch)
+    try:
+        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout()) as x:
+            for name in ("active0.theta_a_deg", "state"):
+                with pytest.raises(xcp_host.XcpRefused) as exc:
+                    x.write_raw(name, 1)
+                assert exc.value.code == 0x23  # ERR_WRITE_PROTECTED
+            assert x.read_set(0) == VI3  # untouched
+    finally:
+        bus.shutdown()
+
+
+def test_daq_every_10_ms(fake, capsys, tmp_path):
+    ch = fake()
+    csv = tmp_path / "daq.csv"
+    code, out, err = _xcp(capsys, ch, "daq", "state", "ticks", "max_exec_us", "--duration", "0.5",
+                          "--csv", str(csv))
+    assert code == 0, out + err
+    rows = [r.split(",") for r in csv.read_text().splitlines()[1:]]
+    assert len(rows) >= 20  # 0.5 s at 10 ms: 50 events, the host thread's timing aside
+    ticks = [int(r[2]) for r in rows]
+    assert ticks == sorted(ticks) and ticks[-1] > ticks[0]
+    assert {r[1] for r in rows} == {"0"}  # INIT throughout
+
+
+@pytest.mark.parametrize("argv, expect", [
+    (["read", "set16.k_t"], "no XCP object 'set16.k_t'"),
+    (["read", "nonsense"], "no XCP object 'nonsense'"),
+    (["daq", "set0.k_t"], "DAQ takes measurements only"),
+    (["write", "--set", "6"], "nothing to write"),
+    (["write", "--set", "6", "--param", "x=1"], "unknown parameter 'x'"),
+    (["--cmd-id", "0x7F1", "read", "state"], "--cmd-id and --res-id are both 0x7F1"),
+    (["--a2l", "/nonexistent.a2l", "read", "state"], "cannot read the A2L /nonexistent.a2l"),
+])
+def test_bad_usage_exit_2_before_traffic(capsys, argv, expect):
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", *argv)
+    assert code == 2 and err.count("\n") == 1 and expect in err, err
+
+
+def test_no_slave_is_no_answer(capsys):
+    code, _, err = run(capsys, "--timeout", "0.3", "--interface", "virtual", "--channel", "nobody",
+                       "xcp", "read", "state")
+    assert code == 3 and "CONNECT: no XCP response within 0.3 s" in err, err
+
+
+def test_layout_names_are_the_map():
+    syms = xcp_host.symbols_from_layout()
+    lay = xcp_layout.layout()
+    assert syms["set5.theta_a_deg"].address == lay.cal_address(5, 2)
+    assert syms["active1.k_t"].address == lay.active_address(1, 4) and not syms["active1.k_t"].writable
+    assert syms["set3.command"].address == lay.control_address(3, xcp_layout.COMMAND)
+    assert {f.name for f in lay.measurement} <= set(syms)
