@@ -109,10 +109,15 @@ def symbols_from_a2l(path) -> dict[str, Symbol]:
         raise EcuError(f"--a2l needs pya2ldb, which is not installed: {XCP_EXTRA}") from None
     if not pathlib.Path(path).is_file():
         raise EcuError(f"cannot read the A2L {path}: no such file")
+    # its progress lines (INFO, to stdout, at a level it sets itself) are not sat-host's output
+    quiet = logging.getLogger(f"{pya2l.logger.Logger.LOGGER_BASE_NAME}.A2LDB")
+    was, quiet.disabled = quiet.disabled, True
     try:
         session = pya2l.import_a2l(str(path), in_memory=True, progress_bar=False, loglevel="ERROR")
     except Exception as exc:  # pya2ldb's own parse errors  # noqa: BLE001
         raise EcuError(f"cannot read the A2L {path}: {exc}".replace("\n", " ")) from None
+    finally:
+        quiet.disabled = was
     found: dict[str, tuple[int, bool]] = {}
     for c in session.query(model.Characteristic).all():
         found[c.name] = (int(c.address), not c.read_only)
