@@ -59,6 +59,10 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_include_directories(eps-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port/linux)
   target_link_libraries(eps-sim PRIVATE eps_core)
   sat_target_warnings(eps-sim)
+  # eps-sim.a2l: the A2L file of its XCP slave, the addresses from the linked image (sat-gen
+  # a2l, docs/xcp.md "The A2L"); skipped with a STATUS message without the checkout's .venv/.
+  include(${CMAKE_CURRENT_LIST_DIR}/../cmake/sat_a2l.cmake)
+  sat_a2l(eps-sim ${CMAKE_CURRENT_BINARY_DIR}/eps-sim.a2l)
 endif()
 
 if(SAT_BUILD_TESTS)

@@ -14,15 +14,8 @@
 /* A handler's result when it succeeded (0x00 is ERR_CMD_SYNCH, so not 0) */
 #define XCP_NO_ERROR 0xFFu
 
-/* The regions of the address map (eps/eps_xcp_layout.h), indices of regions[] */
-#define XCP_REGION_CAL 0u
-#define XCP_REGION_CTRL 1u
-#define XCP_REGION_ACTIVE 2u
-#define XCP_REGION_MEAS 3u
-#define XCP_REGION_ID_TEXT 4u
-#define XCP_REGION_A2L_NAME 5u
-#define XCP_REGION_EVENT_NAME 6u
-#define XCP_REGIONS 7u
+/* The regions of the address map are eps_xcp_map.region[EPS_XCP_REGION_*] (the descriptor of
+ * the generated layout, which the linked image carries); find_region()'s "none" */
 #define XCP_REGION_NONE 0xFFu
 
 /* eps_xcp_daq_list_t.flags */
@@ -73,22 +66,12 @@
 #if (EPS_XCP_SLOT_STRIDE < EPS_XCP_SLOT_PARAM_BYTES) || (EPS_XCP_CTRL_STRIDE < 4u)
 #error "the layout's strides do not hold a slot"
 #endif
-
-typedef struct {
-    uint32_t base;
-    uint32_t size;
-} xcp_region_t;
-
-static const xcp_region_t regions[XCP_REGIONS] = {
-    {EPS_XCP_CAL_BASE, EPS_XCP_CAL_SIZE},
-    {EPS_XCP_CTRL_BASE, EPS_XCP_CTRL_SIZE},
-    {EPS_XCP_ACTIVE_BASE, EPS_XCP_CAL_SIZE},
-    {EPS_XCP_MEAS_BASE, EPS_XCP_MEAS_SIZE},
-    /* the strings without their terminating 0 */
-    {EPS_XCP_ID_TEXT_ADDR, (uint32_t)(sizeof(EPS_XCP_ID_TEXT)) - 1u},
-    {EPS_XCP_A2L_NAME_ADDR, (uint32_t)(sizeof(EPS_XCP_A2L_NAME)) - 1u},
-    {EPS_XCP_EVENT_NAME_ADDR, (uint32_t)(sizeof(EPS_XCP_EVENT_NAME)) - 1u},
-};
+#if (EPS_XCP_REGIONS != 8u) || (EPS_XCP_REGION_EVENT_NAME != 6u) || (EPS_XCP_REGION_TABLES != 7u)
+#error "read_region() serves the eight regions of this layout: regenerate, or extend it"
+#endif
+#if ((EPS_XCP_TABLE_STRIDE & (EPS_XCP_TABLE_STRIDE - 1u)) != 0u) || (EPS_XCP_TABLE_STRIDE < 32u)
+#error "the table stride must be a power of two of at least 32 (its division a shift)"
+#endif
 
 /* Counters saturate at UINT32_MAX (as eps_stats_t's). */
 static void stat_inc(uint32_t *counter)
@@ -145,9 +128,10 @@ static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
  * XCP_REGION_NONE. */
 static uint8_t find_region(uint32_t addr, uint32_t n, uint32_t *off)
 {
-    for (uint8_t r = 0u; r < XCP_REGIONS; r++) {
-        const uint32_t o = addr - regions[r].base; /* modular: above size when addr < base */
-        if ((o < regions[r].size) && (n <= (regions[r].size - o))) {
+    for (uint8_t r = 0u; r < EPS_XCP_REGIONS; r++) {
+        const eps_xcp_map_region_t *g = &eps_xcp_map.region[r];
+        const uint32_t o = addr - g->base; /* modular: above size when addr < base */
+        if ((o < g->size) && (n <= (g->size - o))) {
             *off = o;
             return r;
         }
@@ -162,7 +146,7 @@ static void slot_image(const eps_xcp_t *x, const eps_loop_t *l, uint8_t region, 
 {
     sat_params_t staged;
     const sat_params_t *p = NULL;
-    if (region == XCP_REGION_ACTIVE) {
+    if (region == EPS_XCP_REGION_ACTIVE) {
         p = eps_params_active(&l->params, slot); /* NULL while empty */
     } else if (x->xcp_page == 0u) {
         eps_params_staged(&l->params, slot, &staged);
@@ -192,13 +176,49 @@ static uint8_t ctrl_byte(const eps_xcp_t *x, const eps_loop_t *l, uint32_t off)
     return 0u;
 }
 
+/* Word i of a table's window: its breakpoints (a uniform table's computed), then its values,
+ * then 0. */
+static uint32_t table_word(const sat_lut_t *t, uint32_t i)
+{
+    const uint32_t n = t->n;
+    if (i < n) {
+        return (t->kind == SAT_LUT_UNIFORM) ? (i * t->x_step) : t->x[i];
+    }
+    if (i < (2u * n)) {
+        return (uint32_t)t->y[i - n];
+    }
+    return 0u;
+}
+
+/* n bytes from offset off of the tables region, little-endian words, one lookup per word. */
+static void read_tables(uint32_t off, uint32_t n, uint8_t *dst)
+{
+    uint32_t done = 0u;
+    while (done < n) {
+        const uint32_t pos = off + done;
+        const uint32_t w = table_word(eps_xcp_tables[pos / EPS_XCP_TABLE_STRIDE],
+                                      (pos % EPS_XCP_TABLE_STRIDE) / 4u);
+        uint32_t shift = (pos % 4u) * 8u;
+        if ((shift == 0u) && ((n - done) >= 4u)) {
+            xcp_put_u32(&dst[done], w); /* a whole word */
+            done += 4u;
+        } else {
+            while ((shift < 32u) && (done < n)) { /* the word's bytes from pos on */
+                dst[done] = (uint8_t)((w >> shift) & 0xFFu);
+                shift += 8u;
+                done++;
+            }
+        }
+    }
+}
+
 /* n bytes from offset off of region (the caller checked that they lie inside it) to dst. */
 static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint32_t off, uint32_t n,
                         uint8_t *dst)
 {
     switch (region) {
-    case XCP_REGION_CAL:
-    case XCP_REGION_ACTIVE: {
+    case EPS_XCP_REGION_CAL:
+    case EPS_XCP_REGION_ACTIVE: {
         uint32_t done = 0u;
         while (done < n) {
             const uint32_t pos = off + done;
@@ -213,23 +233,26 @@ static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint3
         }
         break;
     }
-    case XCP_REGION_CTRL:
+    case EPS_XCP_REGION_CTRL:
         for (uint32_t i = 0u; i < n; i++) {
             dst[i] = ctrl_byte(x, l, off + i);
         }
         break;
-    case XCP_REGION_MEAS:
+    case EPS_XCP_REGION_MEAS:
         eps_xcp_layout_meas(l, x, x->meas);
         (void)memcpy(dst, &x->meas[off], n);
         break;
-    case XCP_REGION_ID_TEXT:
-        (void)memcpy(dst, &EPS_XCP_ID_TEXT[off], n);
+    case EPS_XCP_REGION_ID_TEXT:
+        (void)memcpy(dst, &eps_xcp_map.id_text[off], n);
         break;
-    case XCP_REGION_A2L_NAME:
-        (void)memcpy(dst, &EPS_XCP_A2L_NAME[off], n);
+    case EPS_XCP_REGION_A2L_NAME:
+        (void)memcpy(dst, &eps_xcp_map.a2l_name[off], n);
         break;
-    default: /* XCP_REGION_EVENT_NAME */
-        (void)memcpy(dst, &EPS_XCP_EVENT_NAME[off], n);
+    case EPS_XCP_REGION_EVENT_NAME:
+        (void)memcpy(dst, &eps_xcp_map.event_name[off], n);
+        break;
+    default: /* EPS_XCP_REGION_TABLES */
+        read_tables(off, n, dst);
         break;
     }
 }
@@ -275,7 +298,7 @@ static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
     if (region == XCP_REGION_NONE) {
         return EPS_XCP_ERR_ACCESS_DENIED;
     }
-    if ((region == XCP_REGION_CAL) && (x->xcp_page == 0u)) {
+    if ((region == EPS_XCP_REGION_CAL) && (x->xcp_page == 0u)) {
         const uint32_t in = off % EPS_XCP_SLOT_STRIDE;
         if ((in + n) > EPS_XCP_SLOT_PARAM_BYTES) {
             return EPS_XCP_ERR_WRITE_PROTECTED; /* a reserved byte of the slot */
@@ -286,7 +309,7 @@ static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
         return param_op(x, l, off / EPS_XCP_SLOT_STRIDE, (uint8_t)EPS_PARAM_WRITE_OP_STAGE,
                         (uint8_t)((in / 4u) + 1u), (int32_t)xcp_get_u32(data));
     }
-    if (region == XCP_REGION_CTRL) {
+    if (region == EPS_XCP_REGION_CTRL) {
         if (((off % EPS_XCP_CTRL_STRIDE) != EPS_XCP_CTRL_COMMAND) || (n != 1u)) {
             return EPS_XCP_ERR_WRITE_PROTECTED; /* result, flags, reserved */
         }
@@ -299,7 +322,7 @@ static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
         }
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
-    /* the reference page, the active sets, the measurement area, the strings */
+    /* the reference page, the active sets, the measurement area, the strings, the tables */
     return EPS_XCP_ERR_WRITE_PROTECTED;
 }
 
@@ -411,11 +434,11 @@ static uint8_t cmd_get_id(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
     uint32_t addr = 0u;
     uint32_t len = 0u;
     if (c[1] == 0u) {
-        addr = regions[XCP_REGION_ID_TEXT].base;
-        len = regions[XCP_REGION_ID_TEXT].size;
+        addr = eps_xcp_map.region[EPS_XCP_REGION_ID_TEXT].base;
+        len = eps_xcp_map.region[EPS_XCP_REGION_ID_TEXT].size;
     } else if (c[1] == 1u) {
-        addr = regions[XCP_REGION_A2L_NAME].base;
-        len = regions[XCP_REGION_A2L_NAME].size;
+        addr = eps_xcp_map.region[EPS_XCP_REGION_A2L_NAME].base;
+        len = eps_xcp_map.region[EPS_XCP_REGION_A2L_NAME].size;
     } else {
         /* no identification of this type: length 0, the MTA unchanged */
     }
@@ -655,7 +678,7 @@ static uint8_t cmd_write_daq(eps_xcp_t *x, const uint8_t *c)
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
     uint32_t off = 0u;
-    if (find_region(xcp_get_u32(&c[4]), size, &off) != XCP_REGION_MEAS) {
+    if (find_region(xcp_get_u32(&c[4]), size, &off) != EPS_XCP_REGION_MEAS) {
         return EPS_XCP_ERR_ACCESS_DENIED; /* DAQ samples the measurement area only */
     }
     eps_xcp_odt_t *o = &x->odt[(uint32_t)d->first_odt + x->ptr_odt];
@@ -753,11 +776,11 @@ static uint8_t cmd_get_daq_event_info(eps_xcp_t *x, const uint8_t *c, uint8_t *r
     }
     res[1] = XCP_EVENT_PROPERTIES;
     res[2] = EPS_XCP_MAX_DAQ; /* MAX_DAQ_LIST */
-    res[3] = (uint8_t)regions[XCP_REGION_EVENT_NAME].size;
+    res[3] = (uint8_t)eps_xcp_map.region[EPS_XCP_REGION_EVENT_NAME].size;
     res[4] = EPS_XCP_EVENT_PERIOD_MS; /* EVENT_CHANNEL_TIME_CYCLE */
     res[5] = XCP_EVENT_TIME_UNIT_1MS;
-    res[6] = 0u;                                  /* EVENT_CHANNEL_PRIORITY */
-    x->mta = regions[XCP_REGION_EVENT_NAME].base; /* the master uploads the name */
+    res[6] = 0u;                                                 /* EVENT_CHANNEL_PRIORITY */
+    x->mta = eps_xcp_map.region[EPS_XCP_REGION_EVENT_NAME].base; /* the master uploads the name */
     return XCP_NO_ERROR;
 }
 

@@ -23,6 +23,11 @@ ones are fresh. One subcommand per job, each with its own --help:
                                           a measured-data table (model 3) from bench points
     sat-gen synthetic-csv -o OUT.csv [--tire SLOT] [--to-deg D] [--step-deg S] [--noise-Nm N]
                                           [--seed K]: synthetic bench points (model 0 + noise)
+    sat-gen a2l --elf IMAGE [-o FILE.a2l] [--check]
+                                          the A2L file (ASAM MCD-2 MC 1.7) of the XCP slave of a
+                                          linked firmware image, its addresses from the image's
+                                          map descriptor eps_xcp_map (gen_a2l.py, docs/xcp.md);
+                                          without -o on standard output
 
 --root DIR is the repository the repository jobs read the DBC from and write into; by default
 the checkout this package was installed from (an editable install), else the current
@@ -30,7 +35,10 @@ directory when it is a checkout. With --check nothing is written; exit status: 0
 is fresh (or was written), 1 a committed file differs from what would be generated now (the
 test suite runs `sat-gen --check`), 2 bad usage or bad input (a CSV with bad rows: every one is
 listed with its line number; an unreadable DBC; a slot that is not in the catalogue), with one
-line and no traceback.
+line and no traceback. `a2l`: exit 1 when the image's descriptor differs from this source's
+map (one line naming the first difference: the image is not of this source), 2 when IMAGE is
+missing, not an ELF image, or has no descriptor (symbol eps_xcp_map) or a wrong magic; nothing
+is written then.
 """
 from __future__ import annotations
 
@@ -228,7 +236,49 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--step-deg", type=float, default=0.25)
     c.add_argument("--noise-Nm", type=float, default=2.0)
     c.add_argument("--seed", type=int, default=20261214)
+    from . import gen_a2l
+
+    a = sub.add_parser("a2l", parents=[common], help="the A2L file of a linked firmware image",
+                       description="The A2L file (ASAM MCD-2 MC 1.7) of the XCP-on-CAN slave of "
+                                   "a linked firmware image (ELF), with the addresses of the map "
+                                   "descriptor the image carries (eps_xcp_map), checked against "
+                                   "this source's map (docs/xcp.md, \"The A2L\").")
+    a.add_argument("--elf", required=True, type=pathlib.Path, metavar="IMAGE",
+                   help="the linked image: eps-sim, a Cortex-M image of the firmware core")
+    a.add_argument("-o", "--output", type=pathlib.Path, metavar="FILE.a2l",
+                   help="the A2L file (default: standard output)")
+    a.add_argument("--cmd-id", type=_can_id, default=gen_a2l.CMD_ID,
+                   help=f"CAN_ID_MASTER, host -> ECU (default 0x{gen_a2l.CMD_ID:X})")
+    a.add_argument("--res-id", type=_can_id, default=gen_a2l.RES_ID,
+                   help=f"CAN_ID_SLAVE, ECU -> host (default 0x{gen_a2l.RES_ID:X})")
+    a.add_argument("--baudrate", type=int, default=gen_a2l.BAUDRATE,
+                   help=f"the bus's bit rate for the tool, bit/s (default {gen_a2l.BAUDRATE})")
     return ap
+
+
+def _can_id(text: str) -> int:
+    value = int(text, 0)
+    if not 0 <= value <= 0x7FF:
+        raise argparse.ArgumentTypeError(f"{text}: not an 11-bit identifier")
+    return value
+
+
+def _a2l(args) -> int:
+    from . import gen_a2l, xcp_layout
+
+    lay = xcp_layout.layout()
+    image = gen_a2l.read_map(args.elf, tuple(tb.lut for tb in lay.tables))
+    diff = gen_a2l.mismatch(image, lay, __version__)
+    if diff:
+        print(f"sat-gen: {args.elf}: not an image of this source: {diff}", file=sys.stderr)
+        return 1
+    text = gen_a2l.render(image, lay, args.cmd_id, args.res_id, args.baudrate)
+    if args.output is None:
+        if args.check:
+            raise ValueError("a2l --check needs -o FILE.a2l")
+        sys.stdout.write(text)
+        return 0
+    return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -244,6 +294,8 @@ def main(argv: list[str] | None = None) -> int:
                    + (f" --max-error-Nm {args.max_error_Nm:g}" if args.max_error_Nm is not None else ""))
             text = render_measured(args.csv, args.name, args.max_error, args.max_error_Nm, cmd)
             return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
+        if job == "a2l":
+            return _a2l(args)
         if job == "synthetic-csv":
             tires = params.builtin_tires()
             if not 0 <= args.tire < len(tires):

@@ -11,6 +11,10 @@ BUILD_CHECKSUM) lies inside one region or is refused.
     Layout.active_address(s, p)   the active set of slot s, param_id p (int32, read only)
     Layout.control_address(s, k)  the control bytes of slot s (k: COMMAND, RESULT, FLAGS)
     Layout.measurement            the measurement area's fields, each with its address
+    Layout.table_address(k)       the lookup table k of lib/ (Layout.tables): its breakpoints,
+                                  then its values (read only)
+    Layout.map_expected(version)  what the descriptor eps_xcp_map of a linked image of this
+                                  source holds (MAP_WORDS; `sat-gen a2l` compares an image's)
 """
 from __future__ import annotations
 
@@ -37,6 +41,47 @@ CONTROL_BYTES = {COMMAND: "command: write 1 = commit the slot's staged set, 2 = 
                  RESERVED: "reads 0; read only"}
 COMMAND_COMMIT, COMMAND_DISCARD = 1, 2
 
+# The regions in the order of regions(): the suffixes of the firmware's EPS_XCP_REGION_<key>,
+# the indices of eps_xcp_map_t.region
+REGION_KEYS = ("CAL", "CTRL", "ACTIVE", "MEAS", "ID_TEXT", "A2L_NAME", "EVENT_NAME", "TABLES")
+
+# The map's descriptor in a linked image: the const object eps_xcp_map of the firmware's
+# generated layout (eps_xcp_map_t), in the image's byte order. Its members: the words below,
+# each a uint32 in this order; then region_count and that many (base, size) pairs (REGION_KEYS
+# order); param_count and the offset of every parameter in a slot (param_id order);
+# field_count and per field of the measurement area (offset, size | MAP_SIGNED if signed);
+# then the three identification strings, each NUL-terminated in an array of its length + 1
+# (id text, A2L name, event name); padding to a multiple of 4 bytes.
+MAP_SYMBOL = "eps_xcp_map"
+MAP_MAGIC = 0x4D50_4358  # b"XCPM" as a little-endian uint32
+MAP_VERSION = 1
+MAP_SIGNED = 0x100
+# (member, the C initializer, compared: a member that must equal this source's map; the
+# others are the firmware's compile-time limits, which an integrator may set with -D)
+MAP_WORDS = (
+    ("magic", "EPS_XCP_MAP_MAGIC", True),
+    ("version", "EPS_XCP_MAP_VERSION", True),
+    ("bytes", "(uint32_t)sizeof(eps_xcp_map_t)", False),
+    ("slots", "EPS_PARAM_SLOTS", True),
+    ("slot_stride", "EPS_XCP_SLOT_STRIDE", True),
+    ("slot_param_bytes", "EPS_XCP_SLOT_PARAM_BYTES", True),
+    ("ctrl_stride", "EPS_XCP_CTRL_STRIDE", True),
+    ("ctrl_command", "EPS_XCP_CTRL_COMMAND", True),
+    ("ctrl_result", "EPS_XCP_CTRL_RESULT", True),
+    ("ctrl_flags", "EPS_XCP_CTRL_FLAGS", True),
+    ("ctrl_commit", "EPS_XCP_CTRL_COMMIT", True),
+    ("ctrl_discard", "EPS_XCP_CTRL_DISCARD", True),
+    ("event_period_ms", "EPS_XCP_EVENT_PERIOD_MS", True),
+    ("table_count", "EPS_XCP_TABLE_COUNT", True),
+    ("table_stride", "EPS_XCP_TABLE_STRIDE", True),
+    ("max_cto", "EPS_XCP_MAX_CTO", False),
+    ("max_dto", "EPS_XCP_MAX_DTO", False),
+    ("max_daq", "EPS_XCP_MAX_DAQ", False),
+    ("max_odt", "EPS_XCP_MAX_ODT", False),
+    ("max_odt_entries", "EPS_XCP_MAX_ODT_ENTRIES", False),
+    ("checksum_max_bytes", "EPS_XCP_CHECKSUM_MAX_BYTES", False),
+)
+
 
 @dataclasses.dataclass(frozen=True)
 class Field:
@@ -49,6 +94,7 @@ class Field:
     unit: str
     source: str  # the C expression the firmware samples
     doc: str
+    values: str = ""  # "MESSAGE.signal" of the DBC whose value table names the values, or ""
 
     @property
     def size(self) -> int:
@@ -57,6 +103,14 @@ class Field:
     @property
     def signed(self) -> bool:
         return TYPES[self.a2l_type][1]
+
+
+@dataclasses.dataclass(frozen=True)
+class Table:
+    """One lookup table of lib/ in the tables region."""
+
+    lut: str  # its C name: a const sat_lut_t of sat/sat_lut.h
+    doc: str
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,6 +140,9 @@ class Layout:
     event_period_ms: int
     params: tuple[ParamSpec, ...]
     measurement: tuple[Field, ...]
+    tables_base: int
+    table_stride: int
+    tables: tuple[Table, ...]
 
     @property
     def cal_size(self) -> int:
@@ -125,6 +182,16 @@ class Layout:
         2: the name of event channel 0."""
         return self.ident_base + self.ident_stride * k
 
+    @property
+    def tables_size(self) -> int:
+        return len(self.tables) * self.table_stride
+
+    def table_address(self, k: int) -> int:
+        """Table k: its n breakpoints (uint32) at this address, its n values (int32) after."""
+        if not 0 <= k < len(self.tables):
+            raise ValueError(f"no table {k}")
+        return self.tables_base + self.table_stride * k
+
     def field(self, name: str) -> Field:
         return next(f for f in self.measurement if f.name == name)
 
@@ -148,10 +215,31 @@ class Layout:
                    f'"{self.a2l_name}": the A2L file name without extension'),
             Region("event channel 0 name", self.ident_address(2), len(self.event_name),
                    "read only", f'"{self.event_name}"'),
+            Region("tables", self.tables_base, self.tables_size, "read only",
+                   "the lookup tables of lib/: per table its breakpoints, then its values"),
         )
 
     def id_string(self, version: str) -> str:
         return f"{self.id_text} {version}"
+
+    def map_expected(self, version: str) -> dict:
+        """The descriptor eps_xcp_map of an image built from this source at sat.h's version:
+        the compared MAP_WORDS by member name, "regions" [(base, size)] in REGION_KEYS order,
+        "params" [offset], "fields" [(offset, type)], "strings" [id text, A2L name, event
+        name]."""
+        words = {"magic": MAP_MAGIC, "version": MAP_VERSION, "slots": SLOTS,
+                 "slot_stride": self.slot_stride, "slot_param_bytes": PARAM_BYTES * len(self.params),
+                 "ctrl_stride": self.control_stride, "ctrl_command": COMMAND, "ctrl_result": RESULT,
+                 "ctrl_flags": FLAGS, "ctrl_commit": COMMAND_COMMIT, "ctrl_discard": COMMAND_DISCARD,
+                 "event_period_ms": self.event_period_ms, "table_count": len(self.tables),
+                 "table_stride": self.table_stride}
+        if set(words) != {name for name, _, compared in MAP_WORDS if compared}:
+            raise AssertionError("MAP_WORDS and map_expected() differ")
+        return {**words,
+                "regions": [(r.base, r.size) for r in self.regions(version)],
+                "params": [self.param_offset(p.param_id) for p in self.params],
+                "fields": [(f.offset, f.size | (MAP_SIGNED if f.signed else 0)) for f in self.measurement],
+                "strings": [self.id_string(version), self.a2l_name, self.event_name]}
 
     @staticmethod
     def _check_slot(slot: int) -> None:
@@ -167,7 +255,7 @@ def _fields(rows: list[dict], base: int) -> tuple[Field, ...]:
         size = TYPES[r["type"]][0]
         offset = (offset + size - 1) // size * size
         out.append(Field(r["name"], r["type"], offset, base + offset, r["unit"], r["source"],
-                         r["doc"]))
+                         r["doc"], r.get("values", "")))
         offset += size
     return tuple(out)
 
@@ -180,7 +268,8 @@ def layout(table: dict | None = None) -> Layout:
     lay = Layout(x["cal_base"], x["slot_stride"], x["control_base"], x["control_stride"],
                  x["active_base"], x["meas_base"], x["ident_base"], x["ident_stride"],
                  x["id_text"], x["a2l_name"], x["event_name"], x["event_period_ms"], PARAMS,
-                 _fields(x["measurement"], x["meas_base"]))
+                 _fields(x["measurement"], x["meas_base"]), x["tables_base"], x["table_stride"],
+                 tuple(Table(r["lut"], r["doc"]) for r in x.get("table", ())))
     _check(lay)
     return lay
 
@@ -193,6 +282,9 @@ def _check(lay: Layout) -> None:
         raise ValueError(f"{SOURCE}: slot_stride {lay.slot_stride} cannot hold {len(ids)} int32")
     if lay.control_stride < len(CONTROL_BYTES):
         raise ValueError(f"{SOURCE}: control_stride {lay.control_stride} < {len(CONTROL_BYTES)}")
+    if not lay.tables or lay.table_stride < 32 or lay.table_stride & (lay.table_stride - 1):
+        raise ValueError(f"{SOURCE}: the tables region needs a table and a table_stride that is a "
+                         "power of two >= 32")
     if lay.meas_size > 255:
         raise ValueError(f"{SOURCE}: the measurement area has {lay.meas_size} bytes (at most 255)")
     if not 1 <= lay.event_period_ms <= 255:  # GET_DAQ_EVENT_INFO: one byte, unit 1 ms
@@ -202,7 +294,8 @@ def _check(lay: Layout) -> None:
         raise ValueError(f"{SOURCE}: the identification strings must be ASCII and fit ident_stride")
     spans = sorted(r[:2] for r in ((lay.cal_base, lay.cal_size), (lay.control_base, lay.control_size),
                                    (lay.active_base, lay.cal_size), (lay.meas_base, lay.meas_size),
-                                   (lay.ident_base, 3 * lay.ident_stride)))
+                                   (lay.ident_base, 3 * lay.ident_stride),
+                                   (lay.tables_base, lay.tables_size)))
     if spans[0][0] == 0:
         raise ValueError(f"{SOURCE}: address 0 must stay unmapped")
     for (a, n), (b, _) in zip(spans, spans[1:], strict=False):

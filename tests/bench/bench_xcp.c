@@ -5,7 +5,8 @@
  *   bench_xcp --case NAME [--harness] [--iters N]
  * --harness runs the same iterations without eps_loop_tick() (the frame pushed and dropped,
  * the clock stepped), which run_bench_xcp.sh subtracts; it runs both under callgrind.
- * Cases: idle_no_xcp idle short_upload upload_meas download commit checksum daq worst.
+ * Cases: idle_no_xcp idle short_upload upload_meas download commit checksum daq worst
+ * checksum_table.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -14,9 +15,9 @@
 
 #include "bench_xcp_cases.h"
 
-static const char *const names[BX_CASES] = {"idle_no_xcp", "idle",     "short_upload",
-                                            "upload_meas", "download", "commit",
-                                            "checksum",    "daq",      "worst"};
+static const char *const names[BX_CASES] = {
+    "idle_no_xcp", "idle",     "short_upload", "upload_meas", "download",
+    "commit",      "checksum", "daq",          "worst",       "checksum_table"};
 static volatile uint32_t sink;
 
 int main(int argc, char **argv)

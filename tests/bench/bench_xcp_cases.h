@@ -19,16 +19,17 @@
 #include "eps_port_fake.h"
 
 enum {
-    BX_IDLE_NO_XCP = 0,  /* the loop without an XCP slave, nothing received */
-    BX_IDLE = 1,         /* with the slave connected, no command, no DAQ running */
-    BX_SHORT_UPLOAD = 2, /* 7 bytes across two slots of the calibration segment */
-    BX_UPLOAD_MEAS = 3,  /* UPLOAD of 7 bytes of the measurement area (its whole image) */
-    BX_DOWNLOAD = 4,     /* a stage of one parameter */
-    BX_COMMIT = 5,       /* a commit of slot 0 (its switch at the end of the tick included) */
-    BX_CHECKSUM = 6,     /* BUILD_CHECKSUM of the largest block of the calibration segment */
-    BX_DAQ = 7,          /* the event: every ODT (16 DAQ frames of 4 entries, 7 bytes each) */
-    BX_WORST = 8,        /* the event and the checksum in one tick */
-    BX_CASES = 9
+    BX_IDLE_NO_XCP = 0,    /* the loop without an XCP slave, nothing received */
+    BX_IDLE = 1,           /* with the slave connected, no command, no DAQ running */
+    BX_SHORT_UPLOAD = 2,   /* 7 bytes across two slots of the calibration segment */
+    BX_UPLOAD_MEAS = 3,    /* UPLOAD of 7 bytes of the measurement area (its whole image) */
+    BX_DOWNLOAD = 4,       /* a stage of one parameter */
+    BX_COMMIT = 5,         /* a commit of slot 0 (its switch at the end of the tick included) */
+    BX_CHECKSUM = 6,       /* BUILD_CHECKSUM of the largest block of the calibration segment */
+    BX_DAQ = 7,            /* the event: every ODT (16 DAQ frames of 4 entries, 7 bytes each) */
+    BX_WORST = 8,          /* the event and the checksum of a table in one tick */
+    BX_CHECKSUM_TABLE = 9, /* BUILD_CHECKSUM of the largest block of a table (tables region) */
+    BX_CASES = 10
 };
 
 static eps_fake_port_t bx_fake;
@@ -156,8 +157,12 @@ static void bx_prepare(int c)
         bx_push(commit, 3u);
         break;
     case BX_CHECKSUM:
-    case BX_WORST:
         bx_xcp.mta = EPS_XCP_CAL_BASE;
+        bx_push(checksum, 8u);
+        break;
+    case BX_CHECKSUM_TABLE:
+    case BX_WORST:
+        bx_xcp.mta = EPS_XCP_TABLES_BASE + EPS_XCP_TABLE_STRIDE; /* the non-uniform table */
         bx_push(checksum, 8u);
         break;
     default: /* BX_IDLE_NO_XCP, BX_IDLE, BX_DAQ: nothing */

@@ -1,5 +1,9 @@
-import pytest
+import itertools
 
+import pytest
+from fake_ecu import FakeEcu
+
+from eps_ctypes import EpsLib
 from sat_tools.clib import SatLib
 from sat_tools.params import builtin_tires
 
@@ -24,3 +28,30 @@ def vi3():
 @pytest.fixture(scope="session")
 def rhs():
     return builtin_tires()[1].params
+
+
+_channels = itertools.count()
+
+
+@pytest.fixture(scope="module")
+def eps():
+    """The firmware core as a library (build/host/firmware/libeps_py.so, or $EPS_PY_LIB)."""
+    return EpsLib()
+
+
+@pytest.fixture
+def fake(request, eps):
+    """make(**faults) -> the channel of a new FakeEcu (fake_ecu.py) on python-can's virtual
+    bus; every one made is stopped after the test."""
+    made = []
+
+    def make(**kw):
+        ch = f"sat-test-{next(_channels)}"
+        f = FakeEcu(eps, ch, **kw)
+        f.start()
+        made.append(f)
+        return ch
+
+    yield make
+    for f in made:
+        f.close()

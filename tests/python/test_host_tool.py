@@ -5,17 +5,14 @@ fake port), so its answers come from the C code, never from the reference sat-ho
 with; faults are injected between the core and the bus where a test asks."""
 from __future__ import annotations
 
-import itertools
 import pathlib
 import re
-import threading
 import time
 
 import can
 import numpy as np
 import pytest
 
-from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR, EpsLib
 from sat_tools import bench_csv, cli, codegen, lut_build, sweep_engine, sweep_plan, sweep_report, sweep_rule
 from sat_tools import protocol as proto
 from sat_tools import reference as ref
@@ -23,104 +20,6 @@ from sat_tools.params import builtin_tires
 
 TIRES = [t.params for t in builtin_tires()]
 VI3, RHS = TIRES
-_channels = itertools.count()
-
-
-@pytest.fixture(scope="module")
-def eps():
-    """The firmware core as a library (build/host/firmware/libeps_py.so, or $EPS_PY_LIB)."""
-    return EpsLib()
-
-
-class FakeEcu(threading.Thread):
-    """The firmware core on a virtual bus. Every frame from the bus goes into the core's
-    receive queue as it arrived (identifier, flags, DLC, bytes), the core ticks (its clock:
-    microseconds since start, so SAT_STATUS and the timeout run as on eps-sim), and every
-    frame the core transmits goes onto the bus. The core does its own E2E checks, counters,
-    codec, parameter sets, models and rounding.
-
-    Faults, injected between the core and the bus:
-      wrong_at (slip mdeg): the answer's torque of a wheel commanded with that slip gets
-        wrong_by codes added (CRC recomputed: a well-formed wrong answer);
-      drop_every=k: every k-th SAT_SLIP_CMD never reaches the core (no answer);
-      corrupt_every=k: the answer to every k-th SAT_SLIP_CMD gets a broken CRC.
-    SAT_SLIP_CMD frames are counted from 1 as they arrive, sat-host's synchronising one
-    included."""
-
-    def __init__(self, eps, channel, wrong_at=None, wrong_by=2, drop_every=0, corrupt_every=0):
-        super().__init__(daemon=True)
-        self.eps = eps
-        self.core = eps.sim()
-        self.bus = can.Bus(interface="virtual", channel=channel)
-        self.wrong_at, self.wrong_by = wrong_at, wrong_by
-        self.drop_every, self.corrupt_every = drop_every, corrupt_every
-        self.stop = threading.Event()
-        self.n = 0
-        self.pending: dict[int, tuple[int, int, int]] = {}  # seq -> (n, slip_fl, slip_fr)
-        self.error: BaseException | None = None
-        self.t0 = time.monotonic()
-
-    def run(self):
-        try:
-            while not self.stop.is_set():
-                msg = self.bus.recv(0.01)
-                if msg is not None:
-                    self.receive(msg)
-                for frame_id, data in self.core.tick(int((time.monotonic() - self.t0) * 1e6)):
-                    self.transmit(frame_id, data)
-        except BaseException as exc:  # re-raised by close(): the test fails, not hangs
-            self.error = exc
-
-    def receive(self, msg: can.Message) -> None:
-        data = bytes(msg.data)
-        if msg.arbitration_id == proto.ID_SLIP_CMD and not msg.is_extended_id:
-            self.n += 1
-            if self.drop_every and self.n % self.drop_every == 0:
-                return
-            if len(data) == 8:
-                c = self.eps.unpack(proto.ID_SLIP_CMD, data)
-                self.pending[c["seq"]] = (self.n, c["slip_fl"], c["slip_fr"])
-        flags = ((FLAG_EXT if msg.is_extended_id else 0) | (FLAG_RTR if msg.is_remote_frame else 0)
-                 | (FLAG_FD if msg.is_fd else 0))
-        self.core.push(msg.arbitration_id, data, flags, msg.dlc)
-
-    def transmit(self, frame_id: int, data: bytes) -> None:
-        if frame_id == proto.ID_TORQUE:
-            a = self.eps.unpack(frame_id, data)
-            n, fl, fr = self.pending.pop(a["seq"], (0, None, None))
-            if self.wrong_at is not None and a["result"] == 0 and self.wrong_at in (fl, fr):
-                for wheel, slip in (("fl", fl), ("fr", fr)):
-                    if slip == self.wrong_at:
-                        a[f"torque_{wheel}"] += self.wrong_by
-                data = self.eps.protect(self.eps.pack(frame_id, a), frame_id)
-            if self.corrupt_every and n and n % self.corrupt_every == 0:
-                data = bytes([data[0] ^ 0xFF]) + data[1:]
-        self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False))
-
-    def close(self):
-        self.stop.set()
-        self.join()
-        self.bus.shutdown()
-        if self.error is not None:
-            raise self.error
-
-
-@pytest.fixture
-def fake(request, eps):
-    made = []
-
-    def make(**kw):
-        ch = f"sat-test-{next(_channels)}"
-        f = FakeEcu(eps, ch, **kw)
-        f.start()
-        made.append(f)
-        return ch
-
-    yield make
-    for f in made:
-        f.close()
-
-
 def run(capsys, *argv):
     code = cli.main(list(argv))
     out = capsys.readouterr()

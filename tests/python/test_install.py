@@ -165,7 +165,8 @@ def test_sat_host_xcp_without_its_extra(venv):
     any bus is opened."""
     r = venv.run("sat-host", "-i", "virtual", "-c", "nobody", "xcp", "read", "state")
     assert (r.returncode, r.stdout) == (2, ""), r.stderr
-    assert r.stderr == "sat-host: sat-host xcp needs pyxcp, which is not installed: pip install 'sat-tools[xcp]'\n"
+    assert r.stderr == ("sat-host: sat-host xcp needs pyxcp, which is not installed: "
+                        "pip install 'sat-tools[xcp]'\n")
 
 
 def test_sat_gen_checks_a_checkout_from_the_installed_package(venv):

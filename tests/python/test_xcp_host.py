@@ -9,7 +9,7 @@ import pytest
 
 from sat_tools import xcp_host, xcp_layout
 from sat_tools.params import PARAMS, TireParams, builtin_tires
-from test_host_tool import eps, fake, run  # noqa: F401  (fixtures)
+from test_host_tool import run
 
 VI3, RHS = (t.params for t in builtin_tires())
 

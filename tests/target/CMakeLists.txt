@@ -1,7 +1,7 @@
 # tests/target: what a cross build (presets cortex-*) builds and tests on the target. Added by
 # the top-level CMakeLists.txt in cross builds only.
 #  - eps_blank_image: the core, lib/ and the blank port linked for the preset's CPU (any preset),
-#    and where the objects call libgcc to divide (check_division.sh).
+#    and where the objects call libgcc to divide (check_division.sh); its A2L file.
 #  - with SAT_MPS2_MACHINE (cortex-m3, cortex-m4f, cortex-m7): images of the mps2 port, each a
 #    ctest run by qemu-run on that QEMU machine: lib/'s and the loop's cmocka suites (through
 #    the cmocka.h of cmocka/), the port's own test, the golden vectors against the host build,
@@ -13,6 +13,10 @@ target_link_options(eps_blank_image PRIVATE --specs=nosys.specs
                     -Wl,-Map=$<TARGET_FILE:eps_blank_image>.map)
 set_target_properties(eps_blank_image PROPERTIES SUFFIX ".elf")
 sat_target_warnings(eps_blank_image)
+# eps_blank_image.a2l: the A2L file of the image's XCP slave (sat-gen a2l reads its map's
+# descriptor from the ELF32 image, docs/xcp.md "The A2L"); skipped without the checkout's .venv/.
+include(${PROJECT_SOURCE_DIR}/cmake/sat_a2l.cmake)
+sat_a2l(eps_blank_image ${CMAKE_CURRENT_BINARY_DIR}/eps_blank_image.a2l)
 
 # Divisions on the target (any preset; no QEMU): lib/'s evaluators call no division helper of
 # libgcc at all, the loop's per-tick functions none for a 64-bit division (on the M0+, which
@@ -79,7 +83,7 @@ foreach(suite params tire lut lut_model_limits)
   sat_target_test(test_sat_${suite} ${PROJECT_SOURCE_DIR}/tests/unit/test_sat_${suite}.c
                   LIBS sat sat_target_cmocka)
 endforeach()
-foreach(suite e2e codec params loop measured xcp)
+foreach(suite e2e codec params loop measured xcp xcp_map)
   sat_target_test(test_eps_${suite} ${PROJECT_SOURCE_DIR}/tests/firmware/test_eps_${suite}.c
                   LIBS eps_core eps_port_fake sat_target_cmocka)
   target_include_directories(test_eps_${suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)

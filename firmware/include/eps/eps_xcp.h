@@ -10,6 +10,9 @@
  * host_tools/sat_tools/data/sat_params.toml): an address names a datum of the map, never a
  * memory location of the ECU, so nothing outside the map can be read or written. Extension 0,
  * byte granularity, Intel byte order, MAX_CTO = MAX_DTO = 8, no block modes, no seed & key.
+ * The map's descriptor eps_xcp_map (generated, const) holds the regions the slave checks every
+ * access against, so every image that links the slave carries it: `sat-gen a2l` reads the A2L
+ * file's addresses and DAQ limits from the ELF image (docs/xcp.md, "The A2L").
  *
  * Use: the caller owns one eps_xcp_t per loop (static storage, 504 B) and hands it to
  * eps_loop_init() in eps_config_t.xcp with the two identifiers (default 0x7F0 host -> ECU,

@@ -137,6 +137,103 @@ extern "C" {
 /* Event channel 0 */
 #define EPS_XCP_EVENT_PERIOD_MS 10u
 
+/* The lookup tables of lib/, read only: table k (eps_xcp_tables[k]) at EPS_XCP_TABLES_BASE +
+ * EPS_XCP_TABLE_STRIDE * k: its n breakpoints (uint32, x units; a uniform table's i * x_step),
+ * then its n values (int32), little-endian; the rest of the stride reads 0 */
+#define EPS_XCP_TABLES_BASE 0x00060000u
+#define EPS_XCP_TABLE_STRIDE 4096u
+#define EPS_XCP_TABLE_COUNT 2u
+#define EPS_XCP_TABLES_SIZE 8192u
+/* model 1, (2): M / M_tmax = 2x - x^2 over x = delta / delta_Mtmax (uniform) */
+#define EPS_XCP_TABLE_SAT_LUT_PARABOLA_NORM 0u
+/* model 2, (3)-(5): M / (a phi R_N) over u = k_bo delta / (phi R_N) (non-uniform) */
+#define EPS_XCP_TABLE_SAT_LUT_SMILEY_HORNE_NORM 1u
+
+/* The regions, in address order: the indices of eps_xcp_map_t.region */
+/* calibration segment 0 */
+#define EPS_XCP_REGION_CAL 0u
+/* slot control */
+#define EPS_XCP_REGION_CTRL 1u
+/* active sets */
+#define EPS_XCP_REGION_ACTIVE 2u
+/* measurement */
+#define EPS_XCP_REGION_MEAS 3u
+/* GET_ID type 0 */
+#define EPS_XCP_REGION_ID_TEXT 4u
+/* GET_ID type 1 */
+#define EPS_XCP_REGION_A2L_NAME 5u
+/* event channel 0 name */
+#define EPS_XCP_REGION_EVENT_NAME 6u
+/* tables */
+#define EPS_XCP_REGION_TABLES 7u
+#define EPS_XCP_REGIONS 8u
+
+/* The map's descriptor in the linked image: eps_xcp_map (firmware/src/generated/
+ * eps_xcp_layout.c), the table of regions the slave checks every access against and the
+ * strings it serves; `sat-gen a2l` reads it from an ELF image (symbol eps_xcp_map) for the
+ * A2L file. Only uint32_t members before the strings, so its layout is the same on every
+ * target, in the image's byte order. */
+/* "XCPM" in a little-endian image; the version of the layout of eps_xcp_map_t */
+#define EPS_XCP_MAP_MAGIC 0x4D504358u
+#define EPS_XCP_MAP_VERSION 1u
+#define EPS_XCP_MAP_PARAMS 7u
+#define EPS_XCP_MAP_FIELDS 31u
+/* in eps_xcp_map_field_t.type: a signed field */
+#define EPS_XCP_MAP_SIGNED 0x100u
+
+typedef struct {
+    uint32_t base;
+    uint32_t size; /* bytes */
+} eps_xcp_map_region_t;
+
+typedef struct {
+    uint32_t offset; /* from EPS_XCP_MEAS_BASE */
+    uint32_t type;   /* bytes, | EPS_XCP_MAP_SIGNED when signed */
+} eps_xcp_map_field_t;
+
+typedef struct {
+    uint32_t magic;
+    uint32_t version;
+    uint32_t bytes;
+    uint32_t slots;
+    uint32_t slot_stride;
+    uint32_t slot_param_bytes;
+    uint32_t ctrl_stride;
+    uint32_t ctrl_command;
+    uint32_t ctrl_result;
+    uint32_t ctrl_flags;
+    uint32_t ctrl_commit;
+    uint32_t ctrl_discard;
+    uint32_t event_period_ms;
+    uint32_t table_count;
+    uint32_t table_stride;
+    uint32_t max_cto;
+    uint32_t max_dto;
+    uint32_t max_daq;
+    uint32_t max_odt;
+    uint32_t max_odt_entries;
+    uint32_t checksum_max_bytes;
+    /* EPS_XCP_REGIONS, then the regions */
+    uint32_t region_count;
+    eps_xcp_map_region_t region[EPS_XCP_REGIONS];
+    /* EPS_XCP_MAP_PARAMS, then the offset of every parameter in a slot, param_id order */
+    uint32_t param_count;
+    uint32_t param_offset[EPS_XCP_MAP_PARAMS];
+    /* EPS_XCP_MAP_FIELDS, then the fields of the measurement area */
+    uint32_t field_count;
+    eps_xcp_map_field_t field[EPS_XCP_MAP_FIELDS];
+    /* the identification strings, each with its terminating 0 */
+    char id_text[sizeof(EPS_XCP_ID_TEXT)];
+    char a2l_name[sizeof(EPS_XCP_A2L_NAME)];
+    char event_name[sizeof(EPS_XCP_EVENT_NAME)];
+} eps_xcp_map_t;
+
+/** The map of this image (generated); the slave reads its regions and strings from it. */
+extern const eps_xcp_map_t eps_xcp_map;
+
+/** The tables of the tables region, in their order (generated). */
+extern const sat_lut_t *const eps_xcp_tables[EPS_XCP_TABLE_COUNT];
+
 #ifdef __cplusplus
 }
 #endif

@@ -3,7 +3,8 @@
  *
  * The XCP slave's data in the layout of its address map (eps/eps_xcp_layout.h, docs/xcp.md):
  * the measurement area, every field little-endian at its offset, sampled from the loop and the
- * XCP slave; a slot of the calibration segment and of the active sets, from a parameter set.
+ * XCP slave; a slot of the calibration segment and of the active sets, from a parameter set;
+ * the map's descriptor eps_xcp_map, which the linked image carries for `sat-gen a2l`.
  */
 #include "eps/eps_xcp.h"
 
@@ -66,3 +67,96 @@ void eps_xcp_layout_slot(const sat_params_t *p, uint8_t img[EPS_XCP_SLOT_STRIDE]
     meas_put_u32(&img[EPS_XCP_CAL_PHI], (uint32_t)p->phi_e4);
     meas_put_u32(&img[EPS_XCP_CAL_R_N], (uint32_t)p->r_n_N);
 }
+
+const eps_xcp_map_t eps_xcp_map = {
+    .magic = EPS_XCP_MAP_MAGIC,
+    .version = EPS_XCP_MAP_VERSION,
+    .bytes = (uint32_t)sizeof(eps_xcp_map_t),
+    .slots = EPS_PARAM_SLOTS,
+    .slot_stride = EPS_XCP_SLOT_STRIDE,
+    .slot_param_bytes = EPS_XCP_SLOT_PARAM_BYTES,
+    .ctrl_stride = EPS_XCP_CTRL_STRIDE,
+    .ctrl_command = EPS_XCP_CTRL_COMMAND,
+    .ctrl_result = EPS_XCP_CTRL_RESULT,
+    .ctrl_flags = EPS_XCP_CTRL_FLAGS,
+    .ctrl_commit = EPS_XCP_CTRL_COMMIT,
+    .ctrl_discard = EPS_XCP_CTRL_DISCARD,
+    .event_period_ms = EPS_XCP_EVENT_PERIOD_MS,
+    .table_count = EPS_XCP_TABLE_COUNT,
+    .table_stride = EPS_XCP_TABLE_STRIDE,
+    .max_cto = EPS_XCP_MAX_CTO,
+    .max_dto = EPS_XCP_MAX_DTO,
+    .max_daq = EPS_XCP_MAX_DAQ,
+    .max_odt = EPS_XCP_MAX_ODT,
+    .max_odt_entries = EPS_XCP_MAX_ODT_ENTRIES,
+    .checksum_max_bytes = EPS_XCP_CHECKSUM_MAX_BYTES,
+    .region_count = EPS_XCP_REGIONS,
+    .region =
+        {
+            [EPS_XCP_REGION_CAL] = {EPS_XCP_CAL_BASE, EPS_XCP_CAL_SIZE},
+            [EPS_XCP_REGION_CTRL] = {EPS_XCP_CTRL_BASE, EPS_XCP_CTRL_SIZE},
+            [EPS_XCP_REGION_ACTIVE] = {EPS_XCP_ACTIVE_BASE, EPS_XCP_CAL_SIZE},
+            [EPS_XCP_REGION_MEAS] = {EPS_XCP_MEAS_BASE, EPS_XCP_MEAS_SIZE},
+            [EPS_XCP_REGION_ID_TEXT] = {EPS_XCP_ID_TEXT_ADDR,
+                (uint32_t)sizeof(EPS_XCP_ID_TEXT) - 1u},
+            [EPS_XCP_REGION_A2L_NAME] = {EPS_XCP_A2L_NAME_ADDR,
+                (uint32_t)sizeof(EPS_XCP_A2L_NAME) - 1u},
+            [EPS_XCP_REGION_EVENT_NAME] = {EPS_XCP_EVENT_NAME_ADDR,
+                (uint32_t)sizeof(EPS_XCP_EVENT_NAME) - 1u},
+            [EPS_XCP_REGION_TABLES] = {EPS_XCP_TABLES_BASE, EPS_XCP_TABLES_SIZE},
+        },
+    .param_count = EPS_XCP_MAP_PARAMS,
+    .param_offset =
+        {
+            EPS_XCP_CAL_C_THETA,
+            EPS_XCP_CAL_THETA_A,
+            EPS_XCP_CAL_THETA_B,
+            EPS_XCP_CAL_K_T,
+            EPS_XCP_CAL_CONTACT_LEN,
+            EPS_XCP_CAL_PHI,
+            EPS_XCP_CAL_R_N,
+        },
+    .field_count = EPS_XCP_MAP_FIELDS,
+    .field =
+        {
+            {EPS_XCP_MEAS_STATE, 1u},
+            {EPS_XCP_MEAS_TRACKING, 1u},
+            {EPS_XCP_MEAS_TARGET_VALID, 1u},
+            {EPS_XCP_MEAS_STEER_FL_MNM, 4u | EPS_XCP_MAP_SIGNED},
+            {EPS_XCP_MEAS_STEER_FR_MNM, 4u | EPS_XCP_MAP_SIGNED},
+            {EPS_XCP_MEAS_TARGET_FL_MNM, 4u | EPS_XCP_MAP_SIGNED},
+            {EPS_XCP_MEAS_TARGET_FR_MNM, 4u | EPS_XCP_MAP_SIGNED},
+            {EPS_XCP_MEAS_WINDOW_EXEC_US, 4u},
+            {EPS_XCP_MEAS_TICKS, 4u},
+            {EPS_XCP_MEAS_OVERRUNS, 4u},
+            {EPS_XCP_MEAS_E2E_ERRORS, 4u},
+            {EPS_XCP_MEAS_OVERLOAD_DROPS, 4u},
+            {EPS_XCP_MEAS_LOST_FRAMES, 4u},
+            {EPS_XCP_MEAS_RX_ERRORS, 4u},
+            {EPS_XCP_MEAS_BUS_ERRORS, 4u},
+            {EPS_XCP_MEAS_RX_OVERFLOWS, 4u},
+            {EPS_XCP_MEAS_BUS_OFF_EVENTS, 4u},
+            {EPS_XCP_MEAS_BUS_RESTARTS, 4u},
+            {EPS_XCP_MEAS_TX_FULL, 4u},
+            {EPS_XCP_MEAS_TX_ERRORS, 4u},
+            {EPS_XCP_MEAS_CMDS_ANSWERED, 4u},
+            {EPS_XCP_MEAS_ACKS_ANSWERED, 4u},
+            {EPS_XCP_MEAS_STATUS_SENT, 4u},
+            {EPS_XCP_MEAS_SWITCH_ERRORS, 4u},
+            {EPS_XCP_MEAS_MAX_EXEC_US, 4u},
+            {EPS_XCP_MEAS_BUS_OFF, 4u},
+            {EPS_XCP_MEAS_XCP_CMDS, 4u},
+            {EPS_XCP_MEAS_XCP_ERRORS, 4u},
+            {EPS_XCP_MEAS_XCP_RX_DROPPED, 4u},
+            {EPS_XCP_MEAS_XCP_DAQ_FRAMES, 4u},
+            {EPS_XCP_MEAS_XCP_TX_REFUSED, 4u},
+        },
+    .id_text = EPS_XCP_ID_TEXT,
+    .a2l_name = EPS_XCP_A2L_NAME,
+    .event_name = EPS_XCP_EVENT_NAME,
+};
+
+const sat_lut_t *const eps_xcp_tables[EPS_XCP_TABLE_COUNT] = {
+    [EPS_XCP_TABLE_SAT_LUT_PARABOLA_NORM] = &sat_lut_parabola_norm,
+    [EPS_XCP_TABLE_SAT_LUT_SMILEY_HORNE_NORM] = &sat_lut_smiley_horne_norm,
+};

@@ -1,0 +1,133 @@
+"""A calibration engineer's workflow over XCP on CAN against eps-sim on vcan0, with pyxcp and
+the A2L the build writes beside eps-sim: load the A2L, connect, read every parameter of set 0
+(against the catalogue), change theta_A of a free set and commit it (a sweep of that set over
+the protocol then matches the reference of the new value), measure by DAQ every 10 ms, and
+every refused request with the error code docs/xcp.md gives it."""
+from __future__ import annotations
+
+import statistics
+import time
+
+import can
+import pytest
+
+from hilsim import CHANNEL, EPS_SIM, sat_host
+from sat_tools import sweep_plan, sweep_report, xcp_host
+from sat_tools.ecu import open_bus
+from sat_tools.params import PARAMS, TireParams, builtin_tires
+from test_hil import sweep
+
+VI3, RHS = (t.params for t in builtin_tires())
+A2L = EPS_SIM.with_suffix(".a2l")
+FREE_SET = 9
+ERR_CMD_UNKNOWN, ERR_OUT_OF_RANGE, ERR_WRITE_PROTECTED, ERR_ACCESS_DENIED = 0x20, 0x22, 0x23, 0x24
+
+
+@pytest.fixture(scope="module")
+def symbols():
+    if not A2L.exists():
+        pytest.fail(f"{A2L} not built (cmake --build --preset host writes it beside eps-sim)")
+    return xcp_host.symbols_from_a2l(A2L)
+
+
+@pytest.fixture
+def xcp(sim, symbols):
+    bus = open_bus("socketcan", CHANNEL)
+    try:
+        with xcp_host.XcpSession(bus, symbols, timeout=2.0) as x:
+            yield x
+    finally:
+        bus.shutdown()
+
+
+def test_a2l_addresses_are_the_map(symbols):
+    assert symbols == xcp_host.symbols_from_layout()
+
+
+def test_read_every_parameter_of_set_0(xcp):
+    assert xcp.identifier(0).startswith("SAT ECU ")
+    assert xcp.read_set(0) == VI3 and xcp.read_set(1) == RHS
+    for p in PARAMS:  # by name, in SI, against the catalogue
+        assert xcp.read_param(0, p.toml_key) == pytest.approx(getattr(VI3, p.field) * p.si_per_lsb)
+    assert xcp.read_set(FREE_SET) is None
+
+
+def test_write_theta_a_of_a_free_set_and_sweep_it(sim, xcp):
+    for p in PARAMS:  # the free set starts as VI-3, then theta_A changes
+        xcp.write_raw(f"set{FREE_SET}.{p.toml_key}", getattr(VI3, p.field))
+    xcp.stage_param(FREE_SET, "theta_a_deg", 4.2)
+    xcp.commit(FREE_SET)
+    time.sleep(0.01)  # active from the end of the tick that committed it
+    new = TireParams(**{**VI3.__dict__, "theta_a_mdeg": 4200})
+    assert xcp.read_set(FREE_SET) == new
+    assert sim.ecu.read_set(FREE_SET) == new  # the same set over SAT_PARAM_WRITE's read
+    res, _ = sweep(sim, [FREE_SET], [0, 1, 2], sweep_plan.slip_range_mdeg(-15, 15, 0.1),
+                   params_of={FREE_SET: new})
+    assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
+
+
+def test_daq_delivers_the_state_every_10_ms(sim, xcp):
+    rows = xcp.daq(["state", "ticks", "steer_fl_mNm"], seconds=1.0)
+    assert len(rows) >= 80, len(rows)  # 100 events; a few may come late under TCG
+    gaps = [b[0] - a[0] for a, b in zip(rows, rows[1:], strict=False)]
+    assert 0.008 <= statistics.median(gaps) <= 0.012, statistics.median(gaps)
+    # every event samples a later tick (not 10 ticks apart: under TCG eps-sim runs fewer ticks
+    # than periods, its overruns; the event follows the clock, not the tick count)
+    ticks = [r[1]["ticks"] for r in rows]
+    assert all(b > a for a, b in zip(ticks, ticks[1:], strict=False)), ticks
+    assert {r[1]["state"] for r in rows} <= {0, 1, 2}
+
+
+def test_refused_requests(sim, xcp):
+    def refused(code, fn, *args):
+        with pytest.raises(xcp_host.XcpRefused) as exc:
+            fn(*args)
+        assert exc.value.code == code, exc.value
+        return exc.value
+
+    # read-only objects: the active sets, the control bytes but the command, the measurements
+    for name in ("active0.theta_a_deg", "set0.result", "state", "max_exec_us"):
+        refused(ERR_WRITE_PROTECTED, xcp.write_raw, name, 1)
+    assert xcp.read_set(0) == VI3
+    # an address outside the map, and an upload longer than a frame
+    refused(ERR_ACCESS_DENIED, xcp._call, "SHORT_UPLOAD", xcp.master.shortUpload, 4, 0x00090000)
+    refused(ERR_OUT_OF_RANGE, xcp._call, "SHORT_UPLOAD", xcp.master.shortUpload, 8, 0x00010000)
+    # a value out of its range: refused at the stage, the slot's result byte says so
+    e = refused(ERR_OUT_OF_RANGE, xcp.stage_param, 10, "k_t", 0.4999)
+    assert e.result == 2
+    # an inconsistent set (theta_A >= theta_B): refused at commit, the old set stays
+    before = xcp.read_set(1)
+    for p in PARAMS:
+        xcp.write_raw(f"set1.{p.toml_key}", getattr(RHS, p.field))
+    xcp.stage_param(1, "theta_a_deg", 13.0)
+    e = refused(ERR_OUT_OF_RANGE, xcp.commit, 1)
+    assert e.result == 3 and xcp.read_set(1) == before == RHS
+    # an unknown command, sent raw beside pyxcp's session: ERR_CMD_UNKNOWN (FE 20)
+    bus = open_bus("socketcan", CHANNEL)
+    try:
+        bus.set_filters([{"can_id": 0x7F1, "can_mask": 0x7FF}])
+        bus.send(can.Message(arbitration_id=0x7F0, data=bytes([0xC0, 0, 0, 0, 0, 0, 0, 0]),
+                             is_extended_id=False))
+        end = time.monotonic() + 2.0
+        answer = None
+        while answer is None and time.monotonic() < end:
+            m = bus.recv(0.5)
+            if m is not None and m.data[0] in (0xFE, 0xFF):
+                answer = bytes(m.data)
+        assert answer is not None and answer[:2] == bytes([0xFE, ERR_CMD_UNKNOWN]), answer
+    finally:
+        bus.shutdown()
+
+
+# one sat-host process: its imports (python-can, pyxcp) take tens of seconds in the TCG VM; the
+# command line's other cases run against the firmware core in tests/python/test_xcp_host.py
+@pytest.mark.timeout(400)
+def test_sat_host_xcp_command_line(sim):
+    """sat-host xcp write on eps-sim: staged over XCP, committed by set<S>.command, read back
+    over the protocol's SAT_PARAM_WRITE."""
+    r = sat_host("xcp", "write", "--set", "11", "--tire", "rhs", "--param", "theta_b_deg=12.5",
+                 timeout=360)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "set11.theta_b_deg = 12.5: staged (raw 12500)" in r.stdout
+    assert "set 11: commit: OK" in r.stdout
+    assert sim.ecu.read_set(11) == TireParams(**{**RHS.__dict__, "theta_b_mdeg": 12500})
