@@ -5,7 +5,7 @@
   sat-host [bus options] config  read|write|discard --set N [--tire F.toml|NAME] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
   sat-host [bus options] xcp [--a2l F] read NAME ... | write --set N [--tire F] [--param K=V ...]
-                             | daq NAME ... [--duration S] [--csv F]
+                             | daq NAME ... [--duration S] [--csv F] | table CURVE [-o F.csv]
   sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
 
 Bus options, as python-can's own tools (can.logger, can.viewer) take them: -i/--interface,
@@ -302,8 +302,15 @@ def prepare_xcp(args) -> None:
         raise EcuError("--log records the protocol's frames: not with xcp")
     if args.cmd_id == args.res_id:
         raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
-    args.symbols = (xcp_host.symbols_from_a2l(args.a2l) if args.a2l
-                    else xcp_host.symbols_from_layout())
+    if args.xcp_action == "table" and not args.a2l:
+        raise EcuError("xcp table needs --a2l: a table's length is the image's, the A2L's CURVE")
+    args.symbols, args.curves = (xcp_host.load_a2l(args.a2l) if args.a2l
+                                 else (xcp_host.symbols_from_layout(), {}))
+    if args.xcp_action == "table":
+        if args.name not in args.curves:
+            raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
+        if args.output:
+            _output_folder(pathlib.Path(args.output).parent, f"-o {args.output}")
     for name in getattr(args, "names", []):
         if name not in args.symbols:
             raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
@@ -337,6 +344,20 @@ def cmd_xcp(bus, args) -> int:
                 else:
                     print(f"{name} = {raw * sym.si_per_lsb:g}" + (f" {sym.unit}" if sym.unit else "")
                           + f"  (raw {raw})")
+            return 0
+        if args.xcp_action == "table":
+            curve = args.curves[args.name]
+            xs, ys = x.read_curve(curve)
+            lines = [f"# {curve.name}: {curve.doc}", "# read over XCP from the ECU; x = x_raw * "
+                     f"{curve.x_per_lsb!r}, y = y_raw * {curve.y_per_lsb!r}", "i,x_raw,x,y_raw,y"]
+            lines += [f"{i},{a},{a * curve.x_per_lsb:.12g},{b},{b * curve.y_per_lsb:.12g}"
+                      for i, (a, b) in enumerate(zip(xs, ys, strict=True))]
+            text = "\n".join(lines) + "\n"
+            if args.output:
+                pathlib.Path(args.output).write_text(text)
+                print(f"{curve.name}: {curve.n} points, wrote {args.output}")
+            else:
+                sys.stdout.write(text)
             return 0
         if args.xcp_action == "daq":
             rows = x.daq(args.names, args.duration)
@@ -549,6 +570,9 @@ def parser() -> argparse.ArgumentParser:
     xw.add_argument("--param", dest="assign", action="append", default=[], metavar="NAME=VALUE",
                     help="as for config write: SI with the catalogue's names, or raw=ID:VALUE")
     xw.add_argument("--no-commit", action="store_true", help="only stage")
+    xt = xs.add_parser("table", help="a lookup table (a CURVE of the A2L: needs --a2l) to CSV")
+    xt.add_argument("name", metavar="CURVE", help="e.g. sat_lut_parabola_norm")
+    xt.add_argument("-o", "--output", metavar="FILE", help="the CSV (default: stdout)")
     xd = xs.add_parser("daq", help="measurements by DAQ on the 10 ms event channel")
     xd.add_argument("names", nargs="+", metavar="NAME")
     xd.add_argument("--duration", type=_seconds("duration", zero_ok=False), default=1.0,

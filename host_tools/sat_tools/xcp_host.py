@@ -7,6 +7,7 @@ ECU's XCP slave (docs/xcp.md) that reads and writes by name.
         x.commit(6)                                         # set6.command = 1; XcpRefused if refused
         x.read_set(6)                                       # TireParams of the active set
         x.daq(["state", "ticks"], seconds=0.5)              # DAQ rows of event channel 0 (10 ms)
+        x.read_curve(load_a2l("eps-sim.a2l")[1]["sat_lut_parabola_norm"])  # a table, raw
 
 Names (the A2L's, from the same map: sat_tools.xcp_layout): `set<S>.<key>` the staged value of
 parameter <key> (a catalogue TOML key: theta_a_deg, k_t, ...) of slot S (page 0; page 1 is the
@@ -99,9 +100,27 @@ def symbols_from_layout() -> dict[str, Symbol]:
     return out
 
 
+@dataclasses.dataclass(frozen=True)
+class Curve:
+    """A read-only lookup table of the A2L (a CURVE with its AXIS_PTS): n breakpoints (uint32)
+    at x_address, n values (int32) at address; physical = raw * per_lsb."""
+    name: str
+    address: int
+    x_address: int
+    n: int
+    x_per_lsb: float
+    y_per_lsb: float
+    doc: str
+
+
 def symbols_from_a2l(path) -> dict[str, Symbol]:
     """The names of symbols_from_layout() with the addresses, sizes and write access an A2L
     gives them (pya2ldb, the extra [xcp]). EcuError when the A2L cannot be read or lacks one."""
+    return load_a2l(path)[0]
+
+
+def load_a2l(path) -> tuple[dict[str, Symbol], dict[str, Curve]]:
+    """(symbols_from_a2l(path), the A2L's CURVEs by name)."""
     try:
         import pya2l
         from pya2l import model
@@ -119,8 +138,19 @@ def symbols_from_a2l(path) -> dict[str, Symbol]:
     finally:
         quiet.disabled = was
     found: dict[str, tuple[int, bool]] = {}
+    curves: dict[str, Curve] = {}
+    scale = {c.name: (c.coeffs_linear.a if c.coeffs_linear is not None else None)
+             for c in session.query(model.CompuMethod).all()}
+    axes = {a.name: a for a in session.query(model.AxisPts).all()}
     for c in session.query(model.Characteristic).all():
         found[c.name] = (int(c.address), not c.read_only)
+        if c.type == "CURVE" and c.axis_descr and c.axis_descr[0].axis_pts_ref is not None:
+            ax = axes.get(c.axis_descr[0].axis_pts_ref.axisPoints)
+            if ax is None or scale.get(c.conversion) is None or scale.get(ax.conversion) is None:
+                raise EcuError(f"the A2L {path}: CURVE {c.name} without its axis or conversions")
+            curves[c.name] = Curve(c.name, int(c.address), int(ax.address), int(ax.maxAxisPoints),
+                                   float(scale[ax.conversion]), float(scale[c.conversion]),
+                                   c.longIdentifier)
     for m in session.query(model.Measurement).all():
         addr = m.ecu_address.address if m.ecu_address is not None else None
         if addr is not None:
@@ -131,7 +161,7 @@ def symbols_from_a2l(path) -> dict[str, Symbol]:
             raise EcuError(f"the A2L {path} has no {name}")
         address, writable = found[name]
         out[name] = dataclasses.replace(sym, address=address, writable=writable and sym.writable)
-    return out
+    return out, curves
 
 
 def _pyxcp():
@@ -275,6 +305,15 @@ class XcpSession:
             return None
         pre = "active" if active else "set"
         return TireParams(**{p.field: self.read_raw(f"{pre}{slot}.{p.toml_key}") for p in PARAMS})
+
+    def read_curve(self, curve: Curve) -> tuple[list[int], list[int]]:
+        """A table's raw breakpoints and values, by UPLOAD (SET_MTA, then frames of 7 bytes)."""
+        out = []
+        for address, fmt in ((curve.x_address, "<%dI"), (curve.address, "<%di")):
+            self._call(f"SET_MTA {curve.name}", self.master.setMta, address)
+            data = self._call(f"UPLOAD {curve.name}", self.master.fetch, 4 * curve.n)
+            out.append(list(struct.unpack(fmt % curve.n, bytes(data))))
+        return out[0], out[1]
 
     # --- DAQ -------------------------------------------------------------------------------
     def daq(self, names: list[str], seconds: float) -> list[tuple[float, dict[str, int]]]:

@@ -5,13 +5,17 @@ catalogue, the parameter table and docs/xcp.md; eps-sim itself is tested over vc
 tests/hil/test_hil_xcp.py."""
 from __future__ import annotations
 
+import pathlib
+
 import pytest
 
 from sat_tools import xcp_host, xcp_layout
 from sat_tools.params import PARAMS, TireParams, builtin_tires
+from sat_tools.sweep_rule import TABLE_MAX_ERROR
 from test_host_tool import run
 
 VI3, RHS = (t.params for t in builtin_tires())
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def _xcp(capsys, ch, *argv):
@@ -108,3 +112,33 @@ def test_layout_names_are_the_map():
     assert syms["active1.k_t"].address == lay.active_address(1, 4) and not syms["active1.k_t"].writable
     assert syms["set3.command"].address == lay.control_address(3, xcp_layout.COMMAND)
     assert {f.name for f in lay.measurement} <= set(syms)
+
+
+A2L = ROOT / "build" / "host" / "firmware" / "eps-sim.a2l"
+
+
+def test_table_dump_is_the_paper_parabola(fake, capsys, tmp_path):
+    """xcp table (the A2L's CURVE): model 1's normalised table, read over XCP, is (2) in its
+    normalised form, M / M_tmax = 2x - x^2, at every breakpoint within the table's bound
+    (sweep_rule.TABLE_MAX_ERROR of M_tmax), over 0..1.2 (the range of (2): 1.2 delta_Mtmax)."""
+    if not A2L.exists():
+        pytest.fail(f"{A2L} not built (cmake --build --preset host writes it)")
+    ch = fake()
+    out = tmp_path / "parabola.csv"
+    code, text, err = _xcp(capsys, ch, "--a2l", str(A2L), "table", "sat_lut_parabola_norm", "-o", str(out))
+    assert code == 0, text + err
+    rows = [r.split(",") for r in out.read_text().splitlines() if r and not r.startswith(("#", "i,"))]
+    x = [float(r[2]) for r in rows]
+    y = [float(r[4]) for r in rows]
+    assert len(rows) == xcp_host.load_a2l(A2L)[1]["sat_lut_parabola_norm"].n
+    assert x[0] == 0 and x == sorted(x) and x[-1] == pytest.approx(1.2, abs=1e-6)
+    for xi, yi in zip(x, y, strict=True):
+        assert abs(yi - (2 * xi - xi * xi)) <= TABLE_MAX_ERROR, (xi, yi)
+
+
+def test_table_needs_the_a2l(capsys):
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "table", "x")
+    assert code == 2 and "xcp table needs --a2l" in err
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "--a2l",
+                       str(A2L), "table", "nonsense")
+    assert code == 2 and "no CURVE 'nonsense'" in err, err
