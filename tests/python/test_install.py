@@ -210,7 +210,7 @@ def logs(tmp_path_factory):
     """Two candump logs of the checkout's sat-host against the firmware core: a clean sweep
     (sets 0 and 1, models 0-3), and one where the core's answer at 1° carries 2 codes too many."""
     from eps_ctypes import EpsLib
-    from test_host_tool import FakeEcu
+    from fake_ecu import FakeEcu
 
     eps = EpsLib()
     d = tmp_path_factory.mktemp("logs")
