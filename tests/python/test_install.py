@@ -209,8 +209,9 @@ def test_sweep_without_the_plot_extra_is_one_line_exit_2(venv):
 def logs(tmp_path_factory):
     """Two candump logs of the checkout's sat-host against the firmware core: a clean sweep
     (sets 0 and 1, models 0-3), and one where the core's answer at 1° carries 2 codes too many."""
-    from eps_ctypes import EpsLib
     from fake_ecu import FakeEcu
+
+    from eps_ctypes import EpsLib
 
     eps = EpsLib()
     d = tmp_path_factory.mktemp("logs")
