@@ -289,6 +289,156 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
     assert_int_equal(eps_params_init(&ps, measured), EPS_OK);
 }
 
+/* Every field of the packed slots holds its whole range, odd values included: a set of odd
+ * values (each field's lowest bit set, next to the neighbouring field) reads back as staged. */
+static void test_odd_values_round_trip(void **state)
+{
+    (void)state;
+    const int32_t odd[8] = {0, 267001, 5001, 13001, 11001, 2251, 7001, 27001};
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(4, id, EPS_PARAM_WRITE_OP_STAGE, odd[id]), EPS_PARAM_ACK_RESULT_OK, odd[id]);
+    }
+    expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(4, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, odd[id]);
+    }
+    expect_set(eps_params_active(&ps, 4), odd);
+    assert_int_equal(ps.pending, 0); /* the switch is done: nothing waits */
+    /* staged in the other order (each field after the one above it): the same set */
+    for (uint8_t id = 7; id >= 1; id--) {
+        expect(op(5, id, EPS_PARAM_WRITE_OP_STAGE, odd[id]), EPS_PARAM_ACK_RESULT_OK, odd[id]);
+    }
+    expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(ps.pending, 0);
+    expect_set(eps_params_active(&ps, 5), odd);
+    /* the largest values of every range too */
+    const int32_t top[8] = {0, 100000000, 44999, 45000, 20000, 20000, 15000, 1000000};
+    for (uint8_t id = 1; id <= 7; id++) {
+        expect(op(4, id, EPS_PARAM_WRITE_OP_STAGE, top[id]), EPS_PARAM_ACK_RESULT_OK, top[id]);
+    }
+    expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect_set(eps_params_active(&ps, 4), top);
+    for (uint8_t id = 7; id >= 1; id--) {
+        expect(op(5, id, EPS_PARAM_WRITE_OP_STAGE, top[id]), EPS_PARAM_ACK_RESULT_OK, top[id]);
+    }
+    expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect_set(eps_params_active(&ps, 5), top);
+}
+
+/* A discard resets staging to the latest committed values: after a commit that waits for the
+ * switch, those of the commit, not the active ones nor what was staged after it. */
+static void test_discard_after_a_pending_commit_keeps_the_commit(void **state)
+{
+    (void)state;
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 14000), EPS_PARAM_ACK_RESULT_OK, 14000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 15000), EPS_PARAM_ACK_RESULT_OK, 15000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
+}
+
+/* A read answers the active value and changes nothing: what was staged stays staged, and
+ * nothing becomes pending. */
+static void test_read_does_not_commit(void **state)
+{
+    (void)state;
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 14000), EPS_PARAM_ACK_RESULT_OK, 14000);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
+    assert_int_equal(ps.pending, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
+}
+
+/* eps_params_init starts from nothing: slots 0 and 1 with the built-in sets, 2..15 empty with
+ * every value 0, whatever *ps held before (a used one, or any bytes). */
+static void expect_fresh(void)
+{
+    expect_set(eps_params_active(&ps, 0), vi3);
+    expect_set(eps_params_active(&ps, 1), rhs);
+    assert_int_equal(ps.pending, 0);
+    assert_int_equal(ps.valid, 0x3u); /* bit i: slot i (eps/eps_params.h) */
+    static const sat_params_t zero;
+    for (uint32_t s = SAT_BUILTIN_COUNT; s < EPS_PARAM_SLOTS; s++) {
+        assert_null(eps_params_tire(&ps, s));
+        assert_null(eps_params_active(&ps, s));
+        assert_memory_equal(&ps.slot[s].active, &zero, sizeof zero);
+        assert_null(ps.slot[s].measured);
+        expect(op((uint8_t)s, 2, EPS_PARAM_WRITE_OP_READ, 9), EPS_PARAM_ACK_RESULT_SET_EMPTY, 0);
+    }
+}
+
+static void test_init_starts_from_nothing(void **state)
+{
+    (void)state;
+    stage_vi3(5);
+    expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_non_null(eps_params_tire(&ps, 5));
+    assert_int_equal(ps.valid, 0x23u);
+    stage_vi3(6);
+    expect(op(6, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0); /* pending */
+    assert_int_equal(ps.pending, 0x40u);
+    assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
+    expect_fresh();
+    /* an empty slot's staging holds 0 too: staging the five values without a default but
+     * a and R_N (0 = unknown) gives a complete set with a = R_N = 0 */
+    const int32_t no_a_rn[8] = {0, 267000, 5000, 13000, 11000, 0, 7000, 0};
+    for (uint8_t id = 1; id <= 7; id++) {
+        if ((id != 5u) && (id != 7u)) {
+            expect(op(2, id, EPS_PARAM_WRITE_OP_STAGE, no_a_rn[id]), EPS_PARAM_ACK_RESULT_OK,
+                   no_a_rn[id]);
+        }
+    }
+    expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect_set(eps_params_active(&ps, 2), no_a_rn);
+    memset(&ps, 0xA5, sizeof ps);
+    assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
+    expect_fresh();
+}
+
+/* eps_params_staged: the staging copy in sat_params_t units (the committed set with what was
+ * staged since), all 0 for an index beyond the 16 slots (eps/eps_params.h). */
+static void test_staged_copy_and_beyond_the_slots(void **state)
+{
+    (void)state;
+    static const sat_params_t zero;
+    sat_params_t out;
+    const uint32_t beyond[] = {EPS_PARAM_SLOTS, EPS_PARAM_SLOTS + 1u, UINT32_MAX};
+    for (size_t i = 0; i < sizeof beyond / sizeof beyond[0]; i++) {
+        memset(&out, 0x5A, sizeof out);
+        eps_params_staged(&ps, beyond[i], &out);
+        assert_memory_equal(&out, &zero, sizeof out);
+    }
+    /* nothing is read past the slots: with non-zero bytes after them, still all 0 */
+    static struct {
+        eps_params_t ps;
+        uint8_t after[512];
+    } w;
+    assert_int_equal(eps_params_init(&w.ps, NULL), EPS_OK);
+    memset(w.after, 0xA5, sizeof w.after);
+    memset(&out, 0x5A, sizeof out);
+    eps_params_staged(&w.ps, EPS_PARAM_SLOTS, &out);
+    assert_memory_equal(&out, &zero, sizeof out);
+    eps_params_staged(&ps, 0u, &out);
+    expect_set(&out, vi3);
+    eps_params_staged(&ps, 15u, &out);
+    assert_memory_equal(&out, &zero, sizeof out);
+    expect(op(15, 4, EPS_PARAM_WRITE_OP_STAGE, 12345), EPS_PARAM_ACK_RESULT_OK, 12345);
+    eps_params_staged(&ps, 15u, &out);
+    assert_int_equal(out.k_t_e4, 12345);
+    assert_int_equal(out.c_theta_mNm_per_deg, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -304,6 +454,11 @@ int main(void)
         cmocka_unit_test_setup(test_param_set_nibble, setup),
         cmocka_unit_test_setup(test_active_set_read_back, setup),
         cmocka_unit_test_setup(test_refused_measured_table_leaves_slot_without_one, setup),
+        cmocka_unit_test_setup(test_odd_values_round_trip, setup),
+        cmocka_unit_test_setup(test_discard_after_a_pending_commit_keeps_the_commit, setup),
+        cmocka_unit_test_setup(test_read_does_not_commit, setup),
+        cmocka_unit_test_setup(test_init_starts_from_nothing, setup),
+        cmocka_unit_test_setup(test_staged_copy_and_beyond_the_slots, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

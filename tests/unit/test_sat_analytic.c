@@ -116,6 +116,12 @@ static void test_saturation(void **state)
     expect(&m, 45000, 0, 0u);
     /* 1 mdeg: 2.99993e9 * (1 - (44998/44999)^2) = 133332.3 mN·m, not saturated */
     expect(&m, 1, 133332, 0u);
+    /* beyond theta_B by more than 2^16 mdeg (|slip| - theta_A = 65535, 65536, 65537: their
+     * squares need 32 bits and more): 0, out of range */
+    expect(&m, 44999 + 65535, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, 44999 + 65536, 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, -(44999 + 65537), 0, SAT_FLAG_OUT_OF_RANGE);
+    expect(&m, 45001, 0, SAT_FLAG_OUT_OF_RANGE);
 }
 
 static void test_smallest_set(void **state)
@@ -204,6 +210,56 @@ static void test_rounded_and_truncated_exactly(void **state)
     assert_int_equal(sat_torque_trunc_mNm(&neg_peak), -489500);
 }
 
+/* A set whose M_tmax / L^2 is above 1/2 mN·m per mdeg^2 (the long path of the evaluation):
+ * K_t 1.0, C_theta 10 000 N·m/deg, theta_A 1 deg, theta_B 2 deg: M_tmax = 10^7 / 3 mN·m and
+ * M_tmax / L^2 = 10 / 3 in both zones, so (13)-(14) is M = 10 d (2000 - d) / 3 mN·m for
+ * |slip| = d <= 2000: exactly rounded (half up) at every slip, rounded_away when above M. */
+static void test_long_path_exactly_rounded(void **state)
+{
+    (void)state;
+    const sat_params_t p = {10000000, 1000, 2000, 10000, 0, 7000, 0};
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, &p), SAT_OK);
+    assert_int_equal(m.mtmax_mNm, 3333333);
+    assert_int_equal(m.fast_end, 0u);
+    for (int32_t d = 0; d <= 2000; d++) {
+        const int64_t num = 10 * (int64_t)d * (2000 - d); /* M = num / 3 */
+        const int32_t want = (int32_t)((2 * num + 3) / 6);
+        const sat_torque_t t = sat_analytic_eval(&m, d);
+        assert_int_equal(t.torque_mNm, want);
+        assert_int_equal(t.flags, 0u);
+        assert_int_equal(t.rounded_away, (3 * (int64_t)want > num) ? 1 : 0);
+        const sat_torque_t n = sat_analytic_eval(&m, -d);
+        assert_int_equal(n.torque_mNm, -want);
+        assert_int_equal(sat_torque_trunc_mNm(&n), -(int32_t)(num / 3));
+    }
+    expect(&m, 2001, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+/* M_tmax just above INT32_MAX (sat/sat_torque.h: saturated when the torque, rounded, exceeds
+ * INT32_MAX): 2 * 71584379 * 44.999 / 3 N·m = INT32_MAX + 0.081 mN·m rounds to INT32_MAX, not
+ * saturated; 1.9982 * 71648.863 * 44.999 / 3 N·m = INT32_MAX + 0.78 mN·m rounds beyond it,
+ * saturated. At |slip| = theta_A, in the long path. */
+static void test_saturation_threshold(void **state)
+{
+    (void)state;
+    const sat_params_t below = {71584379, 44999, 45000, 20000, 0, 7000, 0};
+    const sat_params_t above = {71648863, 44999, 45000, 19982, 0, 7000, 0};
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, &below), SAT_OK);
+    sat_torque_t t = sat_analytic_eval(&m, 44999);
+    assert_int_equal(t.torque_mNm, INT32_MAX);
+    assert_int_equal(t.flags, 0u);
+    assert_int_equal(t.rounded_away, 0);
+    expect(&m, -44999, -INT32_MAX, 0u);
+    assert_int_equal(sat_analytic_init(&m, &above), SAT_OK);
+    t = sat_analytic_eval(&m, 44999);
+    assert_int_equal(t.torque_mNm, INT32_MAX);
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
+    assert_int_equal(t.rounded_away, 0);
+    expect(&m, -44999, -INT32_MAX, SAT_FLAG_SATURATED);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -217,6 +273,8 @@ int main(void)
         cmocka_unit_test(test_init_failures),
         cmocka_unit_test(test_rhs),
         cmocka_unit_test(test_rounded_and_truncated_exactly),
+        cmocka_unit_test(test_long_path_exactly_rounded),
+        cmocka_unit_test(test_saturation_threshold),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

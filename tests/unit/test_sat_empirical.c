@@ -154,6 +154,28 @@ static void test_smiley_horne_zones(void **state)
     }
 }
 
+/* The scale of (3)-(5): M = y * a phi R_N, y the normalized table's value (Q30) at the
+ * model's coordinate: for VI-3, a phi R_N = 0.225 * 0.7 * 27000 = 4252.5 N·m per 1.0 of y.
+ * Within 1 mN·m of y * 4252500 / 2^30 mN·m at every slip of the range (the rounding of the
+ * result and of its 32-bit gain), here where |y| reaches 0.12 (the peak, 510.3 N·m). */
+static void test_smiley_horne_scale(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    assert_int_equal(sat_smiley_horne_init(&m, &sat_builtin_params[SAT_BUILTIN_VI3]), SAT_OK);
+    int32_t peak = 0;
+    for (int32_t d = 0; d <= 23293; d += 7) {
+        const uint64_t c = ((uint64_t)d * m.in_gain) >> m.in_shift; /* the mapping only */
+        const uint32_t cc = (c < m.c_end) ? (uint32_t)c : m.c_end;
+        const double want = (double)sat_lut_at(m.lut, cc) * 4252500.0 / (double)(1u << 30);
+        const sat_torque_t t = sat_lut_model_eval(&m, d);
+        assert_true((double)t.torque_mNm - want <= 1.0);
+        assert_true(want - (double)t.torque_mNm <= 1.0);
+        peak = (t.torque_mNm > peak) ? t.torque_mNm : peak;
+    }
+    assert_in_range(peak, 510300 - 300, 510300 + 300);
+}
+
 static void test_smiley_horne_paper_numbers(void **state)
 {
     (void)state;
@@ -250,7 +272,30 @@ static void test_bad_measured_tables(void **state)
                               .x_end = 100u,
                               .y = y};
     sat_lut_model_t m;
+    static const sat_lut_model_t zero;
+    memset(&m, 0x5A, sizeof m);
     assert_int_equal(sat_measured_init(&m, &offset), SAT_ERR_ARG_RANGE);
+    assert_memory_equal(&m, &zero, sizeof m); /* zero-filled on every error */
+    memset(&m, 0x5A, sizeof m);
+    assert_int_equal(sat_measured_init(&m, &sat_lut_parabola_norm), SAT_ERR_ARG_RANGE);
+    assert_memory_equal(&m, &zero, sizeof m);
+    /* the largest end of a measured table: x_end = INT32_MAX mdeg */
+    static const int32_t wide_y[2] = {0, 1000};
+    const sat_lut_t wide = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .n = 2u,
+                            .x_step = 0x7FFFFFFFu,
+                            .x_end = 0x7FFFFFFFu,
+                            .y = wide_y};
+    assert_int_equal(sat_measured_init(&m, &wide), SAT_OK);
+    assert_int_equal(sat_lut_model_eval(&m, INT32_MAX).torque_mNm, 1000);
+    const sat_lut_t wider = {.kind = SAT_LUT_UNIFORM,
+                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                             .n = 2u,
+                             .x_step = 0x80000000u,
+                             .x_end = 0x80000000u,
+                             .y = wide_y};
+    assert_int_equal(sat_measured_init(&m, &wider), SAT_ERR_ARG_RANGE);
     sat_lut_t frac = sat_lut_measured_example;
     frac.x_frac_bits = 1u;
     assert_int_equal(sat_measured_init(&m, &frac), SAT_ERR_ARG_RANGE);
@@ -338,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_parabola_vi3),
         cmocka_unit_test(test_symmetry_all_models),
         cmocka_unit_test(test_smiley_horne_zones),
+        cmocka_unit_test(test_smiley_horne_scale),
         cmocka_unit_test(test_smiley_horne_paper_numbers),
         cmocka_unit_test(test_not_available_and_attach),
         cmocka_unit_test(test_measured_example),

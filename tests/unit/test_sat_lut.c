@@ -102,6 +102,9 @@ static void test_nonuniform_saturates(void **state)
                              .x = x,
                              .slope = sn};
     assert_int_equal(sat_lut_at(&under, 0x7FFFFFFFu), INT32_MIN);
+    /* further below INT32_MIN (2^31 - 2^61 + 2^31): saturated as well, not wrapped */
+    assert_int_equal(sat_lut_at(&under, 0x7FFFFFFEu), INT32_MIN);
+    assert_int_equal(sat_lut_at(&over, 0x7FFFFFFEu), INT32_MAX);
 }
 
 /* non-uniform with a bucket index: x = 0, 10, 30, 33, 60; buckets of 2^4 x units (the widest
@@ -170,6 +173,272 @@ static void test_nonuniform_bucket_index(void **state)
     assert_int_equal(sat_lut_check(&one), SAT_OK);
     assert_int_equal(sat_lut_at(&one, 1u), -2);
     assert_int_equal(sat_lut_at(&one, 2u), -3);
+}
+
+/* At a breakpoint the value is the table's y there, also where the slope of the segment that
+ * ends at it is rounded: x = 0, 3, 9, y = 0, 100, 0, slopes round(2 * 100 / 3) = 67 and
+ * round(-2 * 100 / 6) = -33 (shift 1). The segment that ends at x = 3 would give
+ * round(67 * 3 / 2) = 101 there; the breakpoint belongs to the segment that starts at it. */
+static void test_breakpoint_of_a_rounded_slope(void **state)
+{
+    (void)state;
+    static const int32_t y[3] = {0, 100, 0};
+    static const uint32_t x[3] = {0u, 3u, 9u};
+    static const int32_t slope[2] = {67, -33};
+    static const uint8_t bucket[1] = {0u};
+    sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
+                   .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                   .slope_shift = 1u,
+                   .n = 3u,
+                   .x_end = 9u,
+                   .y = y,
+                   .x = x,
+                   .slope = slope};
+    for (int k = 0; k < 2; k++) { /* by bisection, then with a bucket index of one bucket */
+        assert_int_equal(sat_lut_check(&t), SAT_OK);
+        assert_int_equal(sat_lut_at(&t, 2u), 67); /* 134 / 2 */
+        assert_int_equal(sat_lut_at(&t, 3u), 100);
+        assert_int_equal(sat_lut_at(&t, 4u), 83); /* 100 + round(-16.5): the term away from 0 */
+        assert_int_equal(sat_lut_at(&t, 9u), 0);
+        t.bucket = bucket;
+        t.n_buckets = 1u;
+        t.bucket_shift = 2u;
+    }
+    /* the same through a model (slip = x in mdeg, 1 mN·m per y) */
+    sat_lut_model_t m;
+    const sat_ratio_t one = {1u, 1u};
+    const sat_ratio_t end = {9u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &t, one, end, one), SAT_OK);
+    assert_int_equal(sat_lut_model_eval(&m, 3).torque_mNm, 100);
+    assert_int_equal(sat_lut_model_eval(&m, -3).torque_mNm, -100);
+    assert_int_equal(sat_lut_model_eval(&m, 2).torque_mNm, 67);
+}
+
+/* The limits of sat_lut_check, each accepted at its edge and refused past it (sat/sat_lut.h). */
+static int32_t big_y[SAT_LUT_N_MAX + 1u];
+static uint32_t big_x[SAT_LUT_BUCKET_N_MAX + 1u];
+static int32_t big_slope[SAT_LUT_BUCKET_N_MAX];
+static uint8_t big_bucket[SAT_LUT_BUCKET_N_MAX];
+
+static void test_check_limits_at_their_edges(void **state)
+{
+    (void)state;
+    /* n = SAT_LUT_N_MAX points, uniform */
+    sat_lut_t u = {.kind = SAT_LUT_UNIFORM,
+                   .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                   .n = (uint16_t)SAT_LUT_N_MAX,
+                   .x_step = 1u,
+                   .x_end = SAT_LUT_N_MAX - 1u,
+                   .y = big_y};
+    assert_int_equal(sat_lut_check(&u), SAT_OK);
+    /* every y is range-checked, the first one too, and none past the n-th */
+    static const int32_t y_first_over[3] = {SAT_LUT_Y_ABS_MAX + 1, 0, 0};
+    static const int32_t y_past_n[3] = {0, SAT_LUT_Y_ABS_MAX, INT32_MAX};
+    u.n = 2u;
+    u.x_end = 1u;
+    u.y = y_first_over;
+    assert_int_equal(sat_lut_check(&u), SAT_ERR_ARG_RANGE);
+    u.y = y_past_n;
+    assert_int_equal(sat_lut_check(&u), SAT_OK);
+    assert_int_equal(sat_lut_at(&u, 0x10000u), SAT_LUT_Y_ABS_MAX);
+    /* beyond a uniform table's last breakpoint: its value, nothing read past it */
+    static const int32_t y4[4] = {0, 100, -101, 5000};
+    const sat_lut_t u3 = {.kind = SAT_LUT_UNIFORM,
+                          .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                          .n = 3u,
+                          .x_step = 1000u,
+                          .x_end = 2000u,
+                          .y = y4};
+    assert_int_equal(sat_lut_at(&u3, 0x2FFFFu), -101);
+    assert_int_equal(sat_lut_at(&u3, 0x28000u), -101);
+
+    /* non-uniform with a bucket index: n = SAT_LUT_BUCKET_N_MAX (x = i, one bucket per unit) */
+    for (uint32_t i = 0; i <= SAT_LUT_BUCKET_N_MAX; i++) {
+        big_x[i] = i;
+    }
+    for (uint32_t b = 0; b + 1u < SAT_LUT_BUCKET_N_MAX; b++) {
+        big_bucket[b] = (uint8_t)b;
+    }
+    sat_lut_t nb = {.kind = SAT_LUT_NONUNIFORM,
+                    .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                    .slope_shift = 1u,
+                    .n = (uint16_t)SAT_LUT_BUCKET_N_MAX,
+                    .x_end = SAT_LUT_BUCKET_N_MAX - 1u,
+                    .y = big_y,
+                    .x = big_x,
+                    .slope = big_slope,
+                    .bucket = big_bucket,
+                    .n_buckets = (uint16_t)(SAT_LUT_BUCKET_N_MAX - 1u),
+                    .bucket_shift = 0u};
+    assert_int_equal(sat_lut_check(&nb), SAT_OK);
+    nb.n = (uint16_t)(SAT_LUT_BUCKET_N_MAX + 1u); /* one more point: no bucket index allowed */
+    nb.x_end = SAT_LUT_BUCKET_N_MAX;
+    nb.n_buckets = (uint16_t)SAT_LUT_BUCKET_N_MAX;
+    big_bucket[SAT_LUT_BUCKET_N_MAX - 1u] = (uint8_t)(SAT_LUT_BUCKET_N_MAX - 1u);
+    assert_int_equal(sat_lut_check(&nb), SAT_ERR_ARG_RANGE);
+
+    /* slope_shift 1..62 */
+    static const int32_t y2[2] = {0, 10};
+    static const uint32_t x2[2] = {0u, 2u};
+    static const int32_t s2[1] = {5};
+    sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
+                   .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                   .slope_shift = 62u,
+                   .n = 2u,
+                   .x_end = 2u,
+                   .y = y2,
+                   .x = x2,
+                   .slope = s2};
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    t.slope_shift = 63u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    /* a bucket shift of 32 is refused (a shift of a 32-bit x by 32) */
+    static const uint8_t one_bucket[1] = {0u};
+    t.slope_shift = 1u;
+    t.bucket = one_bucket;
+    t.n_buckets = 1u;
+    t.bucket_shift = 31u;
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    t.bucket_shift = 32u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    /* a kind that is neither layout */
+    t.bucket = NULL;
+    t.n_buckets = 0u;
+    t.bucket_shift = 0u;
+    t.kind = 2u;
+    assert_int_equal(sat_lut_check(&t), SAT_ERR_ARG_RANGE);
+    /* x strictly increasing from x[0] = 0: the first pair too */
+    static const int32_t y3[3] = {0, 10, 20};
+    static const uint32_t x3[3] = {0u, 0u, 5u};
+    static const int32_t s3[2] = {0, 4};
+    const sat_lut_t flat = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 3u,
+                            .x_end = 5u,
+                            .y = y3,
+                            .x = x3,
+                            .slope = s3};
+    assert_int_equal(sat_lut_check(&flat), SAT_ERR_ARG_RANGE);
+}
+
+/* Bucket indexes whose buckets start at a breakpoint (x = 0, 10, 20, buckets of 2: the bucket
+ * of lo = 10 is segment 1, the last segment) and whose last bucket ends at x_end before its
+ * nominal end (x = 0, 10, 12, buckets of 8: the last one is [8, 12)): valid. */
+static void test_bucket_index_edges(void **state)
+{
+    (void)state;
+    static const int32_t y[3] = {0, 100, 0};
+    static const uint32_t x[3] = {0u, 10u, 20u};
+    static const int32_t slope[2] = {20, -20};
+    static const uint8_t bucket[6] = {0u, 0u, 0u, 0u, 0u, 1u};
+    const sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
+                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                         .slope_shift = 1u,
+                         .n = 3u,
+                         .x_end = 20u,
+                         .y = y,
+                         .x = x,
+                         .slope = slope,
+                         .bucket = bucket,
+                         .n_buckets = 6u,
+                         .bucket_shift = 1u};
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    assert_int_equal(sat_lut_at(&t, 10u), 100);
+    assert_int_equal(sat_lut_at(&t, 11u), 90);
+    static const uint32_t x12[3] = {0u, 10u, 12u};
+    static const int32_t slope12[2] = {20, -100};
+    static const uint8_t bucket12[2] = {0u, 0u};
+    const sat_lut_t t12 = {.kind = SAT_LUT_NONUNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u,
+                           .n = 3u,
+                           .x_end = 12u,
+                           .y = y,
+                           .x = x12,
+                           .slope = slope12,
+                           .bucket = bucket12,
+                           .n_buckets = 2u,
+                           .bucket_shift = 3u};
+    assert_int_equal(sat_lut_check(&t12), SAT_OK);
+    assert_int_equal(sat_lut_at(&t12, 11u), 50);
+}
+
+/* The evaluation of a model whose table has no short path (a non-uniform table without a
+ * bucket index), by the rules of sat/sat_lut.h: torque = round(|y| * mN·m per y), half away
+ * from zero, rounded_away when that is above the exact value, saturated beyond INT32_MAX with
+ * rounded_away 0, the sign of y times the sign of the slip. */
+static void test_long_path_rounding_and_saturation(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    const sat_ratio_t one = {1u, 1u};
+    const sat_ratio_t end30 = {30u, 1u};
+    /* non: y = 10 per x to 100 at 10; 0.05 mN·m per y */
+    const sat_ratio_t twentieth = {1u, 20u};
+    assert_int_equal(sat_lut_model_init(&m, &non, one, end30, twentieth), SAT_OK);
+    sat_torque_t t = sat_lut_model_eval(&m, 1); /* y = 10: 0.5 mN·m -> 1 */
+    assert_int_equal(t.torque_mNm, 1);
+    assert_int_equal(t.rounded_away, 1);
+    t = sat_lut_model_eval(&m, -9); /* y = 90: -4.5 -> -5 */
+    assert_int_equal(t.torque_mNm, -5);
+    assert_int_equal(t.rounded_away, 1);
+    t = sat_lut_model_eval(&m, 10); /* y = 100: 5 exactly */
+    assert_int_equal(t.torque_mNm, 5);
+    assert_int_equal(t.rounded_away, 0);
+    t = sat_lut_model_eval(&m, 13); /* y = 70: 3.5 -> 4 */
+    assert_int_equal(t.torque_mNm, 4);
+    assert_int_equal(t.rounded_away, 1);
+
+    /* y = 1 everywhere, mN·m per y at the limits of its range */
+    static const int32_t y1[2] = {1, 3};
+    static const uint32_t x1[2] = {0u, 2u};
+    static const int32_t s1[1] = {2}; /* 1 per x, shift 1 */
+    const sat_lut_t ones = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 2u,
+                            .x_end = 2u,
+                            .y = y1,
+                            .x = x1,
+                            .slope = s1};
+    const sat_ratio_t end2 = {2u, 1u};
+    const sat_ratio_t max_y = {0x7FFFFFFFu, 1u}; /* 2^31 - 1 mN·m per y */
+    assert_int_equal(sat_lut_model_init(&m, &ones, one, end2, max_y), SAT_OK);
+    t = sat_lut_model_eval(&m, 0); /* y(0) = 1: INT32_MAX exactly, not saturated */
+    assert_int_equal(t.torque_mNm, INT32_MAX);
+    assert_int_equal(t.flags, 0u);
+    assert_int_equal(t.rounded_away, 0);
+    t = sat_lut_model_eval(&m, -1); /* y = 2: saturated, with the sign of the slip */
+    assert_int_equal(t.torque_mNm, -INT32_MAX);
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
+    const sat_ratio_t big_half = {0x7FFFFFFFu, 2u}; /* 2^30 - 1/2 mN·m per y */
+    assert_int_equal(sat_lut_model_init(&m, &ones, one, end2, big_half), SAT_OK);
+    t = sat_lut_model_eval(&m, 0); /* 2^30 - 0.5 -> 2^30, rounded away */
+    assert_int_equal(t.torque_mNm, 1 << 30);
+    assert_int_equal(t.rounded_away, 1);
+    t = sat_lut_model_eval(&m, 2); /* y = 3: 3 * 2^30 - 1.5, saturated: rounded_away 0 */
+    assert_int_equal(t.torque_mNm, INT32_MAX);
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
+    assert_int_equal(t.rounded_away, 0);
+    /* 2^31 - 1/2 mN·m per y: the gain 2^31 with shift 0, every y >= 1 saturates */
+    const sat_ratio_t near_max = {0xFFFFFFFFu, 2u};
+    assert_int_equal(sat_lut_model_init(&m, &ones, one, end2, near_max), SAT_OK);
+    t = sat_lut_model_eval(&m, 0);
+    assert_int_equal(t.torque_mNm, INT32_MAX);
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
+    assert_int_equal(t.rounded_away, 0);
+    t = sat_lut_model_eval(&m, -2);
+    assert_int_equal(t.torque_mNm, -INT32_MAX);
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
+    const sat_ratio_t two30 = {1u << 30, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &ones, one, end2, two30), SAT_OK);
+    t = sat_lut_model_eval(&m, 0); /* slip 0 takes the sign of y */
+    assert_int_equal(t.torque_mNm, 1 << 30);
+    assert_int_equal(t.rounded_away, 0);
+    t = sat_lut_model_eval(&m, 1);
+    assert_int_equal(t.torque_mNm, INT32_MAX); /* 2^31: saturated */
+    assert_int_equal(t.flags, SAT_FLAG_SATURATED);
 }
 
 static void test_bucket_index_rejects(void **state)
@@ -403,6 +672,10 @@ int main(void)
         cmocka_unit_test(test_nonuniform_search),
         cmocka_unit_test(test_nonuniform_saturates),
         cmocka_unit_test(test_nonuniform_bucket_index),
+        cmocka_unit_test(test_breakpoint_of_a_rounded_slope),
+        cmocka_unit_test(test_check_limits_at_their_edges),
+        cmocka_unit_test(test_bucket_index_edges),
+        cmocka_unit_test(test_long_path_rounding_and_saturation),
         cmocka_unit_test(test_bucket_index_rejects),
         cmocka_unit_test(test_check_rejects),
         cmocka_unit_test(test_model_mapping_and_clamp),

@@ -31,8 +31,11 @@ static void expect_refused(const sat_lut_t *lut, sat_ratio_t x_per_mdeg, sat_rat
     sat_lut_model_t m;
     memset(&m, 0x5A, sizeof m);
     assert_int_equal(sat_lut_model_init(&m, lut, x_per_mdeg, end, mNm_per_y), SAT_ERR_ARG_RANGE);
+    static const sat_lut_model_t zero;
+    assert_memory_equal(&m, &zero, sizeof m); /* zero-filled (sat/sat_lut.h) */
     expect(&m, 0, 0, SAT_FLAG_INVALID);
     expect(&m, 1, 0, SAT_FLAG_INVALID);
+    assert_int_equal(sat_lut_model_eval(&m, -7).rounded_away, 0);
 }
 
 static void expect_accepted(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
@@ -151,6 +154,71 @@ static void test_end_mdeg_products(void **state)
     expect_accepted(&m, &uni, x_steep, end_small, one);
     expect(&m, 0, 0, 0u);
     expect(&m, -1, 0, SAT_FLAG_OUT_OF_RANGE);
+}
+
+/* The three bit-length limits of sat_lut_model_init at their edges: end.num * 2^(x_frac_bits
+ * + 16) of a uniform table below 2^63 (bit lengths adding up to 63 accepted, 64 refused even
+ * where the end would lie inside the table), and the products end.num * x_per_mdeg.den and
+ * end.den * x_per_mdeg.num below 2^64 (bit lengths adding up to 64 accepted, 65 refused even
+ * where the product, 2^63, would fit). */
+static void test_bit_length_limits_at_their_edges(void **state)
+{
+    (void)state;
+    sat_lut_model_t m;
+    static const int32_t y[2] = {0, Q30};
+    /* x_frac_bits 31 and a step of 2^16: the end 2^15 / 2^30 is coordinate 2^16, the table's
+     * end; its bit length 16 + 47 = 63 */
+    const sat_lut_t fine = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_NORMALIZED,
+                            .x_frac_bits = 31u,
+                            .n = 2u,
+                            .x_step = 1u << 16,
+                            .x_end = 1u << 16,
+                            .y = y};
+    const sat_ratio_t end63 = {1u << 15, 1u << 30};
+    const sat_ratio_t kNm = {1000u, 1u};
+    expect_accepted(&m, &fine, one, end63, kNm);
+    expect(&m, 0, 0, 0u);
+    expect(&m, 1, 1000, SAT_FLAG_OUT_OF_RANGE); /* the end is 2^-15 mdeg: its value, 1.0 */
+    /* the largest step: the end 2^16 / (2^31 - 1) is about coordinate 1, inside the table,
+     * but 2^16 * 2^47 needs 64 bits */
+    const sat_lut_t widest = {.kind = SAT_LUT_UNIFORM,
+                              .quantity = SAT_LUT_QTY_NORMALIZED,
+                              .x_frac_bits = 31u,
+                              .n = 2u,
+                              .x_step = 0xFFFFFFFFu,
+                              .x_end = 0xFFFFFFFFu,
+                              .y = y};
+    const sat_ratio_t end64 = {1u << 16, 0x7FFFFFFFu};
+    const sat_ratio_t end63_wide = {(1u << 16) - 1u, 0x7FFFFFFFu};
+    expect_accepted(&m, &widest, one, end63_wide, kNm);
+    expect_refused(&widest, one, end64, kNm);
+
+    static const int32_t yb[2] = {0, 1000};
+    const sat_lut_t big = {.kind = SAT_LUT_UNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u,
+                           .x_step = 1u << 30,
+                           .x_end = 1u << 30,
+                           .y = yb};
+    const sat_ratio_t end_big = {1u << 30, 1u};   /* 31 bits */
+    const sat_ratio_t x_den33 = {1u, 1ull << 32}; /* 33 bits: 64 */
+    const sat_ratio_t x_den34 = {1u, 1ull << 33}; /* 34 bits: 65 */
+    expect_accepted(&m, &big, x_den33, end_big, one);
+    expect_refused(&big, x_den34, end_big, one);
+    const sat_ratio_t end_small = {1u, 1u << 30}; /* den 31 bits */
+    const sat_ratio_t x_num33 = {1ull << 32, 1u};
+    const sat_ratio_t x_num34 = {1ull << 33, 1u};
+    expect_accepted(&m, &uni, x_num33, end_small, one);
+    expect_refused(&uni, x_num34, end_small, one);
+
+    /* mN·m per y below 2^31 (a slip/torque table: y in mN·m units): 2^31 - 1 accepted */
+    const sat_ratio_t y_max = {0x7FFFFFFFu, 1u};
+    const sat_ratio_t y_over = {0x80000000u, 1u};
+    const sat_ratio_t end2000 = {2000u, 1u};
+    expect_accepted(&m, &uni, one, end2000, y_max);
+    expect(&m, 0, 0, 0u);
+    expect_refused(&uni, one, end2000, y_over);
 }
 
 /* The slip mapping's gain (sat_lut_model_t.in_gain, sat/sat.h) is 32 bits with a shift >= 0:
@@ -287,6 +355,7 @@ int main(void)
         cmocka_unit_test(test_denominator_and_numerator_limits),
         cmocka_unit_test(test_end_coordinate_overflow),
         cmocka_unit_test(test_end_mdeg_products),
+        cmocka_unit_test(test_bit_length_limits_at_their_edges),
         cmocka_unit_test(test_coordinate_per_mdeg_gain_limit),
         cmocka_unit_test(test_coordinate_per_x_unit_gain_limit),
         cmocka_unit_test(test_mapping_below_one_coordinate),

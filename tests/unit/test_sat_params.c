@@ -199,6 +199,17 @@ static void test_estimators_edges(void **state)
     assert_int_equal(sat_mtmax_eq1_mNm(0, 1500, &m), SAT_ERR_ARG_RANGE);
     assert_int_equal(sat_mtmax_eq1_mNm(1000001, 1500, &m), SAT_ERR_ARG_RANGE);
     assert_int_equal(sat_mtmax_eq1_mNm(27000, 1500, NULL), SAT_ERR_NULL);
+    /* (1) at both ends of G_w, 1 N and R_N's largest value, and of the coefficient:
+     * 0.015 * 1 N·m = 15 mN·m, 0.0225 * 1e6 N·m = 22 500 000 mN·m */
+    assert_int_equal(sat_mtmax_eq1_mNm(1, 1500, &m), SAT_OK);
+    assert_int_equal(m, 15);
+    assert_int_equal(sat_mtmax_eq1_mNm(1, 2250, &m), SAT_OK);
+    assert_int_equal(m, 23); /* 22.5 mN·m, half up */
+    assert_int_equal(sat_mtmax_eq1_mNm(1000000, 2250, &m), SAT_OK);
+    assert_int_equal(m, 22500000);
+    assert_int_equal(sat_mtmax_eq1_mNm(33, 1501, &m), SAT_OK);
+    assert_int_equal(m, 495); /* 0.01501 * 33 = 0.49533 N·m */
+    m = -1;
     assert_int_equal(sat_mtmax_eq6_mNm(0, 7000, 27000, &m), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(sat_mtmax_eq6_mNm(2250, 7000, 0, &m), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(sat_mtmax_eq6_mNm(-1, 7000, 27000, &m), SAT_ERR_CONTACT_LEN_RANGE);
@@ -222,6 +233,12 @@ static void test_estimators_edges(void **state)
     assert_int_equal(m, 3000000000LL);
     assert_int_equal(sat_ks_eq10_mN_per_deg(100000000, 1, &m), SAT_OK);
     assert_int_equal(m, 2000000000000LL);
+    /* (6) at its largest inputs: 0.12 * 2 m * 1.5 * 1e6 N = 360 000 N·m; and a half way
+     * point: 0.12 * 0.0001 * 0.0025 * 5 N = 1.5e-7 N·m = 0.00015 mN·m -> 0 */
+    assert_int_equal(sat_mtmax_eq6_mNm(20000, 15000, 1000000, &m), SAT_OK);
+    assert_int_equal(m, 360000000LL);
+    assert_int_equal(sat_mtmax_eq6_mNm(1, 1, 1, &m), SAT_OK);
+    assert_int_equal(m, 0);
     /* rounding: (11) with c = 1, theta = 1: 1/3000 mN·m -> 0; c*theta = 1500 -> 0.5 -> 1 */
     assert_int_equal(sat_mtmax_eq11_mNm(1, 1, &m), SAT_OK);
     assert_int_equal(m, 0);

@@ -157,6 +157,279 @@ static void test_mapping_pre_shift_limit(void **state)
     expect_documented(&m, -10, 10);
 }
 
+/* A model of lut with x_per_mdeg 1 (slip = x), its end and mN·m per y, checked against the
+ * document over [from, to] whichever path each slip takes. */
+static void expect_model(const sat_lut_t *lut, sat_ratio_t end, sat_ratio_t mNm_per_y, int32_t from,
+                         int32_t to)
+{
+    sat_lut_model_t m;
+    assert_int_equal(sat_lut_check(lut), SAT_OK);
+    assert_int_equal(sat_lut_model_init(&m, lut, one, end, mNm_per_y), SAT_OK);
+    expect_documented(&m, from, to);
+}
+
+/* Tables at each limit of the short path's rules, where taking it would overflow: a uniform
+ * step of 2^31 in the first segment; a non-uniform table without a bucket index, or with a
+ * slope_shift of 33; a segment one unit wider than 2^slope_shift; a segment whose largest
+ * interpolated |y| is one above INT32_MAX only when its rounding is counted; the largest |y|
+ * inside the table or (an inconsistent slope) at its last breakpoint; |y| << the output
+ * pre-shift at 2^32 and above; an end below 1 mdeg; an end one unit past the table. */
+static void test_tables_at_the_short_path_limits(void **state)
+{
+    (void)state;
+    const sat_ratio_t small = {1u, 1024u};
+    const sat_ratio_t two = {2u, 1u};
+    static const uint8_t bucket0[1] = {0u};
+    static const uint8_t bucket01[2] = {0u, 1u};
+
+    static const int32_t y_first_step[3] = {-(1 << 30), 1 << 30, 0};
+    const sat_lut_t first_step = {.kind = SAT_LUT_UNIFORM,
+                                  .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                  .n = 3u,
+                                  .x_step = 1000u,
+                                  .x_end = 2000u,
+                                  .y = y_first_step};
+    const sat_ratio_t end2000 = {2000u, 1u};
+    expect_model(&first_step, end2000, small, -2100, 2100);
+
+    static const int32_t y3[3] = {0, 100, -100};
+    static const uint32_t x3[3] = {0u, 10u, 30u};
+    static const int32_t s3[2] = {20, -20};
+    const sat_lut_t no_index = {.kind = SAT_LUT_NONUNIFORM,
+                                .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                .slope_shift = 1u,
+                                .n = 3u,
+                                .x_end = 30u,
+                                .y = y3,
+                                .x = x3,
+                                .slope = s3};
+    const sat_ratio_t end30 = {30u, 1u};
+    const sat_ratio_t end31 = {31u, 1u};
+    expect_model(&no_index, end30, one, -40, 40);
+    /* with a bucket index and segments narrower than 2^slope_shift, an end one unit past it */
+    static const int32_t s3_5[2] = {320, -320}; /* 10 and -10 per x, in 2^-5 */
+    sat_lut_t indexed = no_index;
+    indexed.slope_shift = 5u;
+    indexed.slope = s3_5;
+    indexed.bucket = bucket0;
+    indexed.n_buckets = 1u;
+    indexed.bucket_shift = 4u;
+    expect_model(&indexed, end31, one, -40, 40);
+    expect_model(&indexed, end30, one, -40, 40);
+
+    static const int32_t y_ss33[2] = {0, 1};
+    static const uint32_t x_ss33[2] = {0u, 4u};
+    static const int32_t s_ss33[1] = {INT32_MAX};
+    const sat_lut_t ss33 = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 33u,
+                            .n = 2u,
+                            .x_end = 4u,
+                            .y = y_ss33,
+                            .x = x_ss33,
+                            .slope = s_ss33,
+                            .bucket = bucket0,
+                            .n_buckets = 1u,
+                            .bucket_shift = 31u};
+    const sat_ratio_t end4 = {4u, 1u};
+    expect_model(&ss33, end4, one, -8, 8);
+
+    static const int32_t y_w3[2] = {0, 90};
+    static const uint32_t x_w3[2] = {0u, 3u};
+    static const int32_t s_w3[1] = {60}; /* 30 per x, in 2^-1: a segment of 3 > 2^1 */
+    const sat_lut_t wide3 = {.kind = SAT_LUT_NONUNIFORM,
+                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                             .slope_shift = 1u,
+                             .n = 2u,
+                             .x_end = 3u,
+                             .y = y_w3,
+                             .x = x_w3,
+                             .slope = s_w3,
+                             .bucket = bucket0,
+                             .n_buckets = 1u,
+                             .bucket_shift = 31u};
+    const sat_ratio_t end3 = {3u, 1u};
+    expect_model(&wide3, end3, one, -6, 6);
+
+    /* y[0] = 2^30 - 1, slope (2^32 + 2) / 3 in 2^-2: at dx = 3 the step is 2^30 + 1/2, so
+     * |y| reaches 2^31 (the table's value saturates to INT32_MAX) */
+    static const int32_t y_edge[2] = {(1 << 30) - 1, 1 << 30};
+    static const uint32_t x_edge[2] = {0u, 4u};
+    static const int32_t s_edge[1] = {1431655766};
+    const sat_lut_t edge = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 2u,
+                            .n = 2u,
+                            .x_end = 4u,
+                            .y = y_edge,
+                            .x = x_edge,
+                            .slope = s_edge,
+                            .bucket = bucket0,
+                            .n_buckets = 1u,
+                            .bucket_shift = 31u};
+    expect_model(&edge, end4, small, -6, 6);
+
+    static const int32_t y_peak[3] = {0, 1 << 30, 0};
+    static const uint32_t x_peak[3] = {0u, 2u, 4u};
+    static const int32_t s_peak[2] = {1 << 30, -(1 << 30)};
+    const sat_lut_t peak = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 3u,
+                            .x_end = 4u,
+                            .y = y_peak,
+                            .x = x_peak,
+                            .slope = s_peak,
+                            .bucket = bucket01,
+                            .n_buckets = 2u,
+                            .bucket_shift = 1u};
+    expect_model(&peak, end4, two, -6, 6);
+    /* the largest |y| only at the last breakpoint (slopes of 0: not the interpolation's), in
+     * an array with zeros past it */
+    static const int32_t y_last[5] = {0, 0, 1 << 30, 0, 0};
+    static const int32_t s_last[2] = {0, 0};
+    sat_lut_t last = peak;
+    last.y = y_last;
+    last.slope = s_last;
+    const sat_ratio_t end5 = {5u, 1u};
+    expect_model(&last, end5, two, -8, 8);
+    expect_model(&last, end4, two, -8, 8);
+
+    /* |y| 2^30 with 1 mN·m per y: out_shift 31, |y| << 2 = 2^32 */
+    static const int32_t y_top[2] = {0, 1 << 30};
+    const sat_lut_t top = {.kind = SAT_LUT_UNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .n = 2u,
+                           .x_step = 1000u,
+                           .x_end = 1000u,
+                           .y = y_top};
+    const sat_ratio_t end1000 = {1000u, 1u};
+    expect_model(&top, end1000, one, -1003, 1003);
+    /* a step of 2^31 with 1 mN·m per y: beyond the range the value at the end, 2^30 */
+    static const int32_t y_span[2] = {-(1 << 30), 1 << 30};
+    const sat_lut_t span = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .n = 2u,
+                            .x_step = 1000u,
+                            .x_end = 1000u,
+                            .y = y_span};
+    expect_model(&span, end1000, one, -1010, 1010);
+    /* an interpolated |y| of 1.5 * 2^30 with 1 mN·m per y: << 2 is beyond 32 bits */
+    static const int32_t y_high[2] = {1 << 30, 1 << 30};
+    static const uint32_t x_high[2] = {0u, 2u};
+    static const int32_t s_high[1] = {1 << 30};
+    const sat_lut_t high = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .slope_shift = 1u,
+                            .n = 2u,
+                            .x_end = 2u,
+                            .y = y_high,
+                            .x = x_high,
+                            .slope = s_high,
+                            .bucket = bucket0,
+                            .n_buckets = 1u,
+                            .bucket_shift = 31u};
+    const sat_ratio_t end2 = {2u, 1u};
+    expect_model(&high, end2, one, -4, 4);
+
+    /* an end of 1/2 mdeg: only slip 0 inside, the end at coordinate 2^15 */
+    static const int32_t y_half[2] = {1000, 2000};
+    const sat_lut_t unit = {.kind = SAT_LUT_UNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .n = 2u,
+                            .x_step = 1u,
+                            .x_end = 1u,
+                            .y = y_half};
+    const sat_ratio_t end_half = {1u, 2u};
+    expect_model(&unit, end_half, one, -3, 3);
+}
+
+/* A range that reaches |slip| 2^31 at one coordinate per mdeg (in_shift 31): 2^31 << 1 needs
+ * 33 bits, so the short path ends at 2^31 and INT32_MIN takes the long one. A non-uniform
+ * table with x_frac_bits 1 over x = 0 .. 2^31 - 1 (coordinates 0 .. 2^32 - 2), 1/2 x unit per
+ * mdeg. */
+static void test_range_to_2_pow_31(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, 1 << 30};
+    static const uint32_t x[2] = {0u, 0xFFFFFFFEu};
+    static const int32_t slope[1] = {(1 << 30) + 1}; /* 2^30 / (2^32 - 2) per unit, in 2^-32 */
+    static const uint8_t bucket[1] = {0u};
+    const sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
+                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                         .x_frac_bits = 1u,
+                         .slope_shift = 32u,
+                         .n = 2u,
+                         .x_end = 0xFFFFFFFEu,
+                         .y = y,
+                         .x = x,
+                         .slope = slope,
+                         .bucket = bucket,
+                         .n_buckets = 1u,
+                         .bucket_shift = 31u};
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    sat_lut_model_t m;
+    const sat_ratio_t half = {1u, 2u};
+    const sat_ratio_t end = {0x7FFFFFFFu, 1u};
+    const sat_ratio_t small = {1u, 1024u};
+    assert_int_equal(sat_lut_model_init(&m, &t, half, end, small), SAT_OK);
+    assert_int_equal(m.in_shift, 31u);
+    assert_int_equal(m.end_mdeg, 0x80000000u);
+    assert_true(m.fast_end <= 0x80000000u);
+    expect_documented(&m, -100, 100);
+    expect_documented(&m, INT32_MAX - 100, INT32_MAX - 1); /* and INT32_MAX: the extremes */
+    expect_documented(&m, INT32_MIN, INT32_MIN + 100);
+}
+
+/* The pre- and post-shifts of the short path on both sides of 32 (mapping) and 33 (output):
+ * steps of 2^16 and 2^18 mdeg give in_shift 31 and 33, 1/2 and 1/8 mN·m per y give out_shift
+ * 32 and 34. */
+static void test_shift_splits(void **state)
+{
+    (void)state;
+    static const int32_t y[3] = {0, 1000, -3000};
+    const uint32_t steps[2] = {1u << 16, 1u << 18};
+    const uint8_t in_shifts[2] = {31u, 33u};
+    const sat_ratio_t per_y[2] = {{1u, 2u}, {1u, 8u}};
+    const uint8_t out_shifts[2] = {32u, 34u};
+    for (size_t i = 0; i < 2u; i++) {
+        const sat_lut_t t = {.kind = SAT_LUT_UNIFORM,
+                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                             .n = 3u,
+                             .x_step = steps[i],
+                             .x_end = 2u * steps[i],
+                             .y = y};
+        const sat_ratio_t end = {2u * steps[i], 1u};
+        for (size_t k = 0; k < 2u; k++) {
+            sat_lut_model_t m;
+            assert_int_equal(sat_lut_model_init(&m, &t, one, end, per_y[k]), SAT_OK);
+            assert_int_equal(m.in_shift, in_shifts[i]);
+            assert_int_equal(m.out_shift, out_shifts[k]);
+            assert_true(m.fast_end > 0u);
+            const int32_t s = (int32_t)steps[i];
+            expect_documented(&m, -300, 300);
+            expect_documented(&m, s / 2 - 200, s / 2 + 200);
+            expect_documented(&m, s - 200, s + 200);
+            expect_documented(&m, 2 * s - 200, 2 * s + 200);
+        }
+    }
+    /* a step of 2^24 mdeg: in_shift 39, 2^-8 coordinates per mdeg; the range ends at 2^25 */
+    const sat_lut_t coarse = {.kind = SAT_LUT_UNIFORM,
+                              .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                              .n = 3u,
+                              .x_step = 1u << 24,
+                              .x_end = 1u << 25,
+                              .y = y};
+    const sat_ratio_t end25 = {1u << 25, 1u};
+    sat_lut_model_t m;
+    assert_int_equal(sat_lut_model_init(&m, &coarse, one, end25, one), SAT_OK);
+    assert_int_equal(m.in_shift, 39u);
+    assert_true(m.fast_end > 0u);
+    expect_documented(&m, -300, 300);
+    expect_documented(&m, (1 << 25) - 300, (1 << 25) + 300);
+    expect_documented(&m, -(1 << 25) - 300, -(1 << 25) + 300);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -164,6 +437,9 @@ int main(void)
         cmocka_unit_test(test_uniform_step_too_large),
         cmocka_unit_test(test_segment_too_wide),
         cmocka_unit_test(test_mapping_pre_shift_limit),
+        cmocka_unit_test(test_tables_at_the_short_path_limits),
+        cmocka_unit_test(test_shift_splits),
+        cmocka_unit_test(test_range_to_2_pow_31),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -77,6 +77,35 @@ static void test_null_and_failed_init(void **state)
     assert_int_equal(sat_tire_eval(NULL, SAT_MODEL_ANALYTIC, 1000, NULL), SAT_ERR_NULL);
 }
 
+/* sat_tire_t.available has bit (1 << model) of each model the set supports (sat/sat.h): models
+ * 0 and 1 always, 2 with a and R_N known, 3 with a measured table. */
+static void test_available_models(void **state)
+{
+    (void)state;
+    sat_tire_t t;
+    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], NULL), SAT_OK);
+    assert_int_equal(t.available, 0x7u);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_measured_example), SAT_OK);
+    assert_int_equal(t.available, 0xFu);
+    assert_int_equal(sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS], NULL), SAT_OK);
+    assert_int_equal(t.available, 0x3u);
+    assert_int_equal(
+        sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_RHS], &sat_lut_measured_example), SAT_OK);
+    assert_int_equal(t.available, 0xBu);
+    sat_torque_t out;
+    assert_int_equal(sat_tire_eval(&t, SAT_MODEL_MEASURED, 1000, &out), SAT_OK);
+    assert_int_equal(sat_tire_eval(&t, SAT_MODEL_SMILEY_HORNE, 1000, &out), SAT_ERR_NOT_AVAILABLE);
+    /* beyond theta_B: 0, out of range, not rounded, whatever *out held */
+    out.torque_mNm = 123;
+    out.rounded_away = 1u;
+    out.flags = 0xFFu;
+    assert_int_equal(sat_tire_eval(&t, SAT_MODEL_ANALYTIC, -13001, &out), SAT_OK);
+    assert_int_equal(out.torque_mNm, 0);
+    assert_int_equal(out.rounded_away, 0);
+    assert_int_equal(out.flags, SAT_FLAG_OUT_OF_RANGE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -84,6 +113,7 @@ int main(void)
         cmocka_unit_test(test_unknown_model),
         cmocka_unit_test(test_not_available),
         cmocka_unit_test(test_null_and_failed_init),
+        cmocka_unit_test(test_available_models),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
