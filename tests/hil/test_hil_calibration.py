@@ -69,6 +69,7 @@ def test_fit_config_write_sweep_round_trip(start_sim, tmp_path):
     r = sat_host("config", "write", "--set", str(SET), "--tire", str(toml))
     assert r.returncode == 0, r.stdout + r.stderr
     assert "commit: OK" in r.stdout
+    sim.drain()  # the status frames of the subprocess's run, which read_set would decode first
     assert sim.ecu.read_set(SET) == tire.params
 
     out = tmp_path / "sweep"

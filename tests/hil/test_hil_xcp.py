@@ -130,4 +130,5 @@ def test_sat_host_xcp_command_line(sim):
     assert r.returncode == 0, r.stdout + r.stderr
     assert "set11.theta_b_deg = 12.5: staged (raw 12500)" in r.stdout
     assert "set 11: commit: OK" in r.stdout
+    sim.drain()  # the status frames of the subprocess's run, which read_set would decode first
     assert sim.ecu.read_set(11) == TireParams(**{**RHS.__dict__, "theta_b_mdeg": 12500})
