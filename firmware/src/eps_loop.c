@@ -41,6 +41,7 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->xcp = NULL;
     cfg->xcp_cmd_id = (uint16_t)EPS_DEFAULT_XCP_CMD_ID;
     cfg->xcp_res_id = (uint16_t)EPS_DEFAULT_XCP_RES_ID;
+    cfg->xcp_tables = NULL;
 }
 
 /* true for an 11-bit identifier that no frame of the protocol uses */
@@ -91,8 +92,9 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     l->state = (uint8_t)EPS_STATUS_STATE_INIT;
     l->started = 0u;
     eps_xcp_t *const x = cfg->xcp;
+    eps_xcp_tables_t *const tables = cfg->xcp_tables;
     if (x != NULL) {
-        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id);
+        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables);
         l->xcp = x;
     }
     return EPS_OK;

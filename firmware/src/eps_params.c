@@ -191,7 +191,8 @@ uint32_t eps_params_switch(eps_params_t *ps)
         sat_params_t next;
         unpack(&s->next, &next);
         /* the models in place, no second tire: a committed set passed sat_params_validate()
-         * and the slot's table sat_tire_init() at eps_params_init, so this cannot fail */
+         * and the table sat_tire_init() at eps_params_init or sat_measured_init() at
+         * eps_params_attach, so this cannot fail */
         if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
             s->active = next;
             ps->valid |= slot_bit(i);
@@ -206,6 +207,32 @@ uint32_t eps_params_switch(eps_params_t *ps)
         /* else staging already holds next plus whatever was staged after the commit */
     }
     return failed;
+}
+
+eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t *table)
+{
+    if (index >= EPS_PARAM_SLOTS) {
+        return EPS_ERR_CONFIG;
+    }
+    if (table != NULL) {
+        sat_lut_model_t m;
+        if (sat_measured_init(&m, table) != SAT_OK) {
+            return EPS_ERR_CONFIG;
+        }
+    }
+    eps_param_slot_t *s = &ps->slot[index];
+    const uint32_t bit = slot_bit(index);
+    s->measured = table; /* read by the next sat_tire_init(); the models keep the old one */
+    if (((ps->valid & bit) != 0u) && ((ps->pending & bit) == 0u)) {
+        pack(&s->active, &s->next); /* the switch re-inits the active set with the table */
+        ps->pending |= bit;
+    }
+    return EPS_OK;
+}
+
+const sat_lut_t *eps_params_table(const eps_params_t *ps, uint32_t index)
+{
+    return (index < EPS_PARAM_SLOTS) ? ps->slot[index].measured : NULL;
 }
 
 const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index)

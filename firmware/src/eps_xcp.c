@@ -8,6 +8,8 @@
  */
 #include "eps/eps_xcp.h"
 
+#include "eps_xcp_table.h"
+
 #include <stddef.h>
 #include <string.h>
 
@@ -66,8 +68,9 @@
 #if (EPS_XCP_SLOT_STRIDE < EPS_XCP_SLOT_PARAM_BYTES) || (EPS_XCP_CTRL_STRIDE < 4u)
 #error "the layout's strides do not hold a slot"
 #endif
-#if (EPS_XCP_REGIONS != 8u) || (EPS_XCP_REGION_EVENT_NAME != 6u) || (EPS_XCP_REGION_TABLES != 7u)
-#error "read_region() serves the eight regions of this layout: regenerate, or extend it"
+#if (EPS_XCP_REGIONS != 9u) || (EPS_XCP_REGION_EVENT_NAME != 6u) ||                                \
+    (EPS_XCP_REGION_TABLES != 7u) || (EPS_XCP_REGION_TABLE_LOAD != 8u)
+#error "read_region() serves the nine regions of this layout: regenerate, or extend it"
 #endif
 #if ((EPS_XCP_TABLE_STRIDE & (EPS_XCP_TABLE_STRIDE - 1u)) != 0u) || (EPS_XCP_TABLE_STRIDE < 32u)
 #error "the table stride must be a power of two of at least 32 (its division a shift)"
@@ -126,9 +129,12 @@ static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
 
 /* The region holding all of [addr, addr + n), n >= 1, and the offset of addr in it; else
  * XCP_REGION_NONE. */
-static uint8_t find_region(uint32_t addr, uint32_t n, uint32_t *off)
+static uint8_t find_region(const eps_xcp_t *x, uint32_t addr, uint32_t n, uint32_t *off)
 {
     for (uint8_t r = 0u; r < EPS_XCP_REGIONS; r++) {
+        if ((r == EPS_XCP_REGION_TABLE_LOAD) && (x->tables == NULL)) {
+            continue; /* no table load RAM: not mapped */
+        }
         const eps_xcp_map_region_t *g = &eps_xcp_map.region[r];
         const uint32_t o = addr - g->base; /* modular: above size when addr < base */
         if ((o < g->size) && (n <= (g->size - o))) {
@@ -171,7 +177,10 @@ static uint8_t ctrl_byte(const eps_xcp_t *x, const eps_loop_t *l, uint32_t off)
         return x->cal_result[slot];
     }
     if (k == EPS_XCP_CTRL_FLAGS) {
-        return (eps_params_active(&l->params, slot) != NULL) ? 1u : 0u;
+        const uint8_t active =
+            (eps_params_active(&l->params, slot) != NULL) ? EPS_XCP_FLAG_ACTIVE : 0u;
+        const uint8_t table = eps_xcp_table_holds(x->tables, slot) ? EPS_XCP_FLAG_TABLE : 0u;
+        return (uint8_t)(active | table);
     }
     return 0u;
 }
@@ -251,8 +260,11 @@ static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint3
     case EPS_XCP_REGION_EVENT_NAME:
         (void)memcpy(dst, &eps_xcp_map.event_name[off], n);
         break;
-    default: /* EPS_XCP_REGION_TABLES */
+    case EPS_XCP_REGION_TABLES:
         read_tables(off, n, dst);
+        break;
+    default: /* EPS_XCP_REGION_TABLE_LOAD, mapped only with its RAM */
+        eps_xcp_table_read(x->tables, off, n, dst);
         break;
     }
 }
@@ -262,7 +274,7 @@ static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint3
 static uint8_t read_mem(eps_xcp_t *x, const eps_loop_t *l, uint32_t addr, uint32_t n, uint8_t *dst)
 {
     uint32_t off = 0u;
-    const uint8_t region = find_region(addr, n, &off);
+    const uint8_t region = find_region(x, addr, n, &off);
     if (region == XCP_REGION_NONE) {
         return EPS_XCP_ERR_ACCESS_DENIED;
     }
@@ -288,13 +300,28 @@ static uint8_t param_op(eps_xcp_t *x, eps_loop_t *l, uint32_t slot, uint8_t op, 
     return (a.result == (uint8_t)EPS_PARAM_ACK_RESULT_OK) ? XCP_NO_ERROR : EPS_XCP_ERR_OUT_OF_RANGE;
 }
 
+/* A load or unload of the table load area for slot; the result goes to the slot's result
+ * byte. XCP_NO_ERROR, or ERR_OUT_OF_RANGE for any result but OK (and without table RAM). */
+static uint8_t table_op(eps_xcp_t *x, eps_loop_t *l, uint32_t slot, uint8_t command)
+{
+    uint8_t result = (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
+    if (x->tables != NULL) {
+        result = (command == EPS_XCP_CTRL_LOAD_TABLE)
+                     ? eps_xcp_table_load(x->tables, &l->params, slot)
+                     : eps_xcp_table_unload(x->tables, &l->params, slot);
+    }
+    x->cal_result[slot] = result;
+    return (result == (uint8_t)EPS_PARAM_ACK_RESULT_OK) ? XCP_NO_ERROR : EPS_XCP_ERR_OUT_OF_RANGE;
+}
+
 /* DOWNLOAD's write of n (1..6) bytes at addr: a stage of one whole parameter of the working
- * page, or a command to a slot's command byte; everything else is refused untouched. */
+ * page, a command to a slot's command byte, or bytes of the table load area; everything else
+ * is refused untouched. */
 static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
                          const uint8_t *data)
 {
     uint32_t off = 0u;
-    const uint8_t region = find_region(addr, n, &off);
+    const uint8_t region = find_region(x, addr, n, &off);
     if (region == XCP_REGION_NONE) {
         return EPS_XCP_ERR_ACCESS_DENIED;
     }
@@ -320,7 +347,14 @@ static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
         if (data[0] == EPS_XCP_CTRL_DISCARD) {
             return param_op(x, l, slot, (uint8_t)EPS_PARAM_WRITE_OP_DISCARD, 0u, 0);
         }
+        if ((data[0] == EPS_XCP_CTRL_LOAD_TABLE) || (data[0] == EPS_XCP_CTRL_UNLOAD_TABLE)) {
+            return table_op(x, l, slot, data[0]);
+        }
         return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    if (region == EPS_XCP_REGION_TABLE_LOAD) {
+        return eps_xcp_table_write(x->tables, off, n, data) ? XCP_NO_ERROR
+                                                            : EPS_XCP_ERR_WRITE_PROTECTED;
     }
     /* the reference page, the active sets, the measurement area, the strings, the tables */
     return EPS_XCP_ERR_WRITE_PROTECTED;
@@ -498,7 +532,7 @@ static uint8_t cmd_build_checksum(eps_xcp_t *x, const eps_loop_t *l, const uint8
         return EPS_XCP_ERR_OUT_OF_RANGE; /* ADD_44 takes whole words */
     }
     uint32_t off = 0u;
-    const uint8_t region = find_region(x->mta, size, &off);
+    const uint8_t region = find_region(x, x->mta, size, &off);
     if (region == XCP_REGION_NONE) {
         return EPS_XCP_ERR_ACCESS_DENIED;
     }
@@ -678,7 +712,7 @@ static uint8_t cmd_write_daq(eps_xcp_t *x, const uint8_t *c)
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
     uint32_t off = 0u;
-    if (find_region(xcp_get_u32(&c[4]), size, &off) != EPS_XCP_REGION_MEAS) {
+    if (find_region(x, xcp_get_u32(&c[4]), size, &off) != EPS_XCP_REGION_MEAS) {
         return EPS_XCP_ERR_ACCESS_DENIED; /* DAQ samples the measurement area only */
     }
     eps_xcp_odt_t *o = &x->odt[(uint32_t)d->first_odt + x->ptr_odt];
@@ -927,11 +961,16 @@ bool eps_xcp_is_connected(const eps_xcp_t *x)
     return x->connected != 0u;
 }
 
-void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id)
+void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables)
 {
     (void)memset(x, 0, sizeof *x);
     x->cmd_id = cmd_id;
     x->res_id = res_id;
+    if (tables != NULL) {
+        (void)memset(tables, 0, sizeof *tables);
+        tables->slot = EPS_XCP_NO_SLOT;
+        x->tables = tables;
+    }
 }
 
 void eps_xcp_receive(eps_xcp_t *x, const eps_can_frame_t *f)

@@ -47,8 +47,15 @@ OPTIONAL_CMDS = ("GET_COMM_MODE_INFO", "GET_ID", "SET_MTA", "UPLOAD", "SHORT_UPL
 # the wait after a busy slave (never busy)
 TIMEOUTS_MS = (100, 100, 0, 0, 0, 100, 200)
 EVENT_TIME_UNIT_1MS = 6  # GET_DAQ_EVENT_INFO's unit (eps_xcp.c)
-COMMAND_VALUES = {0: "none", xcp_layout.COMMAND_COMMIT: "commit", xcp_layout.COMMAND_DISCARD: "discard"}
-FLAG_VALUES = {0: "no active set", 1: "active set"}  # bit 0 of the flags byte
+COMMAND_VALUES = {0: "none", xcp_layout.COMMAND_COMMIT: "commit",
+                  xcp_layout.COMMAND_DISCARD: "discard", xcp_layout.COMMAND_LOAD_TABLE: "load table",
+                  xcp_layout.COMMAND_UNLOAD_TABLE: "unload table"}
+# the flags byte: bit 0 an active set, bit 1 the loaded table
+FLAG_VALUES = {0: "no active set", xcp_layout.FLAG_ACTIVE: "active set",
+               xcp_layout.FLAG_TABLE: "no active set, loaded table",
+               xcp_layout.FLAG_ACTIVE | xcp_layout.FLAG_TABLE: "active set, loaded table"}
+# RECORD_LAYOUT of each A2L data type of a VALUE or VAL_BLK
+RL_OF = {"UBYTE": "RL_UBYTE", "UWORD": "RL_UWORD", "ULONG": "RL_ULONG", "SLONG": "RL_SLONG"}
 RESULT_SIGNAL = "SAT_PARAM_ACK.result"  # the result byte's values (docs/xcp.md, "Calibration")
 
 
@@ -370,6 +377,8 @@ def _segments(m: ImageMap) -> list[str]:
         ("A2L_NAME", "a2l_name", "GET_ID type 1: the A2L file's name", "VARIABLES ROM", []),
         ("EVENT_NAME", "event_name", "the name of event channel 0", "VARIABLES ROM", []),
         ("TABLES", "tables", "the lookup tables of lib/ (read only)", "DATA ROM", []),
+        ("TABLE_LOAD", "table_load", "the table load area: a measured table to load into a slot",
+         "DATA RAM", []),
     ]
     if [r[0] for r in rows] != list(xcp_layout.REGION_KEYS):
         raise AssertionError("gen_a2l: a region without its MEMORY_SEGMENT")
@@ -438,6 +447,29 @@ def _tables(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[str], 
     return [line for c in conv.values() for line in c], axes, curves
 
 
+def _table_load(m: ImageMap) -> tuple[list[str], list[str]]:
+    """The CHARACTERISTICs of the table load area (header VALUEs, array VAL_BLKs), their names."""
+    base, _ = m.region("TABLE_LOAD")
+    w = m.words
+    out: list[str] = []
+    names: list[str] = []
+    for name, off, a2l_type, doc in xcp_layout.TABLE_LOAD_HEADER:
+        names.append(f"table_load.{name}")
+        low, high = _type_limits(a2l_type)
+        out += _char(names[-1], f"the table load area's header: {doc}", base + off, RL_OF[a2l_type],
+                     "NO_COMPU_METHOD", str(low), str(high), False)
+    off = xcp_layout.TABLE_LOAD_HEADER_BYTES
+    for name, a2l_type, size, doc in xcp_layout.TABLE_LOAD_ARRAYS:
+        count = w["table_load_buckets"] if name == "bucket" else w["table_load_points"]
+        names.append(f"table_load.{name}")
+        low, high = _type_limits(a2l_type)
+        out += _block("CHARACTERISTIC", f"{names[-1]} {_q(f'the table load area: {doc}')} VAL_BLK "
+                      f"0x{base + off:08X} {RL_OF[a2l_type]} 0 NO_COMPU_METHOD {low} {high}",
+                      [f"MATRIX_DIM {count}"], "    ")
+        off += size * count
+    return out, names
+
+
 def _slots(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[list[str]]]:
     """The CHARACTERISTICs of the slots and the names of each slot's."""
     w = m.words
@@ -488,7 +520,8 @@ def _conversions(lay: xcp_layout.Layout) -> list[str]:
     vtabs += [("VT_command", "a slot's command byte", COMMAND_VALUES, "CM_command"),
               ("VT_result", f"a slot's result byte: {RESULT_SIGNAL}", _dbc_values(RESULT_SIGNAL),
                "CM_result"),
-              ("VT_flags", "bit 0 of a slot's flags", FLAG_VALUES, "CM_flags")]
+              ("VT_flags", "a slot's flags: bit 0 an active set, bit 1 the loaded table", FLAG_VALUES,
+               "CM_flags")]
     for vt, doc, _, cm in vtabs:
         out += _verbal(cm, doc, vt)
     for vt, doc, values, _ in vtabs:
@@ -531,11 +564,14 @@ def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: in
     out += _conversions(lay) + table_conv
     for rl, body in (("RL_SLONG", "FNC_VALUES 1 SLONG ROW_DIR DIRECT"),
                      ("RL_UBYTE", "FNC_VALUES 1 UBYTE ROW_DIR DIRECT"),
+                     ("RL_UWORD", "FNC_VALUES 1 UWORD ROW_DIR DIRECT"),
+                     ("RL_ULONG", "FNC_VALUES 1 ULONG ROW_DIR DIRECT"),
                      ("RL_CURVE_SLONG", "FNC_VALUES 1 SLONG COLUMN_DIR DIRECT"),
                      ("RL_AXIS_ULONG", "AXIS_PTS_X 1 ULONG INDEX_INCR DIRECT")):
         out += _block("RECORD_LAYOUT", rl, [body], "    ")
     chars, slot_names = _slots(m, lay)
-    out += chars + curves + axes
+    load_chars, load_names = _table_load(m)
+    out += chars + load_chars + curves + axes
 
     # the measurement area
     meas_base, _ = m.region("MEAS")
@@ -560,6 +596,8 @@ def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: in
         ("measurements", "the loop: state and steering torque", True, "REF_MEASUREMENT", loop),
         ("statistics", "the counters of the loop and of the XCP slave", True, "REF_MEASUREMENT", stats),
         ("tables", "the lookup tables of lib/ (read only)", True, "REF_CHARACTERISTIC", luts),
+        ("table_load", "a measured table to load into a slot (its command byte 3; docs/xcp.md)", True,
+         "REF_CHARACTERISTIC", load_names),
     ]
     for group, doc, root, kind, refs in groups:
         out += _block("GROUP", f"{group} {_q(doc)}{' ROOT' if root else ''}", _block(kind, "", refs, ""),

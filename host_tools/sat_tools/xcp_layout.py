@@ -13,6 +13,9 @@ BUILD_CHECKSUM) lies inside one region or is refused.
     Layout.measurement            the measurement area's fields, each with its address
     Layout.table_address(k)       the lookup table k of lib/ (Layout.tables): its breakpoints,
                                   then its values (read only)
+    Layout.table_load_address(f)  the table load area: header field or array f (TABLE_LOAD_HEADER,
+                                  "x", "y", "slope", "bucket"), written by DOWNLOAD and attached to
+                                  a slot as its model 3 table by the slot's command byte
     Layout.map_expected(version)  what the descriptor eps_xcp_map of a linked image of this
                                   source holds (MAP_WORDS; `sat-gen a2l` compares an image's)
 """
@@ -33,17 +36,44 @@ TYPES = {"UBYTE": (1, False), "UWORD": (2, False), "ULONG": (4, False),
 # the bytes of a slot's control block, offsets in it
 COMMAND, RESULT, FLAGS, RESERVED = 0, 1, 2, 3
 CONTROL_BYTES = {COMMAND: "command: write 1 = commit the slot's staged set, 2 = discard the "
-                          "staged changes; reads 0",
-                 RESULT: "result of the slot's last XCP stage, commit or discard: a "
-                         "SAT_PARAM_ACK result (0 OK, 2 value out of range, 3 set "
+                          "staged changes, 3 = load the table of the table load area as the "
+                          "slot's model 3 table, 4 = unload it (the slot's own table again); "
+                          "reads 0",
+                 RESULT: "result of the slot's last XCP stage, commit, discard, load or unload: a "
+                         "SAT_PARAM_ACK result (0 OK, 2 value out of range, 3 set or table "
                          "inconsistent); 0 before the first; read only",
-                 FLAGS: "bit 0: the slot has an active set; read only",
+                 FLAGS: "bit 0: the slot has an active set; bit 1: its model 3 table is the "
+                        "loaded one; read only",
                  RESERVED: "reads 0; read only"}
-COMMAND_COMMIT, COMMAND_DISCARD = 1, 2
+COMMAND_COMMIT, COMMAND_DISCARD, COMMAND_LOAD_TABLE, COMMAND_UNLOAD_TABLE = 1, 2, 3, 4
+FLAG_ACTIVE, FLAG_TABLE = 0x01, 0x02
+
+# The table load area: a header, then the arrays of a measured table (sat_lut_t of
+# sat/sat_lut.h, quantity SAT_LUT_QTY_SLIP_TORQUE: x in mdeg, y in mN·m), every multi-byte
+# value little-endian. The header's fields: (name, offset, A2L type, meaning); its other bytes
+# up to TABLE_LOAD_HEADER_BYTES are reserved (read 0, write-protected).
+TABLE_LOAD_HEADER_BYTES = 32
+TABLE_LOAD_HEADER = (
+    ("kind", 0, "UBYTE", "0 uniform (breakpoints i * x_step), 1 non-uniform (x[], slope[])"),
+    ("slope_shift", 1, "UBYTE", "non-uniform: slope[i] unit 2^-slope_shift mN·m per mdeg"),
+    ("bucket_shift", 2, "UBYTE", "non-uniform with a bucket index: bucket width 2^bucket_shift mdeg"),
+    ("n", 4, "UWORD", "breakpoints"),
+    ("n_buckets", 6, "UWORD", "entries of the bucket index, 0 without one"),
+    ("x_step", 8, "ULONG", "uniform: breakpoint spacing in mdeg (0 for non-uniform)"),
+    ("x_end", 12, "ULONG", "the last breakpoint, mdeg"),
+)
+# the arrays after the header: (name, A2L type, bytes per entry, meaning)
+TABLE_LOAD_ARRAYS = (
+    ("x", "ULONG", 4, "non-uniform: the breakpoints, mdeg"),
+    ("y", "SLONG", 4, "the values, mN·m"),
+    ("slope", "SLONG", 4, "non-uniform: the segment slopes, 2^-slope_shift mN·m per mdeg"),
+    ("bucket", "UBYTE", 1, "the bucket index: bucket[b] = the segment holding b << bucket_shift"),
+)
 
 # The regions in the order of regions(): the suffixes of the firmware's EPS_XCP_REGION_<key>,
 # the indices of eps_xcp_map_t.region
-REGION_KEYS = ("CAL", "CTRL", "ACTIVE", "MEAS", "ID_TEXT", "A2L_NAME", "EVENT_NAME", "TABLES")
+REGION_KEYS = ("CAL", "CTRL", "ACTIVE", "MEAS", "ID_TEXT", "A2L_NAME", "EVENT_NAME", "TABLES",
+               "TABLE_LOAD")
 
 # The map's descriptor in a linked image: the const object eps_xcp_map of the firmware's
 # generated layout (eps_xcp_map_t), in the image's byte order. Its members: the words below,
@@ -54,7 +84,7 @@ REGION_KEYS = ("CAL", "CTRL", "ACTIVE", "MEAS", "ID_TEXT", "A2L_NAME", "EVENT_NA
 # (id text, A2L name, event name); padding to a multiple of 4 bytes.
 MAP_SYMBOL = "eps_xcp_map"
 MAP_MAGIC = 0x4D50_4358  # b"XCPM" as a little-endian uint32
-MAP_VERSION = 1
+MAP_VERSION = 2
 MAP_SIGNED = 0x100
 # (member, the C initializer, compared: a member that must equal this source's map; the
 # others are the firmware's compile-time limits, which an integrator may set with -D)
@@ -71,9 +101,13 @@ MAP_WORDS = (
     ("ctrl_flags", "EPS_XCP_CTRL_FLAGS", True),
     ("ctrl_commit", "EPS_XCP_CTRL_COMMIT", True),
     ("ctrl_discard", "EPS_XCP_CTRL_DISCARD", True),
+    ("ctrl_load_table", "EPS_XCP_CTRL_LOAD_TABLE", True),
+    ("ctrl_unload_table", "EPS_XCP_CTRL_UNLOAD_TABLE", True),
     ("event_period_ms", "EPS_XCP_EVENT_PERIOD_MS", True),
     ("table_count", "EPS_XCP_TABLE_COUNT", True),
     ("table_stride", "EPS_XCP_TABLE_STRIDE", True),
+    ("table_load_points", "EPS_XCP_TABLE_LOAD_POINTS", True),
+    ("table_load_buckets", "EPS_XCP_TABLE_LOAD_BUCKETS", True),
     ("max_cto", "EPS_XCP_MAX_CTO", False),
     ("max_dto", "EPS_XCP_MAX_DTO", False),
     ("max_daq", "EPS_XCP_MAX_DAQ", False),
@@ -143,6 +177,9 @@ class Layout:
     tables_base: int
     table_stride: int
     tables: tuple[Table, ...]
+    table_load_base: int
+    table_load_points: int  # the most breakpoints a loaded table may have
+    table_load_buckets: int  # the most entries of its bucket index
 
     @property
     def cal_size(self) -> int:
@@ -192,6 +229,25 @@ class Layout:
             raise ValueError(f"no table {k}")
         return self.tables_base + self.table_stride * k
 
+    def table_load_offset(self, name: str) -> int:
+        """The offset in the table load area of a header field or of an array's first entry."""
+        for f, off, _, _ in TABLE_LOAD_HEADER:
+            if f == name:
+                return off
+        off = TABLE_LOAD_HEADER_BYTES
+        for a, _, size, _ in TABLE_LOAD_ARRAYS:
+            if a == name:
+                return off
+            off += size * (self.table_load_buckets if a == "bucket" else self.table_load_points)
+        raise ValueError(f"no field {name} in the table load area")
+
+    def table_load_address(self, name: str) -> int:
+        return self.table_load_base + self.table_load_offset(name)
+
+    @property
+    def table_load_size(self) -> int:
+        return self.table_load_offset("bucket") + self.table_load_buckets
+
     def field(self, name: str) -> Field:
         return next(f for f in self.measurement if f.name == name)
 
@@ -217,6 +273,9 @@ class Layout:
                    "read only", f'"{self.event_name}"'),
             Region("tables", self.tables_base, self.tables_size, "read only",
                    "the lookup tables of lib/: per table its breakpoints, then its values"),
+            Region("table load", self.table_load_base, self.table_load_size,
+                   "read/write (header's reserved bytes read only)",
+                   "a measured table to load into a slot: header, x, y, slope, bucket"),
         )
 
     def id_string(self, version: str) -> str:
@@ -231,8 +290,10 @@ class Layout:
                  "slot_stride": self.slot_stride, "slot_param_bytes": PARAM_BYTES * len(self.params),
                  "ctrl_stride": self.control_stride, "ctrl_command": COMMAND, "ctrl_result": RESULT,
                  "ctrl_flags": FLAGS, "ctrl_commit": COMMAND_COMMIT, "ctrl_discard": COMMAND_DISCARD,
+                 "ctrl_load_table": COMMAND_LOAD_TABLE, "ctrl_unload_table": COMMAND_UNLOAD_TABLE,
                  "event_period_ms": self.event_period_ms, "table_count": len(self.tables),
-                 "table_stride": self.table_stride}
+                 "table_stride": self.table_stride, "table_load_points": self.table_load_points,
+                 "table_load_buckets": self.table_load_buckets}
         if set(words) != {name for name, _, compared in MAP_WORDS if compared}:
             raise AssertionError("MAP_WORDS and map_expected() differ")
         return {**words,
@@ -269,7 +330,8 @@ def layout(table: dict | None = None) -> Layout:
                  x["active_base"], x["meas_base"], x["ident_base"], x["ident_stride"],
                  x["id_text"], x["a2l_name"], x["event_name"], x["event_period_ms"], PARAMS,
                  _fields(x["measurement"], x["meas_base"]), x["tables_base"], x["table_stride"],
-                 tuple(Table(r["lut"], r["doc"]) for r in x.get("table", ())))
+                 tuple(Table(r["lut"], r["doc"]) for r in x.get("table", ())),
+                 x["table_load_base"], x["table_load_points"], x["table_load_buckets"])
     _check(lay)
     return lay
 
@@ -285,6 +347,11 @@ def _check(lay: Layout) -> None:
     if not lay.tables or lay.table_stride < 32 or lay.table_stride & (lay.table_stride - 1):
         raise ValueError(f"{SOURCE}: the tables region needs a table and a table_stride that is a "
                          "power of two >= 32")
+    if not 2 <= lay.table_load_points <= 4096 or not 0 <= lay.table_load_buckets <= 256:
+        raise ValueError(f"{SOURCE}: table_load_points must be 2..4096 (SAT_LUT_N_MAX) and "
+                         "table_load_buckets 0..256")
+    if lay.table_load_buckets % 4:
+        raise ValueError(f"{SOURCE}: table_load_buckets must be a multiple of 4")
     if lay.meas_size > 255:
         raise ValueError(f"{SOURCE}: the measurement area has {lay.meas_size} bytes (at most 255)")
     if not 1 <= lay.event_period_ms <= 255:  # GET_DAQ_EVENT_INFO: one byte, unit 1 ms
@@ -295,7 +362,8 @@ def _check(lay: Layout) -> None:
     spans = sorted(r[:2] for r in ((lay.cal_base, lay.cal_size), (lay.control_base, lay.control_size),
                                    (lay.active_base, lay.cal_size), (lay.meas_base, lay.meas_size),
                                    (lay.ident_base, 3 * lay.ident_stride),
-                                   (lay.tables_base, lay.tables_size)))
+                                   (lay.tables_base, lay.tables_size),
+                                   (lay.table_load_base, lay.table_load_size)))
     if spans[0][0] == 0:
         raise ValueError(f"{SOURCE}: address 0 must stay unmapped")
     for (a, n), (b, _) in zip(spans, spans[1:], strict=False):

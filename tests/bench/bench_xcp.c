@@ -6,7 +6,7 @@
  * --harness runs the same iterations without eps_loop_tick() (the frame pushed and dropped,
  * the clock stepped), which run_bench_xcp.sh subtracts; it runs both under callgrind.
  * Cases: idle_no_xcp idle short_upload upload_meas download commit checksum daq worst
- * checksum_table.
+ * checksum_table, load_table.
  */
 #include <stdint.h>
 #include <stdio.h>
@@ -16,8 +16,8 @@
 #include "bench_xcp_cases.h"
 
 static const char *const names[BX_CASES] = {
-    "idle_no_xcp", "idle",     "short_upload", "upload_meas", "download",
-    "commit",      "checksum", "daq",          "worst",       "checksum_table"};
+    "idle_no_xcp", "idle", "short_upload", "upload_meas",    "download",  "commit",
+    "checksum",    "daq",  "worst",        "checksum_table", "load_table"};
 static volatile uint32_t sink;
 
 int main(int argc, char **argv)

@@ -18,6 +18,8 @@
 #include "eps/eps_xcp.h"
 #include "eps_port_fake.h"
 
+#include "../firmware/eps_test_tables.h"
+
 enum {
     BX_IDLE_NO_XCP = 0,    /* the loop without an XCP slave, nothing received */
     BX_IDLE = 1,           /* with the slave connected, no command, no DAQ running */
@@ -29,14 +31,24 @@ enum {
     BX_DAQ = 7,            /* the event: every ODT (16 DAQ frames of 4 entries, 7 bytes each) */
     BX_WORST = 8,          /* the event and the checksum of a table in one tick */
     BX_CHECKSUM_TABLE = 9, /* BUILD_CHECKSUM of the largest block of a table (tables region) */
-    BX_CASES = 10
+    BX_LOAD_TABLE = 10,    /* a load of a full table load area into slot 0 (64 breakpoints,
+                              non-uniform, 63 buckets), its switch at the end of the tick included */
+    BX_CASES = 11
 };
 
 static eps_fake_port_t bx_fake;
 static eps_port_t bx_port;
 static eps_loop_t bx_loop;
 static eps_xcp_t bx_xcp;
+static eps_xcp_tables_t bx_tables;
 static int bx_daq;
+
+/* the largest table the area holds: 64 points 1030 mdeg apart (so one per 1024 mdeg bucket) */
+static uint32_t bx_lut_x[TL_POINTS];
+static int32_t bx_lut_y[TL_POINTS];
+static int32_t bx_lut_slope[TL_POINTS];
+static uint8_t bx_lut_bucket[TL_BUCKETS];
+static sat_lut_t bx_lut;
 
 static void bx_push(const uint8_t *c, uint8_t dlc)
 {
@@ -65,9 +77,16 @@ static int bx_setup(int with_xcp)
     eps_loop_config_default(&cfg);
     cfg.period_us = 10000u;
     cfg.xcp = (with_xcp != 0) ? &bx_xcp : NULL;
+    cfg.xcp_tables = &bx_tables;
     if (eps_loop_init(&bx_loop, &cfg, &bx_port) != EPS_OK) {
         return 1;
     }
+    for (uint32_t i = 0u; i < TL_POINTS; i++) {
+        bx_lut_x[i] = 1030u * i;
+        bx_lut_y[i] = (int32_t)(i * (130u - i)) * 50; /* rises, then falls a little */
+    }
+    tl_nonuniform(&bx_lut, bx_lut_x, bx_lut_y, bx_lut_slope, bx_lut_bucket, TL_POINTS, 10u);
+    tl_area_image(&bx_lut, bx_tables.area); /* what a master's DOWNLOADs would have written */
     bx_daq = 0;
     if (with_xcp == 0) {
         return 0;
@@ -132,6 +151,7 @@ static void bx_prepare(int c)
     static const uint8_t upload[2] = {0xF5, 7};
     static const uint8_t download[6] = {0xF0, 4, 0x88, 0x13, 0x00, 0x00}; /* theta_A 5000 */
     static const uint8_t commit[3] = {0xF0, 1, 1};
+    static const uint8_t load[3] = {0xF0, 1, 3};
     static const uint8_t checksum[8] = {0xF3,
                                         0,
                                         0,
@@ -155,6 +175,10 @@ static void bx_prepare(int c)
     case BX_COMMIT:
         bx_xcp.mta = EPS_XCP_CTRL_BASE;
         bx_push(commit, 3u);
+        break;
+    case BX_LOAD_TABLE:
+        bx_xcp.mta = EPS_XCP_CTRL_BASE;
+        bx_push(load, 3u);
         break;
     case BX_CHECKSUM:
         bx_xcp.mta = EPS_XCP_CAL_BASE;

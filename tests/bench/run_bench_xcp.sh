@@ -17,7 +17,7 @@ echo
 echo "| case | instructions/tick (callgrind, net of harness) | of it the XCP slave (minus idle_no_xcp) |"
 echo "|---|---|---|"
 base=
-for c in idle_no_xcp idle short_upload upload_meas download commit checksum daq worst checksum_table; do
+for c in idle_no_xcp idle short_upload upload_meas download commit checksum daq worst checksum_table load_table; do
     n=$(( $(per "$c" "") - $(per "$c" --harness) ))
     [ -n "$base" ] || base=$n
     echo "$c $n $base" | awk '{ printf "| %s | %.1f | %.1f |\n", $1, $2 / 1000, ($2 - $3) / 1000 }'

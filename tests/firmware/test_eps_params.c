@@ -439,6 +439,100 @@ static void test_staged_copy_and_beyond_the_slots(void **state)
     assert_int_equal(out.c_theta_mNm_per_deg, 0);
 }
 
+/* eps_params_attach: checked at once, active from the switch, in an empty slot at once */
+static void test_attach_becomes_active_at_the_switch(void **state)
+{
+    (void)state;
+    assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
+    assert_int_equal(eps_params_attach(&ps, 0u, &sat_lut_measured_example), EPS_OK);
+    /* until the switch the slot evaluates as before; the table is what it will have */
+    assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
+    assert_ptr_equal(eps_params_table(&ps, 0u), &sat_lut_measured_example);
+    assert_int_not_equal(ps.pending, 0u);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(0), SAT_OK);
+    expect_set(eps_params_active(&ps, 0), vi3); /* the set unchanged */
+    assert_int_equal(ps.pending, 0u);
+    /* and off again */
+    assert_int_equal(eps_params_attach(&ps, 0u, NULL), EPS_OK);
+    assert_int_equal(model3(0), SAT_OK);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
+    assert_null(eps_params_table(&ps, 0u));
+    /* an empty slot takes it at once (no model reads it), without a pending switch */
+    assert_int_equal(eps_params_attach(&ps, 9u, &sat_lut_measured_example), EPS_OK);
+    assert_int_equal(ps.pending, 0u);
+    assert_ptr_equal(ps.slot[9].measured, &sat_lut_measured_example);
+    stage_vi3(9);
+    expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(9), SAT_OK);
+}
+
+static void test_attach_with_a_pending_commit(void **state)
+{
+    (void)state;
+    /* a commit and an attach of the same slot before one switch: both at the switch */
+    expect(op(0, 2, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_attach(&ps, 0u, &sat_lut_measured_example), EPS_OK);
+    assert_int_equal(eps_params_active(&ps, 0)->theta_a_mdeg, 5000);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_active(&ps, 0)->theta_a_mdeg, 4000);
+    assert_int_equal(model3(0), SAT_OK);
+    /* an empty slot with a pending commit takes the table at the switch too */
+    stage_vi3(4);
+    expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_attach(&ps, 4u, &sat_lut_measured_example), EPS_OK);
+    assert_null(eps_params_tire(&ps, 4));
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(4), SAT_OK);
+    /* staging after an attach alone: the active set, and what was staged stays staged */
+    expect(op(1, 7, EPS_PARAM_WRITE_OP_STAGE, 40000), EPS_PARAM_ACK_RESULT_OK, 40000);
+    assert_int_equal(eps_params_attach(&ps, 1u, &sat_lut_measured_example), EPS_OK);
+    sat_params_t staged;
+    eps_params_staged(&ps, 1u, &staged);
+    assert_int_equal(staged.r_n_N, 40000);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect_set(eps_params_active(&ps, 1), rhs);
+    eps_params_staged(&ps, 1u, &staged);
+    assert_int_equal(staged.r_n_N, 40000);
+}
+
+static void test_two_attaches_before_one_switch(void **state)
+{
+    (void)state;
+    assert_int_equal(eps_params_attach(&ps, 0u, &sat_lut_measured_example), EPS_OK);
+    assert_int_equal(eps_params_attach(&ps, 1u, &sat_lut_measured_example), EPS_OK);
+    assert_int_equal(eps_params_attach(&ps, 1u, NULL), EPS_OK); /* the last one counts */
+    assert_int_equal(eps_params_attach(&ps, 1u, &sat_lut_measured_example), EPS_OK);
+    assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(model3(0), SAT_OK);
+    assert_int_equal(model3(1), SAT_OK);
+    assert_int_equal(ps.pending, 0u);
+}
+
+static void test_attach_refusals_change_nothing(void **state)
+{
+    (void)state;
+    static sat_lut_t malformed;
+    malformed = sat_lut_measured_example;
+    malformed.n = 1u;
+    static sat_lut_t normalized; /* well formed, but not a slip/torque table */
+    normalized = sat_lut_measured_example;
+    normalized.quantity = SAT_LUT_QTY_NORMALIZED;
+    static eps_params_t before;
+    memcpy(&before, &ps, sizeof before);
+    assert_int_equal(eps_params_attach(&ps, 0u, &malformed), EPS_ERR_CONFIG);
+    assert_int_equal(eps_params_attach(&ps, 0u, &normalized), EPS_ERR_CONFIG);
+    assert_int_equal(eps_params_attach(&ps, 5u, &malformed), EPS_ERR_CONFIG); /* empty slot */
+    assert_int_equal(eps_params_attach(&ps, 16u, &sat_lut_measured_example), EPS_ERR_CONFIG);
+    assert_int_equal(eps_params_attach(&ps, 0xFFFFFFFFu, NULL), EPS_ERR_CONFIG);
+    assert_memory_equal(&before, &ps, sizeof before);
+    assert_null(eps_params_table(&ps, 16u));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -459,6 +553,10 @@ int main(void)
         cmocka_unit_test_setup(test_read_does_not_commit, setup),
         cmocka_unit_test_setup(test_init_starts_from_nothing, setup),
         cmocka_unit_test_setup(test_staged_copy_and_beyond_the_slots, setup),
+        cmocka_unit_test_setup(test_attach_becomes_active_at_the_switch, setup),
+        cmocka_unit_test_setup(test_attach_with_a_pending_commit, setup),
+        cmocka_unit_test_setup(test_two_attaches_before_one_switch, setup),
+        cmocka_unit_test_setup(test_attach_refusals_change_nothing, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,6 +16,7 @@
 #include "eps/eps_loop.h"
 #include "eps/eps_xcp.h"
 #include "eps_port_fake.h"
+#include "eps_test_tables.h"
 #include "eps_test_util.h"
 
 /* identifiers (docs/xcp.md) */
@@ -686,11 +687,11 @@ static void test_refused_writes_change_nothing(void **state)
     check_err(CMD(0xF0, 7, 1, 2, 3, 4, 5, 6), ERR_OUT_OF_RANGE);
     check_err(CMD(0xF0, 4, 1, 2, 3), ERR_CMD_SYNTAX);
     check_err(CMD(0xF0), ERR_CMD_SYNTAX);
-    /* a command byte other than commit and discard */
+    /* a command byte other than commit, discard, load and unload */
     set_mta(CTRL);
     snapshot(&snap_a);
     check_err(CMD(0xF0, 1, 0), ERR_OUT_OF_RANGE);
-    check_err(CMD(0xF0, 1, 3), ERR_OUT_OF_RANGE);
+    check_err(CMD(0xF0, 1, 5), ERR_OUT_OF_RANGE);
     check_err(CMD(0xF0, 1, 0xFF), ERR_OUT_OF_RANGE);
     assert_untouched();
 }
@@ -1682,6 +1683,332 @@ static void test_random_frames_keep_the_bounds(void **state)
     assert_true(daq_total > 0u);
 }
 
+/* --- loading a table ------------------------------------------------------------------- */
+
+#define TL 0x00070000u /* the table load area (eps_test_tables.h: its layout) */
+#define CMD_LOAD 3u
+#define CMD_UNLOAD 4u
+
+static eps_xcp_tables_t tables;
+
+/* a non-uniform slip/torque table with a bucket index, built at setup_tables() */
+#define NU_N 6u
+static const uint32_t nu_x[NU_N] = {0u, 1000u, 2500u, 4000u, 7000u, 10000u};
+static const int32_t nu_y[NU_N] = {0, 150000, 300000, 380000, 350000, 300000};
+static int32_t nu_slope[NU_N - 1u];
+static uint8_t nu_bucket[TL_BUCKETS];
+static sat_lut_t nu_table;
+
+static void build_nonuniform(void)
+{
+    tl_nonuniform(&nu_table, nu_x, nu_y, nu_slope, nu_bucket, NU_N, 9u); /* 512 mdeg buckets */
+    assert_int_equal(sat_lut_check(&nu_table), SAT_OK);
+}
+
+/* slot 1 holds the synthetic example, slot 3 the non-uniform table (both at build time) */
+static int setup_tables(void **state)
+{
+    (void)state;
+    build_nonuniform();
+    eps_loop_config_default(&cfg);
+    cfg.xcp = &xcp;
+    cfg.xcp_tables = &tables;
+    cfg.measured[1] = &sat_lut_measured_example;
+    cfg.measured[3] = &nu_table;
+    start();
+    /* slot 3 needs an active set to answer: VI-3's, committed before the first tick */
+    for (uint8_t id = 1u; id <= 8u; id++) {
+        eps_param_write_t w = {.param_set = 3u,
+                               .param_id = (id <= 7u) ? id : 0u,
+                               .op = (id <= 7u) ? 0u : 2u,
+                               .value = (id <= 7u) ? vi3[id] : 0};
+        eps_param_ack_t a;
+        eps_params_write(&loop.params, &w, &a);
+        assert_int_equal(a.result, 0);
+    }
+    assert_int_equal(eps_params_switch(&loop.params), 0);
+    assert_non_null(eps_params_active(&loop.params, 3u));
+    return 0;
+}
+
+/* DOWNLOADs of img[from, to) (no reserved header byte in it), 6 bytes at a time */
+static void download_range(const uint8_t img[TL_SIZE], uint32_t from, uint32_t to)
+{
+    set_mta(TL + from);
+    for (uint32_t off = from; off < to; off += 6u) {
+        const uint32_t k = ((to - off) < 6u) ? (to - off) : 6u;
+        uint8_t c[8] = {0xF0, (uint8_t)k, 0, 0, 0, 0, 0, 0};
+        memcpy(&c[2], &img[off], k);
+        check_ok(c, (uint8_t)(2u + k));
+    }
+}
+
+/* writes the whole area: the header's fields, then the arrays */
+static void write_area(const uint8_t img[TL_SIZE])
+{
+    download_range(img, 0u, 3u);
+    download_range(img, 4u, 16u);
+    download_range(img, 32u, TL_SIZE);
+}
+
+/* the torque code of model 3 for set at slip (both wheels the same), the next tick */
+static int16_t model3(uint8_t set, int16_t slip)
+{
+    push_cmd(3u, slip, slip, set, 1u);
+    tick();
+    assert_int_equal(torque_result(0u), 0);
+    return torque_fl(0u);
+}
+
+static const int16_t slips[] = {0,    1,     999,   1000,  1001,  2345,   4000, 5555,
+                                9999, 10000, 10001, -3210, 12345, -32768, 32767};
+
+static void test_table_load_needs_its_ram(void **state)
+{
+    (void)state;
+    connect();
+    /* without cfg.xcp_tables the area is not mapped and the commands are refused */
+    set_mta(TL);
+    check_err(CMD(0xF5, 1), ERR_ACCESS_DENIED);
+    check_err(CMD(0xF0, 1, 0), ERR_ACCESS_DENIED);
+    set_mta(CTRL);
+    snapshot(&snap_a);
+    check_err(CMD(0xF0, 1, CMD_LOAD), ERR_OUT_OF_RANGE);
+    snap_a.xcp.cal_result[0] = 2u; /* the result byte: 2, the only change */
+    assert_untouched();
+    assert_int_equal(upload8(CTRL + 1u), 2);
+    set_mta(CTRL);
+    check_err(CMD(0xF0, 1, CMD_UNLOAD), ERR_OUT_OF_RANGE);
+}
+
+static void test_table_load_area_reads_back(void **state)
+{
+    (void)state;
+    connect();
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&nu_table, img);
+    /* zero after init */
+    for (uint32_t off = 0u; off < TL_SIZE; off += 4u) {
+        assert_int_equal(upload32(TL + off), 0);
+    }
+    write_area(img);
+    for (uint32_t off = 0u; off < TL_SIZE; off += 4u) {
+        assert_int_equal((uint32_t)upload32(TL + off), get32(&img[off]));
+    }
+    /* the checksum sees the same bytes */
+    uint32_t sum = 0u;
+    for (uint32_t off = 0u; off < 256u; off += 4u) {
+        sum += get32(&img[off]);
+    }
+    set_mta(TL);
+    uint8_t want[8] = {PID_RES, 0x06, 0, 0, 0, 0, 0, 0};
+    put32(&want[4], sum);
+    check(CMD(0xF3, 0, 0, 0, 0, 1, 0, 0), want);
+    /* writing changes no slot: the area is only read at a load */
+    assert_int_equal(upload8(CTRL + 2u), 1);
+    assert_ptr_equal(eps_params_table(&loop.params, 0u), NULL);
+}
+
+static void test_table_load_refuses_reserved_and_outside(void **state)
+{
+    (void)state;
+    connect();
+    struct {
+        uint32_t off;
+        uint8_t n;
+        uint8_t code;
+    } refused[] = {
+        {3u, 1u, ERR_WRITE_PROTECTED},
+        {16u, 1u, ERR_WRITE_PROTECTED},
+        {31u, 1u, ERR_WRITE_PROTECTED},
+        {14u, 4u, ERR_WRITE_PROTECTED}, /* x_end and beyond */
+        {2u, 2u, ERR_WRITE_PROTECTED},
+        {28u, 6u, ERR_WRITE_PROTECTED}, /* into x[0] */
+        {TL_SIZE - 2u, 4u, ERR_ACCESS_DENIED},
+        {TL_SIZE, 1u, ERR_ACCESS_DENIED},
+    };
+    for (size_t i = 0; i < sizeof refused / sizeof refused[0]; i++) {
+        set_mta(TL + refused[i].off);
+        static eps_xcp_tables_t before;
+        memcpy(&before, &tables, sizeof before);
+        snapshot(&snap_a);
+        uint8_t c[8] = {0xF0, refused[i].n, 1, 1, 1, 1, 1, 1};
+        check_err(c, (uint8_t)(2u + refused[i].n), refused[i].code);
+        assert_untouched();
+        assert_memory_equal(&before, &tables, sizeof before);
+    }
+    /* the last byte and the header's fields are writable */
+    set_mta(TL + TL_SIZE - 1u);
+    check_ok(CMD(0xF0, 1, 7));
+    set_mta(TL + 4u);
+    check_ok(CMD(0xF0, 6, 1, 2, 3, 4, 5, 6));
+    set_mta(TL);
+    check_ok(CMD(0xF0, 3, 1, 2, 3));
+}
+
+/* loads t into slot 0 (no model 3 table of its own): it answers exactly as the same table
+ * attached at build time to slot same_at_build, from the tick after the load; the answers of
+ * the load's tick still have no table */
+static void load_into_slot0(const sat_lut_t *t, uint8_t same_at_build)
+{
+    static uint8_t img[TL_SIZE];
+    tl_area_image(t, img);
+    write_area(img);
+    /* the load and a command for the slot in one tick */
+    set_mta(CTRL);
+    push_cmd(3u, 2345, 2345, 0u, 1u);
+    push_xcp(CMD(0xF0, 1, CMD_LOAD));
+    tick();
+    assert_int_equal(torque_result(0u), 3);
+    assert_memory_equal(res_frame(0u), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(upload8(CTRL + 1u), 0);
+    assert_int_equal(upload8(CTRL + 2u), 3); /* active set, loaded table */
+    for (size_t i = 0; i < sizeof slips / sizeof slips[0]; i++) {
+        assert_int_equal(model3(0u, slips[i]), model3(same_at_build, slips[i]));
+    }
+}
+
+static void test_table_load_uniform_and_nonuniform(void **state)
+{
+    (void)state;
+    connect();
+    /* slot 0 has no model 3 table */
+    push_cmd(3u, 1000, 1000, 0u, 1u);
+    tick();
+    assert_int_equal(torque_result(0u), 3);
+    load_into_slot0(&sat_lut_measured_example, 1u);
+    /* again into the same slot: the other bank; the load's tick still answers with the first */
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&nu_table, img);
+    write_area(img);
+    const int16_t first = model3(1u, 5555);
+    assert_int_not_equal(first, model3(3u, 5555)); /* the two tables differ there */
+    set_mta(CTRL);
+    push_cmd(3u, 5555, 5555, 0u, 1u);
+    push_xcp(CMD(0xF0, 1, CMD_LOAD));
+    tick();
+    assert_int_equal(torque_result(0u), 0);
+    assert_int_equal(torque_fl(0u), first);
+    for (size_t i = 0; i < sizeof slips / sizeof slips[0]; i++) {
+        assert_int_equal(model3(0u, slips[i]), model3(3u, slips[i]));
+    }
+    /* unload: slot 0 has no table again, from the next tick */
+    set_mta(CTRL);
+    check_ok(CMD(0xF0, 1, CMD_UNLOAD));
+    push_cmd(3u, 1000, 1000, 0u, 1u);
+    tick();
+    assert_int_equal(torque_result(0u), 3);
+    assert_int_equal(upload8(CTRL + 2u), 1);
+    assert_ptr_equal(eps_params_table(&loop.params, 0u), NULL);
+    /* an unload of a slot that holds no loaded table: nothing to do */
+    set_mta(CTRL + 4u);
+    check_ok(CMD(0xF0, 1, CMD_UNLOAD));
+    assert_ptr_equal(eps_params_table(&loop.params, 1u), &sat_lut_measured_example);
+}
+
+static void test_table_unload_restores_the_slots_own(void **state)
+{
+    (void)state;
+    connect();
+    /* slot 1's own table is the example: load the non-uniform one over it, then unload */
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&nu_table, img);
+    write_area(img);
+    const int16_t own = model3(1u, 2345);
+    set_mta(CTRL + 4u);
+    check_ok(CMD(0xF0, 1, CMD_LOAD));
+    assert_int_equal(model3(1u, 2345), model3(3u, 2345));
+    assert_int_not_equal(model3(1u, 2345), own);
+    set_mta(CTRL + 4u);
+    check_ok(CMD(0xF0, 1, CMD_UNLOAD));
+    assert_int_equal(model3(1u, 2345), own);
+    assert_ptr_equal(eps_params_table(&loop.params, 1u), &sat_lut_measured_example);
+    assert_int_equal(upload8(CTRL + 4u + 2u), 1);
+}
+
+static void test_table_load_into_an_empty_slot(void **state)
+{
+    (void)state;
+    connect();
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&nu_table, img);
+    write_area(img);
+    set_mta(CTRL + 20u);
+    check_ok(CMD(0xF0, 1, CMD_LOAD));
+    assert_int_equal(upload8(CTRL + 20u + 2u), 2); /* no active set, the loaded table */
+    /* a set committed later evaluates it */
+    stage_set(5u, vi3);
+    set_mta(CTRL + 20u);
+    check_ok(CMD(0xF0, 1, 1));
+    tick();
+    for (size_t i = 0; i < sizeof slips / sizeof slips[0]; i++) {
+        assert_int_equal(model3(5u, slips[i]), model3(3u, slips[i]));
+    }
+}
+
+static void test_table_load_refusals_change_nothing(void **state)
+{
+    (void)state;
+    connect();
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&sat_lut_measured_example, img);
+    write_area(img);
+    set_mta(CTRL);
+    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* slot 0 holds the loaded table */
+    const int16_t held = model3(1u, 4000);
+    assert_int_equal(model3(0u, 4000), held);
+    /* another slot while slot 0 holds it: result 2 */
+    set_mta(CTRL + 8u);
+    snapshot(&snap_a);
+    static eps_xcp_tables_t before;
+    memcpy(&before, &tables, sizeof before);
+    check_err(CMD(0xF0, 1, CMD_LOAD), ERR_OUT_OF_RANGE);
+    snap_a.xcp.cal_result[2] = 2u;
+    assert_untouched();
+    assert_memory_equal(&before, &tables, sizeof before);
+    assert_int_equal(upload8(CTRL + 8u + 1u), 2);
+    /* malformed tables, each refused with result 3; the loaded one stays */
+    struct {
+        uint32_t off;
+        uint32_t value;
+        uint8_t bytes;
+    } bad[] = {
+        {4u, 1u, 2u},             /* n = 1 */
+        {4u, TL_POINTS + 1u, 2u}, /* n beyond the area */
+        {4u, 0xFFFFu, 2u},
+        {6u, TL_BUCKETS + 1u, 2u},    /* n_buckets beyond the area */
+        {0u, 2u, 1u},                 /* an unknown kind */
+        {0u, SAT_LUT_NONUNIFORM, 1u}, /* non-uniform without breakpoints */
+        {12u, 0u, 4u},                /* x_end not (n - 1) x_step */
+        {TL_Y, 5u, 4u},               /* y[0] not 0 */
+        {TL_Y + 8u, 0x40000001u, 4u}, /* |y| above 2^30 */
+        {6u, 3u, 2u},                 /* a bucket index on a uniform table */
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        static uint8_t patched[TL_SIZE];
+        memcpy(patched, img, sizeof patched);
+        for (uint8_t k = 0u; k < bad[i].bytes; k++) {
+            patched[bad[i].off + k] = (uint8_t)(bad[i].value >> (8u * k));
+        }
+        write_area(patched);
+        set_mta(CTRL);
+        snapshot(&snap_a);
+        memcpy(&before, &tables, sizeof before);
+        check_err(CMD(0xF0, 1, CMD_LOAD), ERR_OUT_OF_RANGE);
+        snap_a.xcp.cal_result[0] = 3u;
+        assert_untouched();
+        /* the slot's table, its bank and the bookkeeping as they were */
+        assert_int_equal(tables.slot, before.slot);
+        assert_int_equal(tables.bank_used, before.bank_used);
+        assert_ptr_equal(tables.own, before.own);
+        assert_memory_equal(&tables.bank[before.bank_used], &before.bank[before.bank_used],
+                            sizeof before.bank[0]);
+        assert_int_equal(upload8(CTRL + 1u), 3);
+        tick();
+        assert_int_equal(model3(0u, 4000), held);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1725,6 +2052,13 @@ int main(void)
         cmocka_unit_test_setup(test_staged_copies, setup),
         cmocka_unit_test_setup(test_counters_saturate, setup),
         cmocka_unit_test_setup(test_random_frames_keep_the_bounds, setup),
+        cmocka_unit_test_setup(test_table_load_needs_its_ram, setup),
+        cmocka_unit_test_setup(test_table_load_area_reads_back, setup_tables),
+        cmocka_unit_test_setup(test_table_load_refuses_reserved_and_outside, setup_tables),
+        cmocka_unit_test_setup(test_table_load_uniform_and_nonuniform, setup_tables),
+        cmocka_unit_test_setup(test_table_unload_restores_the_slots_own, setup_tables),
+        cmocka_unit_test_setup(test_table_load_into_an_empty_slot, setup_tables),
+        cmocka_unit_test_setup(test_table_load_refusals_change_nothing, setup_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -135,7 +135,7 @@ static void test_the_descriptor_is_the_map(void **state)
     if (order[0] == 1u) { /* a little-endian target (every one of this repository) */
         assert_memory_equal(&m->magic, magic, 4);
     }
-    assert_int_equal(m->version, 1);
+    assert_int_equal(m->version, 2);
     assert_int_equal(m->bytes, sizeof(eps_xcp_map_t));
     assert_int_equal(m->slots, 16);
     assert_int_equal(m->slot_stride, 32);
@@ -146,9 +146,13 @@ static void test_the_descriptor_is_the_map(void **state)
     assert_int_equal(m->ctrl_flags, 2);
     assert_int_equal(m->ctrl_commit, 1);
     assert_int_equal(m->ctrl_discard, 2);
+    assert_int_equal(m->ctrl_load_table, 3);
+    assert_int_equal(m->ctrl_unload_table, 4);
     assert_int_equal(m->event_period_ms, 10);
     assert_int_equal(m->table_count, 2);
     assert_int_equal(m->table_stride, TABLE_STRIDE);
+    assert_int_equal(m->table_load_points, 64);
+    assert_int_equal(m->table_load_buckets, 64);
     assert_int_equal(m->max_cto, 8);
     assert_int_equal(m->max_dto, 8);
     assert_int_equal(m->max_daq, EPS_XCP_MAX_DAQ);
@@ -156,7 +160,7 @@ static void test_the_descriptor_is_the_map(void **state)
     assert_int_equal(m->max_odt_entries, EPS_XCP_MAX_ODT_ENTRIES);
     assert_int_equal(m->checksum_max_bytes, EPS_XCP_CHECKSUM_MAX_BYTES);
     /* the regions of docs/xcp.md, in address order */
-    const uint32_t regions[8][2] = {
+    const uint32_t regions[9][2] = {
         {0x00010000u, 512u},
         {0x00020000u, 64u},
         {0x00030000u, 512u},
@@ -165,9 +169,10 @@ static void test_the_descriptor_is_the_map(void **state)
         {0x00050040u, 7u},
         {0x00050080u, 4u},
         {TABLES, 2u * TABLE_STRIDE},
+        {0x00070000u, 32u + (3u * 4u * 64u) + 64u}, /* the table load area */
     };
-    assert_int_equal(m->region_count, 8);
-    for (uint32_t r = 0u; r < 8u; r++) {
+    assert_int_equal(m->region_count, 9);
+    for (uint32_t r = 0u; r < 9u; r++) {
         assert_int_equal(m->region[r].base, regions[r][0]);
         assert_int_equal(m->region[r].size, regions[r][1]);
     }

@@ -124,8 +124,32 @@ def test_every_characteristic_of_every_slot(db):
             assert (int(c.address), c.read_only, c.deposit) == (LAY.control_address(s, byte), read_only,
                                                                 "RL_UBYTE"), c.name
     luts = {tb.lut for tb in LAY.tables}
-    assert set(chars) == want | luts  # and nothing else
+    load = {f"table_load.{f}" for f, *_ in xcp_layout.TABLE_LOAD_HEADER + xcp_layout.TABLE_LOAD_ARRAYS}
+    assert set(chars) == want | luts | load  # and nothing else
     assert len(want) == xcp_layout.SLOTS * (2 * len(params.PARAMS) + 3) == 272
+
+
+def test_the_table_load_area(db):
+    """The table load area: a writable VALUE per header field, a VAL_BLK per array, at the
+    addresses of docs/xcp.md (header at 0x70000, x at +32, y +288, slope +544, bucket +800)."""
+    session, model = db
+    want = {"kind": (0, "VALUE", "RL_UBYTE", None), "slope_shift": (1, "VALUE", "RL_UBYTE", None),
+            "bucket_shift": (2, "VALUE", "RL_UBYTE", None), "n": (4, "VALUE", "RL_UWORD", None),
+            "n_buckets": (6, "VALUE", "RL_UWORD", None), "x_step": (8, "VALUE", "RL_ULONG", None),
+            "x_end": (12, "VALUE", "RL_ULONG", None), "x": (32, "VAL_BLK", "RL_ULONG", 64),
+            "y": (288, "VAL_BLK", "RL_SLONG", 64), "slope": (544, "VAL_BLK", "RL_SLONG", 64),
+            "bucket": (800, "VAL_BLK", "RL_UBYTE", 64)}
+    for name, (off, kind, deposit, dim) in want.items():
+        q = session.query(model.Characteristic)
+        c = q.filter(model.Characteristic.name == f"table_load.{name}").one()
+        assert (int(c.address), c.type, c.deposit, c.read_only) == (0x70000 + off, kind, deposit, False), name
+        assert int(c.address) == LAY.table_load_address(name)
+        if dim is not None:
+            assert list(c.matrix_dim.numbers) == [dim], name
+    seg = session.query(model.MemorySegment).filter(model.MemorySegment.name == "table_load").one()
+    assert (int(seg.address), int(seg.size), seg.memoryType) == (0x70000, 864, "RAM")
+    vt = session.query(model.CompuVtab).filter(model.CompuVtab.name == "VT_flags").one()
+    assert {int(v.inVal) for v in vt.pairs} == {0, 1, 2, 3}
 
 
 def test_the_conversions_are_the_parameter_table(db):
@@ -142,7 +166,8 @@ def test_the_conversions_are_the_parameter_table(db):
     vt = session.query(model.CompuVtab).filter(model.CompuVtab.name == "VT_state").one()
     assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "INIT", 1: "NORMAL", 2: "TIMEOUT"}
     vt = session.query(model.CompuVtab).filter(model.CompuVtab.name == "VT_command").one()
-    assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "none", 1: "commit", 2: "discard"}
+    assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "none", 1: "commit", 2: "discard",
+                                                          3: "load table", 4: "unload table"}
 
 
 def _c_tables() -> dict[str, dict[str, int]]:
@@ -280,7 +305,7 @@ NAMES = [name for name, _, _ in xcp_layout.MAP_WORDS]
 
 @pytest.mark.parametrize("word, value, says", [
     (NAMES.index("slot_stride"), 48, "slot_stride 48, this source's 32"),
-    (NAMES.index("version"), 2, "version 2, this source's 1"),
+    (NAMES.index("version"), 3, "version 3, this source's 2"),
     # the measurement area's size (region 3: its (base, size) after region_count)
     (len(NAMES) + 1 + 2 * 3 + 1, 112, "region MEAS (measurement) at 0x00040000, 112 bytes"),
 ])

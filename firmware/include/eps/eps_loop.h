@@ -58,8 +58,10 @@ extern "C" {
 #define EPS_DEFAULT_XCP_RES_ID 0x7F1u /**< XCP ECU -> host */
 #define EPS_XCP_ID_MAX 0x7FFu         /**< the XCP identifiers are 11-bit */
 
-/* The XCP slave's state (eps/eps_xcp.h); the loop holds a pointer to it only. */
+/* The XCP slave's state and its table load RAM (eps/eps_xcp.h); the loop holds a pointer to
+ * the state only. */
 struct eps_xcp;
+struct eps_xcp_tables;
 
 /* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
  * (2 * EPS_MAX_PER_TICK_LIMIT * 7 bytes in eps_loop_t). Override with -D, 1..32767, the
@@ -99,6 +101,8 @@ typedef struct {
                               the protocol's, default EPS_DEFAULT_XCP_CMD_ID (0x7F0) */
     uint16_t xcp_res_id; /**< with xcp: ECU -> host, as xcp_cmd_id and different from it,
                               default EPS_DEFAULT_XCP_RES_ID (0x7F1) */
+    struct eps_xcp_tables *xcp_tables; /**< with xcp: the RAM of table loading (eps/eps_xcp.h),
+                                            NULL (default) = no table load area */
 } eps_config_t;
 
 /**

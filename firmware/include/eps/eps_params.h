@@ -73,11 +73,28 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
 
 /**
- * Makes every pending commit active (between two ticks). Returns the number of slots whose
- * sat_tire_init() failed: those keep their previous active set (cannot happen for a set that
- * passed sat_params_validate(), counted all the same).
+ * Makes every pending commit and attach active (between two ticks). Returns the number of
+ * slots whose sat_tire_init() failed: those keep their previous active set and table (cannot
+ * happen for a set that passed sat_params_validate() and a table that passed
+ * sat_measured_init(), counted all the same).
  */
 uint32_t eps_params_switch(eps_params_t *ps);
+
+/**
+ * Makes table (NULL: none) slot index's model 3 table, for its active set and every set
+ * committed there later, from the next eps_params_switch() on: the slot's models keep the old
+ * table until then, so every answer until the switch uses it (and the old table must stay
+ * unchanged until then). table is not copied: it must stay unchanged while a slot holds it.
+ * @retval EPS_OK          attached (its models from the switch)
+ * @retval EPS_ERR_CONFIG  index >= 16, or sat_measured_init() refuses table (nothing changed)
+ */
+eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t *table);
+
+/**
+ * Slot index's model 3 table as of the next switch (an attach waiting for it included), NULL
+ * if it has none or index >= 16.
+ */
+const sat_lut_t *eps_params_table(const eps_params_t *ps, uint32_t index);
 
 /** The models of the active set of slot index, or NULL if index >= 16 or the slot is empty. */
 const sat_tire_t *eps_params_tire(const eps_params_t *ps, uint32_t index);

@@ -14,7 +14,7 @@
  * access against, so every image that links the slave carries it: `sat-gen a2l` reads the A2L
  * file's addresses and DAQ limits from the ELF image (docs/xcp.md, "The A2L").
  *
- * Use: the caller owns one eps_xcp_t per loop (static storage, 504 B) and hands it to
+ * Use: the caller owns one eps_xcp_t per loop (static storage, 508 B on Cortex-M) and hands it to
  * eps_loop_init() in eps_config_t.xcp with the two identifiers (default 0x7F0 host -> ECU,
  * 0x7F1 ECU -> host, 11 bits). With cfg.xcp NULL the loop has no XCP slave and ignores those
  * identifiers like any other. eps_loop_t does not hold the XCP state, only a pointer to it.
@@ -161,6 +161,32 @@ typedef struct {
     uint8_t size;   /**< 1..7 bytes; 0 until WRITE_DAQ */
 } eps_xcp_odt_entry_t;
 
+/** One decoded table of the table load area (private): a measured sat_lut_t on its arrays. */
+typedef struct {
+    sat_lut_t lut;
+    uint32_t x[EPS_XCP_TABLE_LOAD_POINTS];
+    int32_t y[EPS_XCP_TABLE_LOAD_POINTS];
+    int32_t slope[EPS_XCP_TABLE_LOAD_POINTS];
+    uint8_t bucket[EPS_XCP_TABLE_LOAD_BUCKETS];
+} eps_xcp_table_bank_t;
+
+/** eps_xcp_tables_t.slot when no slot holds a loaded table */
+#define EPS_XCP_NO_SLOT 0xFFu
+
+/**
+ * The RAM of table loading (docs/xcp.md, "Loading a table"), the caller's like eps_xcp_t and
+ * optional (eps_config_t.xcp_tables, NULL = no table load area): the area as the master
+ * writes it, and two decoded tables, so that a slot keeps evaluating the one it holds while
+ * the next is decoded and checked. Treat every field as private.
+ */
+typedef struct eps_xcp_tables {
+    uint8_t area[EPS_XCP_TABLE_LOAD_SIZE]; /**< the table load area (header, arrays) */
+    eps_xcp_table_bank_t bank[2];
+    const sat_lut_t *own; /**< the slot's table before the load (what an unload restores) */
+    uint8_t slot;         /**< the slot whose model 3 is bank[bank_used], or EPS_XCP_NO_SLOT */
+    uint8_t bank_used;    /**< 0 or 1 */
+} eps_xcp_tables_t;
+
 /** The slave. Treat every field as private; zero-filled = not initialised. */
 typedef struct eps_xcp {
     uint16_t cmd_id;   /**< host -> ECU (CMD), 11 bits */
@@ -188,6 +214,7 @@ typedef struct eps_xcp {
     eps_xcp_odt_entry_t entry[EPS_XCP_MAX_ODT_ENTRIES];
     eps_xcp_stats_t stats;
     uint8_t meas[EPS_XCP_MEAS_SIZE]; /**< the measurement area's image (an event, a read) */
+    eps_xcp_tables_t *tables;        /**< the table load RAM, NULL = none */
 } eps_xcp_t;
 
 /** The slave's counters (x as eps_loop_init() set it up). */
@@ -198,9 +225,11 @@ bool eps_xcp_is_connected(const eps_xcp_t *x);
 
 /**
  * loop: zero-fills *x and sets its identifiers (eps_loop_init() has checked them: 11 bits,
- * distinct, none of the protocol's). Disconnected, no DAQ list, page 0 for XCP.
+ * distinct, none of the protocol's). Disconnected, no DAQ list, page 0 for XCP. tables (may
+ * be NULL: no table load area) is zero-filled too: the area reads 0, no slot holds a loaded
+ * table.
  */
-void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id);
+void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables);
 
 /**
  * loop: one frame with the command identifier (standard, 11-bit) from the tick's drain. Keeps

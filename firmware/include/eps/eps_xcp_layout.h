@@ -46,14 +46,19 @@ extern "C" {
 #define EPS_XCP_CTRL_BASE 0x00020000u
 #define EPS_XCP_CTRL_STRIDE 4u
 #define EPS_XCP_CTRL_SIZE 64u
-/* write EPS_XCP_CTRL_COMMIT or EPS_XCP_CTRL_DISCARD; reads 0 */
+/* write EPS_XCP_CTRL_COMMIT, _DISCARD, _LOAD_TABLE or _UNLOAD_TABLE; reads 0 */
 #define EPS_XCP_CTRL_COMMAND 0u
-/* the SAT_PARAM_ACK result of the slot's last XCP stage, commit or discard */
+/* the SAT_PARAM_ACK result of the slot's last XCP stage, commit, discard, load or unload */
 #define EPS_XCP_CTRL_RESULT 1u
-/* bit 0: the slot has an active set */
+/* bit 0 (EPS_XCP_FLAG_ACTIVE): the slot has an active set; bit 1 (EPS_XCP_FLAG_TABLE): its
+ * model 3 table is the loaded one */
 #define EPS_XCP_CTRL_FLAGS 2u
 #define EPS_XCP_CTRL_COMMIT 1u
 #define EPS_XCP_CTRL_DISCARD 2u
+#define EPS_XCP_CTRL_LOAD_TABLE 3u
+#define EPS_XCP_CTRL_UNLOAD_TABLE 4u
+#define EPS_XCP_FLAG_ACTIVE 0x01u
+#define EPS_XCP_FLAG_TABLE 0x02u
 
 /* The active sets, read only, laid out as the calibration segment */
 #define EPS_XCP_ACTIVE_BASE 0x00030000u
@@ -149,6 +154,40 @@ extern "C" {
 /* model 2, (3)-(5): M / (a phi R_N) over u = k_bo delta / (phi R_N) (non-uniform) */
 #define EPS_XCP_TABLE_SAT_LUT_SMILEY_HORNE_NORM 1u
 
+/* The table load area: a measured table (sat_lut_t, quantity SAT_LUT_QTY_SLIP_TORQUE) that a
+ * slot's command EPS_XCP_CTRL_LOAD_TABLE attaches as the slot's model 3 table: the header
+ * fields at EPS_XCP_TL_<name>, then the arrays x[EPS_XCP_TABLE_LOAD_POINTS] (uint32),
+ * y[EPS_XCP_TABLE_LOAD_POINTS] (int32), slope[EPS_XCP_TABLE_LOAD_POINTS] (int32, n - 1 used)
+ * and bucket[EPS_XCP_TABLE_LOAD_BUCKETS] (uint8), little-endian; the header's other bytes
+ * up to EPS_XCP_TL_HEADER_BYTES are reserved */
+#define EPS_XCP_TABLE_LOAD_BASE 0x00070000u
+#define EPS_XCP_TABLE_LOAD_POINTS 64u
+#define EPS_XCP_TABLE_LOAD_BUCKETS 64u
+#define EPS_XCP_TABLE_LOAD_SIZE 864u
+#define EPS_XCP_TL_HEADER_BYTES 32u
+/* UBYTE: 0 uniform (breakpoints i * x_step), 1 non-uniform (x[], slope[]) */
+#define EPS_XCP_TL_KIND 0u
+/* UBYTE: non-uniform: slope[i] unit 2^-slope_shift mN·m per mdeg */
+#define EPS_XCP_TL_SLOPE_SHIFT 1u
+/* UBYTE: non-uniform with a bucket index: bucket width 2^bucket_shift mdeg */
+#define EPS_XCP_TL_BUCKET_SHIFT 2u
+/* UWORD: breakpoints */
+#define EPS_XCP_TL_N 4u
+/* UWORD: entries of the bucket index, 0 without one */
+#define EPS_XCP_TL_N_BUCKETS 6u
+/* ULONG: uniform: breakpoint spacing in mdeg (0 for non-uniform) */
+#define EPS_XCP_TL_X_STEP 8u
+/* ULONG: the last breakpoint, mdeg */
+#define EPS_XCP_TL_X_END 12u
+/* ULONG[]: non-uniform: the breakpoints, mdeg */
+#define EPS_XCP_TL_X 32u
+/* SLONG[]: the values, mN·m */
+#define EPS_XCP_TL_Y 288u
+/* SLONG[]: non-uniform: the segment slopes, 2^-slope_shift mN·m per mdeg */
+#define EPS_XCP_TL_SLOPE 544u
+/* UBYTE[]: the bucket index: bucket[b] = the segment holding b << bucket_shift */
+#define EPS_XCP_TL_BUCKET 800u
+
 /* The regions, in address order: the indices of eps_xcp_map_t.region */
 /* calibration segment 0 */
 #define EPS_XCP_REGION_CAL 0u
@@ -166,7 +205,9 @@ extern "C" {
 #define EPS_XCP_REGION_EVENT_NAME 6u
 /* tables */
 #define EPS_XCP_REGION_TABLES 7u
-#define EPS_XCP_REGIONS 8u
+/* table load */
+#define EPS_XCP_REGION_TABLE_LOAD 8u
+#define EPS_XCP_REGIONS 9u
 
 /* The map's descriptor in the linked image: eps_xcp_map (firmware/src/generated/
  * eps_xcp_layout.c), the table of regions the slave checks every access against and the
@@ -175,7 +216,7 @@ extern "C" {
  * target, in the image's byte order. */
 /* "XCPM" in a little-endian image; the version of the layout of eps_xcp_map_t */
 #define EPS_XCP_MAP_MAGIC 0x4D504358u
-#define EPS_XCP_MAP_VERSION 1u
+#define EPS_XCP_MAP_VERSION 2u
 #define EPS_XCP_MAP_PARAMS 7u
 #define EPS_XCP_MAP_FIELDS 31u
 /* in eps_xcp_map_field_t.type: a signed field */
@@ -204,9 +245,13 @@ typedef struct {
     uint32_t ctrl_flags;
     uint32_t ctrl_commit;
     uint32_t ctrl_discard;
+    uint32_t ctrl_load_table;
+    uint32_t ctrl_unload_table;
     uint32_t event_period_ms;
     uint32_t table_count;
     uint32_t table_stride;
+    uint32_t table_load_points;
+    uint32_t table_load_buckets;
     uint32_t max_cto;
     uint32_t max_dto;
     uint32_t max_daq;

@@ -16,7 +16,7 @@ sys.path.insert(0, str(HERE))
 import bench_target as bt  # noqa: E402
 
 CASES = ["idle_no_xcp", "idle", "short_upload", "upload_meas", "download", "commit", "checksum",
-         "daq", "worst", "checksum_table"]
+         "daq", "worst", "checksum_table", "load_table"]
 TICKS = 50
 
 
