@@ -66,7 +66,8 @@ typedef struct {
     eps_loop_t loop;
     eps_fake_port_t fake;
     eps_port_t port;
-    eps_xcp_t xcp; /* the XCP slave on the default identifiers, as eps-sim has it */
+    eps_xcp_t xcp;               /* the XCP slave on the default identifiers, as eps-sim has it */
+    eps_xcp_tables_t xcp_tables; /* and its table load area */
 } sim_t;
 
 uint32_t eps_py_sim_size(void)
@@ -87,6 +88,7 @@ int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint
     cfg.max_per_tick = (uint16_t)max_per_tick;
     cfg.ramp_Nm_per_s = ramp_Nm_per_s;
     cfg.xcp = &s->xcp;
+    cfg.xcp_tables = &s->xcp_tables;
     return (int32_t)eps_loop_init(&s->loop, &cfg, &s->port);
 }
 

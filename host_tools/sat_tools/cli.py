@@ -321,6 +321,8 @@ def prepare_xcp(args) -> None:
             raise EcuError(f"{bad[0]}: DAQ takes measurements only (state, steer_fl_mNm, ...)")
         if args.csv:
             _output_folder(pathlib.Path(args.csv).parent, f"--csv {args.csv}")
+    if args.xcp_action == "load-table":
+        args.table = _table_of_csv(args)
     if args.xcp_action == "write":
         values: dict[int, int] = {}
         if args.tire:
@@ -329,6 +331,26 @@ def prepare_xcp(args) -> None:
         if not values:
             raise EcuError("xcp write: nothing to write (give --tire FILE and/or --param NAME=VALUE)")
         args.values = values
+
+
+def _table_of_csv(args):
+    """`sat-gen measured`'s table of the bench CSV of load-table (checked before any traffic):
+    (Generated, the target's text); EcuError (one line) when there is none or it does not fit
+    the ECU's table load area."""
+    from . import codegen
+    from .bench_csv import CsvError
+    path = _data_path(args.csv)
+    try:
+        g, _, _, target_text = codegen.measured_generated(path, "xcp_loaded", args.max_error,
+                                                          args.max_error_Nm)
+    except OSError as exc:
+        raise EcuError(f"{args.csv}: {exc.strerror or exc}") from None
+    except CsvError as exc:
+        raise EcuError(exc.one_line()) from None
+    except ValueError as exc:
+        raise EcuError(f"{args.csv}: {exc}") from None
+    xcp_host.table_area(g.table)  # EcuError when it does not fit
+    return g, target_text
 
 
 def cmd_xcp(bus, args) -> int:
@@ -358,6 +380,29 @@ def cmd_xcp(bus, args) -> int:
                 print(f"{curve.name}: {curve.n} points, wrote {args.output}")
             else:
                 sys.stdout.write(text)
+            return 0
+        if args.xcp_action in ("load-table", "unload-table"):
+            try:
+                if args.xcp_action == "unload-table":
+                    x.unload_table(args.set)
+                    print(f"set {args.set}: unloaded: model 3 has the slot's own table again")
+                    return 0
+                g, target_text = args.table
+                note = x.load_table(args.set, g.table)
+            except xcp_host.XcpRefused as exc:
+                print(f"set {args.set}: {args.xcp_action}: {exc.name}"
+                      + (f", slot result {exc.result_text}" if exc.result is not None else
+                         f" ({exc})"))
+                return 1
+            t = g.table
+            shape = (f"uniform, x_step {t.x_step} mdeg" if t.kind == "uniform" else
+                     "non-uniform" + (", bucket index" if t.bucket is not None and not note else ""))
+            print(f"set {args.set}: loaded {args.csv}: {t.n} points ({shape}), 0..{t.x_end} mdeg; "
+                  f"error bound E3 = {g.bound_rel:.3f} mN·m against the CSV's piecewise-linear data "
+                  f"({target_text})" + (f"; {note}" if note else ""))
+            print(f"set {args.set}: model 3 uses it from the ECU's next tick (check with: sat-host sweep "
+                  f"--set {args.set} --model 3 --measured-csv {args.csv} --measured-set {args.set} "
+                  f"--measured-e3-mNm {g.bound_rel:.3f})")
             return 0
         if args.xcp_action == "daq":
             rows = x.daq(args.names, args.duration)
@@ -555,7 +600,7 @@ def parser() -> argparse.ArgumentParser:
     k.add_argument("--measured-e3-mNm", type=float, metavar="E3", help="as for sweep")
     k.add_argument("--out-csv", metavar="FILE", help="write every point as sweep.csv does")
     x = sub.add_parser("xcp", help="the ECU's XCP-on-CAN slave (pyxcp, the extra [xcp]): "
-                       "read, write and commit parameters by name, DAQ")
+                       "read, write and commit parameters by name, DAQ, tables")
     x.add_argument("--a2l", metavar="FILE", help="the addresses from this A2L (pya2ldb), as a "
                    "calibration tool takes them (default: the package's copy of the address map)")
     x.add_argument("--cmd-id", type=_can_id, default=0x7F0, help="host -> ECU identifier (0x7F0)")
@@ -573,6 +618,17 @@ def parser() -> argparse.ArgumentParser:
     xt = xs.add_parser("table", help="a lookup table (a CURVE of the A2L: needs --a2l) to CSV")
     xt.add_argument("name", metavar="CURVE", help="e.g. sat_lut_parabola_norm")
     xt.add_argument("-o", "--output", metavar="FILE", help="the CSV (default: stdout)")
+    xl = xs.add_parser("load-table", help="a bench CSV through the generator (sat-gen measured) "
+                       "into the ECU's table load area, loaded as the slot's model 3 table")
+    xl.add_argument("csv", metavar="CSV",
+                    help="bench points: slip deg, torque N·m (sat-gen measured's format)")
+    xl.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
+    xlb = xl.add_mutually_exclusive_group()
+    xlb.add_argument("--max-error", type=float, help="the table's bound as a fraction of max |torque| "
+                     "(default 1e-4)")
+    xlb.add_argument("--max-error-Nm", type=float, help="the table's bound in N·m")
+    xu = xs.add_parser("unload-table", help="the slot's own model 3 table again")
+    xu.add_argument("--set", type=_int_in(0, 15, "param_set"), required=True)
     xd = xs.add_parser("daq", help="measurements by DAQ on the 10 ms event channel")
     xd.add_argument("names", nargs="+", metavar="NAME")
     xd.add_argument("--duration", type=_seconds("duration", zero_ok=False), default=1.0,

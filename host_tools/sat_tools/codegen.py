@@ -130,10 +130,11 @@ def render_tables() -> str:
     return lut_render.render_normalized(gens, lut_build.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
 
 
-def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
-                    max_error_Nm: float | None, command: str, source: str | None = None) -> str:
-    """A measured table; the target is max_error_Nm, else max_error * max |torque|. source
-    names the CSV in the file's header (default: csv_path as given)."""
+def measured_generated(csv_path: pathlib.Path, name: str, max_error: float | None,
+                       max_error_Nm: float | None):
+    """`sat-gen measured`'s table of a bench CSV: (lut_build.Generated, the CSV's points, the
+    target in N·m, the target's text). The target is max_error_Nm, else max_error (default
+    TABLE_MAX_ERROR) * max |torque|. bench_csv.CsvError, ValueError (no table within it)."""
     probe = bench_csv.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
     full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
     target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
@@ -142,6 +143,14 @@ def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
     target_text = f"target: {target_Nm:.6g} N·m" + (
         "" if max_error_Nm is not None else
         f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| {full_scale_Nm:.6g} N·m")
+    return g, m, target_Nm, target_text
+
+
+def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
+                    max_error_Nm: float | None, command: str, source: str | None = None) -> str:
+    """A measured table (measured_generated()); source names the CSV in the file's header
+    (default: csv_path as given)."""
+    g, m, target_Nm, target_text = measured_generated(csv_path, name, max_error, max_error_Nm)
     return lut_render.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
                                       [target_text])
 

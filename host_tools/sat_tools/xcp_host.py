@@ -8,12 +8,15 @@ ECU's XCP slave (docs/xcp.md) that reads and writes by name.
         x.read_set(6)                                       # TireParams of the active set
         x.daq(["state", "ticks"], seconds=0.5)              # DAQ rows of event channel 0 (10 ms)
         x.read_curve(load_a2l("eps-sim.a2l")[1]["sat_lut_parabola_norm"])  # a table, raw
+        x.load_table(6, table)                              # a measured table as set 6's model 3
+        x.unload_table(6)                                   # set 6's own table again
 
 Names (the A2L's, from the same map: sat_tools.xcp_layout): `set<S>.<key>` the staged value of
 parameter <key> (a catalogue TOML key: theta_a_deg, k_t, ...) of slot S (page 0; page 1 is the
 built-in sets, read only), `active<S>.<key>` the active set (read only), `set<S>.command`,
-`set<S>.result`, `set<S>.flags` the slot's control bytes, and every field of the measurement
-area by its name (`state`, `steer_fl_mNm`, `max_exec_us`, ...). symbols_from_a2l() takes the
+`set<S>.result`, `set<S>.flags` the slot's control bytes, every field of the measurement
+area by its name (`state`, `steer_fl_mNm`, `max_exec_us`, ...), and `table_load.<field>` the
+table load area (header fields, arrays x, y, slope, bucket). symbols_from_a2l() takes the
 addresses from an A2L instead (pya2ldb), as a calibration tool does.
 
 Errors: XcpRefused (the slave's negative response: its code and name, e.g. ERR_WRITE_PROTECTED;
@@ -38,6 +41,10 @@ SLOTS = xcp_layout.SLOTS
 SPEC = {p.toml_key: p for p in PARAMS}
 # the slot's result byte: SAT_PARAM_ACK's results (docs/xcp.md)
 RESULTS = {0: "OK", 2: "value out of range", 3: "set inconsistent"}
+# ... and of a load or unload (docs/xcp.md, "Loading a table")
+TABLE_RESULTS = {0: "OK", 2: "another slot holds the loaded table, or no table load area",
+                 3: "table inconsistent"}
+DOWNLOAD_BYTES = 6  # the data of one DOWNLOAD: MAX_CTO (8, classic CAN) less 2 (docs/xcp.md)
 _FMT = {(1, False): "<B", (2, False): "<H", (4, False): "<I", (1, True): "<b", (2, True): "<h",
         (4, True): "<i"}
 _DAQ_TYPE = {(1, False): "U8", (2, False): "U16", (4, False): "U32", (1, True): "I8",
@@ -47,9 +54,11 @@ _DAQ_TYPE = {(1, False): "U8", (2, False): "U16", (4, False): "U32", (1, True): 
 class XcpRefused(EcuError):
     """A negative response of the slave."""
 
-    def __init__(self, what: str, code: int, name: str, result: int | None = None):
+    def __init__(self, what: str, code: int, name: str, result: int | None = None,
+                 results: dict[int, str] | None = None):
         self.code, self.name, self.result = code, name, result
-        extra = f", slot result {result} ({RESULTS.get(result, '?')})" if result is not None else ""
+        self.result_text = (results or RESULTS).get(result, "?") if result is not None else ""
+        extra = f", slot result {result} ({self.result_text})" if result is not None else ""
         super().__init__(f"{what}: refused with {name} (0x{code:02X}){extra}")
 
 
@@ -97,7 +106,55 @@ def symbols_from_layout() -> dict[str, Symbol]:
                                            k == xcp_layout.COMMAND)
     for f in lay.measurement:
         out[f.name] = Symbol(f.name, f.address, f.size, f.signed, False, None, f.unit)
+    for name, _, a2l_type, _ in xcp_layout.TABLE_LOAD_HEADER:
+        size, signed = xcp_layout.TYPES[a2l_type]
+        out[f"table_load.{name}"] = Symbol(f"table_load.{name}", lay.table_load_address(name), size,
+                                           signed, True)
+    for name, a2l_type, _, _ in xcp_layout.TABLE_LOAD_ARRAYS:  # an array: its first entry
+        size, signed = xcp_layout.TYPES[a2l_type]
+        out[f"table_load.{name}"] = Symbol(f"table_load.{name}", lay.table_load_address(name), size,
+                                           signed, True)
     return out
+
+
+def table_area(table, lay: xcp_layout.Layout | None = None) -> tuple[list[tuple[int, bytes]], str]:
+    """What puts a measured table (lut_model.Table, quantity slip_torque, as `sat-gen measured`
+    builds it) into the table load area: [(offset in the area, bytes)] of its first 16 header
+    bytes (byte 3 reserved: write around it, it reads 0) and of the arrays the table uses (each
+    a multiple of 4 bytes, so that BUILD_CHECKSUM can verify it), and a note. A bucket index
+    longer than the area's is left out (the ECU then searches: the same values). EcuError when
+    the table cannot be loaded."""
+    lay = lay or xcp_layout.layout()
+    if table.quantity != "slip_torque" or table.x_frac_bits != 0:
+        raise EcuError("only a measured table (x in mdeg, y in mN·m) can be loaded")
+    if table.n > lay.table_load_points:
+        raise EcuError(f"the table has {table.n} breakpoints, the ECU's table load area holds "
+                       f"{lay.table_load_points}: allow a larger error (--max-error-Nm)")
+    note = ""
+    bucket = [] if table.bucket is None else [int(b) for b in table.bucket]
+    if len(bucket) > lay.table_load_buckets:
+        note = (f"without its bucket index ({len(bucket)} entries, the area holds "
+                f"{lay.table_load_buckets}): the ECU searches, the same values")
+        bucket = []
+    uniform = table.kind == "uniform"
+    header = bytearray(xcp_layout.TABLE_LOAD_HEADER_BYTES)
+    fields = {"kind": 0 if uniform else 1, "slope_shift": 0 if uniform else table.slope_shift,
+              "bucket_shift": table.bucket_shift if bucket else 0, "n": table.n,
+              "n_buckets": len(bucket), "x_step": table.x_step if uniform else 0,
+              "x_end": table.x_end}
+    for name, off, a2l_type, _ in xcp_layout.TABLE_LOAD_HEADER:
+        size, signed = xcp_layout.TYPES[a2l_type]
+        header[off:off + size] = struct.pack(_FMT[(size, signed)], int(fields[name]))
+    writes = [(0, bytes(header[:16]))]
+    writes.append((lay.table_load_offset("y"), struct.pack(f"<{table.n}i", *(int(v) for v in table.y))))
+    if not uniform:
+        writes.append((lay.table_load_offset("x"), struct.pack(f"<{table.n}I", *(int(v) for v in table.x))))
+        slope = [int(v) for v in table.slope] + [0]  # n - 1 used: one word of padding
+        writes.append((lay.table_load_offset("slope"), struct.pack(f"<{table.n}i", *slope)))
+    if bucket:
+        pad = -len(bucket) % 4
+        writes.append((lay.table_load_offset("bucket"), bytes(bucket + [0] * pad)))
+    return writes, note
 
 
 @dataclasses.dataclass(frozen=True)
@@ -314,6 +371,51 @@ class XcpSession:
             data = self._call(f"UPLOAD {curve.name}", self.master.fetch, 4 * curve.n)
             out.append(list(struct.unpack(fmt % curve.n, bytes(data))))
         return out[0], out[1]
+
+    # --- tables ----------------------------------------------------------------------------
+    def load_table(self, slot: int, table) -> str:
+        """Writes table into the table load area (table_area()), verifies every byte written
+        by BUILD_CHECKSUM and loads it as slot's model 3 table (set<S>.command = 3): active
+        from the ECU's next tick. Returns table_area()'s note. XcpRefused (with the slot's
+        result byte) when the ECU refuses it: the slot keeps its table."""
+        self._key(slot, PARAMS[0].toml_key)
+        writes, note = table_area(table)
+        base = self.symbol("table_load.kind").address
+        for off, data in writes:
+            parts = [(0, data[:3]), (4, data[4:])] if off == 0 else [(off, data)]  # not byte 3
+            for at, part in parts:
+                self._download(base + at, part, "table_load")
+        for off, data in writes:
+            want = sum(struct.unpack(f"<{len(data) // 4}I", data)) & 0xFFFF_FFFF
+            self._call("SET_MTA table_load", self.master.setMta, base + off)
+            got = self._call("BUILD_CHECKSUM table_load", self.master.buildChecksum, len(data))
+            if int(got.checksum) != want:
+                raise EcuError(f"table_load at +{off}: the ECU's checksum 0x{int(got.checksum):08X} "
+                               f"is not the written bytes' 0x{want:08X}")
+        self._table_command(slot, xcp_layout.COMMAND_LOAD_TABLE, "load")
+        return note
+
+    def unload_table(self, slot: int) -> None:
+        """set<S>.command = 4: the slot's own table again (if it holds the loaded one)."""
+        self._key(slot, PARAMS[0].toml_key)
+        self._table_command(slot, xcp_layout.COMMAND_UNLOAD_TABLE, "unload")
+
+    def _download(self, address: int, data: bytes, what: str) -> None:
+        """SET_MTA, then one DOWNLOAD of up to MAX_CTO - 2 bytes at a time, each waiting for its
+        answer (pyxcp's push() sends all but the last without waiting, as in block mode, which
+        the slave does not have: it runs one command per tick)."""
+        self._call(f"SET_MTA {what}", self.master.setMta, address)
+        step = DOWNLOAD_BYTES
+        for k in range(0, len(data), step):
+            self._call(f"DOWNLOAD {what}", self.master.download, data[k:k + step])
+
+    def _table_command(self, slot: int, command: int, what: str) -> None:
+        try:
+            self.write_raw(f"set{slot}.command", command)
+        except XcpRefused as exc:
+            result = self.read_raw(f"set{slot}.result")
+            raise XcpRefused(f"table {what} of set {slot}", exc.code, exc.name, result,
+                             TABLE_RESULTS) from None
 
     # --- DAQ -------------------------------------------------------------------------------
     def daq(self, names: list[str], seconds: float) -> list[tuple[float, dict[str, int]]]:

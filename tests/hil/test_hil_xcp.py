@@ -1,8 +1,10 @@
 """A calibration engineer's workflow over XCP on CAN against eps-sim on vcan0, with pyxcp and
 the A2L the build writes beside eps-sim: load the A2L, connect, read every parameter of set 0
 (against the catalogue), change theta_A of a free set and commit it (a sweep of that set over
-the protocol then matches the reference of the new value), measure by DAQ every 10 ms, and
-every refused request with the error code docs/xcp.md gives it."""
+the protocol then matches the reference of the new value), load a table from a bench CSV
+through the generator as a set's model 3 (a sweep then matches the CSV within the generator's
+bound), measure by DAQ every 10 ms, and every refused request with the error code docs/xcp.md
+gives it."""
 from __future__ import annotations
 
 import statistics
@@ -64,6 +66,39 @@ def test_write_theta_a_of_a_free_set_and_sweep_it(sim, xcp):
     res, _ = sweep(sim, [FREE_SET], [0, 1, 2], sweep_plan.slip_range_mdeg(-15, 15, 0.1),
                    params_of={FREE_SET: new})
     assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
+
+
+def test_load_a_table_from_a_bench_csv_and_sweep_it(sim, xcp, tmp_path):
+    """A bench CSV (RHS's model 0 plus noise: a tire eps-sim holds no table of) through the
+    generator (sat-gen measured's table) into eps-sim's table load area, loaded as set 0's
+    model 3 table: a sweep of set 0's model 3 then matches the CSV's piecewise-linear data
+    within the generator's bound E3 (sweep_rule's model 3 rule); a load into another set while
+    set 0 holds it is refused (result 2); unloaded, set 0 has no model 3 table again."""
+    from sat_tools import codegen, sweep_rule
+    from sat_tools.bench_csv import read_measured_csv
+    csv = tmp_path / "rhs.csv"
+    assert codegen.main(["synthetic-csv", "-o", str(csv), "--tire", "1", "--to-deg", "13",
+                         "--step-deg", "0.5", "--noise-Nm", "2", "--seed", "7"]) == 0
+    g, _, _, _ = codegen.measured_generated(csv, "hil_loaded", None, None)
+    measured = sweep_rule.measured_reference(read_measured_csv(csv, zero_tol_Nm=float("inf")),
+                                             g.bound_rel)
+    slips = sweep_plan.slip_range_mdeg(-16, 16, 0.1)  # beyond the data at both ends
+    try:
+        assert xcp.load_table(0, g.table) == ""
+        time.sleep(0.01)  # active from the end of the tick that loaded it
+        assert xcp.read_raw("set0.flags") == 3 and xcp.read_raw("set0.result") == 0
+        res, _ = sweep(sim, [0], [3], slips, measured, [0], params_of={0: VI3})
+        assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
+        assert {p.result for p in res.points} == {0}
+        with pytest.raises(xcp_host.XcpRefused) as exc:
+            xcp.load_table(1, g.table)
+        assert (exc.value.code, exc.value.result) == (ERR_OUT_OF_RANGE, 2)
+    finally:
+        xcp.unload_table(0)
+    time.sleep(0.01)
+    assert xcp.read_raw("set0.flags") == 1
+    res, _ = sweep(sim, [0], [3], [1000, 5000], params_of={0: VI3})
+    assert {p.result for p in res.points} == {3}  # model not available: no table
 
 
 def test_daq_delivers_the_state_every_10_ms(sim, xcp):

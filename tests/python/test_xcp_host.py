@@ -142,3 +142,106 @@ def test_table_needs_the_a2l(capsys):
     code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "--a2l",
                        str(A2L), "table", "nonsense")
     assert code == 2 and "no CURVE 'nonsense'" in err, err
+
+
+def _synthetic_csv(path: pathlib.Path, *args) -> pathlib.Path:
+    """A bench CSV of the double reference plus seeded noise (sat-gen synthetic-csv)."""
+    from sat_tools import codegen
+    assert codegen.main(["synthetic-csv", "-o", str(path), *args]) == 0
+    return path
+
+
+
+def test_load_table_from_a_bench_csv(fake, capsys, tmp_path):
+    """xcp load-table: a bench CSV (here RHS's model 0 plus noise, not the ECU's table) through
+    the generator into set 0, which has no model 3 table of its own; a sweep of set 0's model 3
+    then matches the CSV's piecewise-linear data within the bound load-table prints (the
+    generator's E3 + the answer's rounding: sweep_rule's model 3 rule), and unload-table gives
+    set 0 its own (none) back."""
+    csv = _synthetic_csv(tmp_path / "rhs.csv", "--tire", "1", "--to-deg", "13", "--step-deg", "0.5",
+                         "--noise-Nm", "2", "--seed", "7")
+    ch = fake()
+    capsys.readouterr()  # sat-gen's line
+    code, out, err = _xcp(capsys, ch, "load-table", "--set", "0", str(csv))
+    assert code == 0, out + err
+    line = out.splitlines()[0]
+    assert line.startswith(f"set 0: loaded {csv}: ") and "error bound E3 = " in line, out
+    e3 = line.split("E3 = ", 1)[1].split(" ", 1)[0]
+    code, out, err = _xcp(capsys, ch, "read", "set0.flags", "set0.result", "table_load.n")
+    assert code == 0, out + err
+    got = dict(line.split(" = ", 1) for line in out.splitlines())
+    assert got["set0.flags"] == "3" and got["set0.result"] == "0"  # active set + loaded table
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                         "--model", "3", "--range", "-15", "15", "0.05", "--measured-csv", str(csv),
+                         "--measured-set", "0", "--measured-e3-mNm", e3, "--out", str(tmp_path))
+    assert code == 0, out + err
+    assert "mismatches: 0" in out and "missing 0" in out
+    # another slot while set 0 holds the loaded table: refused, result 2
+    code, out, _ = _xcp(capsys, ch, "load-table", "--set", "1", str(csv))
+    assert code == 1 and "set 1: load-table: ERR_OUT_OF_RANGE, slot result another slot" in out, out
+    code, out, err = _xcp(capsys, ch, "unload-table", "--set", "0")
+    assert code == 0, out + err
+    code, out, _ = _xcp(capsys, ch, "read", "set0.flags")
+    assert out == "set0.flags = 1\n"
+    # a sweep of model 3 now finds no table on set 0: result 3, model not available (what the
+    # sweep expects of a set without --measured-set)
+    code, out, _ = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
+                       "--model", "3", "--slips", "1", "--out", str(tmp_path))
+    assert code == 0 and "| 0 | 3 measured table | 1 | 3 |" in out, out
+
+
+def test_load_table_refusals_before_traffic(capsys, tmp_path):
+    """A table the ECU's area cannot hold, or no table at all, exits 2 before any traffic."""
+    fine = _synthetic_csv(tmp_path / "fine.csv", "--tire", "0", "--to-deg", "13", "--step-deg", "0.05",
+                          "--noise-Nm", "3", "--seed", "1")
+    capsys.readouterr()
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table",
+                       "--set", "0", str(fine), "--max-error-Nm", "0.001")
+    assert code == 2 and "the ECU's table load area holds 64" in err, err
+    bad = tmp_path / "bad.csv"
+    bad.write_text("slip,torque\n0,0\n1,x\n")
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table",
+                       "--set", "0", str(bad))
+    assert code == 2 and err.count("\n") == 1, err
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table",
+                       "--set", "0", str(tmp_path / "missing.csv"))
+    assert code == 2 and "No such file" in err, err
+    with pytest.raises(SystemExit) as exc:  # argparse's usage error
+        run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table", "--set", "16",
+            str(fine))
+    assert exc.value.code == 2 and "param_set must be 0..15, got 16" in capsys.readouterr().err
+
+
+def test_table_area_bytes_and_limits():
+    """table_area(): the header's fields and the arrays at the offsets of docs/xcp.md (y +288,
+    x +32, slope +544, bucket +800), a bucket index the area cannot hold left out, and the
+    tables that cannot be loaded refused."""
+    import numpy as np
+
+    from sat_tools.ecu import EcuError
+    from sat_tools.lut_model import Table
+    x = np.array([0, 1000, 2500, 4000], dtype=np.int64)
+    t = Table("nonuniform", "slip_torque", 0, np.array([0, 150000, 300000, -20], dtype=np.int64),
+              x=x, slope=np.array([9830400, 6553600, -13108906], dtype=np.int64), slope_shift=16,
+              bucket=np.array([0, 1, 1, 2, 2], dtype=np.int64), bucket_shift=10)
+    writes, note = xcp_host.table_area(t)
+    assert note == ""
+    got = dict(writes)
+    assert got[0] == bytes([1, 16, 10, 0, 4, 0, 5, 0, 0, 0, 0, 0]) + (4000).to_bytes(4, "little")
+    assert got[288] == b"".join(v.to_bytes(4, "little", signed=True) for v in (0, 150000, 300000, -20))
+    assert got[32] == b"".join(int(v).to_bytes(4, "little") for v in x)
+    assert got[544][:12] == b"".join(v.to_bytes(4, "little", signed=True)
+                                     for v in (9830400, 6553600, -13108906))
+    assert got[800] == bytes([0, 1, 1, 2, 2, 0, 0, 0])  # padded to a multiple of 4
+    assert all(len(d) % 4 == 0 for d in got.values())
+    # a bucket index of 65 entries: left out, the same table otherwise
+    long = Table(**{**t.__dict__, "bucket": np.zeros(65, dtype=np.int64)})
+    writes, note = xcp_host.table_area(long)
+    assert 800 not in dict(writes) and dict(writes)[0][2] == 0 and dict(writes)[0][6] == 0
+    assert "without its bucket index (65 entries" in note
+    for bad, says in ((Table("uniform", "slip_torque", 0, np.zeros(65, dtype=np.int64), x_step=10),
+                       "65 breakpoints"),
+                      (Table("uniform", "normalized", 16, np.zeros(3, dtype=np.int64), x_step=10),
+                       "only a measured table")):
+        with pytest.raises(EcuError, match=says):
+            xcp_host.table_area(bad)

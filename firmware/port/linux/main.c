@@ -64,6 +64,8 @@ int main(int argc, char **argv)
 
     static eps_xcp_t xcp; /* the XCP slave (docs/xcp.md), on the default identifiers */
     cfg.xcp = &xcp;
+    static eps_xcp_tables_t xcp_tables; /* its table load area (docs/xcp.md, "Loading a table") */
+    cfg.xcp_tables = &xcp_tables;
     eps_linux_can_t can;
     eps_port_t port;
     char err[256];
