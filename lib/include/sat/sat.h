@@ -170,8 +170,9 @@ sat_status_t sat_analytic_init(sat_analytic_t *m, const sat_params_t *p);
  * @param slip_mdeg  slip angle, 0.001 deg, any int32 value
  * @return torque in mN·m: (13) for 0 < |slip| <= theta_A, (14) for theta_A < |slip| <= theta_B,
  *         M(-slip) = -M(slip); beyond theta_B the value at theta_B (0) with
- *         SAT_FLAG_OUT_OF_RANGE (|slip| = theta_B is inside). |M| > INT32_MAX saturates with
- *         SAT_FLAG_SATURATED. m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
+ *         SAT_FLAG_OUT_OF_RANGE (|slip| = theta_B is inside). A torque that rounds beyond
+ *         INT32_MAX (|M| >= INT32_MAX + 1/2 mN·m) is ±INT32_MAX with SAT_FLAG_SATURATED
+ *         (rounded_away 0). m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
  *         Error against the exact rational formula M (unsaturated), with
  *         delta = 2^-63 * max(M_tmax_mNm, 1) mN·m (<= 3.3e-10): torque_mNm is round(|P|)
  *         with |M| <= |P| < |M| + delta, so |torque_mNm - M| <= 0.5 + delta; the truncated

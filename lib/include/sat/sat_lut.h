@@ -184,8 +184,9 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
 /**
  * Torque of a lookup-table model at one slip angle, any int32 value.
  * @return torque in mN·m with M(-slip) = -M(slip); |slip| > end_mdeg gives the value at the
- *         end of the range with SAT_FLAG_OUT_OF_RANGE; |M| > INT32_MAX saturates with
- *         SAT_FLAG_SATURATED; m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
+ *         end of the range with SAT_FLAG_OUT_OF_RANGE; a value that rounds beyond INT32_MAX
+ *         (|V| >= INT32_MAX + 1/2 mN·m, V below) is ±INT32_MAX with SAT_FLAG_SATURATED
+ *         (rounded_away 0); m NULL or not initialised: {0, SAT_FLAG_INVALID, 0}.
  *         The table's own value V = y * out_gain / 2^out_shift (y interpolated as above) is
  *         an exact binary fraction: torque_mNm is V rounded to nearest, and
  *         sat_torque_trunc_mNm() V truncated, both exactly, so a code rounded once from the

@@ -15,8 +15,8 @@ extern "C" {
 #endif
 
 #define SAT_FLAG_OUT_OF_RANGE 0x01u /**< |slip| beyond the model's validity range (clamped) */
-#define SAT_FLAG_SATURATED 0x02u    /**< |torque| exceeded INT32_MAX mN·m and was saturated */
-#define SAT_FLAG_INVALID 0x04u      /**< model pointer NULL or not initialised: torque is 0 */
+#define SAT_FLAG_SATURATED 0x02u /**< the torque rounded to mN·m exceeded INT32_MAX: saturated */
+#define SAT_FLAG_INVALID 0x04u   /**< model pointer NULL or not initialised: torque is 0 */
 
 /**
  * One torque value and the flags that qualify it (8 bytes: returned in registers where the
