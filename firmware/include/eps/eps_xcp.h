@@ -25,6 +25,9 @@
  * is answered with one frame after the loop's own answers, and at most EPS_XCP_MAX_ODT DAQ
  * frames go out, in the ticks of event channel 0 only. A calibration write stages, a commit
  * validates at once and its set becomes active at the end of the tick, as SAT_PARAM_WRITE's.
+ * With the optional table RAM (eps_config_t.xcp_tables) a master writes a measured table into
+ * the table load area and a slot's command byte loads it as the slot's model 3 table: checked
+ * at once, active at the end of the tick, one slot at a time (docs/xcp.md, "Loading a table").
  */
 #ifndef EPS_XCP_H
 #define EPS_XCP_H
