@@ -14,11 +14,13 @@
 
 #include <cmocka.h>
 
+#include "eps/eps_xcp.h"
 #include "eps_sim_args.h"
 #include "sat/sat.h"
 #include "sat/sat_lut.h"
 
 static eps_config_t cfg;
+static eps_xcp_t slave; /* cfg.xcp before each parse, as main() has it */
 static const char *ifname;
 static char out_text[8192];
 static char err_text[1024];
@@ -35,6 +37,7 @@ static eps_sim_args_result_t parse_words(const char *const *words)
     }
     argv[argc] = NULL;
     eps_loop_config_default(&cfg);
+    cfg.xcp = &slave;
     ifname = NULL;
     FILE *out = tmpfile();
     FILE *err = tmpfile();
@@ -79,6 +82,7 @@ static void test_defaults_and_every_option(void **state)
     assert_string_equal(ifname, "vcan0");
     eps_config_t d;
     eps_loop_config_default(&d);
+    d.xcp = &slave; /* untouched without --no-xcp */
     assert_memory_equal(&cfg, &d, sizeof cfg);
     assert_string_equal(err_text, "");
 
@@ -192,6 +196,164 @@ static void test_unknown_incomplete_and_operands(void **state)
     expect_bad_line(parse_words((const char *const[]){NULL}), "--can IFNAME is required", NULL);
 }
 
+/* n occurrences of word in text */
+static int count_of(const char *text, const char *word)
+{
+    int n = 0;
+    for (const char *p = strstr(text, word); p != NULL; p = strstr(p + 1, word)) {
+        n++;
+    }
+    return n;
+}
+
+static void test_xcp_ids(void **state)
+{
+    (void)state;
+    /* hex with 0x or 0X (either case of digit), decimal, both spellings of the value */
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "0x7E0,0x7E1"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 0x7E0);
+    assert_int_equal(cfg.xcp_res_id, 0x7E1);
+    assert_ptr_equal(cfg.xcp, &slave); /* still the slave */
+    assert_string_equal(err_text, "");
+    eps_config_t d;
+    eps_loop_config_default(&d);
+    d.xcp = &slave;
+    d.xcp_cmd_id = 0x7E0;
+    d.xcp_res_id = 0x7E1;
+    assert_memory_equal(&cfg, &d, sizeof cfg); /* nothing else changed */
+    assert_int_equal(PARSE("--xcp-ids=2000,2001", "--can", "vcan0"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 2000);
+    assert_int_equal(cfg.xcp_res_id, 2001);
+    /* the edges 0 and 0x7FF, mixed spellings, leading zeros (decimal, not octal) */
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "0X7ff,0"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 0x7FF);
+    assert_int_equal(cfg.xcp_res_id, 0);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "0100,0x0000100"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 100);
+    assert_int_equal(cfg.xcp_res_id, 0x100);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "2047,0x7Fe"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 0x7FF);
+    assert_int_equal(cfg.xcp_res_id, 0x7FE);
+    /* next to the protocol's identifiers, and the default swapped */
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "0x113,0x11F"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 0x113);
+    assert_int_equal(cfg.xcp_res_id, 0x11F);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "0x7F1,0x7F0"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 0x7F1);
+    assert_int_equal(cfg.xcp_res_id, 0x7F0);
+    /* the last one wins, as for --can */
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-ids", "1,2", "--xcp-ids", "3,4"),
+                     EPS_SIM_ARGS_RUN);
+    assert_int_equal(cfg.xcp_cmd_id, 3);
+    assert_int_equal(cfg.xcp_res_id, 4);
+}
+
+static void test_no_xcp(void **state)
+{
+    (void)state;
+    assert_int_equal(PARSE("--can", "vcan0", "--no-xcp"), EPS_SIM_ARGS_RUN);
+    assert_null(cfg.xcp);
+    assert_int_equal(cfg.xcp_cmd_id, EPS_DEFAULT_XCP_CMD_ID);
+    assert_int_equal(cfg.xcp_res_id, EPS_DEFAULT_XCP_RES_ID);
+    assert_string_equal(err_text, "");
+    eps_config_t d;
+    eps_loop_config_default(&d); /* xcp NULL: the defaults but for nothing */
+    assert_memory_equal(&cfg, &d, sizeof cfg);
+    assert_int_equal(PARSE("--no-xcp", "--no-xcp", "--can=vcan0"), EPS_SIM_ARGS_RUN);
+    assert_null(cfg.xcp);
+    /* the same getopt_long rules as every option */
+    expect_bad_line(PARSE("--can", "vcan0", "--no-xcp=1"), "--no-xcp takes no value", NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--no-x"), "unknown option '--no-x'", NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp", "1,2"), "unknown option '--xcp'", NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids"), "option --xcp-ids needs a value", NULL);
+    /* --no-xcp and --xcp-ids together, in either order, also with valid identifiers */
+    expect_bad_line(PARSE("--can", "vcan0", "--no-xcp", "--xcp-ids", "0x7E0,0x7E1"),
+                    "--no-xcp and --xcp-ids exclude each other", NULL);
+    expect_bad_line(PARSE("--xcp-ids=0x7E0,0x7E1", "--no-xcp", "--can", "vcan0"),
+                    "--no-xcp and --xcp-ids exclude each other", NULL);
+    /* in order: the error stops the parse before a later --help */
+    expect_bad_line(PARSE("--no-xcp", "--xcp-ids", "1,2", "--help"), "exclude each other", NULL);
+}
+
+static void test_bad_xcp_ids(void **state)
+{
+    (void)state;
+    /* not two numbers: each a one-line message naming the option, the value and the form */
+    static const char *const not_ids[] = {
+        "abc,0x7F1",
+        "0x7F0",
+        "0x7F0,",
+        ",0x7F1",
+        ",",
+        "",
+        "0x7F0,0x7F1,0x7F2",
+        "0x,1",
+        "1,0x",
+        "0x7G0,1",
+        "12a,1",
+        "-1,2",
+        "+1,2",
+        " 1,2",
+        "1, 2",
+        "1,2 ",
+        "0x-1,2",
+        "0b101,2",
+        "1.0,2",
+        "0x7F0;0x7F1",
+    };
+    for (size_t i = 0u; i < sizeof not_ids / sizeof not_ids[0]; i++) {
+        char want[64];
+        (void)snprintf(want, sizeof want, "'%s' for --xcp-ids", not_ids[i]);
+        expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", not_ids[i]), want, "CMD,RES");
+    }
+    /* above 11 bits, either one, either spelling, also beyond 64 bits */
+    static const char *const too_big[] = {
+        "0x800,0x7F1",           "0x7F0,2048", "0xFFFFFFFF,1", "99999999999999999999,1",
+        "1,0x10000000000000001",
+    };
+    for (size_t i = 0u; i < sizeof too_big / sizeof too_big[0]; i++) {
+        char want[64];
+        (void)snprintf(want, sizeof want, "'%s' for --xcp-ids", too_big[i]);
+        expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", too_big[i]), want, "above 0x7FF");
+    }
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids=0x800,2048"), "for --xcp-ids", "11-bit");
+    /* equal, also in two spellings */
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", "0x7F0,0x7F0"),
+                    "'0x7F0,0x7F0' for --xcp-ids", "must be different");
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", "2032,0x7f0"), "for --xcp-ids",
+                    "must be different");
+    /* each identifier of the protocol, as CMD and as RES */
+    static const char *const protocol_ids[] = {"0x110", "0x111", "0x112", "0x120", "0x121"};
+    for (size_t i = 0u; i < sizeof protocol_ids / sizeof protocol_ids[0]; i++) {
+        char val[32];
+        char want[64];
+        (void)snprintf(val, sizeof val, "%s,0x7F1", protocol_ids[i]);
+        (void)snprintf(want, sizeof want, "%s is an identifier of the protocol", protocol_ids[i]);
+        expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", val), "for --xcp-ids", want);
+        (void)snprintf(val, sizeof val, "0x7F0,%s", protocol_ids[i]);
+        expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", val), "for --xcp-ids", want);
+    }
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-ids", "272,0x7F1"), "for --xcp-ids",
+                    "0x110 is an identifier of the protocol"); /* 272 = 0x110 */
+    /* a bad value changes nothing it was not meant to: the parse stops there */
+    assert_ptr_equal(cfg.xcp, &slave);
+    assert_int_equal(cfg.xcp_cmd_id, EPS_DEFAULT_XCP_CMD_ID);
+    assert_int_equal(cfg.xcp_res_id, EPS_DEFAULT_XCP_RES_ID);
+}
+
+static void test_help_shows_xcp_options(void **state)
+{
+    (void)state;
+    assert_int_equal(PARSE("--help"), EPS_SIM_ARGS_HELP);
+    assert_non_null(strstr(out_text, "[--xcp-ids CMD,RES | --no-xcp]\n"));
+    assert_non_null(strstr(out_text, "  --xcp-ids CMD,RES "));
+    assert_non_null(strstr(out_text, "  --no-xcp "));
+    /* the identifiers are configurable: printed once, as the default */
+    assert_non_null(strstr(out_text, "(default 0x7F0/0x7F1)"));
+    assert_int_equal(count_of(out_text, "0x7F0"), 1);
+    assert_int_equal(count_of(out_text, "0x7F1"), 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -200,6 +362,10 @@ int main(void)
         cmocka_unit_test(test_version),
         cmocka_unit_test(test_bad_values_name_option_and_reason),
         cmocka_unit_test(test_unknown_incomplete_and_operands),
+        cmocka_unit_test(test_xcp_ids),
+        cmocka_unit_test(test_no_xcp),
+        cmocka_unit_test(test_bad_xcp_ids),
+        cmocka_unit_test(test_help_shows_xcp_options),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 /*
  * fuzz_replay - runs the fuzz_rx harness without libFuzzer (any compiler): every file given
  * (directories are walked one level), then --random N pseudo-random inputs with a fixed seed
- * (--save PATH before it keeps each random input in PATH while it runs: a reproducer).
+ * (--save PATH before it keeps each random input in PATH while it runs: a reproducer), biased
+ * toward the records fuzz_rx.c reads deepest: its identifiers, actions and XCP commands.
  * The ctest `fuzz_rx_replay` runs tests/fuzz/corpus/ and 3000 random inputs this way.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -63,11 +64,15 @@ int main(int argc, char **argv)
                     r ^= r >> 17;
                     r ^= r << 5;
                     buf[j] = (uint8_t)r;
-                    /* bias toward our ids, DLC 8, good CRCs, actions so the deep paths run */
+                    /* bias toward our ids, DLC 8, good CRCs, actions and XCP commands so the
+                     * deep paths run */
                     if (j % 12 == 1 && (r & 0x100u)) {
                         buf[j] &= 0xFCu | (uint8_t)((r >> 9) & 1u);
                     } else if (j % 12 == 1 && (r & 0x3000u) == 0x3000u) {
                         buf[j] = 0x1Eu; /* an action record (fuzz_rx.c) */
+                    } else if (j % 12 == 1 && (r & 0x3000u) == 0x1000u) {
+                        /* an XCP record, with [0] bit 3 a command (addresses mapped or not) */
+                        buf[j] = (uint8_t)(0x0Cu | (r & 0x10u));
                     }
                     if (j % 12 == 3 && (r & 0x200u)) {
                         buf[j] = 8;

@@ -6,7 +6,13 @@ deep paths: commands on every model/set, parameter staging/commit/read, every E2
 overload, timeout and recovery; and, through the action records, tracking then a commit on
 set 0 and on a free set racing commands, rx event bursts beyond the drain bound, tx refusals,
 clock jumps (backward, far ahead, the 2^32 wrap) and slow ticks, on the four configuration
-profiles. Run it again after changing the record format:
+profiles. The xcp_* seeds drive the XCP slave (docs/xcp.md): the session (CONNECT, GET_STATUS,
+GET_ID and the uploads of its strings, malformed and dropped frames, DISCONNECT), calibration
+(SET_MTA, DOWNLOAD stages, commits, discards and their refusals, both pages, reads of every
+region, BUILD_CHECKSUM) racing the protocol's commands and writes, and DAQ (FREE_DAQ,
+ALLOC_DAQ, ALLOC_ODT, ALLOC_ODT_ENTRY, SET_DAQ_PTR, WRITE_DAQ, list modes, start/stop)
+across the event grid, with tx refusals and stalls. Run it again after changing the record
+format:
     python3 tests/fuzz/make_corpus.py
 """
 import pathlib
@@ -66,6 +72,48 @@ def events(*kinds, n=None, **kw):
 
 def jump(delta_us):
     return act(A_JUMP, struct.pack("<i", delta_us))
+
+
+XCP_REC = 0x0C  # id select 0 with bits 2..3 = 3: an XCP record
+EXT, RTR, FD = 0x01, 0x02, 0x04
+CAL, CTRL, ACTIVE, MEAS = 0x00010000, 0x00020000, 0x00030000, 0x00040000
+
+
+def xcp(*cmd, dlc=None, flags=0, to_res=False, tick=True, step=1000):
+    """one raw frame on the XCP command identifier 0x7F0 (to_res: on the answer identifier
+    0x7F1), the command bytes as given, DLC their number (a master need not pad)"""
+    ctrl = flags | (TICK if tick else 0) | (STEP[step] << 5)
+    sel = XCP_REC | (0x10 if to_res else 0)
+    data = bytes(cmd) + bytes(8 - len(cmd))
+    return bytes([ctrl, sel, 0, len(cmd) if dlc is None else dlc]) + data
+
+
+def xcpc(index, *args, mapped=True, tick=True, step=1000):
+    """a command record: code xcp_codes[index] of fuzz_rx.c, args as record bytes 5.., with
+    its lengths and addresses mapped into the map (mapped)"""
+    ctrl = FIX_CRC | (TICK if tick else 0) | (STEP[step] << 5)
+    args = bytes(args) + bytes(7 - len(args))
+    return bytes([ctrl, XCP_REC | (0x10 if mapped else 0), 0, 8, index]) + args
+
+
+def u32(v):
+    return list(struct.pack("<I", v))
+
+
+def set_mta(addr, **kw):
+    return xcp(0xF6, 0, 0, 0, *u32(addr), **kw)
+
+
+def download(*data, **kw):
+    return xcp(0xF0, len(data), *data, **kw)
+
+
+def stage(value, **kw):
+    return download(*struct.pack("<i", value), **kw)
+
+
+def connect(**kw):
+    return xcp(0xFF, 0x00, **kw)
 
 
 def seeds():
@@ -144,9 +192,144 @@ def seeds():
         + [vset(0, b6=0x10), vcmd(seq=99, tick=True, step=150000), jump(300000)])
 
 
+def xcp_seeds():
+    # the session: nothing but CONNECT before CONNECT, the fixed answers, GET_ID and its
+    # uploads, malformed frames, two commands in a tick, frames on our own answer id
+    yield "xcp_session", cfg() + b"".join([
+        xcp(0xFD), xcp(0xFF, 0x01), xcp(0xFF), vcmd(tick=True),
+        connect(), xcp(0xFF, 0x00, dlc=8), xcp(0xFD), xcp(0xFC), xcp(0xFB), xcp(0x12),
+        xcp(0xFA, 0), xcp(0xF5, 7), xcp(0xF5, 6), xcp(0xF5, 7), xcp(0xFA, 1), xcp(0xF5, 7),
+        xcp(0xFA, 9), xcp(0xF5, 1), xcp(0xD7, 0, 0, 0), xcp(0xF5, 4), xcp(0xD7, 0, 1, 0),
+        xcp(0xF6, 0, 0, 0), xcp(0xF5, 0), xcp(0xF5, 8), xcp(0xF5), xcp(0xF4, 7, 0, 1, *u32(CAL)),
+        xcp(0xF4, 4, 0, 0, *u32(0x00050000)), xcp(0xF4, 7, 0, 0, *u32(0x0004FFFE)),
+        # one byte past the end of a region, and the last byte itself
+        xcp(0xF4, 2, 0, 0, *u32(0x0005000C)), xcp(0xF4, 1, 0, 0, *u32(0x0005000C)),
+        xcp(0xF4, 2, 0, 0, *u32(0x00050046)), xcp(0xF4, 4, 0, 0, *u32(0x00050080)),
+        xcp(0xF4, 5, 0, 0, *u32(0x00050080)), xcp(0xF4, 2, 0, 0, *u32(ACTIVE + 511)),
+        xcp(0xF4, 2, 0, 0, *u32(CTRL + 63)), xcp(0xF4, 2, 0, 0, *u32(CAL + 511)),
+        xcp(0xF4, 2, 0, 0, *u32(MEAS + 115)), xcp(0xF4, 2, 0, 0, *u32(0x00061FFF)),
+        xcp(0xF4, 1, 0, 0, *u32(0x00061FFF)), set_mta(CAL + 508), xcp(0xF3, 0, 0, 0, *u32(8)),
+        xcp(0xF3, 0, 0, 0, *u32(4)), xcp(0xF5, 1), xcp(0xF6, 0, 0, 1, *u32(CAL)),
+        xcp(0xF6, 0, 0, 0xFF, *u32(CAL)), set_mta(0x00050040), connect(), xcp(0xF5, 7),
+        xcp(0xFD, tick=False), xcp(0xFB), vcmd(seq=1, tick=False), xcp(0xFD), xcp(0xFD, dlc=0),
+        xcp(0xFD, dlc=9), xcp(0xFD, dlc=15, tick=False), xcp(0xFD, flags=RTR, tick=False),
+        xcp(0xFD, flags=FD, tick=False), xcp(0xFD, flags=EXT, tick=False),
+        xcp(0xFF, 0, to_res=True), xcp(0xFE), xcp(0xFD), xcp(0xF6, 0, 0, 0, *u32(CAL)),
+        connect(), xcp(0xF5, 4), vcmd(seq=2, tick=True), xcp(0xFE, 0, 0, 0, 0, 0, 0, 0)])
+    # calibration through DOWNLOAD: a whole set staged on slot 5 (the MTA moves on), its
+    # commit used by commands, then every refusal of the rules and both pages
+    yield "xcp_calibration", cfg(ramp=1) + b"".join(
+        [vcmd(seq=i, tick=True) for i in range(4)]
+        + [connect(), set_mta(CAL + 32 * 5)] + [stage(v) for v in VI3]
+        + [xcp(0xF5, 7), set_mta(CTRL + 4 * 5), download(1), xcp(0xF4, 4, 0, 0, *u32(CTRL + 20))]
+        + [vcmd(pset=5, seq=10 + i, tick=True) for i in range(4)]
+        + [xcp(0xF4, 7, 0, 0, *u32(ACTIVE + 32 * 5)), xcp(0xF4, 7, 0, 0, *u32(ACTIVE + 32 * 5 + 25)),
+           set_mta(CAL + 32 * 5), xcp(0xF3, 0, 0, 0, *u32(32)), xcp(0xF3, 0, 0, 0, *u32(260)),
+           xcp(0xF3, 0, 0, 0, *u32(6)), xcp(0xF3, 0, 0, 0, *u32(0)), set_mta(CTRL),
+           xcp(0xF3, 0, 0, 0, *u32(64)), set_mta(0x00050000), xcp(0xF3, 0, 0, 0, *u32(12)),
+           set_mta(CAL + 32 * 5 + 12), stage(4999), xcp(0xF4, 2, 0, 0, *u32(CTRL + 21)),
+           download(1, 2), set_mta(CAL + 32 * 5 + 28), stage(1), set_mta(CAL + 32 * 5 + 26),
+           stage(1), set_mta(CAL + 32 * 5 + 8), stage(4000), xcp(0xF4, 7, 0, 0, *u32(ACTIVE + 164)),
+           xcp(0xF4, 7, 0, 0, *u32(CAL + 164)), set_mta(CTRL + 20), download(1),
+           xcp(0xF4, 4, 0, 0, *u32(CTRL + 20)), xcp(0xF4, 7, 0, 0, *u32(CAL + 32 * 5 + 4)),
+           set_mta(CAL + 32 * 5), stage(300000), set_mta(CTRL + 20), download(2), download(7),
+           set_mta(CTRL + 21), download(1), set_mta(CTRL + 20), download(1, 1),
+           set_mta(ACTIVE), stage(1000), set_mta(MEAS), download(0), download(7),
+           download(1, 2, 3, tick=False), xcp(0xF0, 3, 1, 2, 3), set_mta(0x00050000), download(1),
+           set_mta(0x00060000), download(1), set_mta(0x0000FFFE), stage(1),
+           xcp(0xEB, 0x02, 0, 1), xcp(0xEA, 0x02, 0), xcp(0xEA, 0x01, 0), xcp(0xF4, 7, 0, 0, *u32(CAL)),
+           set_mta(CAL + 32 * 2), xcp(0xF3, 0, 0, 0, *u32(32)), set_mta(CAL), stage(100),
+           xcp(0xEB, 0x01, 0, 1), xcp(0xEB, 0x02, 1, 0), xcp(0xEB, 0x82, 1, 1), xcp(0xEB, 0x02, 0, 2),
+           xcp(0xEB, 0x04, 0, 0), xcp(0xEB, 0x00, 0, 0), xcp(0xEA, 0x03, 0), xcp(0xEA, 0x02, 1),
+           xcp(0xEB, 0x83, 0, 0), xcp(0xF4, 7, 0, 0, *u32(CAL + 3))]
+        # the protocol and XCP on slot 6 in the same ticks: a SAT_PARAM_WRITE stage then an
+        # XCP commit, an XCP stage after a SAT_PARAM_WRITE commit
+        + [vpw(6, pid, 0, v) for pid, v in zip(range(1, 8), VI3, strict=False)]
+        + [set_mta(CTRL + 24), vpw(6, 4, 0, 12000), download(1), vcmd(pset=6, tick=True),
+           set_mta(CAL + 32 * 6 + 4), vpw(6, 0, 2, 0), stage(6000), vpw(6, 2, 1, 0, tick=True),
+           xcp(0xF4, 7, 0, 0, *u32(CAL + 32 * 6)), vpw(6, 0, 3, 0), set_mta(CTRL + 24, tick=False),
+           vpw(6, 0, 2, 0, tick=True), download(1), vcmd(pset=6, seq=40, tick=True)]
+        # reads in the tick of a SAT_PARAM_WRITE commit see the sets before its switch
+        + [vpw(7, pid, 0, v) for pid, v in zip(range(1, 8), VI3, strict=False)]
+        + [vpw(7, 0, 2, 0), xcp(0xF4, 4, 0, 0, *u32(CTRL + 28)), xcp(0xF4, 4, 0, 0, *u32(CTRL + 28)),
+           vpw(7, 1, 0, 300000), vpw(7, 0, 2, 0), xcp(0xF4, 4, 0, 0, *u32(ACTIVE + 224)),
+           xcp(0xF4, 4, 0, 0, *u32(ACTIVE + 224)), vcmd(pset=7, seq=41, tick=True)]
+        # a commit on set 0 while tracking it: the output follows only the later answers
+        + [set_mta(CAL), stage(150000), set_mta(CTRL), download(1)]
+        + [vcmd(seq=50 + i, tick=True) for i in range(6)])
+    # DAQ: two lists, three ODTs, entries of the measurement area, prescalers 1 and 3; the
+    # refusals of the sequence; started by select + START_STOP_SYNCH over the 10 ms grid,
+    # with tx refusals, a stall and DISCONNECT
+    yield "xcp_daq", cfg(ramp=1) + b"".join(
+        [vcmd(seq=i, tick=True) for i in range(3)]
+        + [connect(), xcp(0xDA), xcp(0xD9), xcp(0xD5, 0, 1, 0), xcp(0xD6), xcp(0xD4, 0, 0, 0, 1),
+           xcp(0xD5, 0, 5, 0), xcp(0xD5, 0, 2, 0), xcp(0xDA), xcp(0xD5, 0, 2, 0),
+           xcp(0xD3, 0, 0, 0, 0, 1), xcp(0xD4, 0, 0, 0, 0), xcp(0xD4, 0, 2, 0, 1),
+           xcp(0xD4, 0, 0, 0, 2), xcp(0xD4, 0, 0, 0, 1), xcp(0xD4, 0, 1, 0, 15),
+           xcp(0xD4, 0, 1, 0, 1), xcp(0xD3, 0, 0, 0, 0, 2), xcp(0xD3, 0, 0, 0, 0, 1),
+           xcp(0xD3, 0, 0, 0, 1, 8), xcp(0xD3, 0, 0, 0, 1, 1), xcp(0xD3, 0, 1, 0, 0, 3),
+           xcp(0xD4, 0, 1, 0, 1), xcp(0xE1, 0xFF, 1, 0, *u32(MEAS)),
+           xcp(0xE2, 0, 0, 0, 0, 0), xcp(0xE1, 0xFF, 1, 0, *u32(MEAS)),
+           xcp(0xE1, 0xFF, 4, 0, *u32(MEAS + 4)), xcp(0xE1, 0xFF, 1, 0, *u32(MEAS)),
+           xcp(0xE2, 0, 0, 0, 1, 0), xcp(0xE1, 0xFF, 4, 0, *u32(MEAS + 24)),
+           xcp(0xE2, 0, 1, 0, 0, 0), xcp(0xE1, 0xFF, 2, 0, *u32(MEAS + 114)),
+           xcp(0xE1, 0xFF, 2, 0, *u32(CAL)), xcp(0xE1, 0x00, 2, 0, *u32(MEAS)),
+           xcp(0xE1, 0xFF, 2, 0, *u32(MEAS + 8)), xcp(0xE1, 0xFF, 6, 0, *u32(MEAS + 96)),
+           xcp(0xE1, 0xFF, 4, 0, *u32(MEAS + 96)),
+           xcp(0xE1, 0xFF, 2, 0, *u32(MEAS + 96)), xcp(0xE1, 0xFF, 3, 0, *u32(MEAS + 100)),
+           xcp(0xE2, 0, 1, 0, 0, 3), xcp(0xE2, 0, 2, 0, 0, 0), xcp(0xDE, 1, 0, 0),
+           xcp(0xE0, 0, 0, 0, 0, 0, 1, 0), xcp(0xE0, 0, 1, 0, 0, 0, 0, 0),
+           xcp(0xE0, 0x10, 1, 0, 0, 0, 3, 0), xcp(0xE0, 0, 1, 0, 1, 0, 3, 0),
+           xcp(0xE0, 0, 1, 0, 0, 0, 3, 0), xcp(0xDE, 2, 0, 0), xcp(0xDE, 2, 1, 0), xcp(0xDE, 3, 0, 0),
+           xcp(0xDE, 2, 4, 0), xcp(0xDD, 3), xcp(0xDD, 1)]
+        + [vcmd(seq=10 + i, tick=True) for i in range(12)]
+        + [xcp(0xFD), xcp(0xE2, 0, 0, 0, 0, 0), xcp(0xE0, 0, 0, 0, 0, 0, 2, 0),
+           xcp(0xE1, 0xFF, 1, 0, *u32(MEAS)), act(A_TXREF, [3, 0, 0], tick=True),
+           vcmd(seq=30, tick=True)]
+        + [vcmd(seq=31 + i, tick=True) for i in range(10)]
+        + [xcp(0xDD, 0), xcp(0xFD), xcp(0xDE, 1, 1, 0)]
+        + [vcmd(seq=45 + i, tick=True) for i in range(12)]
+        + [xcp(0xDE, 0, 1, 0), xcp(0xDE, 1, 1, 0)] + [vcmd(seq=57 + i, tick=True) for i in range(20)]
+        + [xcp(0xDE, 0, 1, 0), xcp(0xDE, 2, 0, 0), xcp(0xDD, 0), xcp(0xDD, 1)]
+        + [vcmd(seq=60 + i, tick=True) for i in range(12)]
+        + [xcp(0xDE, 0, 1, 0), rec(2, bytes(7), step=21000), jump(-3000), vcmd(seq=80, tick=True),
+           xcp(0xDE, 2, 1, 0), xcp(0xDD, 2), xcp(0xDE, 2, 0, 0), xcp(0xDE, 2, 1, 0), xcp(0xDD, 1),
+           act(A_TXREF, [0, 0, 2], tick=True)] + [vcmd(seq=81 + i, tick=True) for i in range(12)]
+        + [act(A_TXREF, [0, 0, 3], tick=True)] + [vcmd(seq=93 + i, tick=True) for i in range(12)]
+        + [act(A_TXREF, [0, 0, 1]), xcp(0xD6), vcmd(seq=110, tick=True), xcp(0xDE, 1, 0, 0),
+           xcp(0xDA), xcp(0xFE), vcmd(seq=111, tick=True), connect(), xcp(0xDA), xcp(0xFD)]
+        + [vcmd(seq=112 + i, tick=True) for i in range(11)])
+    def daq_setup(step):
+        return [connect(step=step), xcp(0xD6, step=step), xcp(0xD5, 0, 1, 0, step=step),
+                xcp(0xD4, 0, 0, 0, 2, step=step), xcp(0xD3, 0, 0, 0, 0, 1, step=step),
+                xcp(0xD3, 0, 0, 0, 1, 1, step=step), xcp(0xE2, 0, 0, 0, 0, 0, step=step),
+                xcp(0xE1, 0xFF, 7, 0, *u32(MEAS + 4), step=step),
+                xcp(0xE2, 0, 0, 0, 1, 0, step=step), xcp(0xE1, 0xFF, 1, 0, *u32(MEAS), step=step),
+                xcp(0xE0, 0, 0, 0, 0, 0, 2, 0, step=step), xcp(0xDE, 1, 0, 0, step=step)]
+    yield "xcp_daq_slow_period", cfg(max_per_tick=2, ramp=3, profile=3) + b"".join(
+        daq_setup(150000)
+        + [vcmd(seq=i, fl=-3000 + 900 * i, tick=True, step=150000) for i in range(10)]
+        + [jump(1000000), vcmd(seq=20, tick=True), xcp(0xFE, step=150000)]
+        + [vcmd(seq=21 + i, tick=True, step=150000) for i in range(3)] + [xcp(0xFD, step=150000)])
+    yield "xcp_daq_fast_period", cfg(ramp=2, profile=2) + b"".join(
+        daq_setup(1) + [vcmd(seq=i, tick=True, step=(0, 1, 499, 1000)[i % 4]) for i in range(40)]
+        + [xcp(0xDD, 0), xcp(0xFD), jump(-0x7FFFFFFF), xcp(0xDE, 1, 0, 0), jump(0x7FFFFFFF),
+           vcmd(seq=60, tick=True)])
+    # command records: the codes of xcp_codes, lengths and addresses mapped into the map
+    yield "xcp_command_records", cfg(ramp=1) + b"".join(
+        [xcpc(0), xcpc(3), xcpc(7, 0, 0, 0, 0, 0x40, 0), xcpc(9, 6), xcpc(7, 0, 0, 0, 1, 0, 0),
+         xcpc(14, 3, 0x10, 0x27, 0, 0), xcpc(11, 6, 0, 0, 0, 0xA0, 0), xcpc(13, 0, 0, 0, 2, 8),
+         xcpc(7, 0, 0, 0, 2, 0xA4, 0), xcpc(14, 0, 1), xcpc(31), xcpc(27), xcpc(28, 0, 1),
+         xcpc(29, 0, 0, 1), xcpc(30, 0, 0, 0, 1), xcpc(19), xcpc(20, 0, 3, 0, 0, 4, 0),
+         xcpc(21, 0, 0, 0, 0, 1), xcpc(22, 1), xcpc(3), xcpc(12, 3, 0, 0, 4, 0x20, 0),
+         xcpc(17, 2, 0, 1), xcpc(18, 2), xcpc(26), xcpc(24), xcpc(25), xcpc(4), xcpc(5),
+         xcpc(6), xcpc(2), xcpc(0, mapped=False), xcpc(23, 0)]
+        + [vcmd(seq=i, tick=True) for i in range(12)])
+
+
 def main():
     OUT.mkdir(exist_ok=True)
-    for name, data in seeds():
+    for name, data in (*seeds(), *xcp_seeds()):
         (OUT / name).write_bytes(data)
         print(f"{OUT / name}: {len(data)} bytes")
 

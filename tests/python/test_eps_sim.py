@@ -45,7 +45,8 @@ def test_help_documents_every_option():
     r = run("--help")
     assert r.returncode == 0
     for opt in ("--can IFNAME", "--period-us", "--timeout-ms", "--max-per-tick",
-                "--ramp-nm-per-s", "SIGINT", "SIGTERM", "exit status"):
+                "--ramp-nm-per-s", "--xcp-ids CMD,RES", "--no-xcp", "SIGINT", "SIGTERM",
+                "exit status"):
         assert opt in r.stdout, opt
     assert run("-h").returncode == 0
 
@@ -76,6 +77,21 @@ def test_help_documents_every_option():
     (("-x",), ["unknown option '-x'"]),
     (("--can", "vcan0", "foo"), ["unexpected argument 'foo'"]),
     (("--can", "vcan0", "--", "foo"), ["unexpected argument 'foo'"]),
+    # --xcp-ids CMD,RES: two 11-bit identifiers, different, none of the protocol's; not with
+    # --no-xcp
+    (("--can", "vcan0", "--xcp-ids", "abc,0x7F1"), ["'abc,0x7F1' for --xcp-ids", "CMD,RES"]),
+    (("--can", "vcan0", "--xcp-ids", "0x7F0"), ["'0x7F0' for --xcp-ids", "CMD,RES"]),
+    (("--can", "vcan0", "--xcp-ids", "0x7F0,0x7F1,0x7F2"), ["for --xcp-ids", "CMD,RES"]),
+    (("--can", "vcan0", "--xcp-ids=0x800,0x7F1"), ["'0x800,0x7F1' for --xcp-ids", "above 0x7FF"]),
+    (("--can", "vcan0", "--xcp-ids", "0x7F0,2048"), ["for --xcp-ids", "above 0x7FF"]),
+    (("--can", "vcan0", "--xcp-ids", "0x7F0,2032"), ["for --xcp-ids", "must be different"]),
+    *[(("--can", "vcan0", "--xcp-ids", ids), ["for --xcp-ids", f"{bad} is an identifier of the protocol"])
+      for bad in ("0x110", "0x111", "0x112", "0x120", "0x121")
+      for ids in (f"{bad},0x7F1", f"0x7F0,{bad}")],
+    (("--can", "vcan0", "--no-xcp", "--xcp-ids", "0x7E0,0x7E1"), ["--no-xcp and --xcp-ids"]),
+    (("--can", "vcan0", "--xcp-ids", "0x7E0,0x7E1", "--no-xcp"), ["--no-xcp and --xcp-ids"]),
+    (("--can", "vcan0", "--no-xcp=1"), ["--no-xcp takes no value"]),
+    (("--can", "vcan0", "--xcp-ids"), ["--xcp-ids needs a value"]),
 ])
 def test_bad_options(args, words):
     one_line_error(run(*args), *words)
@@ -126,6 +142,21 @@ def test_attach_measured_option():
     one_line_error(run("--can", "vcan0", "--attach-measured", "x"), "--attach-measured")
 
 
+def test_help_prints_the_xcp_ids_as_the_default_only():
+    """The XCP identifiers are configurable (--xcp-ids): --help names them once, as the
+    default, not as fixed identifiers of the slave."""
+    out = run("--help").stdout
+    assert "(default 0x7F0/0x7F1)" in out
+    assert out.count("0x7F0") == 1 and out.count("0x7F1") == 1, out
+
+
+@pytest.mark.parametrize("xcp", [("--no-xcp",), ("--xcp-ids", "0x7E0,0x7E1"), ("--xcp-ids=100,101",)])
+def test_xcp_options_accepted_up_to_the_interface(xcp):
+    """Valid XCP options pass the parser: the run gets as far as opening the interface."""
+    r = run("--can", "nosuchcan7", *xcp)
+    one_line_error(r, "SocketCAN" if not kernel_has_can() else "no network interface 'nosuchcan7'")
+
+
 def test_vcan0_here():
     """`eps-sim --can vcan0` on a machine without CAN (or without vcan0): one line, exit 2."""
     if kernel_has_can() and has_interface("vcan0"):
@@ -156,3 +187,29 @@ def test_runs_and_stops_on_signal(sig):
     out, err = p.communicate(timeout=5)
     assert p.returncode == 0, err
     assert "stopped after" in err
+
+
+@pytest.mark.skipif(not (kernel_has_can() and has_interface("vcan0")), reason="needs vcan0")
+@pytest.mark.parametrize("xcp, running, counters", [
+    ((), "XCP on 0x7F0/0x7F1", True),
+    (("--xcp-ids", "0x7E0,0x7E1"), "XCP on 0x7E0/0x7E1", True),
+    (("--no-xcp",), "no XCP slave", False),
+])
+def test_start_and_stop_lines_name_the_xcp_slave(xcp, running, counters):
+    """The start line names the slave's identifiers (or that there is none), the stop line
+    ends with its counters only when there is one."""
+    import re
+    p = subprocess.Popen([str(EPS_SIM), "--can", "vcan0", *xcp], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(0.5)
+    assert p.poll() is None, p.stderr.read()
+    p.send_signal(signal.SIGTERM)
+    out, err = p.communicate(timeout=5)
+    assert p.returncode == 0, err
+    start = [ln for ln in err.splitlines() if ln.startswith("eps-sim: running on vcan0")]
+    stop = [ln for ln in err.splitlines() if ln.startswith("eps-sim: stopped after")]
+    assert len(start) == 1 and start[0].endswith(f", {running}"), err
+    assert len(stop) == 1, err
+    assert ("xcp_cmds" in stop[0]) == counters, err
+    last = "xcp_tx_refused" if counters else "tx_errors"
+    assert re.search(rf", {last} \d+$", stop[0]) is not None, err

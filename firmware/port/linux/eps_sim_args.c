@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "eps/eps_protocol.h"
 #include "sat/sat.h"
 #include "sat/sat_lut.h"
 
@@ -24,6 +25,8 @@
 #define OPT_RAMP_NM_PER_S 260
 #define OPT_ATTACH_MEASURED 261
 #define OPT_VERSION 262 /* no value */
+#define OPT_XCP_IDS 263
+#define OPT_NO_XCP 264 /* no value */
 
 static const struct option long_options[] = {
     {"can", required_argument, NULL, OPT_CAN},
@@ -32,6 +35,8 @@ static const struct option long_options[] = {
     {"max-per-tick", required_argument, NULL, OPT_MAX_PER_TICK},
     {"ramp-nm-per-s", required_argument, NULL, OPT_RAMP_NM_PER_S},
     {"attach-measured", required_argument, NULL, OPT_ATTACH_MEASURED},
+    {"xcp-ids", required_argument, NULL, OPT_XCP_IDS},
+    {"no-xcp", no_argument, NULL, OPT_NO_XCP},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0},
@@ -42,13 +47,12 @@ static void usage(FILE *out)
     (void)fprintf(
         out,
         "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
-        "               [--ramp-nm-per-s N]"
-        " [--attach-measured SLOT]"
-        "\n\n"
+        "               [--ramp-nm-per-s N] [--attach-measured SLOT]\n"
+        "               [--xcp-ids CMD,RES | --no-xcp]\n\n"
         "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
         "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
         "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms; an XCP-on-CAN slave\n"
-        "on 0x7F0 (host -> ECU) and 0x7F1 (ECU -> host): calibration and DAQ, docs/xcp.md.\n\n"
+        "(calibration and DAQ, docs/xcp.md; see --xcp-ids and --no-xcp).\n\n"
         "options (each value as --opt VALUE or --opt=VALUE; names in full):\n"
         "  --can IFNAME         CAN interface, e.g. vcan0, 1..15 characters (required)\n"
         "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
@@ -65,6 +69,12 @@ static void usage(FILE *out)
         "  --attach-measured SLOT  attach the example measured-data table\n"
         "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
         "                       as its model 3 (slots 2..15 still need a committed set)\n"
+        "  --xcp-ids CMD,RES    the XCP slave's identifiers, CMD host -> ECU and RES\n"
+        "                       ECU -> host: 11-bit, 0x000..0x7FF (hex with 0x, or\n"
+        "                       decimal), different, none of the protocol's 0x110 0x111\n"
+        "                       0x112 0x120 0x121 (default 0x%03X/0x%03X)\n"
+        "  --no-xcp             no XCP slave: its identifiers are ignored like any other\n"
+        "                       (the kernel filter passes 0x110 and 0x120 only)\n"
         "  -h, --help           this text\n"
         "  --version            the version: one line, eps-sim MAJOR.MINOR.PATCH\n\n"
         "Stops cleanly on SIGINT/SIGTERM (exit 0) and prints its counters to stderr.\n"
@@ -73,7 +83,8 @@ static void usage(FILE *out)
         "message on stderr); 1 other failure.\n",
         EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US, EPS_TIMEOUT_US_MAX / 1000u,
         EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
-        EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S);
+        EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S, EPS_DEFAULT_XCP_CMD_ID,
+        EPS_DEFAULT_XCP_RES_ID);
 }
 
 /* parses a decimal integer in lo..hi (digits only: no sign, no space); 0 on success */
@@ -92,6 +103,54 @@ static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *out)
     return 0;
 }
 
+/* parses one CAN identifier of --xcp-ids, s[from..to-1]: "0x" or "0X" and hex digits, or
+ * decimal digits (no sign, no space); 0 on success, -1 not a number, -2 above EPS_XCP_ID_MAX */
+static int parse_can_id(const char *s, size_t from, size_t to, uint16_t *out)
+{
+    static const char lower[] = "0123456789abcdef";
+    static const char upper[] = "0123456789ABCDEF";
+    size_t i = from;
+    uint32_t base = 10u;
+    if (((to - from) > 2u) && (s[from] == '0') &&
+        ((s[from + 1u] == 'x') || (s[from + 1u] == 'X'))) {
+        i = from + 2u;
+        base = 16u;
+    }
+    if (i == to) {
+        return -1; /* no digits */
+    }
+    uint32_t v = 0u;
+    bool too_big = false;
+    for (; i < to; i++) {
+        uint32_t d = base; /* not a digit of base */
+        for (uint32_t k = 0u; k < base; k++) {
+            if ((s[i] == lower[k]) || (s[i] == upper[k])) {
+                d = k;
+            }
+        }
+        if (d == base) {
+            return -1;
+        }
+        v = (v * base) + d;
+        if (v > EPS_XCP_ID_MAX) {
+            too_big = true; /* the digits still count; v stops growing, so no overflow */
+            v = EPS_XCP_ID_MAX + 1u;
+        }
+    }
+    if (too_big) {
+        return -2;
+    }
+    *out = (uint16_t)v;
+    return 0;
+}
+
+/* true for an identifier of the protocol (eps_protocol.h), which XCP may not use */
+static bool is_protocol_id(uint16_t id)
+{
+    return (id == EPS_ID_SLIP_CMD) || (id == EPS_ID_TORQUE) || (id == EPS_ID_STATUS) ||
+           (id == EPS_ID_PARAM_WRITE) || (id == EPS_ID_PARAM_ACK);
+}
+
 /* The one line of a bad value: the option, the value and why. */
 static eps_sim_args_result_t bad_value(FILE *err, const char *name, const char *val,
                                        const char *why)
@@ -100,12 +159,79 @@ static eps_sim_args_result_t bad_value(FILE *err, const char *name, const char *
     return EPS_SIM_ARGS_BAD;
 }
 
-/* Applies the value val of the option with getopt_long code c (one of long_options). */
+/* --xcp-ids CMD,RES: two identifiers, different, neither of them one of the protocol's. */
+static eps_sim_args_result_t apply_xcp_ids(const char *name, const char *val, eps_config_t *cfg,
+                                           FILE *err)
+{
+    const size_t len = strlen(val);
+    size_t comma = 0u;
+    while ((comma < len) && (val[comma] != ',')) {
+        comma++;
+    }
+    uint16_t ids[2] = {0u, 0u};
+    int r0 = -1;
+    int r1 = -1;
+    if (comma < len) {
+        r0 = parse_can_id(val, 0u, comma, &ids[0]);
+        r1 = parse_can_id(val, comma + 1u, len, &ids[1]);
+    }
+    if ((r0 == -1) || (r1 == -1)) {
+        return bad_value(err, name, val,
+                         "CMD,RES: two 11-bit identifiers 0x000..0x7FF, hex with 0x or decimal");
+    }
+    if ((r0 != 0) || (r1 != 0)) {
+        return bad_value(err, name, val,
+                         "an identifier above 0x7FF: XCP's are 11-bit, 0x000..0x7FF");
+    }
+    if (ids[0] == ids[1]) {
+        return bad_value(err, name, val, "CMD and RES must be different identifiers");
+    }
+    for (size_t i = 0u; i < 2u; i++) {
+        if (is_protocol_id(ids[i])) {
+            (void)fprintf(err,
+                          "eps-sim: bad value '%s' for --%s (0x%03X is an identifier of the "
+                          "protocol: 0x110 0x111 0x112 0x120 0x121 are refused)\n",
+                          val, name, (unsigned)ids[i]);
+            return EPS_SIM_ARGS_BAD;
+        }
+    }
+    cfg->xcp_cmd_id = ids[0];
+    cfg->xcp_res_id = ids[1];
+    return EPS_SIM_ARGS_RUN;
+}
+
+/* apply_xcp_option()'s record of the XCP options given so far */
+#define XCP_SEEN_NO_XCP 1u
+#define XCP_SEEN_IDS 2u
+
+/* --no-xcp (cfg->xcp NULL) or --xcp-ids (c), refused once both have been given. */
+static eps_sim_args_result_t apply_xcp_option(int c, const char *name, const char *val,
+                                              unsigned *seen, eps_config_t *cfg, FILE *err)
+{
+    *seen |= (c == OPT_NO_XCP) ? XCP_SEEN_NO_XCP : XCP_SEEN_IDS;
+    if (*seen == (XCP_SEEN_NO_XCP | XCP_SEEN_IDS)) {
+        (void)fprintf(err, "eps-sim: --no-xcp and --xcp-ids exclude each other: no XCP "
+                           "slave, or one on these identifiers (see --help)\n");
+        return EPS_SIM_ARGS_BAD;
+    }
+    if (c == OPT_NO_XCP) {
+        cfg->xcp = NULL;
+        return EPS_SIM_ARGS_RUN;
+    }
+    return apply_xcp_ids(name, val, cfg, err);
+}
+
+/* Applies the value val (NULL for --no-xcp) of the option with getopt_long code c (one of
+ * long_options); *xcp_seen: apply_xcp_option()'s. */
 static eps_sim_args_result_t apply_option(int c, const char *name, const char *val,
-                                          eps_config_t *cfg, const char **ifname, FILE *err)
+                                          eps_config_t *cfg, const char **ifname,
+                                          unsigned *xcp_seen, FILE *err)
 {
     uint32_t v = 0u;
     switch (c) {
+    case OPT_NO_XCP:
+    case OPT_XCP_IDS:
+        return apply_xcp_option(c, name, val, xcp_seen, cfg, err);
     case OPT_CAN:
         if ((*val == '\0') || (strlen(val) >= 16u)) {
             return bad_value(err, name, val, "an interface name of 1..15 characters");
@@ -198,8 +324,9 @@ static eps_sim_args_result_t refused(int c, const char *word, FILE *err)
 eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
                                          const char **ifname, FILE *out, FILE *err)
 {
-    optind = 0; /* glibc and musl: start over (a second call, the tests) */
-    opterr = 0; /* its messages are ours, one line each */
+    optind = 0;             /* glibc and musl: start over (a second call, the tests) */
+    opterr = 0;             /* its messages are ours, one line each */
+    unsigned xcp_seen = 0u; /* XCP_SEEN_*: which of --no-xcp and --xcp-ids came so far */
     for (;;) {
         /* the argument getopt_long looks at next (optind 0 becomes 1 on the first call) */
         const int at = (optind == 0) ? 1 : optind;
@@ -238,7 +365,7 @@ eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *c
             return EPS_SIM_ARGS_BAD;
         }
         const eps_sim_args_result_t r =
-            apply_option(c, long_options[li].name, optarg, cfg, ifname, err);
+            apply_option(c, long_options[li].name, optarg, cfg, ifname, &xcp_seen, err);
         if (r != EPS_SIM_ARGS_RUN) {
             return r;
         }

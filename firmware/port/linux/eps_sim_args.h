@@ -24,9 +24,12 @@ typedef enum {
  * eps_loop_config_default) and *ifname (NULL until --can; it then points into argv), and stops
  * at the first that is bad or at --help or --version. Options: --can IFNAME (required),
  * --period-us N, --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --attach-measured SLOT,
+ * --xcp-ids CMD,RES (cfg->xcp_cmd_id, cfg->xcp_res_id), --no-xcp (cfg->xcp = NULL: the caller
+ * points cfg->xcp at its slave before the call, as main() does; not with --xcp-ids),
  * -h/--help, --version; each value as "--opt VALUE" or "--opt=VALUE", names in full (no
  * abbreviations), "--" ends the options, eps-sim takes no operands. Ranges: those of
- * eps_loop_init (eps_loop.h). Uses getopt_long (resets it first: optind = 0), so not reentrant.
+ * eps_loop_init (eps_loop.h); an identifier of --xcp-ids as "0x" and hex digits or decimal
+ * digits. Uses getopt_long (resets it first: optind = 0), so not reentrant.
  */
 eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
                                          const char **ifname, FILE *out, FILE *err);

@@ -49,8 +49,12 @@ static int64_t ts_diff_ns(const struct timespec *a, const struct timespec *b)
 
 int main(int argc, char **argv)
 {
+    static eps_xcp_t xcp; /* the XCP slave (docs/xcp.md); --no-xcp sets cfg.xcp NULL */
+    static eps_xcp_tables_t xcp_tables; /* its table load area (docs/xcp.md, "Loading a table") */
     eps_config_t cfg;
     eps_loop_config_default(&cfg);
+    cfg.xcp = &xcp;
+    cfg.xcp_tables = &xcp_tables;
     const char *ifname = NULL;
     switch (eps_sim_parse_args(argc, argv, &cfg, &ifname, stdout, stderr)) {
     case EPS_SIM_ARGS_RUN:
@@ -62,14 +66,11 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    static eps_xcp_t xcp; /* the XCP slave (docs/xcp.md), on the default identifiers */
-    cfg.xcp = &xcp;
-    static eps_xcp_tables_t xcp_tables; /* its table load area (docs/xcp.md, "Loading a table") */
-    cfg.xcp_tables = &xcp_tables;
     eps_linux_can_t can;
     eps_port_t port;
     char err[256];
-    if (eps_linux_can_open(&can, ifname, cfg.xcp_cmd_id, &port, err, sizeof err) != EPS_LINUX_OK) {
+    const uint32_t filter_xcp_id = (cfg.xcp != NULL) ? cfg.xcp_cmd_id : EPS_LINUX_NO_XCP;
+    if (eps_linux_can_open(&can, ifname, filter_xcp_id, &port, err, sizeof err) != EPS_LINUX_OK) {
         return fail(err);
     }
     static eps_loop_t loop; /* large: not on the stack */
@@ -86,11 +87,17 @@ int main(int argc, char **argv)
     (void)sigaction(SIGINT, &sa, NULL);
     (void)sigaction(SIGTERM, &sa, NULL);
 
+    const char *xcp_text = "no XCP slave";
+    char xcp_ids[32];
+    if (cfg.xcp != NULL) {
+        (void)snprintf(xcp_ids, sizeof xcp_ids, "XCP on 0x%03X/0x%03X", (unsigned)cfg.xcp_cmd_id,
+                       (unsigned)cfg.xcp_res_id);
+        xcp_text = xcp_ids;
+    }
     (void)fprintf(stderr,
-                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, XCP on "
-                  "0x%03X/0x%03X\n",
+                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, %s\n",
                   ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
-                  (unsigned)cfg.max_per_tick, (unsigned)cfg.xcp_cmd_id, (unsigned)cfg.xcp_res_id);
+                  (unsigned)cfg.max_per_tick, xcp_text);
 
     const uint64_t period_ns = (uint64_t)cfg.period_us * 1000u;
     struct timespec next;
@@ -111,22 +118,30 @@ int main(int argc, char **argv)
         } while ((r == EINTR) && !stop_requested);
     }
 
+    /* the slave's counters end the line when there is one (--no-xcp: none to print) */
+    char xcp_counters[160];
+    xcp_counters[0] = '\0';
+    if (cfg.xcp != NULL) {
+        const eps_xcp_stats_t *x = eps_xcp_stats(cfg.xcp);
+        (void)snprintf(xcp_counters, sizeof xcp_counters,
+                       ", xcp_cmds %u, xcp_errors %u, xcp_rx_dropped %u, xcp_daq_frames %u, "
+                       "xcp_tx_refused %u",
+                       (unsigned)x->cmds, (unsigned)x->errors, (unsigned)x->rx_dropped,
+                       (unsigned)x->daq_frames, (unsigned)x->tx_refused);
+    }
     const eps_stats_t *s = eps_loop_stats(&loop);
     (void)fprintf(
         stderr,
         "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
         "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
         "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
-        "bus_off %u, tx_full %u, tx_errors %u, xcp_cmds %u, xcp_errors %u, xcp_rx_dropped %u, "
-        "xcp_daq_frames %u, xcp_tx_refused %u\n",
+        "bus_off %u, tx_full %u, tx_errors %u%s\n",
         (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
         (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
         (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
         (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
         (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
-        (unsigned)s->tx_full, (unsigned)s->tx_errors, (unsigned)eps_xcp_stats(&xcp)->cmds,
-        (unsigned)eps_xcp_stats(&xcp)->errors, (unsigned)eps_xcp_stats(&xcp)->rx_dropped,
-        (unsigned)eps_xcp_stats(&xcp)->daq_frames, (unsigned)eps_xcp_stats(&xcp)->tx_refused);
+        (unsigned)s->tx_full, (unsigned)s->tx_errors, xcp_counters);
     eps_linux_can_close(&can);
     return 0;
 }
