@@ -513,6 +513,25 @@ static void test_two_attaches_before_one_switch(void **state)
     assert_int_equal(ps.pending, 0u);
 }
 
+/* eps_params_table() beyond the slots: NULL, without reading past them (the bytes after the
+ * slots are set to 0xA5 here, so a read of a 17th slot would not give NULL) */
+static void test_table_beyond_the_slots(void **state)
+{
+    (void)state;
+    static struct {
+        eps_params_t ps;
+        uint8_t after[2u * sizeof(eps_param_slot_t)];
+    } guarded;
+    assert_int_equal(eps_params_init(&guarded.ps, NULL), EPS_OK);
+    memset(guarded.after, 0xA5, sizeof guarded.after);
+    memset(&guarded.ps.valid, 0xA5, sizeof guarded.ps.valid);
+    memset(&guarded.ps.pending, 0xA5, sizeof guarded.ps.pending);
+    assert_null(eps_params_table(&guarded.ps, 16u));
+    assert_null(eps_params_table(&guarded.ps, 17u));
+    assert_null(eps_params_table(&guarded.ps, 0xFFFFFFFFu));
+    assert_null(eps_params_table(&guarded.ps, 15u)); /* the last slot: none attached */
+}
+
 static void test_attach_refusals_change_nothing(void **state)
 {
     (void)state;
@@ -557,6 +576,7 @@ int main(void)
         cmocka_unit_test_setup(test_attach_with_a_pending_commit, setup),
         cmocka_unit_test_setup(test_two_attaches_before_one_switch, setup),
         cmocka_unit_test_setup(test_attach_refusals_change_nothing, setup),
+        cmocka_unit_test_setup(test_table_beyond_the_slots, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
