@@ -37,6 +37,7 @@
 #define M_STATUS_SENT 80u
 #define M_MAX_EXEC 88u
 #define M_XCP_CMDS 96u
+#define M_XCP_DAQ_FRAMES 108u
 #define ID_TEXT 0x00050000u
 #define A2L_NAME 0x00050040u
 #define EVENT_NAME 0x00050080u
@@ -364,6 +365,47 @@ static void test_connect(void **state)
     assert_false(eps_xcp_is_connected(&xcp));
 }
 
+static void test_connect_while_connected_changes_nothing(void **state)
+{
+    (void)state;
+    connect();
+    /* a session with something of every kind: a DAQ list, a result byte (2: K_t 4999 refused),
+     * XCP on the reference page, an MTA */
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    assert_memory_equal(download32(cal(3u, P_K_T), 4999),
+                        WANT(PID_ERR, ERR_OUT_OF_RANGE, 0, 0, 0, 0, 0, 0), 8);
+    check_ok(CMD(0xEB, 0x02, 0x00, 0x01));
+    set_mta(cal(1u, P_C_THETA));
+    snapshot(&snap_a);
+    connect(); /* the same answer (docs/xcp.md, Session), and nothing changed */
+    assert_untouched();
+    check(CMD(0xF5, 4), WANT(PID_RES, 0xF0, 0x25, 0x08, 0x00, 0, 0, 0)); /* rhs C_theta, page 1 */
+    check(CMD(0xEA, 0x02, 0x00), WANT(PID_RES, 0, 0, 1, 0, 0, 0, 0));
+    check(CMD(0xDA), WANT(PID_RES, 0x03, 0x01, 0x00, 0x01, 0x00, 0x00, 0x30));
+    assert_int_equal(upload8(CTRL + 12u + 1u), 2);
+}
+
+static void test_a_new_session_starts_afresh(void **state)
+{
+    (void)state;
+    connect();
+    assert_memory_equal(download32(cal(3u, P_K_T), 4999),
+                        WANT(PID_ERR, ERR_OUT_OF_RANGE, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(upload8(CTRL + 12u + 1u), 2);
+    set_mta(cal(0u, P_C_THETA));
+    check_ok(CMD(0xFE));
+    /* CONNECT after DISCONNECT: the MTA 0, every result byte 0 (docs/xcp.md, Session); 0 is
+     * outside the map, so an UPLOAD from it is denied */
+    connect();
+    assert_int_equal(xcp.mta, 0u);
+    check_err(CMD(0xF5, 1), ERR_ACCESS_DENIED);
+    set_mta(CTRL);
+    for (uint32_t i = 0u; i < 16u; i++) {
+        const uint8_t *r = upload(4u);
+        assert_int_equal(r[2], 0); /* slot i's result byte */
+    }
+}
+
 static void test_disconnect(void **state)
 {
     (void)state;
@@ -444,6 +486,11 @@ static void test_upload_the_slots(void **state)
     set_mta(cal(0u, P_R_N) + 2u);
     check(CMD(0xF5, 7), WANT(PID_RES, 0x00, 0x00, 0, 0, 0, 0, 0xF0));
     check(CMD(0xF5, 3), WANT(PID_RES, 0x25, 0x08, 0x00, 0, 0, 0, 0)); /* 534000 = 0x000825F0 */
+    /* fewer than 7 bytes across the end of a slot: the rest of the answer is padding */
+    set_mta(CAL + 30u);
+    check(CMD(0xF5, 4), WANT(PID_RES, 0x00, 0x00, 0xF0, 0x25, 0, 0, 0));
+    set_mta(ACTIVE + 31u);
+    check(CMD(0xF5, 2), WANT(PID_RES, 0x00, 0xF0, 0, 0, 0, 0, 0));
     /* SHORT_UPLOAD: K_t of slot 1 (11000 = 0x2AF8); the MTA is then behind it */
     check(CMD(0xF4, 4, 0, 0, 0x2C, 0x00, 0x01, 0x00), WANT(PID_RES, 0xF8, 0x2A, 0, 0, 0, 0, 0));
     check(CMD(0xF5, 4), WANT(PID_RES, 0x00, 0x00, 0, 0, 0, 0, 0)); /* its a: 0 */
@@ -456,6 +503,12 @@ static void test_upload_the_control_bytes(void **state)
     /* slot 0: command reads 0, result 0, flags bit 0 (an active set), reserved 0 */
     set_mta(CTRL);
     check(CMD(0xF5, 7), WANT(PID_RES, 0, 0, 1, 0, 0, 0, 1)); /* slots 0 and 1 */
+    set_mta(CTRL);
+    check(CMD(0xF5, 2), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0)); /* command, result; padding */
+    set_mta(CTRL + 2u);
+    check(CMD(0xF5, 1), WANT(PID_RES, 1, 0, 0, 0, 0, 0, 0)); /* flags alone */
+    set_mta(CTRL + 3u); /* slot 0's reserved byte, slot 1's command */
+    check(CMD(0xF5, 2), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
     set_mta(CTRL + 8u);
     check(CMD(0xF5, 4), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0)); /* slot 2: empty */
     set_mta(CTRL + 60u);
@@ -507,9 +560,12 @@ static void test_access_outside_the_map_is_denied(void **state)
         ID_TEXT - 1u, A2L_NAME + 7u, EVENT_NAME + 4u, 0x80000000u, 0xFFFFFFFCu,   0xFFFFFFFFu,
     };
     for (size_t i = 0; i < sizeof outside / sizeof outside[0]; i++) {
+        set_mta(cal(1u, P_K_T));
+        snapshot(&snap_a);
         uint8_t c[8] = {0xF4, 1, 0, 0, 0, 0, 0, 0};
         put32(&c[4], outside[i]);
-        check_err(c, 8u, ERR_ACCESS_DENIED); /* SHORT_UPLOAD */
+        check_err(c, 8u, ERR_ACCESS_DENIED); /* SHORT_UPLOAD: the MTA stays where it was */
+        assert_untouched();
         set_mta(outside[i]);
         snapshot(&snap_a);
         check_err(CMD(0xF5, 1), ERR_ACCESS_DENIED);
@@ -563,21 +619,32 @@ static void test_build_checksum(void **state)
     set_mta(CAL + 2u);
     put32(&want[4], 0x13880004u + 0x32C80000u);
     check(CMD(0xF3, 0, 0, 0, 8, 0, 0, 0), want);
-    /* a block across the end of a slot, its words not those of the slots: bytes 2..33 of the
-     * page (slot 0 from its byte 2 on, then the first 2 bytes of slot 1), from the layout */
-    uint8_t page[64];
+    /* blocks across the ends of slots, their words not those of the slots (e.g. bytes 2..33
+     * of the page: slot 0 from its byte 2 on, then the first 2 bytes of slot 1), from the
+     * layout: the working page holds the two built-in sets, then empty slots */
+    static uint8_t page[512];
     memset(page, 0, sizeof page);
     for (uint32_t p = 1u; p <= 7u; p++) {
         put32(&page[4u * (p - 1u)], (uint32_t)vi3[p]);
         put32(&page[32u + (4u * (p - 1u))], (uint32_t)rhs[p]);
     }
-    uint32_t words = 0u;
-    for (uint32_t i = 2u; i < 34u; i += 4u) {
-        words += get32(&page[i]);
+    const uint32_t blocks[][2] = {{2u, 32u},  {1u, 32u},  {3u, 32u},        {30u, 8u},
+                                  {1u, 256u}, {4u, 256u}, {28u, 256u},      {31u, 256u},
+                                  {6u, 36u},  {33u, 60u}, {256u - 4u, 256u}};
+    for (size_t b = 0; b < sizeof blocks / sizeof blocks[0]; b++) {
+        uint32_t words = 0u;
+        for (uint32_t i = 0u; i < blocks[b][1]; i += 4u) {
+            words += get32(&page[blocks[b][0] + i]);
+        }
+        set_mta(CAL + blocks[b][0]);
+        put32(&want[4], words);
+        uint8_t c[8] = {0xF3, 0, 0, 0, 0, 0, 0, 0};
+        put32(&c[4], blocks[b][1]);
+        check(c, 8u, want);
+        /* the MTA is behind the block */
+        const uint8_t *next = &page[blocks[b][0] + blocks[b][1]];
+        check(CMD(0xF5, 4), WANT(PID_RES, next[0], next[1], next[2], next[3], 0, 0, 0));
     }
-    set_mta(CAL + 2u);
-    put32(&want[4], words);
-    check(CMD(0xF3, 0, 0, 0, 32, 0, 0, 0), want);
     /* the largest block: the working page's slots 0..7, that is the two built-in sets */
     set_mta(CAL);
     put32(&want[4], 2u * sum + (534000u - 267000u) + (0u - 2250u) + (53400u - 27000u));
@@ -845,6 +912,10 @@ static void test_cal_pages(void **state)
     /* all segments (mode bit 7): segment number ignored */
     check_ok(CMD(0xEB, 0x82, 0x09, 0x00));
     assert_int_equal(upload32(cal(0u, P_K_T)), 12000);
+    check_ok(CMD(0xEB, 0x02, 0x00, 0x01));
+    check_ok(CMD(0xEB, 0x01, 0x00, 0x00)); /* the ECU alone: XCP stays on page 1 */
+    check(CMD(0xEA, 0x02, 0x00), WANT(PID_RES, 0, 0, 1, 0, 0, 0, 0));
+    assert_int_equal(upload32(cal(0u, P_K_T)), 11000);
     check_ok(CMD(0xEB, 0x03, 0x00, 0x00)); /* ECU and XCP on page 0 */
     check_ok(CMD(0xEB, 0x01, 0x00, 0x00)); /* the ECU alone on page 0 */
     check(CMD(0xEA, 0x02, 0x00), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
@@ -1165,7 +1236,12 @@ static void test_daq_frames_per_tick_bound(void **state)
         const uint8_t want[8] = {PID_RES, (uint8_t)(4u * d), 0, 0, 0, 0, 0, 0};
         check(sel, 4u, want);
     }
+    /* list 4 of 4 lists: out of range */
+    check_err(CMD(0xD3, 0x00, 0x04, 0x00, 0x00, 0x01), ERR_OUT_OF_RANGE);
+    check_err(CMD(0xE2, 0x00, 0x04, 0x00, 0x00, 0x00), ERR_OUT_OF_RANGE);
+    check(CMD(0xFD), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0)); /* all 4 selected, none runs */
     check_ok(CMD(0xDD, 0x01));
+    check(CMD(0xFD), WANT(PID_RES, 0x40, 0, 0, 0, 0, 0, 0));
     /* at most EPS_XCP_MAX_ODT = 16 DAQ frames in an event tick, PIDs 0..15, plus the one
      * answer of the tick's command */
     uint32_t max = 0u;
@@ -1182,6 +1258,23 @@ static void test_daq_frames_per_tick_bound(void **state)
         max = (n > max) ? n : max;
     }
     assert_int_equal(max, 16);
+    /* stop all, then list 0 alone: its 4 ODTs as they were set up, each the ticks before the
+     * event tick */
+    check_ok(CMD(0xDD, 0x00));
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    uint32_t n = 0u;
+    for (uint32_t k = 0u; (k < 20u) && (n == 0u); k++) {
+        tick();
+        const uint8_t *f[16];
+        n = daq_frames(f, 16u);
+        const uint32_t ticks = eps_loop_stats(&loop)->ticks - 1u;
+        for (uint32_t i = 0u; i < n; i++) {
+            uint8_t want[8] = {(uint8_t)i};
+            put32(&want[1], ticks);
+            assert_memory_equal(f[i], want, 8);
+        }
+    }
+    assert_int_equal(n, 4);
 }
 
 static void test_daq_event_grid_after_a_stall(void **state)
@@ -1208,6 +1301,34 @@ static void test_daq_event_grid_after_a_stall(void **state)
     assert_memory_equal(at, want, sizeof want);
 }
 
+static void test_daq_event_grid_keeps_its_phase(void **state)
+{
+    (void)state;
+    connect(); /* t = 1 ms: the grid is 1, 11, 21, ... ms */
+    daq_setup(1u);
+    check_ok(CMD(0xDD, 0x01)); /* t = 16 ms */
+    /* the tick of 21 ms comes 0.7 ms late, then the ticks are on whole milliseconds again: the
+     * event of the late tick keeps the grid, the next is at 31 ms */
+    const uint32_t ticks_at[] = {17000u, 18000u, 19000u, 20000u, 21700u, 22000u, 23000u,
+                                 24000u, 25000u, 26000u, 27000u, 28000u, 29000u, 30000u,
+                                 31000u, 32000u, 40000u, 41000u, 42000u};
+    const uint32_t events[] = {21700u, 31000u, 41000u};
+    uint32_t e = 0u;
+    for (size_t i = 0; i < sizeof ticks_at / sizeof ticks_at[0]; i++) {
+        now_us = ticks_at[i] - 1000u;
+        tick();
+        const uint8_t *f[2];
+        const uint32_t n = daq_frames(f, 2u);
+        if ((e < 3u) && (now_us == events[e])) {
+            assert_int_equal(n, 2);
+            e++;
+        } else {
+            assert_int_equal(n, 0);
+        }
+    }
+    assert_int_equal(e, 3);
+}
+
 static void test_daq_allocation_errors(void **state)
 {
     (void)state;
@@ -1217,6 +1338,7 @@ static void test_daq_allocation_errors(void **state)
     check_err(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x01), ERR_SEQUENCE); /* ALLOC_ODT_ENTRY */
     check_err(CMD(0xD5, 0x00, 0x05, 0x00), ERR_MEMORY_OVERFLOW);      /* 5 > 4 lists */
     check_err(CMD(0xD5, 0x00, 0x00, 0x01), ERR_MEMORY_OVERFLOW);
+    check_err(CMD(0xD5, 0x00, 0x01, 0x80), ERR_MEMORY_OVERFLOW); /* 0x8001 lists */
     check_err(CMD(0xD5, 0x00, 0x01), ERR_CMD_SYNTAX);
     assert_untouched();
     check_ok(CMD(0xD5, 0x00, 0x02, 0x00));
@@ -1254,6 +1376,41 @@ static void test_daq_allocation_errors(void **state)
     check(CMD(0xDA), WANT(PID_RES, 0x03, 0x00, 0x00, 0x01, 0x00, 0x00, 0x30));
     check_ok(CMD(0xD5, 0x00, 0x04, 0x00));
     check_ok(CMD(0xD4, 0x00, 0x03, 0x00, 0x10));
+    /* after an ALLOC_ODT_ENTRY no list gets ODTs, not even one without them */
+    check_ok(CMD(0xD6));
+    check_ok(CMD(0xD5, 0x00, 0x02, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x01));
+    check_err(CMD(0xD4, 0x00, 0x01, 0x00, 0x01), ERR_SEQUENCE);
+}
+
+static void test_daq_pointer_ranges(void **state)
+{
+    (void)state;
+    connect();
+    /* list 0: ODT 0 with 2 entries, ODT 1 with 3; list 1: ODT 2 with 1 */
+    check_ok(CMD(0xD5, 0x00, 0x02, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD4, 0x00, 0x01, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x01, 0x03));
+    check_ok(CMD(0xD3, 0x00, 0x01, 0x00, 0x00, 0x01));
+    snapshot(&snap_a);
+    /* the ODT and the entry are counted within the list: ODT 2 is list 1's */
+    check_err(CMD(0xE2, 0x00, 0x00, 0x00, 0x02, 0x00), ERR_OUT_OF_RANGE); /* ODT 2 of 2 */
+    check_err(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x02), ERR_OUT_OF_RANGE); /* entry 2 of 2 */
+    check_err(CMD(0xE2, 0x00, 0x01, 0x00, 0x01, 0x00), ERR_OUT_OF_RANGE); /* ODT 1 of 1 */
+    check_err(CMD(0xE2, 0x00, 0x02, 0x00, 0x00, 0x00), ERR_OUT_OF_RANGE); /* list 2 of 2 */
+    assert_untouched();
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x01, 0x02)); /* ODT 1's last entry */
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x01)); /* ODT 0's last entry */
+    /* the pointer is where it was set: WRITE_DAQ writes ODT 0's entry 1, then past its last
+     * entry there is no pointer */
+    write_daq(2u, MEAS + M_TICKS);
+    check_err(CMD(0xE1, 0xFF, 0x01, 0x00, 0x00, 0x00, 0x04, 0x00), ERR_SEQUENCE);
+    check_ok(CMD(0xE2, 0x00, 0x01, 0x00, 0x00, 0x00));
+    write_daq(1u, MEAS + M_STATE);
+    check_err(CMD(0xE1, 0xFF, 0x01, 0x00, 0x00, 0x00, 0x04, 0x00), ERR_SEQUENCE);
 }
 
 static void test_daq_configuration_errors(void **state)
@@ -1334,16 +1491,21 @@ static void test_daq_incomplete_lists_do_not_start(void **state)
 {
     (void)state;
     connect();
-    check_ok(CMD(0xD5, 0x00, 0x03, 0x00));
+    check_ok(CMD(0xD5, 0x00, 0x04, 0x00));
     check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x01));
     check_ok(CMD(0xD4, 0x00, 0x01, 0x00, 0x02));
+    check_ok(CMD(0xD4, 0x00, 0x03, 0x00, 0x01));
     check_ok(CMD(0xD3, 0x00, 0x01, 0x00, 0x00, 0x01)); /* list 1's ODT 1 gets no entry */
+    check_ok(CMD(0xD3, 0x00, 0x03, 0x00, 0x00, 0x02));
     check_ok(CMD(0xE2, 0x00, 0x01, 0x00, 0x00, 0x00));
     write_daq(1u, MEAS + M_STATE);
-    for (uint8_t d = 0u; d < 3u; d++) {
+    check_ok(CMD(0xE2, 0x00, 0x03, 0x00, 0x00, 0x01)); /* list 3: its second entry only */
+    write_daq(1u, MEAS + M_STATE);
+    for (uint8_t d = 0u; d < 4u; d++) {
         const uint8_t mode[8] = {0xE0, 0x00, d, 0x00, 0x00, 0x00, 0x01, 0x00};
         check_ok(mode, 8u);
-        /* list 0: an ODT without entries; list 1: its second ODT; list 2: no ODT */
+        /* list 0: an ODT without entries; list 1: its second ODT; list 2: no ODT; list 3: its
+         * first entry unwritten */
         const uint8_t start[4] = {0xDE, 0x01, d, 0x00};
         check_err(start, 4u, ERR_DAQ_CONFIG);
     }
@@ -1407,6 +1569,290 @@ static void test_daq_refused_frames_are_counted(void **state)
     assert_true(s->tx_refused >= 4u);
     /* the loop's own counters are the protocol's frames only */
     assert_int_equal(eps_loop_stats(&loop)->tx_full, fake.tx_refused - s->tx_refused);
+}
+
+static const uint8_t *event_frame[16]; /* the DAQ frames of until_event()'s tick */
+
+/* ticks up to the next tick of event channel 0 (its grid: every 10 ms from the first tick, at
+ * 1 ms here), asserting no DAQ frame before it: the number of DAQ frames of that tick */
+static uint32_t until_event(void)
+{
+    for (uint32_t k = 0u; k < 10u; k++) {
+        tick();
+        const uint32_t n = daq_frames(event_frame, 16u);
+        if (((now_us - 1000u) % 10000u) == 0u) {
+            return n;
+        }
+        assert_int_equal(n, 0);
+    }
+    fail_msg("no tick of the event grid");
+    return 0u;
+}
+
+static void test_daq_prescaler_counts_from_each_start(void **state)
+{
+    (void)state;
+    connect();
+    daq_setup(3u);
+    /* a list with prescaler 3 sends in the 3rd event after its start, then in every 3rd */
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    for (uint32_t i = 0u; i < 2u; i++) {
+        assert_int_equal(until_event(), 0);
+        assert_int_equal(until_event(), 0);
+        assert_int_equal(until_event(), 2);
+    }
+    /* stopped one event after a transmission, started again: the 3rd event after the start */
+    assert_int_equal(until_event(), 0);
+    check(CMD(0xDE, 0x00, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(until_event(), 0);
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(until_event(), 0);
+    assert_int_equal(until_event(), 0);
+    assert_int_equal(until_event(), 2);
+    /* the same through START_STOP_SYNCH, two events after a transmission */
+    assert_int_equal(until_event(), 0);
+    assert_int_equal(until_event(), 0);
+    check_ok(CMD(0xDD, 0x00));
+    check(CMD(0xDE, 0x02, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xDD, 0x01));
+    assert_int_equal(until_event(), 0);
+    assert_int_equal(until_event(), 0);
+    assert_int_equal(until_event(), 2);
+}
+
+static void test_daq_synch_leaves_unselected_lists(void **state)
+{
+    (void)state;
+    connect();
+    /* two lists of one ODT of one entry, ticks */
+    check_ok(CMD(0xD5, 0x00, 0x02, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD4, 0x00, 0x01, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x01, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00));
+    write_daq(4u, MEAS + M_TICKS);
+    check_ok(CMD(0xE2, 0x00, 0x01, 0x00, 0x00, 0x00));
+    write_daq(4u, MEAS + M_TICKS);
+    check_ok(CMD(0xE0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00)); /* t = 11 ms: no list runs */
+    check_ok(CMD(0xE0, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x00));
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0)); /* list 0 runs */
+    assert_int_equal(until_event(), 1);
+    assert_int_equal(event_frame[0][0], 0);
+    /* start selected: list 1 starts, list 0 (not selected) runs on */
+    check(CMD(0xDE, 0x02, 0x01, 0x00), WANT(PID_RES, 0x01, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xDD, 0x01));
+    assert_int_equal(until_event(), 2);
+    assert_int_equal(event_frame[0][0], 0);
+    assert_int_equal(event_frame[1][0], 1);
+    /* stop selected: list 1 stops, list 0 (not selected) runs on */
+    check(CMD(0xDE, 0x02, 0x01, 0x00), WANT(PID_RES, 0x01, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xDD, 0x02));
+    assert_int_equal(until_event(), 1);
+    assert_int_equal(event_frame[0][0], 0);
+    /* start selected with nothing selected: unchanged */
+    check_ok(CMD(0xDD, 0x01));
+    assert_int_equal(until_event(), 1);
+    assert_int_equal(event_frame[0][0], 0);
+    /* stop all */
+    check_ok(CMD(0xDD, 0x00));
+    assert_int_equal(until_event(), 0);
+}
+
+static void test_daq_lists_of_an_event_share_one_image(void **state)
+{
+    (void)state;
+    connect();
+    /* two lists of one ODT each sampling xcp_daq_frames: the frames of one event carry the
+     * same image, taken before any of them went out */
+    check_ok(CMD(0xD5, 0x00, 0x02, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD4, 0x00, 0x01, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x01, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00));
+    write_daq(4u, MEAS + M_XCP_DAQ_FRAMES);
+    check_ok(CMD(0xE2, 0x00, 0x01, 0x00, 0x00, 0x00));
+    write_daq(4u, MEAS + M_XCP_DAQ_FRAMES);
+    check_ok(CMD(0xE0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00)); /* t = 11 ms: no list runs */
+    check_ok(CMD(0xE0, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x00));
+    check(CMD(0xDE, 0x02, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    check(CMD(0xDE, 0x02, 0x01, 0x00), WANT(PID_RES, 0x01, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xDD, 0x01));
+    for (uint32_t e = 0u; e < 3u; e++) {
+        assert_int_equal(until_event(), 2);
+        const uint32_t before = 2u * e; /* the DAQ frames of the earlier events */
+        uint8_t want[8] = {0x00};
+        put32(&want[1], before);
+        assert_memory_equal(event_frame[0], want, 8);
+        want[0] = 0x01;
+        assert_memory_equal(event_frame[1], want, 8);
+    }
+    assert_int_equal(eps_xcp_stats(&xcp)->daq_frames, 6);
+}
+
+static void test_free_daq_starts_from_scratch(void **state)
+{
+    (void)state;
+    connect();
+    daq_setup(1u);
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x01, 0x00)); /* a DAQ pointer, left set */
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    check(CMD(0xFD), WANT(PID_RES, 0x40, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xD6)); /* FREE_DAQ: every list stopped and freed */
+    check(CMD(0xFD), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    /* no DAQ pointer any more */
+    check_err(CMD(0xE1, 0xFF, 0x01, 0x00, 0x00, 0x00, 0x04, 0x00), ERR_SEQUENCE);
+    /* the same list again: nothing of the freed one remains, it neither runs nor has ODTs,
+     * entries or written entries */
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    check(CMD(0xFD), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    check(CMD(0xDA), WANT(PID_RES, 0x03, 0x01, 0x00, 0x01, 0x00, 0x00, 0x30));
+    check_err(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00), ERR_OUT_OF_RANGE); /* no ODT yet */
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x03));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x01, 0x02));
+    check_ok(CMD(0xE0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00));
+    check_err(CMD(0xDE, 0x01, 0x00, 0x00), ERR_DAQ_CONFIG); /* no entry written */
+    for (uint32_t k = 0u; k < 30u; k++) {
+        tick();
+        assert_int_equal(count_id(RES_ID), 0);
+    }
+    /* all 64 entries again after a FREE_DAQ: 9 ODTs of 7 and one of 1 */
+    check_ok(CMD(0xD6));
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x0A));
+    for (uint8_t o = 0u; o < 9u; o++) {
+        const uint8_t c[6] = {0xD3, 0x00, 0x00, 0x00, o, 0x07};
+        check_ok(c, 6u);
+    }
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x09, 0x01));
+}
+
+/* the DAQ frames of the next event tick with DAQ frames, SAT_SLIP_CMDs (-5°, -3°) in every
+ * tick: exactly n of them into f */
+static void next_daq_event(const uint8_t *f[], uint32_t n)
+{
+    for (uint32_t k = 0u; k < 20u; k++) {
+        push_cmd(0u, -5000, -3000, 0u, (uint8_t)k);
+        tick();
+        const uint32_t got = daq_frames(f, n);
+        if (got != 0u) {
+            assert_int_equal(got, n);
+            return;
+        }
+    }
+    fail_msg("no DAQ event");
+}
+
+static void test_daq_frames_are_padded_with_zeros(void **state)
+{
+    (void)state;
+    connect();
+    /* ODT 0: 7 bytes (steer_fl and 3 bytes of steer_fr); ODT 1: the state byte alone */
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x01));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x01, 0x01));
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00));
+    write_daq(7u, MEAS + M_STEER_FL);
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x01, 0x00));
+    write_daq(1u, MEAS + M_STATE);
+    /* an entry written again replaces its bytes: still 7 in ODT 0 */
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00));
+    write_daq(7u, MEAS + M_STEER_FL);
+    /* prescaler 1, priority 0x37: kept, not used (docs/xcp.md, SET_DAQ_LIST_MODE) */
+    check_ok(CMD(0xE0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x37));
+    assert_int_equal(xcp.list[0].priority, 0x37);
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    for (uint32_t e = 0u; e < 4u; e++) {
+        const uint8_t *f[2];
+        next_daq_event(f, 2u);
+        const eps_steer_torque_t t = eps_loop_steering_torque(&loop);
+        uint8_t want0[8] = {0x00};
+        put32(&want0[1], (uint32_t)t.fl_mNm);
+        uint8_t fr[4];
+        put32(fr, (uint32_t)t.fr_mNm);
+        memcpy(&want0[5], fr, 3u);
+        assert_memory_equal(f[0], want0, 8);
+        assert_memory_equal(f[1], WANT(0x01, EPS_STATUS_STATE_NORMAL, 0, 0, 0, 0, 0, 0), 8);
+    }
+    /* the torques ramped below -256 mN·m: ODT 0's frames carried bytes other than 0 */
+    const eps_steer_torque_t t = eps_loop_steering_torque(&loop);
+    assert_true(t.fl_mNm < -256);
+    assert_true(t.fr_mNm < -256);
+}
+
+static void test_daq_odts_written_in_any_order(void **state)
+{
+    (void)state;
+    connect();
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    check_ok(CMD(0xD4, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x00, 0x02));
+    check_ok(CMD(0xD3, 0x00, 0x00, 0x00, 0x01, 0x01));
+    /* ODT 1 first (ticks and the low byte of overruns, 5 bytes), then ODT 0 from its last
+     * entry (ticks, 2 bytes) to its first (state): each frame holds its own ODT's entries, in
+     * entry order, and ODT 0's 3 bytes fit a frame whatever ODT 1 holds */
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x01, 0x00));
+    write_daq(5u, MEAS + M_TICKS);
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x01));
+    write_daq(2u, MEAS + M_TICKS);
+    check_ok(CMD(0xE2, 0x00, 0x00, 0x00, 0x00, 0x00));
+    write_daq(1u, MEAS + M_STATE);
+    check_ok(CMD(0xE0, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00));
+    check(CMD(0xDE, 0x01, 0x00, 0x00), WANT(PID_RES, 0x00, 0, 0, 0, 0, 0, 0));
+    for (uint32_t e = 0u; e < 3u; e++) {
+        const uint8_t *f[2];
+        next_daq_event(f, 2u);
+        const uint32_t ticks = eps_loop_stats(&loop)->ticks - 1u; /* before this one */
+        assert_true((ticks & 0xFFFFu) != 0u);
+        uint8_t want0[8] = {0x00, EPS_STATUS_STATE_NORMAL, (uint8_t)ticks, (uint8_t)(ticks >> 8)};
+        assert_memory_equal(f[0], want0, 8);
+        uint8_t want1[8] = {0x01};
+        put32(&want1[1], ticks);
+        want1[5] = (uint8_t)eps_loop_stats(&loop)->overruns;
+        assert_memory_equal(f[1], want1, 8);
+    }
+}
+
+static void test_daq_events_across_the_clock_wrap(void **state)
+{
+    (void)state;
+    /* the first tick 30 ms before the 32-bit clock wraps: the grid is 2^32 - 30000 + 10000 k */
+    now_us = 0u - 31000u;
+    connect();
+    daq_setup(1u);
+    check_ok(CMD(0xDD, 0x01));
+    uint32_t at[6];
+    uint32_t n = 0u;
+    for (uint32_t t = 0u; (t < 60u) && (n < 6u); t++) { /* up to 40 ms */
+        tick();
+        const uint8_t *f[2];
+        const uint32_t k = daq_frames(f, 2u);
+        if (k != 0u) {
+            assert_int_equal(k, 2);
+            at[n++] = now_us;
+        }
+    }
+    assert_int_equal(n, 6);
+    const uint32_t want[6] = {0u - 10000u, 0u, 10000u, 20000u, 30000u, 40000u};
+    assert_memory_equal(at, want, sizeof want);
+    /* a stall: the next tick 2^31 - 1 µs after the due time 50 ms, a distance below 2^31 µs,
+     * so at or after it: an event, and the grid restarts at that tick */
+    const uint32_t stall = 50000u + 0x7FFFFFFFu;
+    now_us = stall - 1000u;
+    tick();
+    assert_int_equal(now_us, stall);
+    const uint8_t *f[2];
+    assert_int_equal(daq_frames(f, 2u), 2);
+    for (uint32_t k = 1u; k < 10u; k++) {
+        tick();
+        assert_int_equal(daq_frames(f, 2u), 0);
+    }
+    tick();
+    assert_int_equal(now_us, stall + 10000u);
+    assert_int_equal(daq_frames(f, 2u), 2);
 }
 
 /* --- frames, identifiers, bounds ------------------------------------------------------- */
@@ -1781,6 +2227,26 @@ static void test_table_load_needs_its_ram(void **state)
     check_err(CMD(0xF0, 1, CMD_UNLOAD), ERR_OUT_OF_RANGE);
 }
 
+static void test_table_load_ram_is_initialised(void **state)
+{
+    (void)state;
+    /* eps_loop_init() with the RAM of table loading in any state: the area reads 0, no slot
+     * holds a loaded table (eps/eps_xcp.h, eps_xcp_init) */
+    memset(&tables, 0x5A, sizeof tables);
+    start();
+    connect();
+    for (uint32_t off = 0u; off < TL_SIZE; off += 4u) {
+        assert_int_equal(upload32(TL + off), 0);
+    }
+    for (uint32_t slot = 0u; slot < 16u; slot++) {
+        assert_int_equal(upload8(CTRL + (4u * slot) + 2u) & 2u, 0);
+    }
+    /* and an unload finds nothing to restore: slot 1 keeps its own table */
+    set_mta(CTRL + 4u);
+    check_ok(CMD(0xF0, 1, CMD_UNLOAD));
+    assert_ptr_equal(eps_params_table(&loop.params, 1u), &sat_lut_measured_example);
+}
+
 static void test_table_load_area_reads_back(void **state)
 {
     (void)state;
@@ -1983,6 +2449,8 @@ static void test_table_load_refusals_change_nothing(void **state)
         {TL_Y, 5u, 4u},               /* y[0] not 0 */
         {TL_Y + 8u, 0x40000001u, 4u}, /* |y| above 2^30 */
         {6u, 3u, 2u},                 /* a bucket index on a uniform table */
+        {5u, 1u, 1u},                 /* n + 256 (the high byte of n) */
+        {7u, 1u, 1u},                 /* n_buckets 256 (its high byte) */
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         static uint8_t patched[TL_SIZE];
@@ -2009,11 +2477,63 @@ static void test_table_load_refusals_change_nothing(void **state)
     }
 }
 
+/* loads img into slot 0: accepted, the slot answers model 3 from the next tick */
+static void load_accepted(const uint8_t img[TL_SIZE])
+{
+    write_area(img);
+    set_mta(CTRL);
+    check_ok(CMD(0xF0, 1, CMD_LOAD));
+    assert_int_equal(upload8(CTRL + 1u), 0);
+    assert_int_equal(upload8(CTRL + 2u), 3); /* active set, loaded table */
+    push_cmd(3u, 2345, 2345, 0u, 1u);
+    tick();
+    assert_int_equal(torque_result(0u), 0);
+}
+
+static void test_table_load_sizes_at_the_limits(void **state)
+{
+    (void)state;
+    connect();
+    static uint8_t img[TL_SIZE];
+    /* n 2..64 (docs/xcp.md, Loading a table): a uniform table of 2 points, then of 64 */
+    static int32_t y[TL_POINTS];
+    for (uint32_t i = 0u; i < TL_POINTS; i++) {
+        y[i] = (int32_t)(i * 1000u);
+    }
+    sat_lut_t t;
+    memset(&t, 0, sizeof t);
+    t.kind = SAT_LUT_UNIFORM;
+    t.quantity = SAT_LUT_QTY_SLIP_TORQUE;
+    t.y = y;
+    t.n = 2u;
+    t.x_step = 10000u;
+    t.x_end = 10000u;
+    tl_area_image(&t, img);
+    load_accepted(img);
+    t.n = (uint16_t)TL_POINTS;
+    t.x_step = 200u;
+    t.x_end = 200u * (TL_POINTS - 1u);
+    tl_area_image(&t, img);
+    load_accepted(img);
+    /* n_buckets up to 64: a non-uniform table with 16 mdeg buckets up to x[n-2] = 1010 */
+    static const uint32_t x4[4] = {0u, 500u, 1010u, 2000u};
+    static const int32_t y4[4] = {0, 100000, 150000, 120000};
+    static int32_t slope4[3];
+    static uint8_t bucket4[TL_BUCKETS];
+    sat_lut_t nu;
+    tl_nonuniform(&nu, x4, y4, slope4, bucket4, 4u, 4u);
+    assert_int_equal(nu.n_buckets, TL_BUCKETS);
+    tl_area_image(&nu, img);
+    load_accepted(img);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_nothing_but_connect_before_connect, setup),
         cmocka_unit_test_setup(test_connect, setup),
+        cmocka_unit_test_setup(test_connect_while_connected_changes_nothing, setup),
+        cmocka_unit_test_setup(test_a_new_session_starts_afresh, setup),
         cmocka_unit_test_setup(test_disconnect, setup),
         cmocka_unit_test_setup(test_get_status_synch_comm_mode, setup),
         cmocka_unit_test_setup(test_get_id, setup),
@@ -2037,12 +2557,21 @@ int main(void)
         cmocka_unit_test_setup(test_daq_prescaler_and_start_by_list, setup),
         cmocka_unit_test_setup(test_daq_frames_per_tick_bound, setup),
         cmocka_unit_test_setup(test_daq_event_grid_after_a_stall, setup),
+        cmocka_unit_test_setup(test_daq_event_grid_keeps_its_phase, setup),
         cmocka_unit_test_setup(test_daq_allocation_errors, setup),
+        cmocka_unit_test_setup(test_daq_pointer_ranges, setup),
         cmocka_unit_test_setup(test_daq_configuration_errors, setup),
         cmocka_unit_test_setup(test_daq_incomplete_lists_do_not_start, setup),
         cmocka_unit_test_setup(test_daq_stops_with_disconnect, setup),
         cmocka_unit_test_setup(test_daq_select_and_stop_selected, setup),
         cmocka_unit_test_setup(test_daq_refused_frames_are_counted, setup),
+        cmocka_unit_test_setup(test_daq_prescaler_counts_from_each_start, setup),
+        cmocka_unit_test_setup(test_daq_synch_leaves_unselected_lists, setup),
+        cmocka_unit_test_setup(test_daq_lists_of_an_event_share_one_image, setup),
+        cmocka_unit_test_setup(test_free_daq_starts_from_scratch, setup),
+        cmocka_unit_test_setup(test_daq_frames_are_padded_with_zeros, setup),
+        cmocka_unit_test_setup(test_daq_odts_written_in_any_order, setup),
+        cmocka_unit_test_setup(test_daq_events_across_the_clock_wrap, setup),
         cmocka_unit_test_setup(test_unknown_commands, setup),
         cmocka_unit_test_setup(test_short_frames_are_syntax_errors, setup),
         cmocka_unit_test_setup(test_malformed_frames_are_dropped, setup),
@@ -2053,12 +2582,14 @@ int main(void)
         cmocka_unit_test_setup(test_counters_saturate, setup),
         cmocka_unit_test_setup(test_random_frames_keep_the_bounds, setup),
         cmocka_unit_test_setup(test_table_load_needs_its_ram, setup),
+        cmocka_unit_test_setup(test_table_load_ram_is_initialised, setup_tables),
         cmocka_unit_test_setup(test_table_load_area_reads_back, setup_tables),
         cmocka_unit_test_setup(test_table_load_refuses_reserved_and_outside, setup_tables),
         cmocka_unit_test_setup(test_table_load_uniform_and_nonuniform, setup_tables),
         cmocka_unit_test_setup(test_table_unload_restores_the_slots_own, setup_tables),
         cmocka_unit_test_setup(test_table_load_into_an_empty_slot, setup_tables),
         cmocka_unit_test_setup(test_table_load_refusals_change_nothing, setup_tables),
+        cmocka_unit_test_setup(test_table_load_sizes_at_the_limits, setup_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

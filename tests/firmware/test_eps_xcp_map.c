@@ -256,6 +256,51 @@ static void test_the_non_uniform_table(void **state)
     assert_memory_equal(&a[1], &want[8], 3);
 }
 
+/* byte off of the tables region as docs/xcp.md lays it out: table off / 4096, its word
+ * (off % 4096) / 4 (the n breakpoints, a uniform table's i * x_step, then the n values, then
+ * 0), little-endian */
+static uint8_t tables_byte(uint32_t off)
+{
+    const sat_lut_t *t = (off < TABLE_STRIDE) ? &sat_lut_parabola_norm : &sat_lut_smiley_horne_norm;
+    const uint32_t i = (off % TABLE_STRIDE) / 4u;
+    uint32_t w = 0u;
+    if (i < t->n) {
+        w = (t->kind == SAT_LUT_UNIFORM) ? (i * t->x_step) : t->x[i];
+    } else if (i < (2u * t->n)) {
+        w = (uint32_t)t->y[i - t->n];
+    }
+    return (uint8_t)(w >> (8u * (off % 4u)));
+}
+
+static void test_reads_of_every_length_and_alignment(void **state)
+{
+    (void)state;
+    connect();
+    /* 1..7 bytes from each byte of a few words: in table 0's breakpoints, across its last
+     * breakpoint into its values, across its last value into the zeros, across its window
+     * into table 1's, across table 1's breakpoints into its values; the answer's other bytes
+     * are padding */
+    const uint32_t from[] = {4u, 4u * 60u, 4u * 122u, TABLE_STRIDE - 8u, TABLE_STRIDE + (4u * 47u)};
+    for (size_t i = 0; i < sizeof from / sizeof from[0]; i++) {
+        for (uint32_t d = 0u; d < 8u; d++) {
+            for (uint8_t n = 1u; n <= 7u; n++) {
+                const uint32_t off = from[i] + d;
+                uint8_t want[8] = {PID_RES, 0, 0, 0, 0, 0, 0, 0};
+                for (uint32_t k = 0u; k < n; k++) {
+                    want[1u + k] = tables_byte(off + k);
+                }
+                uint8_t a[8];
+                short_upload(TABLES + off, n, a);
+                assert_memory_equal(a, want, 8);
+            }
+        }
+    }
+    /* the words read are not all 0 and not alike, so the reads above can tell them apart */
+    assert_int_not_equal(tables_byte(4u * 60u), tables_byte(4u * 61u));
+    assert_int_not_equal(tables_byte((4u * 60u) + 3u), 0);
+    assert_int_not_equal(tables_byte((4u * 63u) + 3u), 0);
+}
+
 static void test_checksum_of_a_table(void **state)
 {
     (void)state;
@@ -316,6 +361,7 @@ int main(void)
         cmocka_unit_test_setup(test_the_strings_come_from_the_descriptor, setup),
         cmocka_unit_test_setup(test_the_uniform_table, setup),
         cmocka_unit_test_setup(test_the_non_uniform_table, setup),
+        cmocka_unit_test_setup(test_reads_of_every_length_and_alignment, setup),
         cmocka_unit_test_setup(test_checksum_of_a_table, setup),
         cmocka_unit_test_setup(test_the_tables_are_read_only, setup),
     };
