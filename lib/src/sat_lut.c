@@ -162,29 +162,6 @@ int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)
 
 /* ---------------------------------------------------------------------------------------- */
 
-/* g1 2^-s1 * g2 2^-s2 as a 32-bit gain and a shift <= 63: SAT_OK, or SAT_ERR_ARG_RANGE
- * (the product needs a negative shift: ratio >= 2^32; *gain and *shift untouched). */
-static sat_status_t sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32_t *gain,
-                                 uint8_t *shift)
-{
-    uint64_t g = (uint64_t)g1 * g2;
-    int32_t s = (int32_t)s1 + (int32_t)s2;
-    while (g > 0xFFFFFFFFULL) {
-        g = (g + 1u) >> 1; /* round; g stays > 2^31 */
-        s--;
-    }
-    while (s > 63) { /* a tiny ratio: fewer significant bits, still < 1 LSB per int32 slip */
-        g = (g + 1u) >> 1;
-        s--;
-    }
-    if (s < 0) {
-        return SAT_ERR_ARG_RANGE;
-    }
-    *gain = (uint32_t)g;
-    *shift = (uint8_t)s;
-    return SAT_OK;
-}
-
 static unsigned sat_bit_length(uint64_t v)
 {
     uint64_t rest = v;
@@ -194,6 +171,40 @@ static unsigned sat_bit_length(uint64_t v)
         b++;
     }
     return b;
+}
+
+/* g1 2^-s1 * g2 2^-s2 rounded once to nearest (ties up) to a 32-bit gain and a shift <= 63:
+ * SAT_OK, or SAT_ERR_ARG_RANGE (the product needs a negative shift: ratio >= 2^32; *gain and
+ * *shift untouched). The exact product has 64 bits; the bits dropped are those beyond 32
+ * significant ones, or more where the shift would pass 63 (a tiny ratio: fewer significant
+ * bits, still < 1 LSB per int32 slip). */
+static sat_status_t sat_gain_mul(uint32_t g1, uint8_t s1, uint32_t g2, uint8_t s2, uint32_t *gain,
+                                 uint8_t *shift)
+{
+    const uint64_t p = (uint64_t)g1 * g2;
+    const uint32_t s = (uint32_t)s1 + (uint32_t)s2; /* 0..124 */
+    const uint32_t len = sat_bit_length(p);
+    const uint32_t wide = (len > 32u) ? len : 32u;
+    uint32_t drop = wide - 32u;
+    if (s > (drop + 63u)) {
+        drop = s - 63u; /* <= 61 */
+    }
+    uint64_t g = p;
+    if (drop > 0u) {
+        const uint32_t below_half = drop - 1u;
+        g = ((p >> below_half) + 1u) >> 1; /* <= 2^32 */
+        if (g > 0xFFFFFFFFULL) {
+            g >>= 1; /* rounded up to 2^32: exactly 2^31 one shift lower */
+            drop++;
+        }
+    }
+    if (drop > s) {
+        return SAT_ERR_ARG_RANGE;
+    }
+    const uint32_t out_shift = s - drop;
+    *gain = (uint32_t)g;
+    *shift = (uint8_t)out_shift;
+    return SAT_OK;
 }
 
 /* |v| of an int32 as uint32, INT32_MIN included */

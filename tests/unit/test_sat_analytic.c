@@ -181,26 +181,61 @@ static void exact_mNm(const sat_params_t *p, uint32_t d, u128_t *num, u128_t *de
     *den = (u128_t)30000000u * (u128_t)(len * len);
 }
 
+/* Every slip of p's range, both signs: torque_mNm is the exact torque rounded half away from
+ * zero, the truncated torque the exact one truncated toward zero (sat_analytic_eval's
+ * contract, for an exact torque not within delta below a whole or half mN·m). */
+static void check_exactly_rounded(const sat_params_t *p)
+{
+    sat_analytic_t m;
+    assert_int_equal(sat_analytic_init(&m, p), SAT_OK);
+    for (int32_t slip = -p->theta_b_mdeg; slip <= p->theta_b_mdeg; slip++) {
+        const uint32_t d = (slip < 0) ? (uint32_t)(-slip) : (uint32_t)slip;
+        u128_t num, den;
+        exact_mNm(p, d, &num, &den);
+        const int32_t fl = (int32_t)(num / den);
+        const int32_t rd = (int32_t)((2u * num + den) / (2u * den));
+        const sat_torque_t t = sat_analytic_eval(&m, slip);
+        assert_int_equal(sat_torque_trunc_mNm(&t), (slip < 0) ? -fl : fl);
+        assert_int_equal(t.rounded_away, (rd != fl) ? 1 : 0);
+        assert_int_equal(t.torque_mNm, (slip < 0) ? -rd : rd);
+    }
+}
+
+/* How far the exact torque M at |slip| = d lies below the next whole or half mN·m above it:
+ * the fraction (return value) / *den of a mN·m. */
+static u128_t below_next_half(const sat_params_t *p, uint32_t d, u128_t *den)
+{
+    u128_t num;
+    u128_t m_den;
+    exact_mNm(p, d, &num, &m_den);
+    /* 2M = 2 num / m_den: 1 - frac(2M) = (m_den - (2 num mod m_den)) / m_den, in mN·m half that */
+    *den = 2u * m_den;
+    return m_den - ((2u * num) % m_den);
+}
+
 static void test_rounded_and_truncated_exactly(void **state)
 {
     (void)state;
-    /* both built-in sets, every int16 slip inside the range: torque_mNm is the exact torque
-     * rounded half away from zero and the truncated torque the exact one truncated toward zero */
+    /* both built-in sets, every int16 slip inside the range */
     for (int set = 0; set < SAT_BUILTIN_COUNT; set++) {
-        const sat_params_t *p = &sat_builtin_params[set];
-        sat_analytic_t m;
-        assert_int_equal(sat_analytic_init(&m, p), SAT_OK);
-        for (int32_t slip = -p->theta_b_mdeg; slip <= p->theta_b_mdeg; slip++) {
-            const uint32_t d = (slip < 0) ? (uint32_t)(-slip) : (uint32_t)slip;
-            u128_t num, den;
-            exact_mNm(p, d, &num, &den);
-            const int32_t fl = (int32_t)(num / den);
-            const int32_t rd = (int32_t)((2u * num + den) / (2u * den));
-            const sat_torque_t t = sat_analytic_eval(&m, slip);
-            assert_int_equal(sat_torque_trunc_mNm(&t), (slip < 0) ? -fl : fl);
-            assert_int_equal(t.rounded_away, (rd != fl) ? 1 : 0);
-            assert_int_equal(t.torque_mNm, (slip < 0) ? -rd : rd);
-        }
+        check_exactly_rounded(&sat_builtin_params[set]);
+    }
+    /* Two sets with an exact torque just below a boundary, found by a search over random sets:
+     * 31519.99999999998 mN·m (1.8e-11 below a whole mN·m) at 26.733 deg of the first and
+     * 56195.499999999998 mN·m (1.9e-12 below a half) at 21.880 deg of the second, while their
+     * delta = 2^-63 M_tmax is below 1e-14 mN·m. A gain with 2^-65 steps (the long form of
+     * the zone, 2^-65 * u > 1e-11 there) would round both up. */
+    const sat_params_t near[2] = {{308210, 389, 41116, 13561, 0, 7000, 0},
+                                  {35367, 3116, 44362, 19290, 0, 7000, 0}};
+    const uint32_t near_d[2] = {26733u, 21880u};
+    for (int k = 0; k < 2; k++) {
+        u128_t den;
+        const u128_t dist = below_next_half(&near[k], near_d[k], &den);
+        /* 0 < dist < 2^-32 mN·m, and dist > delta = M_tmax / 2^63 (M_tmax < 2^20 mN·m) */
+        assert_true(dist > 0u);
+        assert_true((dist << 32) < den);
+        assert_true((dist << 43) > den);
+        check_exactly_rounded(&near[k]);
     }
     /* a whole mN·m exactly: theta_A gives M_tmax = 489500 mN·m, trunc the same (the gain is
      * rounded up, never down, so an exact integer cannot truncate to one less) */

@@ -321,6 +321,165 @@ static void test_mapping_below_one_coordinate(void **state)
     expect(&m, INT32_MIN, -500, 0u);
 }
 
+/* The mapping's gain of a uniform table of step x_step (y 0, 1000 over one step, end at the
+ * step) with x_per_mdeg: in_gain and in_shift. */
+static void mapping_gain(uint32_t x_step, sat_ratio_t x_per_mdeg, uint32_t *gain, uint8_t *shift)
+{
+    static const int32_t y[2] = {0, 1000};
+    const sat_lut_t t = {.kind = SAT_LUT_UNIFORM,
+                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                         .n = 2u,
+                         .x_step = x_step,
+                         .x_end = x_step,
+                         .y = y};
+    const sat_ratio_t end = {x_step, 1u};
+    sat_lut_model_t m;
+    expect_accepted(&m, &t, x_per_mdeg, end, one);
+    *gain = m.in_gain;
+    *shift = m.in_shift;
+}
+
+/* The mapping's gain is the product of two 32-bit gains, x per mdeg (g1 2^-s1) and
+ * coordinates per x unit (g2 2^-s2), rounded once to nearest, ties up, to 32 significant
+ * bits (sat/sat_lut.h). Each factor is read alone from a model whose other factor is 1 (x per
+ * mdeg 1; a step of 2^16, one coordinate per x unit), where the product is exact; the model
+ * of both must then hold P = g1 g2 2^-(s1 + s2) rounded: with k = s1 + s2 - in_shift bits
+ * dropped, in_gain 2^k - 2^(k-1) <= g1 g2 < in_gain 2^k + 2^(k-1), in_gain >= 2^31. */
+static void expect_nearest_product(uint32_t x_step, sat_ratio_t x_per_mdeg, uint32_t *gain)
+{
+    __extension__ typedef unsigned __int128 u128_t;
+    uint32_t g1;
+    uint32_t g2;
+    uint8_t s1;
+    uint8_t s2;
+    uint8_t s;
+    mapping_gain(1u << 16, x_per_mdeg, &g1, &s1);
+    mapping_gain(x_step, one, &g2, &s2);
+    mapping_gain(x_step, x_per_mdeg, gain, &s);
+    assert_true(*gain >= 0x80000000u);
+    assert_true((s1 + s2) >= s);
+    const unsigned k = (unsigned)(s1 + s2 - s);
+    const u128_t p = (u128_t)g1 * g2;
+    const u128_t lo = (u128_t)*gain << k;
+    const u128_t half = (k == 0u) ? 0u : ((u128_t)1u << (k - 1u));
+    assert_true(p + half >= lo);
+    assert_true((k == 0u) ? (p == lo) : (p < lo + half));
+}
+
+/* Five products: a plain one (0.7 x units per mdeg times 2^16 / 3 coordinates per x unit),
+ * a tie (3/4 x unit per mdeg is 0xC0000000 2^-32, 2^35 / 15 rounds to 0x88888889 2^-19: the
+ * product 0x19999999B 2^30 drops 31 bits, exactly 2^30, so 0xCCCCCCCD.8 rounds up), one whose
+ * rounding carries into bit 32 (0xCFFFFFFF 2^-40 x units per mdeg times 2^35 / 13, rounded to
+ * 0x9D89D89E 2^-19, is 0x3D89D89E below 2^63 in units of 2^-59, less than half of the 2^31
+ * dropped: 2^32 2^-28, held as 2^31 2^-27), an exact one (0xFFFFFFFD 2^-40 times one
+ * coordinate per x unit) and one that rounds to 2^32 - 1. Rounding up at every dropped bit
+ * (a ceiling) fails the first. */
+static void test_mapping_gain_is_the_nearest_product(void **state)
+{
+    (void)state;
+    uint32_t gain;
+    const sat_ratio_t plain = {7u, 10u};
+    expect_nearest_product(3u, plain, &gain);
+    const sat_ratio_t three_quarters = {3u, 4u};
+    expect_nearest_product(15u, three_quarters, &gain);
+    assert_int_equal(gain, 0xCCCCCCCEu);
+    const sat_ratio_t carry = {0xCFFFFFFFu, 1ull << 40};
+    expect_nearest_product(13u, carry, &gain);
+    assert_int_equal(gain, 0x80000000u);
+    const sat_ratio_t exact = {0xFFFFFFFDu, 1ull << 40};
+    expect_nearest_product(1u << 16, exact, &gain);
+    assert_int_equal(gain, 0xFFFFFFFDu);
+    /* 0xBFFFFFFF 2^-40 times 0xAAAAAAAB 2^-17 (2^16 / 3) is 0x6AAAAAAB below 2^63 in units of
+     * 2^-57: 0.83 of the 2^31 dropped, so it rounds to the largest gain, 2^32 - 1, no carry */
+    const sat_ratio_t largest = {0xBFFFFFFFu, 1ull << 40};
+    expect_nearest_product(3u, largest, &gain);
+    assert_int_equal(gain, 0xFFFFFFFFu);
+}
+
+/* Products of the smallest mantissas, where few or no bits are dropped: x per mdeg
+ * 1 / (2^62 - 1) and 3 / (2^62 - 1) are the gains 1 and 3 at the largest shift, 62; a
+ * non-uniform table with x_frac_bits 31 has 2^31 coordinates per unit of input (gain 2^31,
+ * shift 0). Their products, 2^31 2^-62 (32 bits: nothing dropped) and 3 2^31 2^-62 (33 bits:
+ * one 0 dropped, 3 2^30 2^-61), are exact: at 3 2^-31 coordinates per mdeg |slip| 715827883
+ * is the first to reach coordinate 1; the end (coordinate 2) is 1431655765.33 mdeg. And x per mdeg
+ * 2^-49 into a uniform step of 1 (2^16 coordinates per x unit), 2^-33 coordinates per mdeg: the
+ * product 2^13 2^-62 times 2^31 2^-15 would keep its 32 significant bits only at shift 64, so the
+ * shift is held at 63 (2^30 2^-63): every int32 slip maps to coordinate 0. */
+static void test_mapping_gain_of_the_smallest_mantissas(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, 2000};
+    static const uint32_t x[2] = {0u, 2u};
+    static const int32_t slope[1] = {2000}; /* 1000 y per x unit, in 2^-1 */
+    static const uint8_t bucket[1] = {0u};
+    const sat_lut_t fine = {.kind = SAT_LUT_NONUNIFORM,
+                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                            .x_frac_bits = 31u,
+                            .slope_shift = 1u,
+                            .n = 2u,
+                            .x_end = 2u,
+                            .y = y,
+                            .x = x,
+                            .slope = slope,
+                            .bucket = bucket,
+                            .n_buckets = 1u,
+                            .bucket_shift = 0u};
+    assert_int_equal(sat_lut_check(&fine), SAT_OK);
+    const sat_ratio_t end = {1u, 1u << 30}; /* 2^31 / 2^30 = x unit 2, the table's end */
+    const uint64_t den = (1ull << 62) - 1u;
+    sat_lut_model_t m;
+    const sat_ratio_t one_unit = {1u, den};
+    expect_accepted(&m, &fine, one_unit, end, one);
+    assert_int_equal(m.in_gain, 0x80000000u);
+    assert_int_equal(m.in_shift, 62u);
+    expect(&m, INT32_MAX, 0, 0u);     /* coordinate 0.99999... */
+    expect(&m, INT32_MIN, -1000, 0u); /* |slip| 2^31: exactly coordinate 1 */
+    const sat_ratio_t three_units = {3u, den};
+    expect_accepted(&m, &fine, three_units, end, one);
+    assert_int_equal(m.in_gain, 0xC0000000u);
+    assert_int_equal(m.in_shift, 61u);
+    expect(&m, 715827882, 0, 0u);                       /* coordinate 0.99999... */
+    expect(&m, 715827883, 1000, 0u);                    /* 1.00000000047 */
+    expect(&m, -1431655765, -1000, 0u);                 /* 1.99999... */
+    expect(&m, INT32_MAX, 2000, SAT_FLAG_OUT_OF_RANGE); /* beyond end_mdeg = 1431655765 */
+
+    /* 1 / (2^62 - 1) into a uniform step of 65535 units of 2^-31 (2^47 / 65535 coordinates
+     * per unit of input: the odd gain 2147516417 at shift 0): the product, 32 bits at shift
+     * 62, is exact; |slip| 2147450880 = ceil(2^62 / 2147516417) is the first at coordinate 1,
+     * 1/65536 of the step: y = 2^14, times 65536000 / 2^30 mN·m per y = 1000 mN·m */
+    static const int32_t y_odd[2] = {0, Q30};
+    const sat_lut_t odd = {.kind = SAT_LUT_UNIFORM,
+                           .quantity = SAT_LUT_QTY_NORMALIZED,
+                           .x_frac_bits = 31u,
+                           .n = 2u,
+                           .x_step = 65535u,
+                           .x_end = 65535u,
+                           .y = y_odd};
+    const sat_ratio_t end_odd = {1u, 1u << 16};
+    const sat_ratio_t per_y = {65536000u, 1u};
+    expect_accepted(&m, &odd, one_unit, end_odd, per_y);
+    assert_int_equal(m.in_gain, 2147516417u);
+    assert_int_equal(m.in_shift, 62u);
+    expect(&m, 2147450879, 0, 0u);
+    expect(&m, 2147450880, 1000, 0u);
+    expect(&m, -2147450880, -1000, 0u);
+
+    static const int32_t yu[2] = {Q30 / 2, Q30};
+    const sat_lut_t step1 = {.kind = SAT_LUT_UNIFORM,
+                             .quantity = SAT_LUT_QTY_NORMALIZED,
+                             .n = 2u,
+                             .x_step = 1u,
+                             .x_end = 1u,
+                             .y = yu};
+    const sat_ratio_t x_per_mdeg = {1u, 1ull << 49};
+    const sat_ratio_t kNm = {1000u, 1u};
+    expect_accepted(&m, &step1, x_per_mdeg, one, kNm);
+    assert_int_equal(m.in_gain, 0x40000000u);
+    assert_int_equal(m.in_shift, 63u);
+    expect(&m, INT32_MAX, 500, 0u);
+    expect(&m, INT32_MIN, -500, 0u);
+}
+
 /* An end one x unit past a non-uniform table's end is inside the tolerance: accepted, the
  * coordinate of the end is the table's end; two units past it is refused. */
 static void test_end_one_unit_past_the_table(void **state)
@@ -359,6 +518,8 @@ int main(void)
         cmocka_unit_test(test_coordinate_per_mdeg_gain_limit),
         cmocka_unit_test(test_coordinate_per_x_unit_gain_limit),
         cmocka_unit_test(test_mapping_below_one_coordinate),
+        cmocka_unit_test(test_mapping_gain_is_the_nearest_product),
+        cmocka_unit_test(test_mapping_gain_of_the_smallest_mantissas),
         cmocka_unit_test(test_end_one_unit_past_the_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -63,6 +63,33 @@ static void expect_documented(const sat_lut_model_t *m, int32_t from, int32_t to
 
 static const sat_ratio_t one = {1u, 1u};
 
+/* fast_end as sat_lut_model_init() documents it for a model that has the short path: the
+ * first |slip| that is beyond the range (end_mdeg + 1), maps to c_end or beyond
+ * (ceil(c_end 2^in_shift / in_gain)), or, for in_shift < 32, reaches 2^in_shift. */
+static uint32_t documented_fast_end(const sat_lut_model_t *m)
+{
+    __extension__ typedef unsigned __int128 u128_t;
+    u128_t end = (u128_t)m->end_mdeg + 1u;
+    if ((m->in_shift < 32u) && (end > ((u128_t)1u << m->in_shift))) {
+        end = (u128_t)1u << m->in_shift;
+    }
+    if (m->in_gain != 0u) {
+        const u128_t at_c_end =
+            (((u128_t)m->c_end << m->in_shift) + m->in_gain - 1u) / (u128_t)m->in_gain;
+        end = (at_c_end < end) ? at_c_end : end;
+    } else if (m->c_end == 0u) {
+        end = 0u; /* every |slip| maps to coordinate 0 = c_end */
+    }
+    return (uint32_t)end;
+}
+
+/* m has the short path, and it ends where the document says */
+static void expect_fast_end(const sat_lut_model_t *m)
+{
+    assert_true(m->fast_end > 0u);
+    assert_int_equal(m->fast_end, documented_fast_end(m));
+}
+
 /* The built-in models take the short path inside their range and agree with the document. */
 static void test_builtin_models(void **state)
 {
@@ -72,7 +99,7 @@ static void test_builtin_models(void **state)
         sat_tire_init(&t, &sat_builtin_params[SAT_BUILTIN_VI3], &sat_lut_measured_example), SAT_OK);
     const sat_lut_model_t *models[] = {&t.parabola, &t.smiley_horne, &t.measured};
     for (size_t k = 0; k < 3u; k++) {
-        assert_true(models[k]->fast_end > 0u);
+        expect_fast_end(models[k]);
         expect_documented(models[k], -30000, 30000);
     }
 }
@@ -154,6 +181,7 @@ static void test_mapping_pre_shift_limit(void **state)
     assert_int_equal(m.in_shift, 1u);
     assert_int_equal(m.end_mdeg, 4u);
     assert_int_equal(m.fast_end, 2u);
+    expect_fast_end(&m);
     expect_documented(&m, -10, 10);
 }
 
@@ -375,7 +403,8 @@ static void test_range_to_2_pow_31(void **state)
     assert_int_equal(sat_lut_model_init(&m, &t, half, end, small), SAT_OK);
     assert_int_equal(m.in_shift, 31u);
     assert_int_equal(m.end_mdeg, 0x80000000u);
-    assert_true(m.fast_end <= 0x80000000u);
+    expect_fast_end(&m);
+    assert_int_equal(m.fast_end, 0x80000000u);
     expect_documented(&m, -100, 100);
     expect_documented(&m, INT32_MAX - 100, INT32_MAX - 1); /* and INT32_MAX: the extremes */
     expect_documented(&m, INT32_MIN, INT32_MIN + 100);
@@ -405,7 +434,7 @@ static void test_shift_splits(void **state)
             assert_int_equal(sat_lut_model_init(&m, &t, one, end, per_y[k]), SAT_OK);
             assert_int_equal(m.in_shift, in_shifts[i]);
             assert_int_equal(m.out_shift, out_shifts[k]);
-            assert_true(m.fast_end > 0u);
+            expect_fast_end(&m);
             const int32_t s = (int32_t)steps[i];
             expect_documented(&m, -300, 300);
             expect_documented(&m, s / 2 - 200, s / 2 + 200);
@@ -424,10 +453,72 @@ static void test_shift_splits(void **state)
     sat_lut_model_t m;
     assert_int_equal(sat_lut_model_init(&m, &coarse, one, end25, one), SAT_OK);
     assert_int_equal(m.in_shift, 39u);
-    assert_true(m.fast_end > 0u);
+    expect_fast_end(&m);
     expect_documented(&m, -300, 300);
     expect_documented(&m, (1 << 25) - 300, (1 << 25) + 300);
     expect_documented(&m, -(1 << 25) - 300, -(1 << 25) + 300);
+}
+
+/* An end between two coordinates: a uniform step of 40000 mdeg is 65536 / 40000 = 1.6384
+ * coordinates per mdeg. The end, 20/7 = 2.857 mdeg, is coordinate 4.681, rounded to c_end = 5,
+ * and end_mdeg = 2: |slip| 3 is beyond the range although it maps to 4.915, below c_end, so
+ * the short path must end at 3, not where the mapping reaches c_end. */
+static void test_end_between_two_coordinates(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {0, 65536000};
+    const sat_lut_t t = {.kind = SAT_LUT_UNIFORM,
+                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                         .n = 2u,
+                         .x_step = 40000u,
+                         .x_end = 40000u,
+                         .y = y};
+    const sat_ratio_t end = {20u, 7u};
+    sat_lut_model_t m;
+    assert_int_equal(sat_lut_model_init(&m, &t, one, end, one), SAT_OK);
+    assert_int_equal(m.end_mdeg, 2u);
+    assert_int_equal(m.c_end, 5u);
+    assert_true(m.in_shift < 32u);
+    assert_int_equal(((uint64_t)3u * m.in_gain) >> m.in_shift, 4u);
+    expect_fast_end(&m);
+    assert_int_equal(m.fast_end, 3u);
+    expect_documented(&m, -30, 30);
+    const sat_torque_t beyond = sat_lut_model_eval(&m, 3);
+    assert_int_equal(beyond.flags, SAT_FLAG_OUT_OF_RANGE);
+    assert_int_equal(beyond.torque_mNm, sat_lut_at(&t, 5u));
+}
+
+/* A segment whose bound |y[0]| + round(|slope| dx_max / 2^slope_shift) is exactly the largest
+ * |y| the output pre-shift allows: y from 715827882 to 0 over 2 x units, slope_shift 1,
+ * 715827882 + round(715827882 / 2) = 2^30 - 1, and 1 mN·m per y (out_shift 31, out_pre 2):
+ * (2^30 - 1) << 2 < 2^32, so the short path applies. */
+static void test_segment_bound_at_the_pre_shift_limit(void **state)
+{
+    (void)state;
+    static const int32_t y[2] = {715827882, 0};
+    static const uint32_t x[2] = {0u, 2u};
+    static const int32_t slope[1] = {-715827882}; /* -357913941 y per x unit, in 2^-1 */
+    static const uint8_t bucket[1] = {0u};
+    const sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
+                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                         .slope_shift = 1u,
+                         .n = 2u,
+                         .x_end = 2u,
+                         .y = y,
+                         .x = x,
+                         .slope = slope,
+                         .bucket = bucket,
+                         .n_buckets = 1u,
+                         .bucket_shift = 0u};
+    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    assert_int_equal(715827882 + (715827882 + 1) / 2, (1 << 30) - 1);
+    sat_lut_model_t m;
+    const sat_ratio_t end = {2u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, &t, one, end, one), SAT_OK);
+    assert_int_equal(m.out_shift, 31u);
+    assert_int_equal(m.out_pre, 2u);
+    expect_fast_end(&m);
+    expect_documented(&m, -5, 5);
 }
 
 int main(void)
@@ -440,6 +531,8 @@ int main(void)
         cmocka_unit_test(test_tables_at_the_short_path_limits),
         cmocka_unit_test(test_shift_splits),
         cmocka_unit_test(test_range_to_2_pow_31),
+        cmocka_unit_test(test_end_between_two_coordinates),
+        cmocka_unit_test(test_segment_bound_at_the_pre_shift_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

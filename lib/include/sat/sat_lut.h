@@ -165,6 +165,11 @@ typedef struct {
  *                    tables, 1 mN·m for measured ones); num > 0, 0 < den < 2^32,
  *                    num / den < 2^31 * 2^30 (normalized) or < 2^31 (measured)
  * The products end.num * x_per_mdeg.den and end.den * x_per_mdeg.num must be < 2^64.
+ * The mapping's gain in_gain 2^-in_shift is the product of two 32-bit gains, x_per_mdeg and
+ * the coordinates per unit of input (2^(x_frac_bits + 16) / x_step for a uniform table,
+ * 2^x_frac_bits otherwise), each round(ratio 2^s) with 32 significant bits, rounded once to
+ * nearest (ties up) to 32 significant bits (fewer where in_shift would pass 63: a ratio
+ * below 2^-32).
  * Mapping error: c is within 2 units of the exact coordinate (floor, and the 32-bit gain).
  * The short path (fast_end > 0) needs: a uniform table with every |y[i+1] - y[i]| < 2^31, or
  * a non-uniform one with a bucket index, slope_shift <= 32 and every segment narrower than
