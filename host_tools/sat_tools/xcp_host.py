@@ -119,9 +119,10 @@ def symbols_from_layout() -> dict[str, Symbol]:
 
 def table_area(table, lay: xcp_layout.Layout | None = None) -> tuple[list[tuple[int, bytes]], str]:
     """What puts a measured table (lut_model.Table, quantity slip_torque, as `sat-gen measured`
-    builds it) into the table load area: [(offset in the area, bytes)] of its first 16 header
-    bytes (byte 3 reserved: write around it, it reads 0) and of the arrays the table uses (each
-    a multiple of 4 bytes, so that BUILD_CHECKSUM can verify it), and a note. A bucket index
+    builds it) into the table load area: [(offset in the area, bytes)] of the header up to its
+    last field, rounded up to 4 bytes (the reserved bytes in it read 0: write only the runs of
+    xcp_layout.table_load_header_runs()) and of the arrays the table uses (each a multiple of
+    4 bytes, so that BUILD_CHECKSUM can verify it), and a note. A bucket index
     longer than the area's is left out (the ECU then searches: the same values). EcuError when
     the table cannot be loaded."""
     lay = lay or xcp_layout.layout()
@@ -145,7 +146,8 @@ def table_area(table, lay: xcp_layout.Layout | None = None) -> tuple[list[tuple[
     for name, off, a2l_type, _ in xcp_layout.TABLE_LOAD_HEADER:
         size, signed = xcp_layout.TYPES[a2l_type]
         header[off:off + size] = struct.pack(_FMT[(size, signed)], int(fields[name]))
-    writes = [(0, bytes(header[:16]))]
+    off, size = xcp_layout.table_load_header_runs()[-1]
+    writes = [(0, bytes(header[:-(-(off + size) // 4) * 4]))]
     writes.append((lay.table_load_offset("y"), struct.pack(f"<{table.n}i", *(int(v) for v in table.y))))
     if not uniform:
         writes.append((lay.table_load_offset("x"), struct.pack(f"<{table.n}I", *(int(v) for v in table.x))))
@@ -382,7 +384,8 @@ class XcpSession:
         writes, note = table_area(table)
         base = self.symbol("table_load.kind").address
         for off, data in writes:
-            parts = [(0, data[:3]), (4, data[4:])] if off == 0 else [(off, data)]  # not byte 3
+            parts = ([(at, data[at:at + size]) for at, size in xcp_layout.table_load_header_runs()]
+                     if off == 0 else [(off, data)])  # the header: not its reserved bytes
             for at, part in parts:
                 self._download(base + at, part, "table_load")
         for off, data in writes:

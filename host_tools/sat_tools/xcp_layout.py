@@ -62,6 +62,21 @@ TABLE_LOAD_HEADER = (
     ("x_step", 8, "ULONG", "uniform: breakpoint spacing in mdeg (0 for non-uniform)"),
     ("x_end", 12, "ULONG", "the last breakpoint, mdeg"),
 )
+
+
+def table_load_header_runs() -> tuple[tuple[int, int], ...]:
+    """The header's writable bytes as (offset, length) runs of TABLE_LOAD_HEADER's fields,
+    adjacent fields merged; the bytes between and after them are reserved."""
+    runs: list[list[int]] = []
+    for _, off, a2l_type, _ in sorted(TABLE_LOAD_HEADER, key=lambda f: f[1]):
+        size = TYPES[a2l_type][0]
+        if runs and runs[-1][0] + runs[-1][1] == off:
+            runs[-1][1] += size
+        else:
+            runs.append([off, size])
+    return tuple((off, size) for off, size in runs)
+
+
 # the arrays after the header: (name, A2L type, bytes per entry, meaning)
 TABLE_LOAD_ARRAYS = (
     ("x", "ULONG", 4, "non-uniform: the breakpoints, mdeg"),

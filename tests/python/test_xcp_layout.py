@@ -99,3 +99,13 @@ def test_the_generated_header_follows_the_table():
         assert int(macros[f"EPS_XCP_CAL_{p.name}"], 0) == lay.param_offset(p.param_id)
     for f in lay.measurement:
         assert int(macros[f"EPS_XCP_MEAS_{f.name.upper()}"], 0) == f.offset
+
+
+def test_the_table_load_header_runs_leave_out_the_reserved_bytes():
+    """docs/xcp.md's header: kind, slope_shift, bucket_shift at +0..2, byte 3 reserved, n and
+    n_buckets at +4..7, x_step and x_end at +8..15: two runs a master writes, around byte 3."""
+    assert xcp_layout.table_load_header_runs() == ((0, 3), (4, 12))
+    fields = {name: (off, xcp_layout.TYPES[t][0]) for name, off, t, _ in xcp_layout.TABLE_LOAD_HEADER}
+    covered = {off + k for off, size in fields.values() for k in range(size)}
+    runs = {off + k for off, size in xcp_layout.table_load_header_runs() for k in range(size)}
+    assert runs == covered
