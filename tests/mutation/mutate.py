@@ -10,9 +10,12 @@ Each worker has a private copy of the tree and one configured build directory (t
 preset's options, no compiler launcher): a mutant is written over that copy's file, the ctest
 suites are rebuilt incrementally and run with a per-test timeout, and a mutant that survives
 them runs the pytest suites that load the C libraries (libsat_py.so, libeps_py.so) built from
-the mutated copy. A mutant that does not compile is stillborn and left out of the score, and so
-are the mutants of tests/mutation/equivalent.txt (no test can observe them: the file says why).
-The checkout's own files are only read.
+the mutated copy; one that survives those too is built once more with the host-asan preset's
+options (AddressSanitizer and UBSan) and runs the ctest suites there, so that a mutant whose
+only effect is a buffer overrun or an undefined shift is killed by the sanitizer. A mutant that
+does not compile is stillborn and left out of the score, and so are the mutants of
+tests/mutation/equivalent.txt (no test can observe them: the file says why). The checkout's own
+files are only read.
 """
 from __future__ import annotations
 
@@ -39,8 +42,11 @@ EQUIVALENT_FILE = ROOT / "tests" / "mutation" / "equivalent.txt"
 DEFAULT_FLOOR = 95.0
 # the ctest suites of a mutant: the cmocka unit and firmware suites
 CTEST_REGEX = "^test_(sat|eps)_"
-CONFIGURE_OPTIONS = ("-G", "Ninja", "-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DSAT_BUILD_TESTS=ON",
-                     "-DCMAKE_C_COMPILER_LAUNCHER=")
+# the builds of a mutant: CMakePresets.json's configure presets of these names
+PLAIN_PRESET = "host"
+SANITIZER_PRESET = "host-asan"
+# a sanitizer build's suites run slower: their timeout is this many times --timeout
+SANITIZER_SLOWDOWN = 3
 COPY_IGNORE = shutil.ignore_patterns(".git", "build", ".venv", "__pycache__", ".pytest_cache",
                                      "*.pyc", "*.egg-info", "*.so")
 
@@ -399,6 +405,35 @@ def match_equivalents(mutants: list[Mutant], entries: list[Equivalent],
 # running
 
 
+def preset_options(root: pathlib.Path, name: str) -> list[str]:
+    """The cmake options of configure preset `name` of root/CMakePresets.json: its generator
+    and cache variables, those it inherits included (its own win), and no compiler launcher."""
+    presets = {p["name"]: p for p in json.loads(
+        (root / "CMakePresets.json").read_text(encoding="utf-8"))["configurePresets"]}
+    if name not in presets:
+        raise RuntimeError(f"CMakePresets.json has no configure preset {name!r}")
+    chain = []
+    p = presets[name]
+    while True:
+        chain.append(p)
+        parent = p.get("inherits")
+        if parent is None:
+            break
+        if isinstance(parent, list):
+            if len(parent) != 1:
+                raise RuntimeError(f"preset {p['name']!r}: more than one parent")
+            parent = parent[0]
+        p = presets[parent]
+    generator = next((q["generator"] for q in chain if "generator" in q), None)
+    cache: dict[str, str] = {}
+    for q in reversed(chain):
+        for k, v in q.get("cacheVariables", {}).items():
+            cache[k] = v["value"] if isinstance(v, dict) else str(v)
+    cache["CMAKE_C_COMPILER_LAUNCHER"] = ""
+    out = ["-G", generator] if generator else []
+    return out + [f"-D{k}={v}" for k, v in cache.items()]
+
+
 @dataclasses.dataclass
 class Result:
     mutant: Mutant
@@ -448,12 +483,14 @@ class Worker:
         self.n = n
         self.src = base / f"w{n}" / "src"
         self.build = base / f"w{n}" / "build"
+        self.san_build = base / f"w{n}" / "build-san"
         self.root = root
         self.sources = sources
         self.args = args
         self.current: str | None = None  # the file of the copy that holds a mutant
         self.targets: list[str] = []
         self.pytest_ready = False
+        self.sanitizer_ready = False
         self.objects: dict[str, bytes] = {}  # the unmutated object code of each source
 
     def log(self, msg: str) -> None:
@@ -467,8 +504,8 @@ class Worker:
         for f, text in self.sources.items():  # the sources as enumerated
             (self.src / f).write_text(text, encoding="utf-8")
         env = _env()
-        rc, out = _run(["cmake", "-S", str(self.src), "-B", str(self.build), *CONFIGURE_OPTIONS],
-                       env=env, timeout=600)
+        rc, out = _run(["cmake", "-S", str(self.src), "-B", str(self.build),
+                        *preset_options(self.src, PLAIN_PRESET)], env=env, timeout=600)
         if rc != 0:
             raise RuntimeError(f"configure failed:\n{out}")
         rc, out = self._build(["all"], timeout=1200)
@@ -497,14 +534,15 @@ class Worker:
             raise RuntimeError(f"no object file of {path} in {self.build}")
         return b"".join(o.read_bytes() for o in objs)
 
-    def _build(self, targets, timeout=None):
-        return _run(["cmake", "--build", str(self.build), "--target", *targets], env=_env(),
-                    timeout=timeout or self.args.build_timeout)
+    def _build(self, targets, timeout=None, build=None):
+        return _run(["cmake", "--build", str(build or self.build), "--target", *targets],
+                    env=_env(), timeout=timeout or self.args.build_timeout)
 
-    def _ctest(self) -> tuple[bool, str]:
-        rc, out = _run(["ctest", "--test-dir", str(self.build), "-R", CTEST_REGEX,
-                        "--stop-on-failure", "--timeout", str(self.args.timeout)],
-                       env=_env(), timeout=self.args.timeout * 40)
+    def _ctest(self, build=None, timeout=None) -> tuple[bool, str]:
+        per_suite = timeout or self.args.timeout
+        rc, out = _run(["ctest", "--test-dir", str(build or self.build), "-R", CTEST_REGEX,
+                        "--stop-on-failure", "--timeout", str(per_suite)],
+                       env=_env(), timeout=per_suite * 40)
         if rc == 0:
             return True, ""
         if rc is None:
@@ -539,11 +577,47 @@ class Worker:
         m = re.search(r"^(?:FAILED|ERROR) (\S+)", out, re.M)
         return False, f"pytest: {m.group(1) if m else f'failed (rc {rc})'}"
 
+    def sanitizer_baseline(self) -> None:
+        """Configures the sanitizer build; its suites must pass on the unmutated sources."""
+        saved = self.current
+        self.restore()
+        rc, out = _run(["cmake", "-S", str(self.src), "-B", str(self.san_build),
+                        *preset_options(self.src, SANITIZER_PRESET)], env=_env(), timeout=600)
+        if rc != 0:
+            raise RuntimeError(f"configure of the sanitizer build failed:\n{out}")
+        rc, out = self._build(self.targets, timeout=1200, build=self.san_build)
+        if rc != 0:
+            raise RuntimeError(f"the unmutated sanitizer build failed:\n{out}")
+        ok, why = self._sanitized_ctest()
+        if not ok:
+            raise RuntimeError(f"the unmutated tree fails its tests under the sanitizers ({why})")
+        self.sanitizer_ready = True
+        if saved is not None:
+            self.current = None  # the next run() writes its own mutant
+
+    def _sanitized_ctest(self) -> tuple[bool, str]:
+        return self._ctest(build=self.san_build, timeout=self.args.timeout * SANITIZER_SLOWDOWN)
+
+    def _sanitizer(self) -> tuple[bool, str]:
+        """The mutant of the copy built with the sanitizers, its ctest suites run."""
+        rc, _ = self._build(self.targets, build=self.san_build)
+        if rc != 0:
+            return False, "sanitizer build failed"
+        ok, why = self._sanitized_ctest()
+        return ok, ("" if ok else f"sanitizer: {why}")
+
     def _write(self, path: str, text: str) -> None:
         p = self.src / path
         p.write_text(text, encoding="utf-8")
         now = time.time_ns()
         os.utime(p, ns=(now, now))
+
+    def apply(self, m: Mutant) -> None:
+        """The copy holds mutant m (and no other)."""
+        if self.current is not None and self.current != m.path:
+            self.restore()
+        self._write(m.path, m.apply(self.sources[m.path]))
+        self.current = m.path
 
     def restore(self) -> None:
         if self.current is not None:
@@ -552,10 +626,7 @@ class Worker:
 
     def run(self, m: Mutant) -> Result:
         t0 = time.monotonic()
-        if self.current is not None and self.current != m.path:
-            self.restore()
-        self._write(m.path, m.apply(self.sources[m.path]))
-        self.current = m.path
+        self.apply(m)
         rc, out = self._build(self.targets)
         if rc != 0:
             status, by = ("stillborn", "does not compile") if rc is not None else ("stillborn",
@@ -565,17 +636,27 @@ class Worker:
             # that the host does not compile, a change it folds away)
             status, by = "same-code", "the same object code"
         else:
-            ok, by = self._ctest()
-            if not ok:
-                status = "timeout" if by.startswith("timeout") else "killed"
-            elif self.args.no_pytest:
-                status, by = "survived", ""
-            else:
-                if not self.pytest_ready:
-                    self.pytest_baseline()
-                ok, by = self._pytest(m.path.startswith("lib/"))
-                status = "survived" if ok else ("timeout" if by.startswith("timeout") else "killed")
+            status, by = self.judge(m)
         return Result(m, status, by, time.monotonic() - t0)
+
+    def judge(self, m: Mutant) -> tuple[str, str]:
+        """The status of a mutant that compiled to new code, and what killed it: the ctest
+        suites, then (unless --no-pytest) the pytest suites, then (unless --no-sanitizer) the
+        ctest suites of the sanitizer build."""
+        ok, by = self._ctest()
+        if ok and not self.args.no_pytest:
+            if not self.pytest_ready:
+                self.pytest_baseline()
+                self.apply(m)  # the baseline ran on the unmutated sources
+            ok, by = self._pytest(m.path.startswith("lib/"))
+        if ok and not self.args.no_sanitizer:
+            if not self.sanitizer_ready:
+                self.sanitizer_baseline()
+                self.apply(m)
+            ok, by = self._sanitizer()
+        if ok:
+            return "survived", ""
+        return ("timeout" if by.startswith(("timeout", "sanitizer: timeout")) else "killed"), by
 
     def pytest_baseline(self) -> None:
         """The pytest suites must pass on the unmutated sources before they judge a mutant."""
@@ -698,6 +779,13 @@ def report(results: list[Result], sources: dict[str, str], files: list[str], n_e
         for r in survivors:
             before, after = r.mutant.describe(sources[r.mutant.path])
             p(f"  {r.mutant.path}:{r.mutant.line}: {before} → {after}   [{r.mutant.op}]")
+    by_sanitizer = [r for r in results if r.by.startswith("sanitizer:")]
+    if by_sanitizer:
+        p(f"\nkilled only by the sanitizer build ({len(by_sanitizer)}):")
+        for r in by_sanitizer:
+            before, after = r.mutant.describe(sources[r.mutant.path])
+            p(f"  {r.mutant.path}:{r.mutant.line}: {before} → {after}   [{r.mutant.op}]  "
+              f"({r.by.split(': ', 1)[1]})")
     for e in stale:
         p(f"stale equivalent (tests/mutation/equivalent.txt:{e.lineno}): {e.id} {e.change}: "
           f"no such mutant any more")
@@ -725,6 +813,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--build-timeout", type=int, default=300, help=argparse.SUPPRESS)
     ap.add_argument("--no-pytest", action="store_true",
                     help="judge by the ctest suites alone (survivors are not run under pytest)")
+    ap.add_argument("--no-sanitizer", action="store_true",
+                    help="do not run a survivor's ctest suites once more in a build with "
+                    "AddressSanitizer and UBSan (the host-asan preset)")
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--json", metavar="PATH", help="write every result to PATH")
     ap.add_argument("--workdir", help="the workers' copies and builds (kept; default: a new "

@@ -1,8 +1,10 @@
 """Self-test of the mutation driver (tests/mutation/mutate.py): the mutants of a tiny fixture
-file, what is never mutated, the equivalents list and its stale entries. Run by ./tests/run's
+file, what is never mutated, the equivalents list and its stale entries, the presets of the
+builds and the order of the stages that judge a mutant. Run by ./tests/run's
 mutation step before the seeded sample."""
 from __future__ import annotations
 
+import dataclasses
 import pathlib
 import sys
 
@@ -121,3 +123,102 @@ def test_score_counts_timeouts_as_killed_and_leaves_out_stillborn_and_same_code(
           mutate.Result(ms[2], "survived"), mutate.Result(ms[3], "stillborn"),
           mutate.Result(ms[4], "same-code")]
     assert mutate.score(rs) == (2, 3, pytest.approx(200 / 3))
+
+
+def test_preset_options_follow_the_inheritance_of_the_presets(tmp_path):
+    plain = mutate.preset_options(mutate.ROOT, mutate.PLAIN_PRESET)
+    sanitizer = mutate.preset_options(mutate.ROOT, mutate.SANITIZER_PRESET)
+    assert plain[:2] == ["-G", "Ninja"] and sanitizer[:2] == ["-G", "Ninja"]
+    assert "-DCMAKE_BUILD_TYPE=RelWithDebInfo" in plain and "-DSAT_BUILD_TESTS=ON" in plain
+    assert not any(o.startswith("-DSAT_SANITIZE") for o in plain)
+    # host-asan inherits host: its own build type wins, the tests stay on
+    assert "-DCMAKE_BUILD_TYPE=Debug" in sanitizer and "-DSAT_SANITIZE=ON" in sanitizer
+    assert "-DSAT_BUILD_TESTS=ON" in sanitizer and "-DCMAKE_BUILD_TYPE=RelWithDebInfo" not in sanitizer
+    assert plain[-1] == sanitizer[-1] == "-DCMAKE_C_COMPILER_LAUNCHER="
+    (tmp_path / "CMakePresets.json").write_text(
+        '{"configurePresets": [{"name": "a", "generator": "Make", "cacheVariables": {"X": "1", '
+        '"Y": {"type": "BOOL", "value": "ON"}}}, {"name": "b", "inherits": ["a"], '
+        '"cacheVariables": {"X": "2"}}]}', encoding="utf-8")
+    assert mutate.preset_options(tmp_path, "b") == ["-G", "Make", "-DX=2", "-DY=ON",
+                                                    "-DCMAKE_C_COMPILER_LAUNCHER="]
+    with pytest.raises(RuntimeError, match="no configure preset 'c'"):
+        mutate.preset_options(tmp_path, "c")
+
+
+class StagedWorker(mutate.Worker):
+    """A worker whose build and test stages are scripted: each stage answers from `answers`
+    (ok, why) and every call is recorded, with the file the copy holds at that moment."""
+
+    def __init__(self, answers, **flags):
+        args = type("Args", (), {"no_pytest": False, "no_sanitizer": False, "verbose": False,
+                                 "timeout": 20, **flags})()
+        super().__init__(0, pathlib.Path("/nonexistent"), mutate.ROOT, {"f.c": "int x;"}, args)
+        self.answers = answers
+        self.calls: list[tuple[str, str | None]] = []
+
+    def apply(self, m):
+        self.current = m.path
+        self.calls.append(("apply", m.path))
+
+    def restore(self):
+        self.current = None
+
+    def _stage(self, name):
+        self.calls.append((name, self.current))
+        return self.answers[name]
+
+    def _ctest(self, build=None, timeout=None):
+        return self._stage("ctest")
+
+    def _pytest(self, lib_mutant):
+        return self._stage("pytest")
+
+    def _sanitizer(self):
+        return self._stage("sanitizer")
+
+    def pytest_baseline(self):
+        self.restore()
+        self.calls.append(("pytest baseline", self.current))
+        self.pytest_ready = True
+
+    def sanitizer_baseline(self):
+        self.restore()
+        self.calls.append(("sanitizer baseline", self.current))
+        self.sanitizer_ready = True
+
+
+OK = (True, "")
+
+
+@pytest.mark.parametrize("answers,flags,status,by,stages", [
+    ({"ctest": (False, "ctest: test_sat_lut")}, {}, "killed", "ctest: test_sat_lut", ["ctest"]),
+    ({"ctest": OK, "pytest": (False, "pytest: t.py::x")}, {}, "killed", "pytest: t.py::x",
+     ["ctest", "pytest"]),
+    ({"ctest": OK, "pytest": OK, "sanitizer": (False, "sanitizer: ctest: test_eps_xcp")}, {},
+     "killed", "sanitizer: ctest: test_eps_xcp", ["ctest", "pytest", "sanitizer"]),
+    ({"ctest": OK, "pytest": OK, "sanitizer": (False, "sanitizer: timeout: test_eps_loop")}, {},
+     "timeout", "sanitizer: timeout: test_eps_loop", ["ctest", "pytest", "sanitizer"]),
+    ({"ctest": OK, "pytest": OK, "sanitizer": OK}, {}, "survived", "",
+     ["ctest", "pytest", "sanitizer"]),
+    ({"ctest": OK, "sanitizer": (False, "sanitizer: ctest: x")}, {"no_pytest": True}, "killed",
+     "sanitizer: ctest: x", ["ctest", "sanitizer"]),
+    ({"ctest": OK, "pytest": OK}, {"no_sanitizer": True}, "survived", "", ["ctest", "pytest"]),
+])
+def test_a_survivor_goes_through_ctest_pytest_and_the_sanitizer_build(mutants, answers, flags,
+                                                                      status, by, stages):
+    m = dataclasses.replace(next(iter(mutants.values())), path="f.c")
+    w = StagedWorker(answers, **flags)
+    w.pytest_ready = w.sanitizer_ready = True
+    w.current = "f.c"
+    assert w.judge(m) == (status, by)
+    assert [c[0] for c in w.calls] == stages
+
+
+def test_each_stage_judges_the_mutant_after_its_baseline_ran_on_the_unmutated_copy(mutants):
+    m = dataclasses.replace(next(iter(mutants.values())), path="f.c")
+    w = StagedWorker({"ctest": OK, "pytest": OK, "sanitizer": OK})
+    w.current = "f.c"
+    assert w.judge(m) == ("survived", "")
+    assert w.calls == [("ctest", "f.c"), ("pytest baseline", None), ("apply", "f.c"),
+                       ("pytest", "f.c"), ("sanitizer baseline", None), ("apply", "f.c"),
+                       ("sanitizer", "f.c")]
