@@ -344,10 +344,10 @@ static void mapping_gain(uint32_t x_step, sat_ratio_t x_per_mdeg, uint32_t *gain
  * bits (sat/sat_lut.h). Each factor is read alone from a model whose other factor is 1 (x per
  * mdeg 1; a step of 2^16, one coordinate per x unit), where the product is exact; the model
  * of both must then hold P = g1 g2 2^-(s1 + s2) rounded: with k = s1 + s2 - in_shift bits
- * dropped, in_gain 2^k - 2^(k-1) <= g1 g2 < in_gain 2^k + 2^(k-1), in_gain >= 2^31. */
+ * dropped, in_gain = floor(g1 g2 / 2^k) + (1 when the bits dropped are at least 2^(k-1)),
+ * in_gain >= 2^31. */
 static void expect_nearest_product(uint32_t x_step, sat_ratio_t x_per_mdeg, uint32_t *gain)
 {
-    __extension__ typedef unsigned __int128 u128_t;
     uint32_t g1;
     uint32_t g2;
     uint8_t s1;
@@ -359,11 +359,11 @@ static void expect_nearest_product(uint32_t x_step, sat_ratio_t x_per_mdeg, uint
     assert_true(*gain >= 0x80000000u);
     assert_true((s1 + s2) >= s);
     const unsigned k = (unsigned)(s1 + s2 - s);
-    const u128_t p = (u128_t)g1 * g2;
-    const u128_t lo = (u128_t)*gain << k;
-    const u128_t half = (k == 0u) ? 0u : ((u128_t)1u << (k - 1u));
-    assert_true(p + half >= lo);
-    assert_true((k == 0u) ? (p == lo) : (p < lo + half));
+    assert_true((k >= 1u) && (k <= 63u));
+    const uint64_t p = (uint64_t)g1 * g2; /* exact: both below 2^32 */
+    const uint64_t dropped = p & ((1ull << k) - 1u);
+    const uint64_t up = (dropped >> (k - 1u)) != 0u ? 1u : 0u;
+    assert_int_equal(*gain, (p >> k) + up);
 }
 
 /* Five products: a plain one (0.7 x units per mdeg times 2^16 / 3 coordinates per x unit),
