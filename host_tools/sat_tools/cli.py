@@ -33,6 +33,7 @@ where no such file is in the current directory. The PNG plots of `sweep` need th
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import pathlib
 import sys
@@ -103,18 +104,27 @@ def _measured_reference(args) -> sweep_rule.MeasuredReference | None:
         raise EcuError(str(exc)) from None
 
 
+@contextlib.contextmanager
+def _reading_bench_csv(label: str):
+    """Turns the errors of reading a bench CSV into one-line EcuErrors, the file's own named
+    by label (its option and path)."""
+    from .bench_csv import CsvError
+    try:
+        yield
+    except OSError as exc:
+        raise EcuError(f"{label}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise EcuError(f"{label}: not a CSV text file ({exc})") from None
+    except CsvError as exc:
+        raise EcuError(exc.one_line()) from None
+
+
 def _bench(path: str, option: str = "--bench-csv"):
     """The points of a bench CSV given by option (bench_csv.read_measured_csv's rules; any
     torque at slip 0); EcuError (one line) otherwise."""
-    from .bench_csv import CsvError, read_measured_csv
-    try:
+    from .bench_csv import read_measured_csv
+    with _reading_bench_csv(f"{option} {path}"):
         return read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
-    except OSError as exc:
-        raise EcuError(f"{option} {path}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise EcuError(f"{option} {path}: not a CSV text file ({exc})") from None
-    except CsvError as exc:
-        raise EcuError(exc.one_line()) from None
 
 
 def _output_folder(path: pathlib.Path, what: str) -> pathlib.Path:
@@ -338,16 +348,11 @@ def _table_of_csv(args):
     (Generated, the target's text); EcuError (one line) when there is none or it does not fit
     the ECU's table load area."""
     from . import codegen
-    from .bench_csv import CsvError
-    path = _data_path(args.csv)
     try:
-        g, _, _, target_text = codegen.measured_generated(path, "xcp_loaded", args.max_error,
-                                                          args.max_error_Nm)
-    except OSError as exc:
-        raise EcuError(f"{args.csv}: {exc.strerror or exc}") from None
-    except CsvError as exc:
-        raise EcuError(exc.one_line()) from None
-    except ValueError as exc:
+        with _reading_bench_csv(args.csv):
+            g, _, _, target_text = codegen.measured_generated(_data_path(args.csv), "xcp_loaded",
+                                                              args.max_error, args.max_error_Nm)
+    except ValueError as exc:  # the table's error bound
         raise EcuError(f"{args.csv}: {exc}") from None
     xcp_host.table_area(g.table)  # EcuError when it does not fit
     return g, target_text

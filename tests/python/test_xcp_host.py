@@ -206,6 +206,11 @@ def test_load_table_refusals_before_traffic(capsys, tmp_path):
     code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table",
                        "--set", "0", str(tmp_path / "missing.csv"))
     assert code == 2 and "No such file" in err, err
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(b"\xff\xfe\x00slip")
+    code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table",
+                       "--set", "0", str(binary))
+    assert code == 2 and f"{binary}: not a CSV text file" in err and err.count("\n") == 1, err
     with pytest.raises(SystemExit) as exc:  # argparse's usage error
         run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "load-table", "--set", "16",
             str(fine))
