@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "sat/sat_lut.h"
+#include "sat_one_segment.h"
 
 #define Q30 (1 << 30) /* y = 1.0 of a normalized table */
 
@@ -229,27 +230,25 @@ static void test_bit_length_limits_at_their_edges(void **state)
 static void test_coordinate_per_mdeg_gain_limit(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {0, Q30};
-    static const uint32_t x[2] = {0u, 0xFFFFFFFFu};
-    /* (Q30 - 0) / (2^32 - 1) y per x unit, in 2^-32: round(2^62 / (2^32 - 1)) = 2^30 */
-    static const int32_t slope[1] = {Q30};
-    const sat_lut_t steep = {.kind = SAT_LUT_NONUNIFORM,
-                             .quantity = SAT_LUT_QTY_NORMALIZED,
-                             .x_frac_bits = 31u,
-                             .slope_shift = 32u,
-                             .n = 2u,
-                             .x_end = 0xFFFFFFFFu,
-                             .y = y,
-                             .x = x,
-                             .slope = slope};
-    assert_int_equal(sat_lut_check(&steep), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *steep = sat_one_segment(
+        &seg,
+        (sat_one_segment_spec_t){
+            .quantity = SAT_LUT_QTY_NORMALIZED,
+            .x_frac_bits = 31u,
+            .slope_shift = 32u,
+            .x_end = 0xFFFFFFFFu,
+            .y1 = Q30,
+            /* (Q30 - 0) / (2^32 - 1) y per x unit, in 2^-32: round(2^62 / (2^32 - 1)) = 2^30 */
+            .slope = Q30});
+    assert_int_equal(sat_lut_check(steep), SAT_OK);
     const sat_ratio_t end = {2u, 1u};
     const sat_ratio_t kNm = {1000u, 1u}; /* y = 1.0 is 1000 mN·m */
     const sat_ratio_t two = {2u, 1u};
-    expect_refused(&steep, two, end, kNm);
+    expect_refused(steep, two, end, kNm);
 
     sat_lut_model_t m;
-    expect_accepted(&m, &steep, one, end, kNm);
+    expect_accepted(&m, steep, one, end, kNm);
     /* slip 1: c = 2^31 (within 2 units), y = 2^31 * 2^30 / 2^32 = 2^29 = 0.5: 500 mN·m */
     expect(&m, 1, 500, 0u);
     expect(&m, -1, -500, 0u);
@@ -408,34 +407,27 @@ static void test_mapping_gain_is_the_nearest_product(void **state)
 static void test_mapping_gain_of_the_smallest_mantissas(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {0, 2000};
-    static const uint32_t x[2] = {0u, 2u};
-    static const int32_t slope[1] = {2000}; /* 1000 y per x unit, in 2^-1 */
-    static const uint8_t bucket[1] = {0u};
-    const sat_lut_t fine = {.kind = SAT_LUT_NONUNIFORM,
-                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .x_frac_bits = 31u,
-                            .slope_shift = 1u,
-                            .n = 2u,
-                            .x_end = 2u,
-                            .y = y,
-                            .x = x,
-                            .slope = slope,
-                            .bucket = bucket,
-                            .n_buckets = 1u,
-                            .bucket_shift = 0u};
-    assert_int_equal(sat_lut_check(&fine), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *fine = sat_one_segment(
+        &seg, (sat_one_segment_spec_t){.quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                       .x_frac_bits = 31u,
+                                       .slope_shift = 1u,
+                                       .x_end = 2u,
+                                       .y1 = 2000,
+                                       .slope = 2000, /* 1000 y per x unit, in 2^-1 */
+                                       .indexed = true});
+    assert_int_equal(sat_lut_check(fine), SAT_OK);
     const sat_ratio_t end = {1u, 1u << 30}; /* 2^31 / 2^30 = x unit 2, the table's end */
     const uint64_t den = (1ull << 62) - 1u;
     sat_lut_model_t m;
     const sat_ratio_t one_unit = {1u, den};
-    expect_accepted(&m, &fine, one_unit, end, one);
+    expect_accepted(&m, fine, one_unit, end, one);
     assert_int_equal(m.in_gain, 0x80000000u);
     assert_int_equal(m.in_shift, 62u);
     expect(&m, INT32_MAX, 0, 0u);     /* coordinate 0.99999... */
     expect(&m, INT32_MIN, -1000, 0u); /* |slip| 2^31: exactly coordinate 1 */
     const sat_ratio_t three_units = {3u, den};
-    expect_accepted(&m, &fine, three_units, end, one);
+    expect_accepted(&m, fine, three_units, end, one);
     assert_int_equal(m.in_gain, 0xC0000000u);
     assert_int_equal(m.in_shift, 61u);
     expect(&m, 715827882, 0, 0u);                       /* coordinate 0.99999... */

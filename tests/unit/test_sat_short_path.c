@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "sat/sat.h"
+#include "sat_one_segment.h"
 
 #define Q30 (1 << 30)
 
@@ -128,25 +129,18 @@ static void test_uniform_step_too_large(void **state)
 static void test_segment_too_wide(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {0, 100};
-    static const uint32_t x[2] = {0u, 4u};
-    static const int32_t slope[1] = {50}; /* 25 y per x unit, in 2^-1 */
-    static const uint8_t bucket[1] = {0u};
-    const sat_lut_t wide = {.kind = SAT_LUT_NONUNIFORM,
-                            .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .slope_shift = 1u,
-                            .n = 2u,
-                            .x_end = 4u,
-                            .y = y,
-                            .x = x,
-                            .slope = slope,
-                            .bucket = bucket,
-                            .n_buckets = 1u,
-                            .bucket_shift = 0u};
-    assert_int_equal(sat_lut_check(&wide), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *wide =
+        sat_one_segment(&seg, (sat_one_segment_spec_t){.quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                                       .slope_shift = 1u,
+                                                       .x_end = 4u,
+                                                       .y1 = 100,
+                                                       .slope = 50, /* 25 y per x unit, in 2^-1 */
+                                                       .indexed = true});
+    assert_int_equal(sat_lut_check(wide), SAT_OK);
     sat_lut_model_t m;
     const sat_ratio_t end = {4u, 1u};
-    assert_int_equal(sat_lut_model_init(&m, &wide, one, end, one), SAT_OK);
+    assert_int_equal(sat_lut_model_init(&m, wide, one, end, one), SAT_OK);
     assert_int_equal(m.fast_end, 0u);
     expect_documented(&m, -10, 10);
 }
@@ -156,28 +150,23 @@ static void test_segment_too_wide(void **state)
 static void test_mapping_pre_shift_limit(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {0, Q30};
-    static const uint32_t x[2] = {0u, 0xFFFFFFFFu};
-    static const int32_t slope[1] = {Q30}; /* (2^30 - 0) / (2^32 - 1) y per x unit, in 2^-32 */
-    static const uint8_t bucket[1] = {0u};
-    const sat_lut_t steep = {.kind = SAT_LUT_NONUNIFORM,
-                             .quantity = SAT_LUT_QTY_NORMALIZED,
-                             .x_frac_bits = 31u,
-                             .slope_shift = 32u,
-                             .n = 2u,
-                             .x_end = 0xFFFFFFFFu,
-                             .y = y,
-                             .x = x,
-                             .slope = slope,
-                             .bucket = bucket,
-                             .n_buckets = 1u,
-                             .bucket_shift = 31u};
-    assert_int_equal(sat_lut_check(&steep), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *steep = sat_one_segment(
+        &seg,
+        (sat_one_segment_spec_t){.quantity = SAT_LUT_QTY_NORMALIZED,
+                                 .x_frac_bits = 31u,
+                                 .slope_shift = 32u,
+                                 .x_end = 0xFFFFFFFFu,
+                                 .y1 = Q30,
+                                 .slope = Q30, /* (2^30 - 0) / (2^32 - 1) y per x unit, in 2^-32 */
+                                 .indexed = true,
+                                 .bucket_shift = 31u});
+    assert_int_equal(sat_lut_check(steep), SAT_OK);
     sat_lut_model_t m;
     const sat_ratio_t half = {1u, 2u}; /* input 1/2 per mdeg: 2^30 coordinates per mdeg */
     const sat_ratio_t end = {2u, 1u};
     const sat_ratio_t kNm = {1000u, 1u};
-    assert_int_equal(sat_lut_model_init(&m, &steep, half, end, kNm), SAT_OK);
+    assert_int_equal(sat_lut_model_init(&m, steep, half, end, kNm), SAT_OK);
     assert_int_equal(m.in_shift, 1u);
     assert_int_equal(m.end_mdeg, 4u);
     assert_int_equal(m.fast_end, 2u);
@@ -379,28 +368,23 @@ static void test_tables_at_the_short_path_limits(void **state)
 static void test_range_to_2_pow_31(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {0, 1 << 30};
-    static const uint32_t x[2] = {0u, 0xFFFFFFFEu};
-    static const int32_t slope[1] = {(1 << 30) + 1}; /* 2^30 / (2^32 - 2) per unit, in 2^-32 */
-    static const uint8_t bucket[1] = {0u};
-    const sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
-                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                         .x_frac_bits = 1u,
-                         .slope_shift = 32u,
-                         .n = 2u,
-                         .x_end = 0xFFFFFFFEu,
-                         .y = y,
-                         .x = x,
-                         .slope = slope,
-                         .bucket = bucket,
-                         .n_buckets = 1u,
-                         .bucket_shift = 31u};
-    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *t = sat_one_segment(
+        &seg,
+        (sat_one_segment_spec_t){.quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                 .x_frac_bits = 1u,
+                                 .slope_shift = 32u,
+                                 .x_end = 0xFFFFFFFEu,
+                                 .y1 = 1 << 30,
+                                 .slope = (1 << 30) + 1, /* 2^30 / (2^32 - 2) per unit, in 2^-32 */
+                                 .indexed = true,
+                                 .bucket_shift = 31u});
+    assert_int_equal(sat_lut_check(t), SAT_OK);
     sat_lut_model_t m;
     const sat_ratio_t half = {1u, 2u};
     const sat_ratio_t end = {0x7FFFFFFFu, 1u};
     const sat_ratio_t small = {1u, 1024u};
-    assert_int_equal(sat_lut_model_init(&m, &t, half, end, small), SAT_OK);
+    assert_int_equal(sat_lut_model_init(&m, t, half, end, small), SAT_OK);
     assert_int_equal(m.in_shift, 31u);
     assert_int_equal(m.end_mdeg, 0x80000000u);
     expect_fast_end(&m);
@@ -495,26 +479,19 @@ static void test_end_between_two_coordinates(void **state)
 static void test_segment_bound_at_the_pre_shift_limit(void **state)
 {
     (void)state;
-    static const int32_t y[2] = {715827882, 0};
-    static const uint32_t x[2] = {0u, 2u};
-    static const int32_t slope[1] = {-715827882}; /* -357913941 y per x unit, in 2^-1 */
-    static const uint8_t bucket[1] = {0u};
-    const sat_lut_t t = {.kind = SAT_LUT_NONUNIFORM,
-                         .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                         .slope_shift = 1u,
-                         .n = 2u,
-                         .x_end = 2u,
-                         .y = y,
-                         .x = x,
-                         .slope = slope,
-                         .bucket = bucket,
-                         .n_buckets = 1u,
-                         .bucket_shift = 0u};
-    assert_int_equal(sat_lut_check(&t), SAT_OK);
+    sat_one_segment_t seg;
+    const sat_lut_t *t = sat_one_segment(
+        &seg, (sat_one_segment_spec_t){.quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                       .slope_shift = 1u,
+                                       .x_end = 2u,
+                                       .y0 = 715827882,
+                                       .slope = -715827882, /* -357913941 y per x unit, in 2^-1 */
+                                       .indexed = true});
+    assert_int_equal(sat_lut_check(t), SAT_OK);
     assert_int_equal(715827882 + (715827882 + 1) / 2, (1 << 30) - 1);
     sat_lut_model_t m;
     const sat_ratio_t end = {2u, 1u};
-    assert_int_equal(sat_lut_model_init(&m, &t, one, end, one), SAT_OK);
+    assert_int_equal(sat_lut_model_init(&m, t, one, end, one), SAT_OK);
     assert_int_equal(m.out_shift, 31u);
     assert_int_equal(m.out_pre, 2u);
     expect_fast_end(&m);
