@@ -9,8 +9,8 @@
 
 #include "eps/eps_xcp.h"
 
-/* The ramp allowance that covers any distance between two int32 torques (< 2^32 mN·m). */
-#define EPS_RAMP_ALLOWANCE_MAX_Q16 (1ULL << 48)
+/* a modular clock difference at or above this is a clock that ran backwards (note 18b) */
+#define EPS_CLOCK_BACKWARDS 0x80000000u
 
 /* Counters "since start, saturating" (protocol v1): they stop at UINT32_MAX, never wrap. */
 static void stat_add(uint32_t *counter, uint32_t n)
@@ -38,6 +38,8 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->max_per_tick = EPS_DEFAULT_MAX_PER_TICK;
     cfg->max_rx_per_tick = EPS_DEFAULT_MAX_RX_PER_TICK;
     cfg->ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    cfg->track_Nm_per_s = EPS_DEFAULT_TRACK_NM_PER_S;
+    cfg->torque_limit_mNm = EPS_DEFAULT_TORQUE_LIMIT_MNM;
     cfg->xcp = NULL;
     cfg->xcp_cmd_id = (uint16_t)EPS_DEFAULT_XCP_CMD_ID;
     cfg->xcp_res_id = (uint16_t)EPS_DEFAULT_XCP_RES_ID;
@@ -65,7 +67,9 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
         (cfg->timeout_us == 0u) || (cfg->timeout_us > EPS_TIMEOUT_US_MAX) ||
         (cfg->max_per_tick == 0u) || (cfg->max_per_tick > EPS_MAX_PER_TICK_LIMIT) ||
         (cfg->max_rx_per_tick == 0u) || (cfg->ramp_Nm_per_s == 0u) ||
-        (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX)) {
+        (cfg->ramp_Nm_per_s > EPS_RAMP_NM_PER_S_MAX) || (cfg->track_Nm_per_s == 0u) ||
+        (cfg->track_Nm_per_s > EPS_RAMP_NM_PER_S_MAX) || (cfg->torque_limit_mNm == 0u) ||
+        (cfg->torque_limit_mNm > EPS_TORQUE_LIMIT_MNM_MAX)) {
         return EPS_ERR_CONFIG;
     }
     if ((cfg->xcp != NULL) &&
@@ -77,18 +81,21 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     l->cfg.timeout_us = cfg->timeout_us;
     l->cfg.max_per_tick = cfg->max_per_tick;
     l->cfg.max_rx_per_tick = cfg->max_rx_per_tick;
+    l->cfg.torque_limit_mNm = (int32_t)cfg->torque_limit_mNm;
+    /* N = max(2, ceil(2 timeout / period)): 2 timeout <= 1.2e8 */
+    const uint32_t n = ((2u * cfg->timeout_us) + cfg->period_us - 1u) / cfg->period_us;
+    l->cfg.monitor_ticks = (n < 2u) ? 2u : n;
+    l->cfg.status_ticks = EPS_STATUS_PERIOD_US / cfg->period_us; /* >= 1 */
     l->port = *port;
     if (eps_params_init(&l->params, cfg->measured) != EPS_OK) {
         (void)memset(l, 0, sizeof *l);
         return EPS_ERR_CONFIG;
     }
-    /* N·m/s = mN·m/ms; per period ramp * period_us / 1000 mN·m, in 2^-16 mN·m rounded down
+    /* N·m/s = mN·m/ms; per period rate * period_us / 1000 mN·m, in 2^-16 mN·m rounded down
      * so the configured rate is an upper bound: >= 1 * 50 * 65536 / 1000 = 3276 (never 0, so
      * a ramp always reaches its target), <= 1e7 * 1e5 * 65536 / 1000 < 2^46 */
-    l->ramp_step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
-    /* beyond this many periods the allowance covers any distance of two int32 (< 2^32) */
-    const uint64_t max_periods = EPS_RAMP_ALLOWANCE_MAX_Q16 / l->ramp_step_q16;
-    l->ramp_max_periods = (max_periods > UINT32_MAX) ? UINT32_MAX : (uint32_t)max_periods;
+    l->cfg.ramp_step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
+    l->cfg.track_step_q16 = (((uint64_t)cfg->track_Nm_per_s * cfg->period_us) << 16) / 1000u;
     l->state = (uint8_t)EPS_STATUS_STATE_INIT;
     l->started = 0u;
     eps_xcp_t *const x = cfg->xcp;
@@ -115,6 +122,27 @@ static void transmit(eps_loop_t *l, eps_can_frame_t *f, uint32_t id)
     } else {
         /* handed to the port: the caller counts it (cmds_answered, ...) */
     }
+}
+
+/* Tracking ends (docs/protocol.md, note 18): the target held now no longer starts it, and
+ * the fraction carried by tracking is dropped. */
+static void end_tracking(eps_loop_t *l)
+{
+    if (l->tracking != 0u) {
+        l->tracking = 0u;
+        l->ramp_rem_q16[0] = 0u;
+        l->ramp_rem_q16[1] = 0u;
+    }
+    l->target_valid = 0u;
+}
+
+/* v within +-limit (limit 1..EPS_TORQUE_LIMIT_MNM_MAX) */
+static int32_t clamp_torque(int32_t v, int32_t limit)
+{
+    if (v > limit) {
+        return limit;
+    }
+    return (v < -limit) ? -limit : v;
 }
 
 /* data: a kept frame read as 8 bytes (see EPS_KEPT_FRAME_BYTES): crc and counter are not
@@ -151,8 +179,14 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
         a.range_fl = ((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.range_fr = ((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.degraded = 0u;
-        l->target.fl_mNm = fl.torque_mNm;
-        l->target.fr_mNm = fr.torque_mNm;
+        if ((l->have_valid != 0u) && ((c.model != l->valid_model) || (c.param_set != l->valid_set))) {
+            end_tracking(l); /* another function: ramp to it (note 18) */
+        }
+        l->have_valid = 1u;
+        l->valid_model = c.model;
+        l->valid_set = c.param_set;
+        l->target.fl_mNm = clamp_torque(fl.torque_mNm, l->cfg.torque_limit_mNm);
+        l->target.fr_mNm = clamp_torque(fr.torque_mNm, l->cfg.torque_limit_mNm);
         l->target_valid = 1u;
     } else {
         /* no torque to hand on: like a timeout, ramp to 0 rather than step */
@@ -161,10 +195,9 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
         a.range_fl = 0u;
         a.range_fr = 0u;
         a.degraded = 1u;
+        end_tracking(l);
         l->target.fl_mNm = 0;
         l->target.fr_mNm = 0;
-        l->target_valid = 0u;
-        l->tracking = 0u;
     }
     l->tx_counter_torque = eps_e2e_next_counter(l->tx_counter_torque);
     eps_can_frame_t f;
@@ -239,7 +272,10 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     stat_add(&l->stats.lost_frames, lost);
     if (is_cmd != 0u) {
         l->last_cmd_us = l->tick_start_us;
-        l->state = (uint8_t)EPS_STATUS_STATE_NORMAL;
+        l->ticks_since_cmd = 0u;
+        if (l->clock_bad == 0u) {
+            l->state = (uint8_t)EPS_STATUS_STATE_NORMAL; /* CLOCK_FAULT stays while unusable */
+        }
     }
     uint16_t *n = (is_cmd != 0u) ? &l->n_cmd : &l->n_param;
     if (*n >= l->cfg.max_per_tick) {
@@ -277,25 +313,25 @@ static int32_t approach(int32_t v, int32_t target, uint64_t earned_q16, uint32_t
     return (int32_t)((d < 0) ? (int64_t)v - (int64_t)move : (int64_t)v + (int64_t)move);
 }
 
+/* The envelope of eps_loop_steering_torque() for one tick (docs/protocol.md, note 18), after
+ * the tick's answers and its timeout check; periods: the grid periods of the tick (1 while
+ * the clock is unusable: by tick count). */
 static void steer(eps_loop_t *l, uint32_t periods)
 {
     if (l->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
-        l->tracking = 0u;
-        l->target_valid = 0u;
+        end_tracking(l);
         l->target.fl_mNm = 0;
         l->target.fr_mNm = 0;
     }
+    uint64_t earned;
     if (l->tracking != 0u) {
-        l->out = l->target;
-        return;
-    }
-    uint64_t earned = EPS_RAMP_ALLOWANCE_MAX_Q16;
-    if (periods <= l->ramp_max_periods) {
-        earned = (uint64_t)periods * l->ramp_step_q16;
+        earned = (periods != 0u) ? l->cfg.track_step_q16 : 0u; /* one period per tick */
+    } else {
+        earned = (periods > 1u) ? (2u * l->cfg.ramp_step_q16) : (periods * l->cfg.ramp_step_q16);
     }
     l->out.fl_mNm = approach(l->out.fl_mNm, l->target.fl_mNm, earned, &l->ramp_rem_q16[0]);
     l->out.fr_mNm = approach(l->out.fr_mNm, l->target.fr_mNm, earned, &l->ramp_rem_q16[1]);
-    /* only the torque of a valid answer may be followed directly */
+    /* only a valid answer's torque, reached, may be followed */
     if ((l->target_valid != 0u) && (l->out.fl_mNm == l->target.fl_mNm) &&
         (l->out.fr_mNm == l->target.fr_mNm)) {
         l->tracking = 1u;
@@ -319,12 +355,58 @@ static void send_status(eps_loop_t *l)
     transmit(l, &f, EPS_ID_STATUS);
     stat_add(&l->stats.status_sent, 1u);
     l->window_exec_us = 0u;
+    l->ticks_since_status = 0u;
 }
 
 /* true when the modular time now is at or after t (their distance below 2^31 µs). */
 static bool time_is_reached(uint32_t now, uint32_t t)
 {
-    return (uint32_t)(now - t) < 0x80000000u;
+    return (uint32_t)(now - t) < EPS_CLOCK_BACKWARDS;
+}
+
+static void clock_fault(eps_loop_t *l)
+{
+    l->clock_bad = 1u;
+    l->clock_run = 0u;
+    l->state = (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT;
+    stat_add(&l->stats.clock_faults, 1u);
+}
+
+/* The clock monitor (docs/protocol.md, note 18b) on this tick's start. Returns the tick's
+ * grid periods while the clock is unusable (1: by tick count) or at the tick it is usable
+ * again (1: the grid and the status schedule restart here), else 0xFFFFFFFF: the grid's. */
+static uint32_t clock_check(eps_loop_t *l, uint32_t start)
+{
+    const uint32_t d = start - l->tick_start_us;
+    if (l->clock_bad == 0u) {
+        if (d >= EPS_CLOCK_BACKWARDS) {
+            clock_fault(l);
+        } else if (d == 0u) {
+            l->clock_run++; /* < monitor_ticks: reset at the fault */
+            if (l->clock_run >= l->cfg.monitor_ticks) {
+                clock_fault(l);
+            }
+        } else {
+            l->clock_run = 0u;
+        }
+        return (l->clock_bad != 0u) ? 1u : UINT32_MAX;
+    }
+    if ((d == 0u) || (d >= EPS_CLOCK_BACKWARDS)) {
+        l->clock_run = 0u;
+        return 1u;
+    }
+    l->clock_run++;
+    if (l->clock_run >= l->cfg.monitor_ticks) {
+        /* usable again: this tick is a grid point, and SAT_STATUS is due when the tick count
+         * would have sent it (note 14) */
+        l->clock_bad = 0u;
+        l->clock_run = 0u;
+        l->release_us = start;
+        const uint32_t n = l->ticks_since_status;
+        const uint32_t left = (n >= l->cfg.status_ticks) ? 0u : (l->cfg.status_ticks - n);
+        l->next_status_us = start + (left * l->cfg.period_us);
+    }
+    return 1u;
 }
 
 /* The grid periods from the previous tick's release to this tick's (see eps_loop.h,
@@ -333,12 +415,6 @@ static bool time_is_reached(uint32_t now, uint32_t t)
 static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
 {
     const uint32_t period = l->cfg.period_us;
-    if (l->started == 0u) {
-        l->started = 1u;
-        l->release_us = start;
-        l->next_status_us = start;
-        return 1u;
-    }
     uint32_t periods = 0u;
     if (time_is_reached(start, l->release_us)) {
         /* the nearest grid point, floor((elapsed + period / 2) / period): 1 when
@@ -393,10 +469,15 @@ static void answer_kept(eps_loop_t *l)
     }
 }
 
-/* SAT_STATUS on its 100 ms grid; after a stall one frame, then the grid restarts. */
+/* SAT_STATUS on its 100 ms grid; after a stall one frame, then the grid restarts. By tick
+ * count while the clock is unusable (note 14). */
 static void status_if_due(eps_loop_t *l, uint32_t start)
 {
-    if (time_is_reached(start, l->next_status_us)) {
+    if (l->clock_bad != 0u) {
+        if (l->ticks_since_status >= l->cfg.status_ticks) {
+            send_status(l);
+        }
+    } else if (time_is_reached(start, l->next_status_us)) {
         send_status(l);
         l->next_status_us += EPS_STATUS_PERIOD_US;
         if (time_is_reached(start, l->next_status_us)) {
@@ -410,6 +491,9 @@ static void measure(eps_loop_t *l, uint32_t start)
 {
     const uint32_t end = l->port.now_us(l->port.ctx);
     const uint32_t exec = end - start;
+    if (exec >= EPS_CLOCK_BACKWARDS) {
+        return; /* the clock ran backwards inside the tick: no time to record (note 16) */
+    }
     if (exec > l->window_exec_us) {
         l->window_exec_us = exec;
     }
@@ -417,8 +501,43 @@ static void measure(eps_loop_t *l, uint32_t start)
         l->stats.max_exec_us = exec;
     }
     const uint32_t late = end - l->release_us;
-    if ((late < 0x80000000u) && (late > l->cfg.period_us)) {
+    if ((l->clock_bad == 0u) && (late < EPS_CLOCK_BACKWARDS) && (late > l->cfg.period_us)) {
         stat_add(&l->stats.overruns, 1u);
+    }
+}
+
+/* saturating +1 */
+static uint32_t inc_sat(uint32_t v)
+{
+    return (v == UINT32_MAX) ? v : (v + 1u);
+}
+
+/* The tick's grid periods, after the clock monitor (the first tick: 1, the grid starts). */
+static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
+{
+    if (l->started == 0u) {
+        l->started = 1u;
+        l->release_us = start;
+        l->next_status_us = start;
+        return 1u;
+    }
+    l->ticks_since_cmd = inc_sat(l->ticks_since_cmd);
+    l->ticks_since_status = inc_sat(l->ticks_since_status);
+    const uint32_t periods = clock_check(l, start);
+    return (periods != UINT32_MAX) ? periods : grid_periods(l, start);
+}
+
+/* The end of a tick: the oldest waiting activation (one slot at most per tick, note 12); an
+ * activation of the slot the output follows ends tracking (note 18). */
+static void activate(eps_loop_t *l)
+{
+    uint32_t rebuilt = EPS_PARAM_SLOTS;
+    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params, &rebuilt));
+    if (rebuilt < EPS_PARAM_SLOTS) {
+        stat_add(&l->stats.activations, 1u);
+        if ((l->have_valid != 0u) && (rebuilt == l->valid_set)) {
+            end_tracking(l);
+        }
     }
 }
 
@@ -428,7 +547,7 @@ void eps_loop_tick(eps_loop_t *l)
         return;
     }
     const uint32_t start = l->port.now_us(l->port.ctx);
-    const uint32_t periods = grid_periods(l, start);
+    const uint32_t periods = tick_periods(l, start);
     l->tick_start_us = start;
     drain(l);
     answer_kept(l);
@@ -436,7 +555,8 @@ void eps_loop_tick(eps_loop_t *l)
         eps_xcp_answer(l->xcp, l); /* the tick's one XCP command, after the loop's answers */
     }
     if ((l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
-        ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us)) {
+        (((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us) ||
+         (l->ticks_since_cmd > l->cfg.monitor_ticks))) {
         l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
     }
     steer(l, periods);
@@ -444,8 +564,8 @@ void eps_loop_tick(eps_loop_t *l)
     if (l->xcp != NULL) {
         eps_xcp_event(l->xcp, l, start); /* DAQ of event channel 0, when due */
     }
-    if (l->params.pending != 0u) { /* a commit this tick: the switch (else a no-op) */
-        stat_add(&l->stats.switch_errors, eps_params_switch(&l->params));
+    if (l->params.pending != 0u) { /* a commit or attach waits: the oldest's activation */
+        activate(l);
     }
     stat_add(&l->stats.ticks, 1u);
     measure(l, start);

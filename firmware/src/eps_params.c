@@ -85,6 +85,14 @@ static void reset_staging(const eps_params_t *ps, eps_param_slot_t *s, uint32_t 
     }
 }
 
+/* puts slot i at the end of the queue of waiting slots (it is not waiting yet) */
+static void enqueue(eps_params_t *ps, uint32_t i)
+{
+    ps->queue[(ps->head + ps->n_waiting) & 0x0Fu] = (uint8_t)i;
+    ps->n_waiting++;
+    ps->pending |= slot_bit(i);
+}
+
 eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[EPS_PARAM_SLOTS])
 {
     eps_result_t result = EPS_OK;
@@ -161,7 +169,9 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
         unpack(&s->staging, &staged);
         if (sat_params_validate(&staged) == SAT_OK) {
             s->next = s->staging;
-            ps->pending |= slot_bit(i);
+            if ((ps->pending & slot_bit(i)) == 0u) {
+                enqueue(ps, i); /* a slot that waits already keeps its place */
+            }
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_OK;
         } else {
             ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_SET_INCONSISTENT;
@@ -176,37 +186,54 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
     }
 }
 
-uint32_t eps_params_switch(eps_params_t *ps)
+uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt)
 {
     uint32_t failed = 0u;
-    if (ps->pending == 0u) {
-        return 0u;
-    }
-    for (uint32_t i = 0u; i < EPS_PARAM_SLOTS; i++) {
+    uint32_t built = EPS_PARAM_SLOTS;
+    if (ps->n_waiting != 0u) {
+        const uint32_t i = (uint32_t)ps->queue[ps->head] & 0x0Fu;
+        const uint32_t bit = slot_bit(i);
         eps_param_slot_t *s = &ps->slot[i];
-        if ((ps->pending & slot_bit(i)) == 0u) {
-            continue;
-        }
-        ps->pending &= ~slot_bit(i);
-        sat_params_t next;
-        unpack(&s->next, &next);
-        /* the models in place, no second tire: a committed set passed sat_params_validate()
-         * and the table sat_tire_init() at eps_params_init or sat_measured_init() at
-         * eps_params_attach, so this cannot fail */
-        if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
-            s->active = next;
-            ps->valid |= slot_bit(i);
-        } else {
-            failed++;
-            /* the previous models again, as they were (a function of the same set and table) */
-            if ((ps->valid & slot_bit(i)) != 0u) {
-                (void)sat_tire_init(&s->tire, &s->active, s->measured);
+        ps->head = (uint8_t)((ps->head + 1u) & 0x0Fu);
+        ps->n_waiting--;
+        ps->pending &= ~bit;
+        eps_params_packed_t now;
+        pack(&s->active, &now);
+        const bool same = ((ps->valid & bit) != 0u) && ((ps->rebuild & bit) == 0u) &&
+                          (now.w[0] == s->next.w[0]) && (now.w[1] == s->next.w[1]);
+        if (!same) {
+            ps->rebuild &= ~bit;
+            sat_params_t next;
+            unpack(&s->next, &next);
+            /* the models in place, no second tire: a committed set passed
+             * sat_params_validate() and the table sat_tire_init() at eps_params_init or
+             * sat_measured_init() at eps_params_attach, so this cannot fail */
+            if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
+                s->active = next;
+                ps->valid |= bit;
+                built = i;
+            } else {
+                failed = 1u;
+                /* the previous models again, as they were (a function of the same set and
+                 * table) */
+                if ((ps->valid & bit) != 0u) {
+                    (void)sat_tire_init(&s->tire, &s->active, s->measured);
+                }
+                pack(&s->active, &s->staging); /* it was based on the set that did not
+                                                  become active */
             }
-            pack(&s->active, &s->staging); /* it was based on the set that did not become active */
         }
         /* else staging already holds next plus whatever was staged after the commit */
     }
+    if (rebuilt != NULL) {
+        *rebuilt = built;
+    }
     return failed;
+}
+
+bool eps_params_waiting(const eps_params_t *ps, uint32_t index)
+{
+    return (index < EPS_PARAM_SLOTS) && ((ps->pending & slot_bit(index)) != 0u);
 }
 
 eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t *table)
@@ -222,10 +249,14 @@ eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t
     }
     eps_param_slot_t *s = &ps->slot[index];
     const uint32_t bit = slot_bit(index);
+    if (table == s->measured) {
+        return EPS_OK; /* the table it has (or is waiting to get) */
+    }
     s->measured = table; /* read by the next sat_tire_init(); the models keep the old one */
+    ps->rebuild |= bit;
     if (((ps->valid & bit) != 0u) && ((ps->pending & bit) == 0u)) {
-        pack(&s->active, &s->next); /* the switch re-inits the active set with the table */
-        ps->pending |= bit;
+        pack(&s->active, &s->next); /* the activation re-inits the active set with the table */
+        enqueue(ps, index);
     }
     return EPS_OK;
 }

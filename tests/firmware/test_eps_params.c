@@ -128,7 +128,7 @@ static void test_commit_into_empty_slot_switches_between_ticks(void **state)
     /* acknowledged, not yet active */
     expect(op(5, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_SET_EMPTY, 0);
     assert_null(eps_params_tire(&ps, 5));
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_non_null(eps_params_tire(&ps, 5));
     for (uint8_t id = 1; id <= 7; id++) {
         expect(op(5, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
@@ -144,7 +144,7 @@ static void test_commit_refused_incomplete_and_reset(void **state)
     /* empty slot, only C_theta staged: phi etc. missing -> 3 */
     expect(op(3, 1, EPS_PARAM_WRITE_OP_STAGE, 267000), EPS_PARAM_ACK_RESULT_OK, 267000);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_null(eps_params_tire(&ps, 3));
     /* staging was reset to the (empty) active set: staging the rest without C_theta fails */
     for (uint8_t id = 2; id <= 7; id++) {
@@ -154,7 +154,7 @@ static void test_commit_refused_incomplete_and_reset(void **state)
     /* a complete set passes */
     stage_vi3(3);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     assert_non_null(eps_params_tire(&ps, 3));
 }
 
@@ -164,11 +164,11 @@ static void test_commit_refused_theta_order_keeps_set(void **state)
     expect(op(0, 2, EPS_PARAM_WRITE_OP_STAGE, 13000), EPS_PARAM_ACK_RESULT_OK,
            13000); /* theta_A = theta_B */
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
     /* staging was reset: committing now commits the unchanged set */
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     expect(op(0, 2, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 5000);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK,
            4000); /* theta_B < theta_A */
@@ -181,7 +181,7 @@ static void test_discard(void **state)
     expect(op(1, 1, EPS_PARAM_WRITE_OP_STAGE, 1000), EPS_PARAM_ACK_RESULT_OK, 1000);
     expect(op(1, 0, EPS_PARAM_WRITE_OP_DISCARD, 42), EPS_PARAM_ACK_RESULT_OK, 42);
     expect(op(1, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     expect(op(1, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 534000);
     /* discard on an empty slot is fine too */
     expect(op(12, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
@@ -196,11 +196,11 @@ static void test_overwrite_builtin_and_stage_after_commit(void **state)
     expect(op(0, 6, EPS_PARAM_WRITE_OP_STAGE, 8000), EPS_PARAM_ACK_RESULT_OK, 8000);
     expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK,
            267000); /* old until the switch */
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 300000);
     expect(op(0, 6, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 7000);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    eps_params_switch(&ps);
+    eps_params_switch(&ps, NULL);
     expect(op(0, 1, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 300000);
     expect(op(0, 6, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 8000);
     /* a restart (init) restores the built-in values */
@@ -244,7 +244,7 @@ static void test_active_set_read_back(void **state)
     stage_vi3(9);
     expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_null(eps_params_active(&ps, 9));
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect_set(eps_params_active(&ps, 9), vi3);
     expect_set(eps_params_active(&ps, 0), vi3); /* the built-in slots are untouched */
 }
@@ -280,7 +280,7 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
     expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     stage_vi3(3);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(2), SAT_ERR_NOT_AVAILABLE);
     assert_int_equal(model3(3), SAT_OK);
     /* with every table well formed, init reports success */
@@ -299,7 +299,7 @@ static void test_odd_values_round_trip(void **state)
         expect(op(4, id, EPS_PARAM_WRITE_OP_STAGE, odd[id]), EPS_PARAM_ACK_RESULT_OK, odd[id]);
     }
     expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     for (uint8_t id = 1; id <= 7; id++) {
         expect(op(4, id, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, odd[id]);
     }
@@ -310,7 +310,7 @@ static void test_odd_values_round_trip(void **state)
         expect(op(5, id, EPS_PARAM_WRITE_OP_STAGE, odd[id]), EPS_PARAM_ACK_RESULT_OK, odd[id]);
     }
     expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(ps.pending, 0);
     expect_set(eps_params_active(&ps, 5), odd);
     /* the largest values of every range too */
@@ -319,13 +319,13 @@ static void test_odd_values_round_trip(void **state)
         expect(op(4, id, EPS_PARAM_WRITE_OP_STAGE, top[id]), EPS_PARAM_ACK_RESULT_OK, top[id]);
     }
     expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect_set(eps_params_active(&ps, 4), top);
     for (uint8_t id = 7; id >= 1; id--) {
         expect(op(5, id, EPS_PARAM_WRITE_OP_STAGE, top[id]), EPS_PARAM_ACK_RESULT_OK, top[id]);
     }
     expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect_set(eps_params_active(&ps, 5), top);
 }
 
@@ -339,7 +339,7 @@ static void test_discard_after_a_pending_commit_keeps_the_commit(void **state)
     expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 15000), EPS_PARAM_ACK_RESULT_OK, 15000);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
 }
 
@@ -351,10 +351,10 @@ static void test_read_does_not_commit(void **state)
     expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 14000), EPS_PARAM_ACK_RESULT_OK, 14000);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
     assert_int_equal(ps.pending, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
 }
 
@@ -381,7 +381,7 @@ static void test_init_starts_from_nothing(void **state)
     (void)state;
     stage_vi3(5);
     expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_non_null(eps_params_tire(&ps, 5));
     assert_int_equal(ps.valid, 0x23u);
     stage_vi3(6);
@@ -399,7 +399,7 @@ static void test_init_starts_from_nothing(void **state)
         }
     }
     expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect_set(eps_params_active(&ps, 2), no_a_rn);
     memset(&ps, 0xA5, sizeof ps);
     assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
@@ -449,14 +449,14 @@ static void test_attach_becomes_active_at_the_switch(void **state)
     assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
     assert_ptr_equal(eps_params_table(&ps, 0u), &sat_lut_measured_example);
     assert_int_not_equal(ps.pending, 0u);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(0), SAT_OK);
     expect_set(eps_params_active(&ps, 0), vi3); /* the set unchanged */
     assert_int_equal(ps.pending, 0u);
     /* and off again */
     assert_int_equal(eps_params_attach(&ps, 0u, NULL), EPS_OK);
     assert_int_equal(model3(0), SAT_OK);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
     assert_null(eps_params_table(&ps, 0u));
     /* an empty slot takes it at once (no model reads it), without a pending switch */
@@ -465,7 +465,7 @@ static void test_attach_becomes_active_at_the_switch(void **state)
     assert_ptr_equal(ps.slot[9].measured, &sat_lut_measured_example);
     stage_vi3(9);
     expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(9), SAT_OK);
 }
 
@@ -477,7 +477,7 @@ static void test_attach_with_a_pending_commit(void **state)
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_int_equal(eps_params_attach(&ps, 0u, &sat_lut_measured_example), EPS_OK);
     assert_int_equal(eps_params_active(&ps, 0)->theta_a_mdeg, 5000);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(eps_params_active(&ps, 0)->theta_a_mdeg, 4000);
     assert_int_equal(model3(0), SAT_OK);
     /* an empty slot with a pending commit takes the table at the switch too */
@@ -485,7 +485,7 @@ static void test_attach_with_a_pending_commit(void **state)
     expect(op(4, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_int_equal(eps_params_attach(&ps, 4u, &sat_lut_measured_example), EPS_OK);
     assert_null(eps_params_tire(&ps, 4));
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(4), SAT_OK);
     /* staging after an attach alone: the active set, and what was staged stays staged */
     expect(op(1, 7, EPS_PARAM_WRITE_OP_STAGE, 40000), EPS_PARAM_ACK_RESULT_OK, 40000);
@@ -493,7 +493,7 @@ static void test_attach_with_a_pending_commit(void **state)
     sat_params_t staged;
     eps_params_staged(&ps, 1u, &staged);
     assert_int_equal(staged.r_n_N, 40000);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect_set(eps_params_active(&ps, 1), rhs);
     eps_params_staged(&ps, 1u, &staged);
     assert_int_equal(staged.r_n_N, 40000);
@@ -507,7 +507,7 @@ static void test_two_attaches_before_one_switch(void **state)
     assert_int_equal(eps_params_attach(&ps, 1u, NULL), EPS_OK); /* the last one counts */
     assert_int_equal(eps_params_attach(&ps, 1u, &sat_lut_measured_example), EPS_OK);
     assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
-    assert_int_equal(eps_params_switch(&ps), 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(0), SAT_OK);
     assert_int_equal(model3(1), SAT_OK);
     assert_int_equal(ps.pending, 0u);

@@ -2172,7 +2172,7 @@ static int setup_tables(void **state)
         eps_params_write(&loop.params, &w, &a);
         assert_int_equal(a.result, 0);
     }
-    assert_int_equal(eps_params_switch(&loop.params), 0);
+    assert_int_equal(eps_params_switch(&loop.params, NULL), 0);
     assert_non_null(eps_params_active(&loop.params, 3u));
     return 0;
 }

@@ -8,15 +8,22 @@
  * the first cfg.max_per_tick accepted SAT_SLIP_CMD / SAT_PARAM_WRITE of each kind (the rest
  * are dropped and counted in overload_drops); then, the drain over, answers the kept ones
  * in arrival order; updates the state
- * (INIT / NORMAL / TIMEOUT) and the torque handed to the steering controller; sends
- * SAT_STATUS when due (first tick, then every 100 ms); makes committed parameter sets active;
- * measures its own execution time and deadline overruns. With an XCP slave (cfg.xcp,
+ * (INIT / NORMAL / TIMEOUT / CLOCK_FAULT) and the torque handed to the steering controller
+ * (the envelope of eps_loop_steering_torque); sends SAT_STATUS when due (first tick, then every
+ * 100 ms); makes at most one committed parameter set (or attached table) active, the oldest
+ * waiting; measures its own execution time and deadline overruns. With an XCP slave (cfg.xcp,
  * eps/eps_xcp.h) the drain also keeps its first command frame of the tick, which is executed
  * and answered after the loop's own answers, and event channel 0 sends its DAQ frames after
  * SAT_STATUS, before the switch of the committed sets.
  *
  * Time: µs from eps_port_t.now_us, wrapping modulo 2^32; all differences are modular, so
- * any interval below 2^31 µs (35 minutes) is handled across the wrap.
+ * any interval below 2^31 µs (35 minutes) is handled across the wrap. The clock monitor
+ * (docs/protocol.md, note 18b) checks every tick's start against the previous one: a clock that
+ * has not advanced over N = max(2, ceil(2 * timeout_us / period_us)) consecutive ticks, or that
+ * ran backwards (a step of 2^31 µs or more), is unusable: state CLOCK_FAULT, the output ramps
+ * to 0 and SAT_STATUS goes out by tick count, until N consecutive ticks have seen it advance;
+ * the next accepted SAT_SLIP_CMD then returns the state to NORMAL. A timeout also fires after
+ * more than N ticks without an accepted SAT_SLIP_CMD, whatever the clock says.
  *
  * Deadlines: the tick's nominal releases form a grid of cfg.period_us from the first tick;
  * a tick belongs to the grid point nearest to its start. A release without a tick (the loop
@@ -54,6 +61,8 @@ extern "C" {
 #define EPS_DEFAULT_MAX_PER_TICK 16u
 #define EPS_DEFAULT_MAX_RX_PER_TICK 256u
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
+#define EPS_DEFAULT_TRACK_NM_PER_S 10000u       /**< 10 N·m per 1 ms tick */
+#define EPS_DEFAULT_TORQUE_LIMIT_MNM 3276700u  /**< the range of the bus code, ±3276.7 N·m */
 #define EPS_DEFAULT_XCP_CMD_ID 0x7F0u /**< XCP host -> ECU (docs/xcp.md) */
 #define EPS_DEFAULT_XCP_RES_ID 0x7F1u /**< XCP ECU -> host */
 #define EPS_XCP_ID_MAX 0x7FFu         /**< the XCP identifiers are 11-bit */
@@ -79,7 +88,8 @@ struct eps_xcp_tables;
 #define EPS_PERIOD_US_MIN 50u
 #define EPS_PERIOD_US_MAX EPS_STATUS_PERIOD_US
 #define EPS_TIMEOUT_US_MAX 60000000u
-#define EPS_RAMP_NM_PER_S_MAX 10000000u
+#define EPS_RAMP_NM_PER_S_MAX 10000000u /**< also the largest track_Nm_per_s */
+#define EPS_TORQUE_LIMIT_MNM_MAX 3276700u
 
 /** Loop configuration; start from eps_loop_config_default(). */
 typedef struct {
@@ -94,6 +104,11 @@ typedef struct {
                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
                                    an upper bound for every period (see
                                    eps_loop_steering_torque) */
+    uint32_t track_Nm_per_s;  /**< the most the steering torque may move per period while it
+                                   tracks valid answers, 1..EPS_RAMP_NM_PER_S_MAX, default
+                                   10000 (10 N·m per 1 ms tick) */
+    uint32_t torque_limit_mNm; /**< the steering torque's magnitude never exceeds this, mN·m,
+                                    1..EPS_TORQUE_LIMIT_MNM_MAX, default 3276700 */
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
     struct eps_xcp *xcp; /**< the XCP slave's storage (eps/eps_xcp.h), NULL (default) = no
                               XCP slave: the XCP identifiers are then ignored like any other */
@@ -133,6 +148,8 @@ typedef struct {
     uint32_t acks_answered;  /**< SAT_PARAM_ACK frames handed to port.tx, as cmds_answered */
     uint32_t status_sent;    /**< SAT_STATUS frames handed to port.tx, as cmds_answered */
     uint32_t switch_errors;  /**< committed sets that failed sat_tire_init at the switch */
+    uint32_t activations;    /**< slots whose models a commit or a table attach rebuilt */
+    uint32_t clock_faults;   /**< the clock became unusable (entries into CLOCK_FAULT) */
     uint32_t max_exec_us;    /**< not a counter: the longest tick since start, µs (the
                                   largest end - start, modulo 2^32) */
     uint32_t bus_off;        /**< not a counter: 1 from a reported bus-off to its restart */
@@ -144,12 +161,18 @@ typedef struct {
     int32_t fr_mNm;
 } eps_steer_torque_t;
 
-/** The values of eps_config_t a tick reads (private; the slots hold the measured tables). */
+/** The values of eps_config_t a tick reads, and what init derives from them (private; the
+ *  slots hold the measured tables). */
 typedef struct {
     uint32_t period_us;
     uint32_t timeout_us;
     uint16_t max_per_tick;
     uint16_t max_rx_per_tick;
+    int32_t torque_limit_mNm;
+    uint32_t monitor_ticks; /**< N of the clock monitor and the timeout backstop, >= 2 */
+    uint32_t status_ticks;  /**< SAT_STATUS period by tick count, floor(100 ms / period) */
+    uint64_t ramp_step_q16;  /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
+    uint64_t track_step_q16; /**< tracking slew per period, 2^-16 mN·m, rounded down */
 } eps_loop_cfg_t;
 
 /* The bytes of one accepted frame a tick keeps for answering after its drain: data[1..7] of
@@ -161,8 +184,7 @@ typedef struct {
 typedef struct {
     eps_loop_cfg_t cfg;
     eps_port_t port;
-    struct eps_xcp *xcp; /**< cfg.xcp (NULL = none); no size on Cortex-M: the padding before
-                              params */
+    struct eps_xcp *xcp; /**< cfg.xcp (NULL = none) */
     eps_params_t params;
     eps_e2e_rx_t rx_cmd;
     eps_e2e_rx_t rx_param;
@@ -171,19 +193,25 @@ typedef struct {
     uint8_t tx_counter_ack;
     uint8_t state;        /**< eps_status_state_t */
     uint8_t started;      /**< 0 before the first tick */
-    uint8_t tracking;     /**< 1 = the steering torque follows the target directly */
-    uint8_t target_valid; /**< 1 = target is the torque of a valid answer (result 0) */
+    uint8_t tracking;     /**< 1 = the steering torque follows the target at the slew */
+    uint8_t target_valid; /**< 1 = target is a valid answer's torque since tracking last ended */
+    uint8_t have_valid;   /**< 1 = a valid answer since start: valid_model, valid_set hold it */
+    uint8_t valid_model;  /**< model and param_set of the last valid answer */
+    uint8_t valid_set;
+    uint8_t clock_bad;    /**< 1 = the clock is unusable (note 18b) */
     uint16_t n_cmd;       /**< SAT_SLIP_CMD kept in this tick */
     uint16_t n_param;     /**< SAT_PARAM_WRITE kept in this tick */
+    uint32_t clock_run;   /**< consecutive ticks whose clock did not advance (clock usable) or
+                               advanced (unusable) */
+    uint32_t ticks_since_cmd;    /**< ticks since the one that accepted the last SAT_SLIP_CMD */
+    uint32_t ticks_since_status; /**< ticks since the one that sent the last SAT_STATUS */
     uint32_t tick_start_us;
     uint32_t release_us;  /**< nominal release of the current tick */
     uint32_t last_cmd_us; /**< tick start of the last accepted SAT_SLIP_CMD */
     uint32_t next_status_us;
-    uint32_t window_exec_us;   /**< longest tick since the previous SAT_STATUS */
-    uint64_t ramp_step_q16;    /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
-    uint32_t ramp_max_periods; /**< periods whose ramp covers any int32 distance */
-    uint32_t ramp_rem_q16[2];  /**< per wheel (FL, FR): ramp allowance below 1 mN·m kept for
-                                    the next tick, 0..65535 */
+    uint32_t window_exec_us;  /**< longest tick since the previous SAT_STATUS */
+    uint32_t ramp_rem_q16[2]; /**< per wheel (FL, FR): allowance below 1 mN·m kept for the next
+                                   tick, 0..65535 */
     eps_steer_torque_t target;
     eps_steer_torque_t out;
     eps_stats_t stats;
@@ -192,8 +220,8 @@ typedef struct {
     uint8_t kept[1u + (2u * EPS_MAX_PER_TICK_LIMIT * EPS_KEPT_FRAME_BYTES)];
 } eps_loop_t;
 
-/** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables, no XCP
- *  slave, XCP identifiers 0x7F0 and 0x7F1). */
+/** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, ramp 1000 N·m/s, tracking 10000 N·m/s,
+ *  limit 3276700 mN·m, no measured tables, no XCP slave, XCP identifiers 0x7F0 and 0x7F1). */
 void eps_loop_config_default(eps_config_t *cfg);
 
 /**
@@ -210,26 +238,32 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
 /** One period of the loop (see the file comment). Does nothing on a loop eps_loop_init refused. */
 void eps_loop_tick(eps_loop_t *l);
 
-/** Current state (EPS_STATUS_STATE_INIT / NORMAL / TIMEOUT). */
+/** Current state (EPS_STATUS_STATE_INIT / NORMAL / TIMEOUT / CLOCK_FAULT). */
 eps_status_state_t eps_loop_state(const eps_loop_t *l);
 
 /**
  * The torque handed to the steering controller after the last tick, mN·m per wheel (the
  * library's torque_mNm; the bus carries the same torque in 0.1 N·m).
  *
- * The envelope: it steps only while it follows valid answers ("tracking"). Tracking starts
- * when the output has reached the torque of a valid answer (result 0) and ends with a
- * degraded answer (result != 0: target 0) and in INIT and TIMEOUT (target 0). Outside
- * tracking the output ramps toward its target: each tick earns periods * ramp_Nm_per_s *
- * period_us / 1000 mN·m of travel per wheel (periods = the grid periods elapsed since the
- * previous tick: 0 for a tick early on its grid point, several after a stall), counted in
- * 2^-16 mN·m and rounded down once at init, so the configured rate is never exceeded: the
- * output moves in whole mN·m and keeps the unspent fraction for the next tick, so over any
- * run of ticks spanning P periods it travels at most ceil(P * ramp * period_us / 1000) mN·m
- * (per tick at most ceil(ramp * period_us / 1000) when one period elapsed), and on average
- * at the configured rate less under 2^-16 mN·m per period. The fraction is dropped when the
- * output reaches its target. A valid answer while ramping back moves the target but not the
- * output; degraded answers never start tracking, however long the output sits at 0.
+ * The envelope (docs/protocol.md, "The steering torque envelope" and note 18), in every state:
+ *  - |output| <= cfg.torque_limit_mNm: the target is a valid answer's torque clamped to it
+ *    (0 after a degraded answer and in INIT, TIMEOUT, CLOCK_FAULT);
+ *  - tracking (it has reached the torque of a valid answer): each tick moves it toward the
+ *    target by at most one period's tracking travel, track_Nm_per_s * period_us / 1000 mN·m
+ *    (nothing in a tick that earns no grid period);
+ *  - tracking ends with a degraded answer, outside NORMAL, with a valid answer whose model or
+ *    param_set differs from the previous valid answer's, and when the slot of the last valid
+ *    answer is activated (a commit or table attach rebuilt its models): the output then ramps
+ *    to the next valid answer and tracks again once it has reached it;
+ *  - outside tracking it ramps: each tick earns k * ramp_Nm_per_s * period_us / 1000 mN·m per
+ *    wheel, k = min(periods, 2) (periods = grid periods elapsed since the previous tick) or 1
+ *    in CLOCK_FAULT (by tick count).
+ * Travel is counted in 2^-16 mN·m, the per-period steps rounded down once at init, so no
+ * configured rate is ever exceeded: the output moves in whole mN·m and keeps the unspent
+ * fraction for the next tick (dropped when the target is reached and when tracking begins or
+ * ends). Per tick the ramp moves it at most ceil(2 * ramp * period_us / 1000) mN·m (with one
+ * period elapsed ceil(ramp * period_us / 1000)), tracking at most
+ * ceil(track * period_us / 1000).
  */
 eps_steer_torque_t eps_loop_steering_torque(const eps_loop_t *l);
 

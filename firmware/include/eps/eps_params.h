@@ -4,14 +4,17 @@
  *
  * Each slot has an active set (what SAT_SLIP_CMD uses, with its models derived by
  * sat_tire_init()), a staging copy, and a committed-but-not-yet-active copy: a commit that
- * passes sat_params_validate() is acknowledged at once and becomes active only at
+ * passes sat_params_validate() is acknowledged at once and waits for its activation by
  * eps_params_switch(), which the loop calls at the end of a tick, so every answer of one tick
- * uses the sets as they were when the tick started. Slots 0 and 1 start as
- * sat_builtin_params[], 2..15 empty (all 0).
+ * uses the sets as they were when the tick started. A switch activates one waiting slot, the
+ * one whose commit or table attach came first (docs/protocol.md, note 12), so that a tick
+ * builds the models of one slot at most. Slots 0 and 1 start as sat_builtin_params[], 2..15
+ * empty (all 0).
  */
 #ifndef EPS_PARAMS_H
 #define EPS_PARAMS_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "eps/eps_codec.h"
@@ -46,7 +49,11 @@ typedef struct {
 typedef struct {
     eps_param_slot_t slot[EPS_PARAM_SLOTS];
     uint32_t valid;   /**< bit i set: slot i has an active set (clear = empty slot) */
-    uint32_t pending; /**< bit i set: slot i's next waits for the switch (0: none, no scan) */
+    uint32_t pending; /**< bit i set: slot i's next waits for its activation (0: none) */
+    uint32_t rebuild; /**< bit i set: slot i's table changed since its models were built */
+    uint8_t queue[EPS_PARAM_SLOTS]; /**< the waiting slots, oldest first from queue[head] */
+    uint8_t head;                   /**< 0..15 */
+    uint8_t n_waiting;              /**< the bits set in pending, 0..16 */
 } eps_params_t;
 
 /**
@@ -73,18 +80,27 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
 
 /**
- * Makes every pending commit and attach active (between two ticks). Returns the number of
- * slots whose sat_tire_init() failed: those keep their previous active set and table (cannot
- * happen for a set that passed sat_params_validate() and a table that passed
- * sat_measured_init(), counted all the same).
+ * Activates the waiting slot whose commit or attach came first, if any (between two ticks):
+ * its latest committed set becomes active. Its models are rebuilt (sat_tire_init) unless that
+ * set equals the active one and its table is unchanged; then nothing changes.
+ * @param rebuilt  may be NULL; else set to the index of the slot whose models were rebuilt,
+ *                 or EPS_PARAM_SLOTS when none was (nothing waiting, an equal set, a failure)
+ * @return 1 if sat_tire_init() failed (the slot keeps its previous active set and table;
+ *         cannot happen for a set that passed sat_params_validate() and a table that passed
+ *         sat_measured_init(), counted all the same), else 0
  */
-uint32_t eps_params_switch(eps_params_t *ps);
+uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt);
+
+/** true while slot index (0..15) has a commit or attach waiting for its activation. */
+bool eps_params_waiting(const eps_params_t *ps, uint32_t index);
 
 /**
  * Makes table (NULL: none) slot index's model 3 table, for its active set and every set
- * committed there later, from the next eps_params_switch() on: the slot's models keep the old
- * table until then, so every answer until the switch uses it (and the old table must stay
- * unchanged until then). table is not copied: it must stay unchanged while a slot holds it.
+ * committed there later, from the slot's activation by eps_params_switch() on (an occupied
+ * slot waits for it like a commit; the table it already has: nothing to do): the slot's
+ * models keep the old table until then, so every answer until the activation uses it (and the
+ * old table must stay unchanged until then: eps_params_waiting() says when it is over). table
+ * is not copied: it must stay unchanged while a slot holds it.
  * @retval EPS_OK          attached (its models from the switch)
  * @retval EPS_ERR_CONFIG  index >= 16, or sat_measured_init() refuses table (nothing changed)
  */

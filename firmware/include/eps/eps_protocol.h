@@ -56,7 +56,8 @@ typedef enum {
 typedef enum {
     EPS_STATUS_STATE_INIT = 0,
     EPS_STATUS_STATE_NORMAL = 1,
-    EPS_STATUS_STATE_TIMEOUT = 2
+    EPS_STATUS_STATE_TIMEOUT = 2,
+    EPS_STATUS_STATE_CLOCK_FAULT = 3
 } eps_status_state_t;
 
 /** SAT_PARAM_WRITE.param_id (also SAT_PARAM_ACK.param_id) */
@@ -178,7 +179,9 @@ typedef struct {
     uint8_t counter;
     /**
      * 0 INIT (no command accepted yet); 1 NORMAL; 2 TIMEOUT (no accepted SAT_SLIP_CMD for
-     * longer than the timeout, 20 ms by default: safe state). (bits 12..15, eps_status_state_t)
+     * longer than the timeout, 20 ms by default: safe state); 3 CLOCK_FAULT (the microsecond
+     * clock stopped or ran backwards: safe state, timed by tick count). (bits 12..15,
+     * eps_status_state_t)
      */
     uint8_t state;
     /**
