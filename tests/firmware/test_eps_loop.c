@@ -621,7 +621,8 @@ static void test_timeout_configurable(void **state)
 static void test_ramp(void **state)
 {
     (void)state;
-    cfg.ramp_Nm_per_s = 100000; /* 100 N·m per 1 ms tick */
+    cfg.ramp_Nm_per_s = 100000;   /* 100 N·m per 1 ms tick */
+    cfg.track_Nm_per_s = 1000000; /* 1000 N·m per tick: any torque of set 0 at once */
     start();
     uint32_t t = 0;
     /* from INIT (safe state, 0) the torque ramps up to the commanded one, then follows it */
@@ -658,9 +659,12 @@ static void test_ramp(void **state)
     s = eps_loop_steering_torque(&loop);
     assert_int_equal(s.fl_mNm, -100000);
     assert_int_equal(s.fr_mNm, 100000);
-    /* a stall of 3 periods moves it 3 steps */
+    /* a stall of 3 periods moves it 2 steps, no more (a stall never turns into a step) */
     push_cmd(0, -5000, 5000, 0, 0);
     tick_at(t += 3000);
+    assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, -300000);
+    push_cmd(0, -5000, 5000, 0, 0);
+    tick_at(t += 1000);
     assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, -400000);
     push_cmd(0, -5000, 5000, 0, 0);
     tick_at(t += 1000);
@@ -914,9 +918,17 @@ static void test_no_torque_jump_after_degraded_answers(void **state)
         prev = s.fl_mNm;
     }
     assert_int_equal(prev, VI3_MTMAX_MNM);
-    push_cmd(0, 2500, 0, 0, 0); /* tracking again: follows at once */
-    tick_at(t += 1000);
-    assert_in_range(eps_loop_steering_torque(&loop).fl_mNm, 367124, 367126);
+    /* tracking again: follows at the tracking slew, 10 N·m per tick by default */
+    for (int k = 1; k <= 13; k++) {
+        push_cmd(0, 2500, 0, 0, 0);
+        tick_at(t += 1000);
+        const int32_t now = eps_loop_steering_torque(&loop).fl_mNm;
+        if (k < 13) {
+            assert_int_equal(now, VI3_MTMAX_MNM - (k * 10000));
+        } else {
+            assert_in_range(now, 367124, 367126); /* (13) at theta_A / 2, within 1 mN·m */
+        }
+    }
 }
 
 static void test_ramp_never_faster_than_configured(void **state)
@@ -937,7 +949,7 @@ static void test_ramp_never_faster_than_configured(void **state)
     }
     /* floor(20000 * floor(0.05 * 2^16) / 2^16) = 999: the rate less under 2^-16 per period */
     assert_int_equal(prev, 999);
-    /* a stall of 20 periods earns 20 periods' travel (here 1 mN·m), not 20 steps */
+    /* a stall of 20 periods earns two periods' travel (here under 1 mN·m), not 20 */
     push_cmd(0, 5000, 5000, 0, 0);
     tick_at(t += 1000);
     assert_in_range(eps_loop_steering_torque(&loop).fl_mNm - prev, 0, 1);
@@ -946,8 +958,7 @@ static void test_ramp_never_faster_than_configured(void **state)
 static void test_slow_ramp_at_every_period(void **state)
 {
     (void)state;
-    /* 1 N·m/s at 1 ms: 1 mN·m per tick, for a minute (the number of periods whose travel
-     * covers any distance is 2^48 / 2^16 = 2^32 here: it must not wrap to 0) */
+    /* 1 N·m/s at 1 ms: 1 mN·m per tick, for a minute */
     cfg.ramp_Nm_per_s = 1;
     start();
     uint32_t t = 0;
@@ -956,10 +967,10 @@ static void test_slow_ramp_at_every_period(void **state)
         tick_at(t += 1000);
         assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, k);
     }
-    /* a stall of 100 s earns 100 s of travel, no more */
+    /* a stall of 100 s earns two periods of travel, no more: a stall is never a step */
     push_cmd(0, 5000, 5000, 0, 0);
     tick_at(t += 100000000u);
-    assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, 160000);
+    assert_int_equal(eps_loop_steering_torque(&loop).fl_mNm, 60002);
 }
 
 static void test_period_above_status_period_refused(void **state)

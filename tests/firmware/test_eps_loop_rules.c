@@ -73,6 +73,25 @@ static void test_config_limits_are_inclusive(void **state)
     c.max_per_tick = 1u;
     c.max_rx_per_tick = 1u;
     assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
+    /* the tracking slew and the torque limit (docs/protocol.md, Configuration) */
+    assert_int_equal(cfg.track_Nm_per_s, 10000u);
+    assert_int_equal(cfg.torque_limit_mNm, 3276700u);
+    c = cfg;
+    c.track_Nm_per_s = 1u;
+    c.torque_limit_mNm = 1u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
+    c.track_Nm_per_s = EPS_RAMP_NM_PER_S_MAX;
+    c.torque_limit_mNm = 3276700u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
+    c.track_Nm_per_s = 0u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    c.track_Nm_per_s = EPS_RAMP_NM_PER_S_MAX + 1u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    c = cfg;
+    c.torque_limit_mNm = 0u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
+    c.torque_limit_mNm = 3276701u;
+    assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_ERR_CONFIG);
 }
 
 /* The XCP identifiers are 11-bit, 0..EPS_XCP_ID_MAX both included, none of the protocol's and
@@ -146,15 +165,19 @@ static void test_a_tick_early_on_its_grid_earns_no_travel(void **state)
 
 /* The ramp at the largest rate and period: 1e7 N·m/s x 100 ms = 1e9 mN·m per period. A set
  * whose M_tmax is beyond INT32_MAX (C_theta 100 000 N·m/deg, theta_A 32.767 deg, K_t 2.0:
- * 2.18e9 mN·m) answers +-INT32_MAX mN·m at +-theta_A. After a stall of P periods the output
- * moves P x 1e9 mN·m toward its target, no more: 4 periods (4e9) do not cover the distance of
- * 2e9 + INT32_MAX, 5 periods do. */
-static void ramp_after_a_stall(uint32_t stall_periods, int32_t want_fl)
+ * 2.18e9 mN·m) answers +-INT32_MAX mN·m at +-theta_A; the output stops at the limit
+ * (docs/protocol.md, the envelope: 3 276 700 mN·m by default, or the configured one). */
+static void ramp_to_the_limit(uint32_t limit_mNm)
 {
     cfg.period_us = 100000u;
     cfg.ramp_Nm_per_s = EPS_RAMP_NM_PER_S_MAX;
+    cfg.track_Nm_per_s = EPS_RAMP_NM_PER_S_MAX;
     cfg.timeout_us = EPS_TIMEOUT_US_MAX;
+    if (limit_mNm != 0u) {
+        cfg.torque_limit_mNm = limit_mNm;
+    }
     start();
+    const int32_t lim = (int32_t)cfg.torque_limit_mNm;
     const int32_t set2[8] = {0, 100000000, 32767, 45000, 20000, 0, 7000, 0};
     for (uint8_t id = 1; id <= 7; id++) {
         push_pw(2, id, EPS_PARAM_WRITE_OP_STAGE, set2[id]);
@@ -163,28 +186,64 @@ static void ramp_after_a_stall(uint32_t stall_periods, int32_t want_fl)
     tick_at(0); /* the commit becomes active after this tick */
     push_cmd(0, 32767, -32767, 2, 1);
     tick_at(100000);
-    assert_int_equal(out().fl_mNm, 1000000000);
-    assert_int_equal(out().fr_mNm, -1000000000);
-    push_cmd(0, 32767, -32767, 2, 2);
+    assert_int_equal(out().fl_mNm, lim);
+    assert_int_equal(out().fr_mNm, -lim);
+    /* tracking: the other side of the limit, 2 x limit <= 1e9 mN·m away: one tick */
+    push_cmd(0, -32767, 32767, 2, 2);
     tick_at(200000);
-    assert_int_equal(out().fl_mNm, 2000000000); /* INT32_MAX not reached: still ramping */
-    push_cmd(0, -32767, 32767, 2, 3);
-    tick_at(200000u + (stall_periods * 100000u));
+    assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
+    assert_int_equal(out().fl_mNm, -lim);
+    assert_int_equal(out().fr_mNm, lim);
+}
+
+static void test_the_largest_ramp_stops_at_the_default_limit(void **state)
+{
+    (void)state;
+    ramp_to_the_limit(0u);
+    assert_int_equal(out().fr_mNm, 3276700);
+}
+
+static void test_the_largest_ramp_stops_at_a_configured_limit(void **state)
+{
+    (void)state;
+    ramp_to_the_limit(1u);
+    assert_int_equal(out().fr_mNm, 1);
+}
+
+/* After a stall of P periods the ramp earns min(P, 2) periods of travel (docs/protocol.md,
+ * the envelope): at the defaults 1000 mN·m per period. */
+static void ramp_after_a_stall(uint32_t stall_periods, int32_t want_fl)
+{
+    uint32_t t = 0u;
+    for (int k = 0; k < 10; k++) { /* 10 ticks up toward +489.5 N·m: 10 000 mN·m */
+        push_cmd(0, 5000, -5000, 0, 1);
+        tick_at(t);
+        t += 1000u;
+    }
+    assert_int_equal(out().fl_mNm, 10000);
+    push_cmd(0, -5000, 5000, 0, 2); /* now toward -489.5 N·m */
+    tick_at(t - 1000u + (stall_periods * 1000u));
     assert_int_equal(eps_loop_state(&loop), EPS_STATUS_STATE_NORMAL);
     assert_int_equal(out().fl_mNm, want_fl);
     assert_int_equal(out().fr_mNm, -want_fl);
 }
 
-static void test_ramp_after_a_stall_of_4_periods_at_the_largest_step(void **state)
+static void test_ramp_after_one_period(void **state)
 {
     (void)state;
-    ramp_after_a_stall(4u, -2000000000); /* 2e9 - 4 x 1e9 */
+    ramp_after_a_stall(1u, 9000);
 }
 
-static void test_ramp_after_a_stall_of_5_periods_reaches_the_target(void **state)
+static void test_ramp_after_a_stall_of_4_periods_earns_2(void **state)
 {
     (void)state;
-    ramp_after_a_stall(5u, -INT32_MAX);
+    ramp_after_a_stall(4u, 8000);
+}
+
+static void test_ramp_after_a_stall_of_2000_periods_earns_2(void **state)
+{
+    (void)state;
+    ramp_after_a_stall(2000u, 8000);
 }
 
 /* max_exec_us is a uint16 saturated at 65535 (docs/protocol.md, SAT_STATUS): 65535 µs is sent
@@ -206,14 +265,17 @@ static void test_max_exec_saturates_at_65535(void **state)
     assert_int_equal(status_max_exec(3), 0);
 }
 
-/* Every interval below 2^31 µs is handled (eps/eps_loop.h): a status frame 2^31 - 1 µs past
- * its due time is sent, and a tick that ends 2^31 - 1 µs after its release is an overrun. */
+/* Every interval below 2^31 µs is handled (eps/eps_loop.h): a status frame 2^31 - 2 µs past
+ * its due time (one clock step of 2^31 - 1 µs, the largest the clock monitor takes as
+ * advancing) is sent, and a tick that ends 2^31 - 1 µs after its release is an overrun. */
 static void test_clock_distances_just_below_2_pow_31(void **state)
 {
     (void)state;
     tick_at(0); /* status due again at 100 ms */
+    tick_at(99999u);
     assert_int_equal(count_id(0x112), 1);
-    tick_at(100000u + 0x7FFFFFFFu);
+    tick_at(99999u + 0x7FFFFFFFu);
+    assert_int_equal(eps_loop_stats(&loop)->clock_faults, 0u);
     assert_int_equal(count_id(0x112), 2);
 
     start();
@@ -324,8 +386,11 @@ int main(void)
         cmocka_unit_test_setup(test_xcp_identifier_limits, setup),
         cmocka_unit_test_setup(test_refused_table_leaves_a_zero_loop_that_does_nothing, setup),
         cmocka_unit_test_setup(test_a_tick_early_on_its_grid_earns_no_travel, setup),
-        cmocka_unit_test_setup(test_ramp_after_a_stall_of_4_periods_at_the_largest_step, setup),
-        cmocka_unit_test_setup(test_ramp_after_a_stall_of_5_periods_reaches_the_target, setup),
+        cmocka_unit_test_setup(test_the_largest_ramp_stops_at_the_default_limit, setup),
+        cmocka_unit_test_setup(test_the_largest_ramp_stops_at_a_configured_limit, setup),
+        cmocka_unit_test_setup(test_ramp_after_one_period, setup),
+        cmocka_unit_test_setup(test_ramp_after_a_stall_of_4_periods_earns_2, setup),
+        cmocka_unit_test_setup(test_ramp_after_a_stall_of_2000_periods_earns_2, setup),
         cmocka_unit_test_setup(test_max_exec_saturates_at_65535, setup),
         cmocka_unit_test_setup(test_clock_distances_just_below_2_pow_31, setup),
         cmocka_unit_test_setup(test_statistics_count_exactly, setup),

@@ -280,8 +280,11 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
     expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     stage_vi3(3);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    /* one activation per switch, in commit order */
     assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(2), SAT_ERR_NOT_AVAILABLE);
+    assert_null(eps_params_tire(&ps, 3));
+    assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(3), SAT_OK);
     /* with every table well formed, init reports success */
     measured[0] = NULL;
@@ -507,10 +510,79 @@ static void test_two_attaches_before_one_switch(void **state)
     assert_int_equal(eps_params_attach(&ps, 1u, NULL), EPS_OK); /* the last one counts */
     assert_int_equal(eps_params_attach(&ps, 1u, &sat_lut_measured_example), EPS_OK);
     assert_int_equal(model3(0), SAT_ERR_NOT_AVAILABLE);
-    assert_int_equal(eps_params_switch(&ps, NULL), 0);
+    /* slot 0 first (its attach came first), then slot 1 with the last table given */
+    uint32_t rebuilt = 99u;
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, 0u);
     assert_int_equal(model3(0), SAT_OK);
+    assert_int_equal(model3(1), SAT_ERR_NOT_AVAILABLE);
+    assert_true(eps_params_waiting(&ps, 1u));
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, 1u);
     assert_int_equal(model3(1), SAT_OK);
     assert_int_equal(ps.pending, 0u);
+}
+
+/* One activation per switch, oldest commit first; a slot committed again while it waits keeps
+ * its place with the latest set; nothing waiting: nothing rebuilt */
+static void test_one_activation_per_switch_in_commit_order(void **state)
+{
+    (void)state;
+    const uint8_t order[3] = {5u, 3u, 9u};
+    for (uint32_t k = 0u; k < 3u; k++) {
+        stage_vi3(order[k]);
+        expect(op(order[k], 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    }
+    expect(op(5, 2, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000);
+    expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    for (uint32_t k = 0u; k < 3u; k++) {
+        for (uint32_t j = k; j < 3u; j++) {
+            assert_true(eps_params_waiting(&ps, order[j]));
+            assert_null(eps_params_active(&ps, order[j]));
+        }
+        uint32_t rebuilt = 99u;
+        assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+        assert_int_equal(rebuilt, order[k]);
+        assert_false(eps_params_waiting(&ps, order[k]));
+        assert_non_null(eps_params_active(&ps, order[k]));
+    }
+    assert_int_equal(eps_params_active(&ps, 5)->theta_a_mdeg, 4000); /* the latest commit */
+    assert_int_equal(eps_params_active(&ps, 3)->theta_a_mdeg, 5000);
+    uint32_t rebuilt = 99u;
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
+    assert_false(eps_params_waiting(&ps, 16u));
+}
+
+/* A commit of the active set itself (the table unchanged) rebuilds nothing; the same commit
+ * after an attach rebuilds the models */
+static void test_commit_of_the_active_set_rebuilds_nothing(void **state)
+{
+    (void)state;
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_true(eps_params_waiting(&ps, 0u));
+    static sat_tire_t before;
+    before = ps.slot[0].tire;
+    memset(&ps.slot[0].tire, 0x5A, sizeof ps.slot[0].tire); /* a rebuild would overwrite it */
+    uint32_t rebuilt = 99u;
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
+    assert_false(eps_params_waiting(&ps, 0u));
+    const uint8_t *b = (const uint8_t *)&ps.slot[0].tire;
+    for (size_t i = 0u; i < sizeof ps.slot[0].tire; i++) {
+        assert_int_equal(b[i], 0x5Au);
+    }
+    ps.slot[0].tire = before;
+    /* the table it has already: nothing waits */
+    assert_int_equal(eps_params_attach(&ps, 1u, NULL), EPS_OK);
+    assert_false(eps_params_waiting(&ps, 1u));
+    /* a table and then the same set: rebuilt, with the table */
+    assert_int_equal(eps_params_attach(&ps, 0u, &sat_lut_measured_example), EPS_OK);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, 0u);
+    assert_int_equal(model3(0), SAT_OK);
+    expect_set(eps_params_active(&ps, 0), vi3);
 }
 
 /* eps_params_table() beyond the slots: NULL, without reading past them (the bytes after the
@@ -575,6 +647,8 @@ int main(void)
         cmocka_unit_test_setup(test_attach_becomes_active_at_the_switch, setup),
         cmocka_unit_test_setup(test_attach_with_a_pending_commit, setup),
         cmocka_unit_test_setup(test_two_attaches_before_one_switch, setup),
+        cmocka_unit_test_setup(test_one_activation_per_switch_in_commit_order, setup),
+        cmocka_unit_test_setup(test_commit_of_the_active_set_rebuilds_nothing, setup),
         cmocka_unit_test_setup(test_attach_refusals_change_nothing, setup),
         cmocka_unit_test_setup(test_table_beyond_the_slots, setup),
     };

@@ -949,8 +949,7 @@ static void run_commit(int via_xcp, eps_steer_torque_t *out, uint32_t n, uint32_
 {
     eps_loop_config_default(&cfg);
     cfg.xcp = &xcp;
-    cfg.ramp_Nm_per_s = EPS_RAMP_NM_PER_S_MAX; /* tracking after the first answer */
-    start();
+    start(); /* the default ramp: 1 N·m per tick; tracking from the 490th answer on */
     push_xcp(CMD(0xFF, 0x00));
     tick();
     uint8_t mta[8] = {0xF6, 0, 0, 0, 0, 0, 0, 0};
@@ -983,29 +982,50 @@ static void run_commit(int via_xcp, eps_steer_torque_t *out, uint32_t n, uint32_
     }
 }
 
+/* the ramp of docs/protocol.md (the envelope) at the default 1000 mN·m per tick: from `from`
+ * toward `to`, after k ticks */
+static int32_t ramped(int32_t from, int32_t to, uint32_t k)
+{
+    const int64_t moved = 1000 * (int64_t)k;
+    if (from < to) {
+        return (int32_t)(((int64_t)from + moved < to) ? (int64_t)from + moved : to);
+    }
+    return (int32_t)(((int64_t)from - moved > to) ? (int64_t)from - moved : to);
+}
+
 static void test_steering_torque_with_xcp_commits(void **state)
 {
     (void)state;
-    enum { N = 12, K0 = 4 };
+    enum { N = 1100, K0 = 500 };
     static eps_steer_torque_t a[N];
     static eps_steer_torque_t b[N];
     run_commit(1, a, N, K0);
-    /* (13) at 5° and -3°: M_tmax and -0.84 M_tmax of 489.5 N·m, then of 979.0 N·m */
+    /* (13) at 5° and -3°: M_tmax and -0.84 M_tmax of 489.5 N·m, then of 979.0 N·m; the output
+     * ramps in from 0 at 1 N·m per tick */
     for (uint32_t k = 0u; k <= K0 + 2u; k++) {
-        assert_int_equal(a[k].fl_mNm, 489500);
-        assert_int_equal(a[k].fr_mNm, -411180);
+        assert_int_equal(a[k].fl_mNm, ramped(0, 489500, k + 1u));
+        assert_int_equal(a[k].fr_mNm, ramped(0, -411180, k + 1u));
     }
-    /* the commit tick (K0 + 2) still answers with the old set; the next uses the new one */
+    /* the commit tick (K0 + 2) still answers with the old set; the next uses the new one: the
+     * function behind the output changed, so it ramps to the new torque (it does not step),
+     * and tracks it again from there */
     for (uint32_t k = K0 + 3u; k < N; k++) {
-        assert_int_equal(a[k].fl_mNm, 979000);
-        assert_int_equal(a[k].fr_mNm, -822360);
+        assert_int_equal(a[k].fl_mNm, ramped(489500, 979000, k - (K0 + 2u)));
+        assert_int_equal(a[k].fr_mNm, ramped(-411180, -822360, k - (K0 + 2u)));
     }
-    /* the same change by SAT_PARAM_WRITE (committed one tick earlier): the same torques, one
+    assert_int_equal(a[N - 1u].fl_mNm, 979000);
+    assert_int_equal(eps_loop_stats(&loop)->activations, 1u);
+    /* the same change by SAT_PARAM_WRITE (committed one tick earlier): the same ramp, one
      * tick earlier; the XCP path adds no step of its own */
     run_commit(0, b, N, K0);
     for (uint32_t k = 0u; k + 1u < N; k++) {
-        assert_int_equal(b[k].fl_mNm, a[k + 1u].fl_mNm);
-        assert_int_equal(b[k].fr_mNm, a[k + 1u].fr_mNm);
+        if (k <= K0 + 1u) {
+            assert_int_equal(b[k].fl_mNm, a[k].fl_mNm);
+            assert_int_equal(b[k].fr_mNm, a[k].fr_mNm);
+        } else {
+            assert_int_equal(b[k].fl_mNm, a[k + 1u].fl_mNm);
+            assert_int_equal(b[k].fr_mNm, a[k + 1u].fr_mNm);
+        }
     }
 }
 
