@@ -554,10 +554,16 @@ void eps_loop_tick(eps_loop_t *l)
     if (l->xcp != NULL) {
         eps_xcp_answer(l->xcp, l); /* the tick's one XCP command, after the loop's answers */
     }
-    if ((l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
-        (((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us) ||
-         (l->ticks_since_cmd > l->cfg.monitor_ticks))) {
-        l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
+    if (l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) {
+        if ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us) {
+            l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
+        } else if (l->ticks_since_cmd > l->cfg.monitor_ticks) {
+            /* the backstop: more than N ticks, less than the timeout by the clock: it runs at
+             * under half the rate of the ticks (note 18b) */
+            clock_fault(l);
+        } else {
+            /* NORMAL */
+        }
     }
     steer(l, periods);
     status_if_due(l, start);

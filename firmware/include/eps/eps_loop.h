@@ -22,8 +22,9 @@
  * has not advanced over N = max(2, ceil(2 * timeout_us / period_us)) consecutive ticks, or that
  * ran backwards (a step of 2^31 µs or more), is unusable: state CLOCK_FAULT, the output ramps
  * to 0 and SAT_STATUS goes out by tick count, until N consecutive ticks have seen it advance;
- * the next accepted SAT_SLIP_CMD then returns the state to NORMAL. A timeout also fires after
- * more than N ticks without an accepted SAT_SLIP_CMD, whatever the clock says.
+ * the next accepted SAT_SLIP_CMD then returns the state to NORMAL. The timeout has a backstop
+ * by tick count: more than N ticks without an accepted SAT_SLIP_CMD while the clock says the
+ * timeout has not passed is a clock too slow for the ticks: CLOCK_FAULT as well.
  *
  * Deadlines: the tick's nominal releases form a grid of cfg.period_us from the first tick;
  * a tick belongs to the grid point nearest to its start. A release without a tick (the loop
