@@ -56,6 +56,11 @@ uint8_t eps_xcp_table_load(eps_xcp_tables_t *t, eps_params_t *ps, uint32_t slot)
     if ((t->slot != EPS_XCP_NO_SLOT) && (t->slot != slot)) {
         return (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
     }
+    if ((t->slot != EPS_XCP_NO_SLOT) && eps_params_waiting(ps, t->slot)) {
+        /* the last load waits for its activation, so the slot's models still read the other
+         * bank, the one this load would write: not now */
+        return (uint8_t)EPS_PARAM_ACK_RESULT_OUT_OF_RANGE;
+    }
     if ((n < SAT_LUT_N_MIN) || (n > EPS_XCP_TABLE_LOAD_POINTS) ||
         (n_buckets > EPS_XCP_TABLE_LOAD_BUCKETS)) {
         return (uint8_t)EPS_PARAM_ACK_RESULT_SET_INCONSISTENT;

@@ -2432,6 +2432,52 @@ static void test_table_load_into_an_empty_slot(void **state)
     }
 }
 
+/* A load waits for its activation like a commit (docs/protocol.md note 12): behind 14 commits
+ * of other slots it becomes active 14 ticks later, and until then a new load into the slot is
+ * refused (result 2), since the slot's models still read the other RAM table */
+static void test_table_load_waits_behind_commits(void **state)
+{
+    (void)state;
+    connect();
+    static uint8_t img[TL_SIZE];
+    tl_area_image(&sat_lut_measured_example, img);
+    write_area(img);
+    set_mta(CTRL);
+    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* active from the end of this tick: nothing waits */
+    assert_int_equal(model3(0u, 4000), model3(1u, 4000));
+    const int32_t v[8] = {0, 267000, 5000, 13000, 11000, 2250, 7000, 27000};
+    for (uint8_t slot = 2u; slot < 16u; slot++) {
+        for (uint8_t id = 1u; id <= 7u; id++) {
+            push_pw(slot, id, 0u, v[id]);
+        }
+        tick();
+    }
+    tl_area_image(&nu_table, img);
+    write_area(img);
+    set_mta(CTRL);
+    /* 14 commits, then in the same tick the load: it waits behind them */
+    for (uint8_t slot = 2u; slot < 16u; slot++) {
+        push_pw(slot, 0u, 2u, 0);
+    }
+    const uint32_t a0 = eps_loop_stats(&loop)->activations;
+    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* this tick activates slot 2 */
+    assert_int_equal(eps_loop_stats(&loop)->activations, a0 + 1u);
+    set_mta(CTRL);
+    check_err(CMD(0xF0, 1, CMD_LOAD), ERR_OUT_OF_RANGE); /* the third tick: slot 0 waits */
+    assert_true(eps_params_waiting(&loop.params, 0u));
+    while (eps_params_waiting(&loop.params, 0u)) {
+        assert_int_equal(model3(0u, 5555), model3(1u, 5555)); /* still the first table */
+    }
+    /* behind 14 commits, of which slot 3's equals its active set (setup_tables): 13 rebuilt,
+     * then the load */
+    assert_int_equal(eps_loop_stats(&loop)->activations, a0 + 14u);
+    assert_int_equal(upload8(CTRL + 1u), 2);
+    assert_int_equal(model3(0u, 5555), model3(3u, 5555));
+    assert_int_not_equal(model3(0u, 5555), model3(1u, 5555));
+    set_mta(CTRL);
+    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* active, so a new load is taken */
+}
+
 static void test_table_load_refusals_change_nothing(void **state)
 {
     (void)state;
@@ -2609,6 +2655,7 @@ int main(void)
         cmocka_unit_test_setup(test_table_unload_restores_the_slots_own, setup_tables),
         cmocka_unit_test_setup(test_table_load_into_an_empty_slot, setup_tables),
         cmocka_unit_test_setup(test_table_load_refusals_change_nothing, setup_tables),
+        cmocka_unit_test_setup(test_table_load_waits_behind_commits, setup_tables),
         cmocka_unit_test_setup(test_table_load_sizes_at_the_limits, setup_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
