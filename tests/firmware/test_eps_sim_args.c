@@ -87,7 +87,8 @@ static void test_defaults_and_every_option(void **state)
     assert_string_equal(err_text, "");
 
     assert_int_equal(PARSE("--period-us", "50", "--timeout-ms=60000", "--max-per-tick", "32",
-                           "--ramp-nm-per-s=10000000", "--attach-measured", "15", "--can=can1"),
+                           "--ramp-nm-per-s=10000000", "--attach-measured", "15", "--can=can1",
+                           "--track-nm-per-s", "1", "--torque-limit-mnm=3276700"),
                      EPS_SIM_ARGS_RUN);
     assert_string_equal(ifname, "can1");
     assert_int_equal(cfg.period_us, 50);
@@ -95,6 +96,8 @@ static void test_defaults_and_every_option(void **state)
     assert_int_equal(cfg.max_per_tick, 32);
     assert_int_equal(cfg.max_rx_per_tick, EPS_DEFAULT_MAX_RX_PER_TICK); /* 256 >= 2 * 32 */
     assert_int_equal(cfg.ramp_Nm_per_s, 10000000u);
+    assert_int_equal(cfg.track_Nm_per_s, 1u);
+    assert_int_equal(cfg.torque_limit_mNm, 3276700u);
     assert_ptr_equal(cfg.measured[15], &sat_lut_measured_example);
     assert_null(cfg.measured[0]);
     assert_string_equal(err_text, "");
@@ -164,6 +167,14 @@ static void test_bad_values_name_option_and_reason(void **state)
                     "1..10000000");
     expect_bad_line(PARSE("--can", "vcan0", "--ramp-nm-per-s", "10000001"), "--ramp-nm-per-s",
                     NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--track-nm-per-s", "0"), "--track-nm-per-s",
+                    "1..10000000");
+    expect_bad_line(PARSE("--can", "vcan0", "--track-nm-per-s=10000001"), "--track-nm-per-s",
+                    NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--torque-limit-mnm", "0"), "--torque-limit-mnm",
+                    "1..3276700");
+    expect_bad_line(PARSE("--can", "vcan0", "--torque-limit-mnm", "3276701"),
+                    "--torque-limit-mnm", NULL);
     expect_bad_line(PARSE("--can", "vcan0", "--attach-measured", "16"), "--attach-measured",
                     "0..15");
     expect_bad_line(PARSE("--can", "vcan0", "--attach-measured", "x"), "--attach-measured", NULL);

@@ -24,7 +24,7 @@ STOP_PREFIX = "eps-sim: stopped after "
 STOP_COUNTERS = ("ticks", "SAT_TORQUE", "SAT_PARAM_ACK", "SAT_STATUS", "e2e_errors",
                  "overload_drops", "lost", "overruns", "max_exec_us", "rx_errors", "bus_errors",
                  "rx_overflows", "bus_off_events", "bus_restarts", "bus_off", "tx_full",
-                 "tx_errors")
+                 "tx_errors", "clock_faults", "activations")
 _STOP_HEAD = re.compile(r"eps-sim: stopped after (\d+) ticks: (.*)")
 _SENT_ITEM = re.compile(r"(\d+) (SAT_[A-Z_]+)(?: sent)?")
 _NAMED_ITEM = re.compile(r"([a-z][a-z0-9_]*) (\d+)")

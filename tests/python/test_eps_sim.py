@@ -211,5 +211,5 @@ def test_start_and_stop_lines_name_the_xcp_slave(xcp, running, counters):
     assert len(start) == 1 and start[0].endswith(f", {running}"), err
     assert len(stop) == 1, err
     assert ("xcp_cmds" in stop[0]) == counters, err
-    last = "xcp_tx_refused" if counters else "tx_errors"
+    last = "xcp_tx_refused" if counters else "activations"
     assert re.search(rf", {last} \d+$", stop[0]) is not None, err

@@ -27,6 +27,8 @@
 #define OPT_VERSION 262 /* no value */
 #define OPT_XCP_IDS 263
 #define OPT_NO_XCP 264 /* no value */
+#define OPT_TRACK_NM_PER_S 270
+#define OPT_TORQUE_LIMIT_MNM 271
 
 static const struct option long_options[] = {
     {"can", required_argument, NULL, OPT_CAN},
@@ -34,6 +36,8 @@ static const struct option long_options[] = {
     {"timeout-ms", required_argument, NULL, OPT_TIMEOUT_MS},
     {"max-per-tick", required_argument, NULL, OPT_MAX_PER_TICK},
     {"ramp-nm-per-s", required_argument, NULL, OPT_RAMP_NM_PER_S},
+    {"track-nm-per-s", required_argument, NULL, OPT_TRACK_NM_PER_S},
+    {"torque-limit-mnm", required_argument, NULL, OPT_TORQUE_LIMIT_MNM},
     {"attach-measured", required_argument, NULL, OPT_ATTACH_MEASURED},
     {"xcp-ids", required_argument, NULL, OPT_XCP_IDS},
     {"no-xcp", no_argument, NULL, OPT_NO_XCP},
@@ -47,7 +51,8 @@ static void usage(FILE *out)
     (void)fprintf(
         out,
         "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
-        "               [--ramp-nm-per-s N] [--attach-measured SLOT]\n"
+        "               [--ramp-nm-per-s N] [--track-nm-per-s N] [--torque-limit-mnm N]\n"
+        "               [--attach-measured SLOT]\n"
         "               [--xcp-ids CMD,RES | --no-xcp]\n\n"
         "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
         "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
@@ -66,6 +71,10 @@ static void usage(FILE *out)
         "                       ramps (to 0 in TIMEOUT or after a degraded answer, and\n"
         "                       back), N*m/s, 1..%u (default %u); an upper bound for every\n"
         "                       period: sub-mN*m steps are accumulated, never rounded up\n"
+        "  --track-nm-per-s N   the most it moves while it tracks valid answers, N*m/s,\n"
+        "                       1..%u (default %u)\n"
+        "  --torque-limit-mnm N its largest magnitude, whatever a model answers, mN*m,\n"
+        "                       1..%u (default %u)\n"
         "  --attach-measured SLOT  attach the example measured-data table\n"
         "                       (sat_lut_measured_example) to parameter slot SLOT, 0..15,\n"
         "                       as its model 3 (slots 2..15 still need a committed set)\n"
@@ -83,7 +92,9 @@ static void usage(FILE *out)
         "message on stderr); 1 other failure.\n",
         EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US, EPS_TIMEOUT_US_MAX / 1000u,
         EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
-        EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S, EPS_DEFAULT_XCP_CMD_ID,
+        EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S, EPS_RAMP_NM_PER_S_MAX,
+        EPS_DEFAULT_TRACK_NM_PER_S, EPS_TORQUE_LIMIT_MNM_MAX, EPS_DEFAULT_TORQUE_LIMIT_MNM,
+        EPS_DEFAULT_XCP_CMD_ID,
         EPS_DEFAULT_XCP_RES_ID);
 }
 
@@ -270,6 +281,18 @@ static eps_sim_args_result_t apply_option(int c, const char *name, const char *v
             return bad_value(err, name, val, "an integer 1..10000000");
         }
         cfg->ramp_Nm_per_s = v;
+        break;
+    case OPT_TRACK_NM_PER_S:
+        if (parse_u32(val, 1u, EPS_RAMP_NM_PER_S_MAX, &v) != 0) {
+            return bad_value(err, name, val, "an integer 1..10000000");
+        }
+        cfg->track_Nm_per_s = v;
+        break;
+    case OPT_TORQUE_LIMIT_MNM:
+        if (parse_u32(val, 1u, EPS_TORQUE_LIMIT_MNM_MAX, &v) != 0) {
+            return bad_value(err, name, val, "an integer 1..3276700");
+        }
+        cfg->torque_limit_mNm = v;
         break;
     default: /* OPT_ATTACH_MEASURED: the only other code with a value */
         if (parse_u32(val, 0u, EPS_PARAM_SLOTS - 1u, &v) != 0) {

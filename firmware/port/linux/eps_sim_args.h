@@ -23,7 +23,8 @@ typedef enum {
  * Reads the options of argv[1..argc-1] in order into *cfg (start it from
  * eps_loop_config_default) and *ifname (NULL until --can; it then points into argv), and stops
  * at the first that is bad or at --help or --version. Options: --can IFNAME (required),
- * --period-us N, --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --attach-measured SLOT,
+ * --period-us N, --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --track-nm-per-s N,
+ * --torque-limit-mnm N, --attach-measured SLOT,
  * --xcp-ids CMD,RES (cfg->xcp_cmd_id, cfg->xcp_res_id), --no-xcp (cfg->xcp = NULL: the caller
  * points cfg->xcp at its slave before the call, as main() does; not with --xcp-ids),
  * -h/--help, --version; each value as "--opt VALUE" or "--opt=VALUE", names in full (no

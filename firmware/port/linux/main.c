@@ -95,9 +95,11 @@ int main(int argc, char **argv)
         xcp_text = xcp_ids;
     }
     (void)fprintf(stderr,
-                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, %s\n",
+                  "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, "
+                  "torque limit %u mN*m, ramp %u N*m/s, tracking %u N*m/s, %s\n",
                   ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
-                  (unsigned)cfg.max_per_tick, xcp_text);
+                  (unsigned)cfg.max_per_tick, (unsigned)cfg.torque_limit_mNm,
+                  (unsigned)cfg.ramp_Nm_per_s, (unsigned)cfg.track_Nm_per_s, xcp_text);
 
     const uint64_t period_ns = (uint64_t)cfg.period_us * 1000u;
     struct timespec next;
@@ -135,13 +137,14 @@ int main(int argc, char **argv)
         "eps-sim: stopped after %u ticks: %u SAT_TORQUE, %u SAT_PARAM_ACK, %u SAT_STATUS sent; "
         "e2e_errors %u, overload_drops %u, lost %u, overruns %u, max_exec_us %u, "
         "rx_errors %u, bus_errors %u, rx_overflows %u, bus_off_events %u, bus_restarts %u, "
-        "bus_off %u, tx_full %u, tx_errors %u%s\n",
+        "bus_off %u, tx_full %u, tx_errors %u, clock_faults %u, activations %u%s\n",
         (unsigned)s->ticks, (unsigned)s->cmds_answered, (unsigned)s->acks_answered,
         (unsigned)s->status_sent, (unsigned)s->e2e_errors, (unsigned)s->overload_drops,
         (unsigned)s->lost_frames, (unsigned)s->overruns, (unsigned)s->max_exec_us,
         (unsigned)s->rx_errors, (unsigned)s->bus_errors, (unsigned)s->rx_overflows,
         (unsigned)s->bus_off_events, (unsigned)s->bus_restarts, (unsigned)s->bus_off,
-        (unsigned)s->tx_full, (unsigned)s->tx_errors, xcp_counters);
+        (unsigned)s->tx_full, (unsigned)s->tx_errors, (unsigned)s->clock_faults,
+        (unsigned)s->activations, xcp_counters);
     eps_linux_can_close(&can);
     return 0;
 }
