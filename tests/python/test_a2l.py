@@ -164,7 +164,8 @@ def test_the_conversions_are_the_parameter_table(db):
         cm = session.query(model.CompuMethod).filter(model.CompuMethod.name == c.conversion).one()
         assert cm.coeffs_linear.a == pytest.approx(p.si_per_lsb), p.name
     vt = session.query(model.CompuVtab).filter(model.CompuVtab.name == "VT_state").one()
-    assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "INIT", 1: "NORMAL", 2: "TIMEOUT"}
+    assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "INIT", 1: "NORMAL", 2: "TIMEOUT",
+                                                          3: "CLOCK_FAULT"}
     vt = session.query(model.CompuVtab).filter(model.CompuVtab.name == "VT_command").one()
     assert {int(v.inVal): v.outVal for v in vt.pairs} == {0: "none", 1: "commit", 2: "discard",
                                                           3: "load table", 4: "unload table"}

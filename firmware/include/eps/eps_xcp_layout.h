@@ -66,11 +66,11 @@ extern "C" {
 /* The measurement area, read only: every field at EPS_XCP_MEAS_BASE + EPS_XCP_MEAS_<name> */
 #define EPS_XCP_MEAS_BASE 0x00040000u
 #define EPS_XCP_MEAS_SIZE 116u
-/* UBYTE: loop state: 0 INIT, 1 NORMAL, 2 TIMEOUT (SAT_STATUS.state) */
+/* UBYTE: loop state: 0 INIT, 1 NORMAL, 2 TIMEOUT, 3 CLOCK_FAULT (SAT_STATUS.state) */
 #define EPS_XCP_MEAS_STATE 0u
-/* UBYTE: 1 = the steering torque follows valid answers directly, 0 = it ramps */
+/* UBYTE: 1 = the steering torque tracks valid answers (at the tracking slew), 0 = it ramps */
 #define EPS_XCP_MEAS_TRACKING 1u
-/* UBYTE: 1 = the target is the torque of a valid answer (result 0) */
+/* UBYTE: 1 = the target is the torque of a valid answer (result 0) since tracking last ended */
 #define EPS_XCP_MEAS_TARGET_VALID 2u
 /* SLONG, mN·m: steering torque handed to the steering controller, front left
  * (eps_loop_steering_torque) */
