@@ -164,7 +164,7 @@ static void test_the_descriptor_is_the_map(void **state)
         {0x00010000u, 512u},
         {0x00020000u, 64u},
         {0x00030000u, 512u},
-        {0x00040000u, 116u},
+        {0x00040000u, 124u},
         {0x00050000u, 8u + (uint32_t)strlen(SAT_VERSION_STRING)},
         {0x00050040u, 7u},
         {0x00050080u, 4u},
@@ -180,9 +180,9 @@ static void test_the_descriptor_is_the_map(void **state)
     for (uint32_t p = 0u; p < 7u; p++) {
         assert_int_equal(m->param_offset[p], 4u * p);
     }
-    /* the measurement area: state UBYTE +0, steer_fl_mNm SLONG +4, ticks ULONG +24, the last
-     * field xcp_tx_refused ULONG +112 */
-    assert_int_equal(m->field_count, 31);
+    /* the measurement area: state UBYTE +0, steer_fl_mNm SLONG +4, ticks ULONG +24,
+     * xcp_tx_refused ULONG +112, the last field clock_faults ULONG +120 */
+    assert_int_equal(m->field_count, 33);
     assert_int_equal(m->field[0].offset, 0);
     assert_int_equal(m->field[0].type, 1);
     assert_int_equal(m->field[3].offset, 4);
@@ -190,6 +190,8 @@ static void test_the_descriptor_is_the_map(void **state)
     assert_int_equal(m->field[8].offset, 24);
     assert_int_equal(m->field[8].type, 4);
     assert_int_equal(m->field[30].offset, 112);
+    assert_int_equal(m->field[32].offset, 120);
+    assert_int_equal(m->field[32].type, 4);
     assert_memory_equal(m->id_text, "SAT ECU " SAT_VERSION_STRING,
                         sizeof("SAT ECU " SAT_VERSION_STRING));
     assert_memory_equal(m->a2l_name, "sat_ecu", 8);

@@ -218,7 +218,7 @@ def test_every_measurement(db):
         low = -(1 << (8 * size - 1)) if signed else 0
         assert m.lowerLimit >= low and m.upperLimit <= (1 << (8 * size)) - 1, f.name
         assert any("FIXED_EVENT_LIST" in i.raw and "EVENT 0" in i.raw for i in m.if_data), f.name
-    assert meas["state"].conversion == "CM_state" and meas["state"].upperLimit == 2
+    assert meas["state"].conversion == "CM_state" and meas["state"].upperLimit == 3
     assert meas["steer_fl_mNm"].conversion == "CM_mNm" and meas["max_exec_us"].conversion == "CM_us"
 
 

@@ -65,7 +65,7 @@ extern "C" {
 
 /* The measurement area, read only: every field at EPS_XCP_MEAS_BASE + EPS_XCP_MEAS_<name> */
 #define EPS_XCP_MEAS_BASE 0x00040000u
-#define EPS_XCP_MEAS_SIZE 116u
+#define EPS_XCP_MEAS_SIZE 124u
 /* UBYTE: loop state: 0 INIT, 1 NORMAL, 2 TIMEOUT, 3 CLOCK_FAULT (SAT_STATUS.state) */
 #define EPS_XCP_MEAS_STATE 0u
 /* UBYTE: 1 = the steering torque tracks valid answers (at the tracking slew), 0 = it ramps */
@@ -130,6 +130,10 @@ extern "C" {
 #define EPS_XCP_MEAS_XCP_DAQ_FRAMES 108u
 /* ULONG: XCP frames the port refused (eps_xcp_stats_t.tx_refused) */
 #define EPS_XCP_MEAS_XCP_TX_REFUSED 112u
+/* ULONG: eps_stats_t.activations: slots whose models a commit or a table attach rebuilt */
+#define EPS_XCP_MEAS_ACTIVATIONS 116u
+/* ULONG: eps_stats_t.clock_faults: entries into CLOCK_FAULT */
+#define EPS_XCP_MEAS_CLOCK_FAULTS 120u
 
 /* The identification strings (not terminated; an upload reads exactly their length) */
 #define EPS_XCP_ID_TEXT_ADDR 0x00050000u
@@ -218,7 +222,7 @@ extern "C" {
 #define EPS_XCP_MAP_MAGIC 0x4D504358u
 #define EPS_XCP_MAP_VERSION 2u
 #define EPS_XCP_MAP_PARAMS 7u
-#define EPS_XCP_MAP_FIELDS 31u
+#define EPS_XCP_MAP_FIELDS 33u
 /* in eps_xcp_map_field_t.type: a signed field */
 #define EPS_XCP_MAP_SIGNED 0x100u
 

@@ -55,6 +55,8 @@ void eps_xcp_layout_meas(const eps_loop_t *l, const eps_xcp_t *x, uint8_t img[EP
     meas_put_u32(&img[EPS_XCP_MEAS_XCP_RX_DROPPED], (uint32_t)x->stats.rx_dropped);
     meas_put_u32(&img[EPS_XCP_MEAS_XCP_DAQ_FRAMES], (uint32_t)x->stats.daq_frames);
     meas_put_u32(&img[EPS_XCP_MEAS_XCP_TX_REFUSED], (uint32_t)x->stats.tx_refused);
+    meas_put_u32(&img[EPS_XCP_MEAS_ACTIVATIONS], (uint32_t)l->stats.activations);
+    meas_put_u32(&img[EPS_XCP_MEAS_CLOCK_FAULTS], (uint32_t)l->stats.clock_faults);
 }
 
 void eps_xcp_layout_slot(const sat_params_t *p, uint8_t img[EPS_XCP_SLOT_STRIDE])
@@ -155,6 +157,8 @@ const eps_xcp_map_t eps_xcp_map = {
             {EPS_XCP_MEAS_XCP_RX_DROPPED, 4u},
             {EPS_XCP_MEAS_XCP_DAQ_FRAMES, 4u},
             {EPS_XCP_MEAS_XCP_TX_REFUSED, 4u},
+            {EPS_XCP_MEAS_ACTIVATIONS, 4u},
+            {EPS_XCP_MEAS_CLOCK_FAULTS, 4u},
         },
     .id_text = EPS_XCP_ID_TEXT,
     .a2l_name = EPS_XCP_A2L_NAME,
