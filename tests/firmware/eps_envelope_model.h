@@ -3,12 +3,14 @@
  * envelope, shared by the property tests (test_eps_envelope.c), the fault-injection tests
  * (test_eps_faults.c) and the fuzz target (tests/fuzz/fuzz_rx.c).
  *
- * Written from the documents, not from eps_loop.c: eps_loop.h (tick, grid, envelope of
- * eps_loop_steering_torque), eps_port.h (rx events, tx refusals), eps_params.h and
- * docs/protocol.md and its implementation notes (receive rule, result codes, commit timing, status
- * grid, timeout), the DBC (byte layout) and eps_test_util.h (bit-by-bit CRC). The tire torques are
- * the library's (sat_tire_init / sat_tire_eval on the same parameter sets): the library, not the
- * loop.
+ * Written from the documents, not from eps_loop.c: eps_loop.h (tick, grid, clock monitor,
+ * envelope of eps_loop_steering_torque, eps_config_t, eps_stats_t), eps_port.h (rx events, tx
+ * refusals), eps_params.h (one activation per tick, oldest first; an equal set rebuilds
+ * nothing) and docs/protocol.md ("The loop tick", "States", "The steering torque envelope",
+ * "SAT_STATUS schedule", "Configuration", notes 1-18b: receive rule, result codes, commit
+ * timing, status grid, timeout and its backstop, clock monitor), the DBC (byte layout) and
+ * eps_test_util.h (bit-by-bit CRC). The tire torques are the library's (sat_tire_init /
+ * sat_tire_eval on the same parameter sets): the library, not the loop.
  *
  * em_t holds the loop under test, the fake port, a spy port between them (it logs every
  * frame the loop hands to tx, whatever the fake answers, so refused frames are seen and
@@ -16,29 +18,76 @@
  * and the model's mirror of its queue), runs em_tick(h, now) and gets NULL or the first
  * violated rule. Every tick checks:
  *  - every frame handed to tx, byte for byte and in order (answers of the accepted frames
- *    within the per-tick limit in arrival order, then SAT_STATUS when due), counters and CRC;
+ *    within the per-tick limit in arrival order, then SAT_STATUS when due by time or, while
+ *    the clock is unusable, by tick count), counters and CRC;
  *  - the drain: the loop read exactly the rx entries the model did (at most max_rx_per_tick
  *    calls, EMPTY ends the drain, the rest stays queued);
  *  - the state and every counter of eps_stats_t (tx_full / tx_errors against what the port
- *    returned, cmds_answered / acks_answered / status_sent against the frames handed to tx);
+ *    returned, cmds_answered / acks_answered / status_sent against the frames handed to tx,
+ *    clock_faults, activations);
  *  - the output against the model (exact), and on its own, from the loop's output alone and
- *    the model's notion of tracking, the envelope of eps_loop_steering_torque():
- *    (a) outside tracking a tick moves each wheel by at most ceil(ramp * period_us * periods
- *        / 1000) mN·m (periods: grid points elapsed), toward the target, never beyond it;
- *    (b) over any run of non-tracking ticks (every window of up to EM_HIST ticks ending at
+ *    the model's notion of tracking and of the tick's periods, the envelope of
+ *    eps_loop_steering_torque():
+ *    (L) |output| <= torque_limit_mNm on every wheel, every tick;
+ *    (T) a tick that tracks moves each wheel by at most ceil(track * period_us / 1000) mN·m,
+ *        and by nothing when it earned no grid period, toward the target, never beyond it;
+ *    (R) a tick outside tracking moves each wheel by at most ceil(k * ramp * period_us / 1000)
+ *        mN·m, k = 1 in CLOCK_FAULT, else min(periods, 2), toward the target (0 after a
+ *        degraded answer and outside NORMAL), never beyond it;
+ *    (W) over any run of non-tracking ticks (every window of up to EM_HIST ticks ending at
  *        this one, and the whole run) the travelled |delta| sum per wheel is at most
- *        ceil(ramp * P * period_us / 1000), P the periods of the window;
- *    (c) a tick follows directly (any step) only while tracking is legitimate: a valid answer
- *        (result 0) was reached by the ramp and no degraded answer, INIT or TIMEOUT came since;
- *        then the output is that last valid answer's library torque.
- * Tracking as eps_loop.h defines it: it begins when the output reaches the torque of a valid
- * answer (the last one) and ends with a degraded answer (result != 0) or in INIT / TIMEOUT.
+ *        ceil(P * ramp * period_us / 1000), P the sum of the ticks' k;
+ *    (C) a tick tracks (moves up to the slew) only while tracking is legitimate: the output
+ *        reached a target set by a valid answer (result 0) since tracking last ended, and
+ *        since then came no degraded answer, no state but NORMAL, no valid answer of another
+ *        (model, param_set) than the previous valid one, no activation of the slot of the last
+ *        valid answer.
  *
- * Readings where the documents leave a detail open (each is also what the loop's own unit
- * tests assert): the first tick earns one period; a tick exactly half-way between two grid
- * points belongs to the later one; a tick before its grid point (clock early or backward)
- * earns 0 periods and leaves the grid where it was. The counters saturate at UINT32_MAX
- * (protocol v1, "since start, saturating", and eps_loop.h's eps_stats_t).
+ * The model's rules (the documents' words, and where they leave a detail open, the reading
+ * taken here; each reading marked "reading"):
+ *  - Grid (note 16): the first tick earns one period; a tick belongs to the grid point nearest
+ *    its start, a tick exactly half-way to the later one; a tick before its grid point earns
+ *    0 periods and leaves the grid where it was; releases skipped are overruns, and so is a
+ *    tick that ends after release + period. Exec times of 2^31 us or more are not recorded.
+ *  - Clock monitor (note 18b): d = start - previous start modulo 2^32; d = 0 not advanced,
+ *    d >= 2^31 backwards, else advanced. N = max(2, ceil(2 * timeout_us / period_us)). Usable
+ *    -> unusable at a backwards tick or the N-th consecutive non-advancing one; unusable ->
+ *    usable at the N-th consecutive advancing one (any other tick restarts that count). The
+ *    tick that finds it unusable: state CLOCK_FAULT, clock_faults + 1. While unusable: each
+ *    tick is its own grid point (one period, reading), no overrun (neither skipped releases
+ *    nor a late end), SAT_STATUS every floor(100000 / period_us) ticks after the previous one.
+ *    The tick it is usable again restarts the grid there (that tick earns one period, like the
+ *    first; reading) and the SAT_STATUS time grid so that the next frame is due when the tick
+ *    count would have sent it: at start + (S - c) * period_us, c the ticks since the last
+ *    frame (at once if c >= S; reading). Its late end counts as an overrun (the clock is
+ *    usable; reading).
+ *  - States: an accepted SAT_SLIP_CMD (dropped by the limit or not) refreshes the timeout and
+ *    moves INIT and TIMEOUT to NORMAL, and CLOCK_FAULT to NORMAL only while the clock is
+ *    usable. NORMAL -> TIMEOUT when start - start of the last command tick > timeout_us, or
+ *    more than N ticks ran since that tick. CLOCK_FAULT stays until a command arrives with the
+ *    clock usable. The ramp's k is 1 in state CLOCK_FAULT, also in the ticks after the clock is
+ *    usable again and before the next command (note 18 says "in CLOCK_FAULT"; reading).
+ *  - Envelope (note 18, per tick after the answers and the timeout check): a valid answer
+ *    sets the target to its library torque clamped to +-torque_limit_mNm; one of another
+ *    (model, param_set) than the previous valid answer first ends tracking, and then counts
+ *    as the first answer of the new function (its target counts as valid: reading of "ramps
+ *    to the torque of the next valid answer"); a degraded answer ends tracking, target 0;
+ *    outside NORMAL tracking ends, target 0; the activation of the slot of the last valid
+ *    answer (its models rebuilt) at the end of a tick ends tracking. Ending tracking makes
+ *    the target not count as valid; the carried fraction is dropped only when tracking was on
+ *    (dropping it at every non-NORMAL tick would stop a ramp whose period earns less than
+ *    1 mN·m, which "a ramp always reaches its target" excludes; reading). Move: tracking by
+ *    (periods >= 1 ? 1 : 0) * floor(track * period_us * 2^16 / 1000), else by
+ *    k * floor(ramp * period_us * 2^16 / 1000), in 2^-16 mN·m plus the carried fraction,
+ *    whole mN·m, the rest carried; reaching the target drops it. Tracking begins when both
+ *    wheels equal a target that counts as valid.
+ *  - Activations (note 12, eps_params.h): a passed commit of a slot that does not wait joins
+ *    the end of the queue; one that waits keeps its place with the latest set. At the end of
+ *    a tick, after SAT_STATUS, the oldest waiting slot is activated: if its set equals its
+ *    active set (the tables never change here) nothing is rebuilt, else its models are built
+ *    and activations + 1.
+ * The counters saturate at UINT32_MAX (protocol v1, "since start, saturating", and eps_loop.h's
+ * eps_stats_t).
  */
 #ifndef EPS_ENVELOPE_MODEL_H
 #define EPS_ENVELOPE_MODEL_H
@@ -81,7 +130,7 @@ typedef struct {
     sat_params_t staging;
     sat_params_t latest; /* the latest committed set: next while pending, else active */
     sat_params_t next;
-    uint8_t pending;
+    uint8_t pending; /* waits for its activation (in the queue em_t.aq) */
     uint8_t valid;
     sat_tire_t tire;
 } em_slot_t;
@@ -93,9 +142,17 @@ typedef struct {
 
 /* what the last tick did, for the tests' own assertions and coverage counts */
 typedef struct {
-    uint32_t periods;
-    int follow;            /* the output followed a valid answer directly (tracking) */
-    int reached;           /* tracking began in this tick */
+    uint32_t periods;   /* grid periods the tick earned */
+    uint32_t k;         /* ramp periods the tick earned: 1 in CLOCK_FAULT, else min(periods, 2) */
+    int follow;         /* the tick's move was a tracking one (at the slew) */
+    int reached;        /* tracking began in this tick */
+    int track_end;      /* tracking was on and ended in this tick (answers, state, activation) */
+    int clock_bad;      /* the clock was unusable in this tick */
+    int clock_fault;    /* the clock became unusable in this tick */
+    int clock_good;     /* the clock became usable again in this tick */
+    uint32_t activated; /* the slot activated (models rebuilt) at its end, else EM_SLOTS */
+    uint32_t switched;  /* the slot the switch took (rebuilt or equal), else EM_SLOTS */
+    uint32_t func_changes; /* valid answers of another (model, param_set) than the previous */
     uint32_t accepted_cmd; /* accepted SAT_SLIP_CMD, dropped by the limit included */
     uint32_t accepted_pw;
     uint32_t answered_cmd;
@@ -125,7 +182,11 @@ typedef struct {
     uint32_t tx_errors;
 
     /* the model */
-    uint64_t step_q16; /* ramp per period, 2^-16 mN·m, rounded down once */
+    uint64_t step_q16;  /* ramp per period, 2^-16 mN·m, rounded down once */
+    uint64_t track_q16; /* tracking slew per period, 2^-16 mN·m, rounded down once */
+    int32_t limit;      /* torque_limit_mNm */
+    uint32_t monitor_n; /* N of the clock monitor and the timeout backstop */
+    uint32_t status_n;  /* SAT_STATUS period by tick count, floor(100 ms / period) */
     em_rx_t q[EM_QUEUE];
     uint32_t q_head;
     uint32_t q_count;
@@ -134,6 +195,13 @@ typedef struct {
     em_e2e_t e2e_pw;
     em_slot_t slot[EM_SLOTS];
     int started;
+    uint32_t prev_start;      /* the previous tick's start */
+    int clock_bad;            /* the clock is unusable */
+    uint32_t clock_run;       /* consecutive non-advancing (usable) / advancing (unusable) ticks */
+    uint32_t ticks_since_cmd; /* ticks since the one that accepted the last SAT_SLIP_CMD */
+    uint32_t ticks_since_status; /* ticks since the one that sent the last SAT_STATUS */
+    uint8_t aq[EM_SLOTS];        /* waiting slots, oldest first */
+    uint32_t aq_n;
     uint32_t release;
     uint32_t last_cmd;
     uint32_t next_status;
@@ -144,7 +212,9 @@ typedef struct {
     int32_t target[2];
     int32_t out[2];
     uint32_t rem[2];
-    int have_valid;        /* a valid answer since start */
+    int have_valid;      /* a valid answer since start: valid_model, valid_set hold it */
+    uint8_t valid_model; /* (model, param_set) of the last valid answer */
+    uint8_t valid_set;
     int32_t last_valid[2]; /* the library torques of the last valid answer */
     uint8_t ctr_torque, ctr_status, ctr_ack;
     eps_stats_t st;
@@ -160,6 +230,10 @@ typedef struct {
         uint32_t d[2];
     } hist[EM_HIST];
     uint32_t hist_pos;
+    /* called after the tick's answers, envelope and SAT_STATUS, before its switch (the point
+     * where the XCP slave's command runs in the loop); NULL = none */
+    void (*pre_switch)(void *ctx);
+    void *pre_switch_ctx;
     uint64_t seg_periods; /* the current run of non-tracking ticks */
     uint64_t seg_travel[2];
 
@@ -239,6 +313,14 @@ static inline int em_start(em_t *h, const eps_config_t *cfg, uint32_t t0)
         return 0;
     }
     h->step_q16 = (((uint64_t)cfg->ramp_Nm_per_s * cfg->period_us) << 16) / 1000u;
+    h->track_q16 = (((uint64_t)cfg->track_Nm_per_s * cfg->period_us) << 16) / 1000u;
+    h->limit = (int32_t)cfg->torque_limit_mNm;
+    const uint64_t twice = 2u * (uint64_t)cfg->timeout_us;
+    h->monitor_n = (uint32_t)((twice + cfg->period_us - 1u) / cfg->period_us);
+    if (h->monitor_n < 2u) {
+        h->monitor_n = 2u;
+    }
+    h->status_n = EPS_STATUS_PERIOD_US / cfg->period_us;
     for (uint32_t i = 0; i < EM_SLOTS; i++) {
         em_slot_t *s = &h->slot[i];
         if (i < (uint32_t)SAT_BUILTIN_COUNT) {
@@ -427,6 +509,24 @@ static inline em_tx_t *em_want(em_t *h, uint32_t id)
     return w;
 }
 
+/* tracking ends (note 18 step 2): the target no longer counts as valid; the carried
+ * fraction is dropped if the output was tracking */
+static inline void em_end_tracking(em_t *h)
+{
+    if (h->tracking) {
+        h->rem[0] = 0u;
+        h->rem[1] = 0u;
+        h->last.track_end = 1;
+    }
+    h->tracking = 0;
+    h->target_valid = 0;
+}
+
+static inline int32_t em_clamp(int32_t v, int32_t limit)
+{
+    return (v > limit) ? limit : ((v < -limit) ? -limit : v);
+}
+
 static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
 {
     const uint8_t model = (uint8_t)(d[1] >> 4);
@@ -455,10 +555,18 @@ static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
                        (((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 0x20u : 0u));
         em_put16(&w->d[2], em_dnm(sat_torque_trunc_mNm(&fl)));
         em_put16(&w->d[4], em_dnm(sat_torque_trunc_mNm(&fr)));
-        h->target[0] = fl.torque_mNm;
-        h->target[1] = fr.torque_mNm;
+        /* another function behind the output: tracking ends; this answer is the first of
+         * the new one (the first valid answer since start compares with nothing) */
+        if (h->have_valid && ((model != h->valid_model) || (set != h->valid_set))) {
+            em_end_tracking(h);
+            h->last.func_changes++;
+        }
+        h->target[0] = em_clamp(fl.torque_mNm, h->limit);
+        h->target[1] = em_clamp(fr.torque_mNm, h->limit);
         h->target_valid = 1;
         h->have_valid = 1;
+        h->valid_model = model;
+        h->valid_set = set;
         h->last_valid[0] = fl.torque_mNm;
         h->last_valid[1] = fr.torque_mNm;
         h->last.valid_answers++;
@@ -466,8 +574,7 @@ static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
         b1 = (uint8_t)(b1 | 0x40u); /* degraded: target 0, tracking ends */
         h->target[0] = 0;
         h->target[1] = 0;
-        h->target_valid = 0;
-        h->tracking = 0;
+        em_end_tracking(h);
         h->last.degraded_answers++;
     }
     w->d[1] = b1;
@@ -475,6 +582,63 @@ static inline void em_answer_cmd(em_t *h, const uint8_t d[8])
     w->d[7] = result;
     em_add(&h->st.cmds_answered, 1u);
     h->last.answered_cmd++;
+}
+
+/** A commit of slot's staging copy that passed the validation: it waits for its activation;
+ *  a slot that waits already keeps its place in the queue (note 12). The caller resets the
+ *  staging copy. */
+static inline void em_commit(em_t *h, uint32_t slot)
+{
+    em_slot_t *s = &h->slot[slot];
+    s->next = s->staging;
+    s->latest = s->staging;
+    if (s->pending == 0u) {
+        s->pending = 1u;
+        h->aq[h->aq_n++] = (uint8_t)slot;
+    }
+}
+
+static inline int em_params_equal(const sat_params_t *a, const sat_params_t *b)
+{
+    return (a->c_theta_mNm_per_deg == b->c_theta_mNm_per_deg) &&
+           (a->theta_a_mdeg == b->theta_a_mdeg) && (a->theta_b_mdeg == b->theta_b_mdeg) &&
+           (a->k_t_e4 == b->k_t_e4) && (a->contact_len_e4_m == b->contact_len_e4_m) &&
+           (a->phi_e4 == b->phi_e4) && (a->r_n_N == b->r_n_N);
+}
+
+/* the end of a tick: the oldest waiting slot becomes active (note 12); an equal set rebuilds
+ * nothing, a rebuilt slot that gave the last valid answer ends tracking (note 18) */
+static inline void em_switch(em_t *h)
+{
+    h->last.activated = EM_SLOTS;
+    h->last.switched = EM_SLOTS;
+    if (h->aq_n == 0u) {
+        return;
+    }
+    const uint32_t i = h->aq[0];
+    memmove(&h->aq[0], &h->aq[1], (h->aq_n - 1u) * sizeof h->aq[0]);
+    h->aq_n--;
+    em_slot_t *s = &h->slot[i];
+    s->pending = 0u;
+    h->last.switched = i;
+    if ((s->valid != 0u) && em_params_equal(&s->next, &s->active)) {
+        return;
+    }
+    sat_tire_t t;
+    if (sat_tire_init(&t, &s->next, NULL) == SAT_OK) {
+        s->active = s->next;
+        s->tire = t;
+        s->valid = 1u;
+        em_add(&h->st.activations, 1u);
+        h->last.activated = i;
+        if (h->have_valid && (h->valid_set == i)) {
+            em_end_tracking(h);
+        }
+    } else {
+        em_add(&h->st.switch_errors, 1u);
+        s->latest = s->active;
+        s->staging = s->active;
+    }
 }
 
 static inline void em_answer_pw(em_t *h, const uint8_t d[8])
@@ -504,9 +668,7 @@ static inline void em_answer_pw(em_t *h, const uint8_t d[8])
         }
     } else if (op == 2u) {
         if (sat_params_validate(&s->staging) == SAT_OK) {
-            s->next = s->staging;
-            s->latest = s->staging;
-            s->pending = 1u;
+            em_commit(h, set);
             result = 0u;
             h->last.commits_ok++;
         } else {
@@ -551,15 +713,14 @@ static inline void em_event(em_t *h, uint8_t kind)
     }
 }
 
-/* the whole-mN·m ramp of eps_loop.h; allowance in 2^-16 mN·m, huge = covers any distance */
-static inline int32_t em_approach(int32_t v, int32_t target, uint64_t earned, int huge,
-                                  uint32_t *rem)
+/* the whole-mN·m move of note 18 step 3: allowance earned + carried in 2^-16 mN·m */
+static inline int32_t em_approach(int32_t v, int32_t target, uint64_t earned, uint32_t *rem)
 {
     const int64_t d = (int64_t)target - (int64_t)v;
     const uint64_t dist = (d < 0) ? (uint64_t)(-d) : (uint64_t)d;
     const uint64_t allowance = earned + *rem;
     const uint64_t move = allowance >> 16;
-    if (huge || (move >= dist)) {
+    if (move >= dist) {
         *rem = 0u;
         return target;
     }
@@ -567,25 +728,71 @@ static inline int32_t em_approach(int32_t v, int32_t target, uint64_t earned, in
     return (int32_t)((d < 0) ? (int64_t)v - (int64_t)move : (int64_t)v + (int64_t)move);
 }
 
+/* step 1 of a tick: the clock monitor (note 18b) and the grid (note 16); the tick's periods */
+static inline uint32_t em_clock(em_t *h, uint32_t start)
+{
+    const uint32_t p = h->cfg.period_us;
+    if (h->started == 0) {
+        h->started = 1;
+        h->prev_start = start;
+        h->release = start;
+        h->next_status = start;
+        return 1u;
+    }
+    em_add(&h->ticks_since_cmd, 1u);
+    em_add(&h->ticks_since_status, 1u);
+    const uint32_t d = start - h->prev_start;
+    h->prev_start = start;
+    const int advanced = (d != 0u) && (d < UINT32_C(0x80000000));
+    if (h->clock_bad == 0) {
+        if (d >= UINT32_C(0x80000000)) {
+            h->clock_bad = 1;
+        } else if (d == 0u) {
+            h->clock_run++;
+            h->clock_bad = (h->clock_run >= h->monitor_n) ? 1 : 0;
+        } else {
+            h->clock_run = 0u;
+        }
+        if (h->clock_bad) {
+            h->clock_run = 0u;
+            h->last.clock_fault = 1;
+            h->state = (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT;
+            em_add(&h->st.clock_faults, 1u);
+        }
+    } else {
+        h->clock_run = advanced ? h->clock_run + 1u : 0u;
+        if (h->clock_run >= h->monitor_n) {
+            h->clock_bad = 0;
+            h->clock_run = 0u;
+            h->last.clock_good = 1;
+        }
+    }
+    h->last.clock_bad = h->clock_bad;
+    if (h->clock_bad || h->last.clock_good) {
+        h->release = start; /* its own grid point; the grid restarts */
+        if (h->last.clock_good) {
+            /* the SAT_STATUS time grid: due when the tick count would have sent it */
+            const uint32_t c = h->ticks_since_status;
+            h->next_status = (c >= h->status_n) ? start : start + (h->status_n - c) * p;
+        }
+        return 1u;
+    }
+    const int32_t since = (int32_t)(start - h->release);
+    const uint32_t periods =
+        (since < 0) ? 0u : (uint32_t)(((uint64_t)since * 2u + p) / (2u * (uint64_t)p));
+    if (periods > 1u) {
+        em_add(&h->st.overruns, periods - 1u);
+    }
+    h->release += periods * p;
+    return periods;
+}
+
 static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
 {
     const uint32_t p = h->cfg.period_us;
     memset(&h->last, 0, sizeof h->last);
     h->n_want = 0u;
-    uint32_t periods;
-    if (h->started == 0) {
-        h->started = 1;
-        h->release = start;
-        h->next_status = start;
-        periods = 1u;
-    } else {
-        const int32_t since = (int32_t)(start - h->release);
-        periods = (since < 0) ? 0u : (uint32_t)(((uint64_t)since * 2u + p) / (2u * (uint64_t)p));
-        if (periods > 1u) {
-            em_add(&h->st.overruns, periods - 1u);
-        }
-        h->release += periods * p;
-    }
+    const uint32_t periods = em_clock(h, start);
     h->last.periods = periods;
 
     /* drain: at most max_rx_per_tick rx calls; the first max_per_tick of each kind kept */
@@ -629,7 +836,11 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         em_add(&h->st.lost_frames, lost);
         if (is_cmd) {
             h->last_cmd = start;
-            h->state = (uint8_t)EPS_STATUS_STATE_NORMAL;
+            h->ticks_since_cmd = 0u;
+            /* CLOCK_FAULT is left only once the clock is usable again (note 18b) */
+            if (!h->clock_bad) {
+                h->state = (uint8_t)EPS_STATUS_STATE_NORMAL;
+            }
             h->last.accepted_cmd++;
         } else {
             h->last.accepted_pw++;
@@ -653,35 +864,42 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
             em_answer_pw(h, kept[i]);
         }
     }
-    /* state (protocol note 17) */
+    /* state (notes 17, 18b): the timeout by time, and its backstop by tick count */
     if ((h->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
-        ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us)) {
+        (((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us) ||
+         (h->ticks_since_cmd > h->monitor_n))) {
         h->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
     }
-    /* steering torque (eps_loop.h) */
+    /* steering torque (note 18) */
     if (h->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
-        h->tracking = 0;
-        h->target_valid = 0;
+        em_end_tracking(h);
         h->target[0] = 0;
         h->target[1] = 0;
     }
+    const uint32_t k = (h->state == (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT) ? 1u
+                       : (periods > 2u)                                    ? 2u
+                                                                           : periods;
+    h->last.k = k;
     if (h->tracking) {
-        h->out[0] = h->target[0];
-        h->out[1] = h->target[1];
+        const uint64_t e = (periods >= 1u) ? h->track_q16 : 0u;
+        h->out[0] = em_approach(h->out[0], h->target[0], e, &h->rem[0]);
+        h->out[1] = em_approach(h->out[1], h->target[1], e, &h->rem[1]);
         h->last.follow = 1;
     } else {
-        /* periods * step covers any int32 distance (< 2^32 mN·m) beyond 2^48 / step */
-        const int huge = (uint64_t)periods > ((UINT64_C(1) << 48) / h->step_q16);
-        const uint64_t earned = huge ? 0u : (uint64_t)periods * h->step_q16;
-        h->out[0] = em_approach(h->out[0], h->target[0], earned, huge, &h->rem[0]);
-        h->out[1] = em_approach(h->out[1], h->target[1], earned, huge, &h->rem[1]);
+        const uint64_t e = (uint64_t)k * h->step_q16;
+        h->out[0] = em_approach(h->out[0], h->target[0], e, &h->rem[0]);
+        h->out[1] = em_approach(h->out[1], h->target[1], e, &h->rem[1]);
         if (h->target_valid && (h->out[0] == h->target[0]) && (h->out[1] == h->target[1])) {
             h->tracking = 1;
+            h->rem[0] = 0u;
+            h->rem[1] = 0u;
             h->last.reached = 1;
         }
     }
-    /* SAT_STATUS (protocol note 14, 15) */
-    if ((int32_t)(start - h->next_status) >= 0) {
+    /* SAT_STATUS (notes 14, 15): by time, by tick count while the clock is unusable */
+    const int due = h->clock_bad ? (h->ticks_since_status >= h->status_n)
+                                 : ((int32_t)(start - h->next_status) >= 0);
+    if (due) {
         em_tx_t *w = em_want(h, EPS_ID_STATUS);
         w->d[1] = (uint8_t)((h->ctr_status & 0x0Fu) | (uint8_t)(h->state << 4));
         h->ctr_status = (uint8_t)((h->ctr_status + 1u) % 15u);
@@ -695,39 +913,31 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         em_add(&h->st.status_sent, 1u);
         h->window_exec = 0u;
         h->last.status = 1;
-        h->next_status += EPS_STATUS_PERIOD_US;
-        if ((int32_t)(start - h->next_status) >= 0) {
-            h->next_status = start + EPS_STATUS_PERIOD_US;
+        h->ticks_since_status = 0u;
+        if (!h->clock_bad) {
+            h->next_status += EPS_STATUS_PERIOD_US;
+            if ((int32_t)(start - h->next_status) >= 0) {
+                h->next_status = start + EPS_STATUS_PERIOD_US;
+            }
         }
     }
-    /* committed sets become active at the end of the tick (protocol note 12) */
-    for (uint32_t i = 0u; i < EM_SLOTS; i++) {
-        em_slot_t *s = &h->slot[i];
-        if (s->pending == 0u) {
-            continue;
-        }
-        s->pending = 0u;
-        sat_tire_t t;
-        if (sat_tire_init(&t, &s->next, NULL) == SAT_OK) {
-            s->active = s->next;
-            s->tire = t;
-            s->valid = 1u;
-        } else {
-            em_add(&h->st.switch_errors, 1u);
-            s->latest = s->active;
-            s->staging = s->active;
-        }
+    if (h->pre_switch != NULL) {
+        h->pre_switch(h->pre_switch_ctx);
     }
+    /* at most one waiting commit becomes active at the end of the tick (note 12) */
+    em_switch(h);
     em_add(&h->st.ticks, 1u);
     /* the fake's clock: start, then start + adv at the end of the tick */
     const uint32_t end = start + adv;
-    if (adv > h->window_exec) {
-        h->window_exec = adv;
+    if (adv < UINT32_C(0x80000000)) {
+        if (adv > h->window_exec) {
+            h->window_exec = adv;
+        }
+        if (adv > h->st.max_exec_us) {
+            h->st.max_exec_us = adv;
+        }
     }
-    if (adv > h->st.max_exec_us) {
-        h->st.max_exec_us = adv;
-    }
-    if ((int32_t)(end - h->release) > (int32_t)p) {
+    if (!h->clock_bad && ((int32_t)(end - h->release) > (int32_t)p)) {
         em_add(&h->st.overruns, 1u);
     }
 }
@@ -735,23 +945,32 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
 /* ------------------------------------------------------------------------------------ */
 /* checks                                                                                */
 
-/* travel <= ceil(ramp * period_us * periods / 1000) mN·m */
-static inline int em_travel_ok(const em_t *h, uint64_t periods, uint64_t travel)
+/* ceil(periods * rate * period_us / 1000) mN·m: periods of travel at rate N·m/s; periods up to
+ * 2^32 * EM_HIST (a bound of at most 2^32 * 64 * 10^12 / 1000 < 2^64) */
+static inline uint64_t em_rate_bound(const em_t *h, uint32_t rate, uint64_t periods)
 {
-    const uint64_t rp = (uint64_t)h->cfg.ramp_Nm_per_s * h->cfg.period_us; /* <= 1e12 */
-    if ((periods != 0u) && (periods > (UINT64_MAX - 999u) / rp)) {
-        return 1; /* a bound beyond 1.8e16 mN·m: any travel */
-    }
-    return travel <= (periods * rp + 999u) / 1000u;
-}
-
-static inline uint64_t em_ceil_bound(const em_t *h, uint64_t periods)
-{
-    const uint64_t rp = (uint64_t)h->cfg.ramp_Nm_per_s * h->cfg.period_us;
+    const uint64_t rp = (uint64_t)rate * h->cfg.period_us; /* <= 10^12 */
     if ((periods != 0u) && (periods > (UINT64_MAX - 999u) / rp)) {
         return UINT64_MAX;
     }
     return (periods * rp + 999u) / 1000u;
+}
+
+/* the ramp's bound over P ramp periods */
+static inline uint64_t em_ceil_bound(const em_t *h, uint64_t periods)
+{
+    return em_rate_bound(h, h->cfg.ramp_Nm_per_s, periods);
+}
+
+static inline int em_travel_ok(const em_t *h, uint64_t periods, uint64_t travel)
+{
+    return travel <= em_ceil_bound(h, periods);
+}
+
+/* the tracking slew's bound in a tick of `periods` grid periods: one period's, 0 without one */
+static inline uint64_t em_track_bound(const em_t *h, uint32_t periods)
+{
+    return (periods >= 1u) ? em_rate_bound(h, h->cfg.track_Nm_per_s, 1u) : 0u;
 }
 
 static inline uint32_t em_absdiff(int32_t a, int32_t b)
@@ -771,36 +990,43 @@ static inline uint32_t em_absdiff(int32_t a, int32_t b)
 
 /**
  * The envelope of eps_loop_steering_torque() for the output act of the tick just modelled,
- * given the previous output h->prev_out; independent of the model's exact output. Updates
- * the window history only if record != 0.
+ * given the previous output h->prev_out; independent of the model's exact output: it uses the
+ * rules' verdicts of the tick (tracking or not: h->last.follow; grid periods, ramp periods k)
+ * and the target the rules set. Updates the window history only if record != 0.
  */
 static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int record)
 {
     const uint32_t periods = h->last.periods;
+    const uint32_t k = h->last.k;
     const int ramp = !h->last.follow;
     uint32_t d[2];
     for (int w = 0; w < 2; w++) {
         d[w] = em_absdiff(act[w], h->prev_out[w]);
+        /* (L) the absolute limit, in every state */
+        if ((act[w] > h->limit) || (act[w] < -h->limit)) {
+            EM_FAIL("wheel %d output %d mNm beyond the limit %d", w, act[w], h->limit);
+        }
         if (!ramp) {
-            /* (c) a direct step only to the torque of the last valid answer */
-            if (!h->have_valid || !h->target_valid) {
-                EM_FAIL("wheel %d follows without a valid answer", w);
+            /* (T) and (C): at most one period's slew while tracking legitimately */
+            const uint64_t bound = em_track_bound(h, periods);
+            if ((uint64_t)d[w] > bound) {
+                EM_FAIL("wheel %d steps %u mNm while tracking (%u periods, slew bound %llu; %d ->"
+                        " %d, target %d)",
+                        w, d[w], periods, (unsigned long long)bound, h->prev_out[w], act[w],
+                        h->target[w]);
             }
-            if (act[w] != h->last_valid[w]) {
-                EM_FAIL("wheel %d tracking: output %d, last valid answer %d mNm", w, act[w],
-                        h->last_valid[w]);
+        } else {
+            /* (R) one tick's travel outside tracking: k ramp periods */
+            const uint64_t bound = em_ceil_bound(h, k);
+            if ((uint64_t)d[w] > bound) {
+                EM_FAIL("wheel %d steps %u mNm outside tracking (%u periods, k %u, bound %llu; %d"
+                        " -> %d, target %d, state %u%s)",
+                        w, d[w], periods, k, (unsigned long long)bound, h->prev_out[w], act[w],
+                        h->target[w], h->state,
+                        h->last.track_end ? ", tracking ended in this tick" : "");
             }
-            continue;
         }
-        /* (a) one tick's travel outside tracking */
-        const uint64_t bound = em_ceil_bound(h, periods);
-        if ((uint64_t)d[w] > bound) {
-            EM_FAIL("wheel %d steps %u mNm outside tracking (%u periods, bound %llu; %d -> %d,"
-                    " target %d, state %u)",
-                    w, d[w], periods, (unsigned long long)bound, h->prev_out[w], act[w],
-                    h->target[w], h->state);
-        }
-        /* toward the target (0 after a degraded answer, in INIT, TIMEOUT), never beyond */
+        /* toward the target (0 after a degraded answer, outside NORMAL), never beyond */
         const int64_t lo = (h->prev_out[w] < h->target[w]) ? h->prev_out[w] : h->target[w];
         const int64_t hi = (h->prev_out[w] < h->target[w]) ? h->target[w] : h->prev_out[w];
         if ((act[w] < lo) || (act[w] > hi)) {
@@ -813,10 +1039,10 @@ static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int r
     }
     h->last.step[0] = d[0];
     h->last.step[1] = d[1];
-    /* (b) windows of non-tracking ticks ending here */
+    /* (W) windows of non-tracking ticks ending here, each tick k ramp periods */
     h->hist_pos = (h->hist_pos + 1u) % EM_HIST;
     h->hist[h->hist_pos].ramp = (uint8_t)ramp;
-    h->hist[h->hist_pos].periods = periods;
+    h->hist[h->hist_pos].periods = k;
     h->hist[h->hist_pos].d[0] = d[0];
     h->hist[h->hist_pos].d[1] = d[1];
     if (!ramp) {
@@ -825,28 +1051,28 @@ static inline const char *em_check_envelope(em_t *h, const int32_t act[2], int r
         h->seg_travel[1] = 0u;
         return NULL;
     }
-    h->seg_periods += periods;
+    h->seg_periods += k;
     h->seg_travel[0] += d[0];
     h->seg_travel[1] += d[1];
     for (int w = 0; w < 2; w++) {
         if (!em_travel_ok(h, h->seg_periods, h->seg_travel[w])) {
-            EM_FAIL("wheel %d travels %llu mNm over a run of %llu periods (bound %llu)", w,
+            EM_FAIL("wheel %d travels %llu mNm over a run of %llu ramp periods (bound %llu)", w,
                     (unsigned long long)h->seg_travel[w], (unsigned long long)h->seg_periods,
                     (unsigned long long)em_ceil_bound(h, h->seg_periods));
         }
     }
     uint64_t sp = 0u, s0 = 0u, s1 = 0u;
-    for (uint32_t k = 0u; k < EM_HIST; k++) {
-        const uint32_t i = (h->hist_pos + EM_HIST - k) % EM_HIST;
-        if ((h->hist[i].ramp == 0u) || (k >= h->ticks_run)) {
+    for (uint32_t j = 0u; j < EM_HIST; j++) {
+        const uint32_t i = (h->hist_pos + EM_HIST - j) % EM_HIST;
+        if ((h->hist[i].ramp == 0u) || (j >= h->ticks_run)) {
             break;
         }
         sp += h->hist[i].periods;
         s0 += h->hist[i].d[0];
         s1 += h->hist[i].d[1];
         if (!em_travel_ok(h, sp, s0) || !em_travel_ok(h, sp, s1)) {
-            EM_FAIL("travel %llu / %llu mNm over the last %u ticks (%llu periods, bound %llu)",
-                    (unsigned long long)s0, (unsigned long long)s1, k + 1u, (unsigned long long)sp,
+            EM_FAIL("travel %llu / %llu mNm over the last %u ticks (%llu ramp periods, bound %llu)",
+                    (unsigned long long)s0, (unsigned long long)s1, j + 1u, (unsigned long long)sp,
                     (unsigned long long)em_ceil_bound(h, sp));
         }
     }
@@ -921,6 +1147,8 @@ static inline const char *em_check(em_t *h)
     EM_STAT(status_sent, h->st.status_sent);
     EM_STAT(status_sent, h->tx_total[EM_TX_STATUS]);
     EM_STAT(switch_errors, h->st.switch_errors);
+    EM_STAT(activations, h->st.activations);
+    EM_STAT(clock_faults, h->st.clock_faults);
     EM_STAT(max_exec_us, h->st.max_exec_us);
     EM_STAT(bus_off, h->st.bus_off);
     if (h->tx_total[EM_TX_OTHER] != 0u) {

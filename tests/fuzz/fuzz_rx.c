@@ -27,13 +27,15 @@
  *  - reports a state or any eps_stats_t counter other than the model's (tx_full / tx_errors
  *    against what the port returned; cmds_answered / acks_answered / status_sent against
  *    the frames handed to tx);
- *  - breaks the envelope of eps_loop_steering_torque(): outside tracking a tick moves a
- *    wheel by more than ceil(ramp * period_us * periods / 1000) mN·m or away from its
- *    target, a run of non-tracking ticks travels more than the ramp earns over it, or the
- *    output steps (follows directly) without a valid answer reached by the ramp, or to
- *    anything but the last valid answer's torque; or the output differs from the model's
- *    (XCP commits included: a set committed by XCP steps the target only through the answers
- *    of later ticks, and the ramp holds whatever is committed);
+ *  - breaks the envelope of eps_loop_steering_torque() (the model's (L), (T), (R), (W), (C)):
+ *    an output beyond torque_limit_mNm; a tracking tick that moves a wheel by more than one
+ *    period's slew (nothing without a period); outside tracking a tick that moves a wheel by
+ *    more than ceil(k * ramp * period_us / 1000) mN·m (k = min(periods, 2), 1 in
+ *    CLOCK_FAULT) or away from its target; a run of non-tracking ticks that travels more than
+ *    the ramp earns over it; tracking where the rules end it (a degraded answer, outside
+ *    NORMAL, another model or set, the activation of the tracked slot); or the output differs
+ *    from the model's (XCP commits included: they queue for their activation, one slot per
+ *    tick, like SAT_PARAM_WRITE's);
  * and, for the XCP slave, against a model of its session written from docs/xcp.md (its
  * frames bypass the spy of the loop model: the protocol's checks stay as they are), when
  *  - a frame on 0x7F1 is not a classic frame of DLC 8, or a tick sends more than one answer,
@@ -58,8 +60,8 @@
  *    eps_xcp_is_connected() differs from the model after any tick.
  *
  * Input: byte 0 configures: bits 0..3 max_per_tick - 1 (1..16); bits 4..5 ramp (1000,
- * 100000, 1, 10000000 N·m/s; 1 N·m/s at 1 ms is 1 mN·m per period, the edge where eps_loop_init
- * once truncated its ramp bound, see test_DEFECT_ramp_max_periods_truncated); bits 6..7
+ * 100000, 1, 10000000 N·m/s; 1 N·m/s at 1 ms is 1 mN·m per period, the edge of the ramp's
+ * fixed-point arithmetic); bits 6..7
  * profile: 0 = period 1000 us, timeout 20 ms, drain
  * bound = the fake's queue (512); 1 = as 0 with max_rx_per_tick 4; 2 = period 50 us, timeout
  * 1 ms; 3 = period 100000 us, timeout 250 ms, max_rx_per_tick 16. Then records of 12 bytes:
@@ -201,6 +203,8 @@ typedef struct {
     uint8_t page; /* the page XCP reads in segment 0 */
     uint8_t result[EM_SLOTS];
     uint8_t result_known[EM_SLOTS]; /* 0 after a command byte this model does not know */
+    int download_run;               /* this tick's DOWNLOAD reached the model before the switch */
+    uint64_t download_refuse;       /* and its errors (xm_download) */
     /* DAQ */
     uint32_t alloc;
     uint32_t n_lists;
@@ -463,29 +467,15 @@ static uint64_t xm_download(const uint8_t *data, uint32_t n)
         }
         const uint32_t slot = off / EPS_XCP_CTRL_STRIDE;
         em_slot_t *s = &H.slot[slot];
-        if (data[0] == EPS_XCP_CTRL_COMMIT) { /* SAT_PARAM_WRITE op 2, the switch at once */
+        if (data[0] == EPS_XCP_CTRL_COMMIT) { /* SAT_PARAM_WRITE op 2: waits for its switch */
             XM.result_known[slot] = 1u;
             const int ok = (sat_params_validate(&s->staging) == SAT_OK);
             if (ok) {
-                s->next = s->staging;
-                s->latest = s->staging;
+                em_commit(&H, slot);
             }
             s->staging = s->latest;
             XM.result[slot] = ok ? 0u : 3u;
-            if (!ok) {
-                return XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE);
-            }
-            sat_tire_t t;
-            if (sat_tire_init(&t, &s->next, NULL) == SAT_OK) {
-                s->active = s->next;
-                s->tire = t;
-                s->valid = 1u;
-            } else { /* cannot happen for a validated set; counted as the loop does */
-                em_add(&H.st.switch_errors, 1u);
-                s->latest = s->active;
-                s->staging = s->active;
-            }
-            return 0u;
+            return ok ? 0u : XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE);
         }
         if (data[0] == EPS_XCP_CTRL_DISCARD) { /* op 3 */
             s->staging = s->latest;
@@ -905,6 +895,23 @@ static const char *xm_positive(const uint8_t *c, const uint8_t *a)
     }
 }
 
+/* The command of a tick runs after the loop's answers, before its switch (eps_loop.h): a
+ * DOWNLOAD that gets as far as its write stages or commits on the model there (em_t's
+ * pre_switch), so that a commit queues behind the tick's SAT_PARAM_WRITE commits (note 12). */
+static void xm_pre_switch(void *ctx)
+{
+    (void)ctx;
+    const uint8_t *c = XM.cmd;
+    XM.download_run = 0;
+    if (!XM.have_cmd || !XM.connected || (c[0] != EPS_XCP_CMD_DOWNLOAD) ||
+        (XM.cmd_len < xm_min_len(c[0])) || (c[1] == 0u) || (c[1] > 6u) ||
+        (XM.cmd_len < 2u + c[1])) {
+        return;
+    }
+    XM.download_refuse = xm_download(&c[2], c[1]);
+    XM.download_run = 1;
+}
+
 /* The answer a (NULL: none was sent) to the command kept in this tick. */
 static const char *xm_answer(const uint8_t *a)
 {
@@ -931,7 +938,10 @@ static const char *xm_answer(const uint8_t *a)
         } else if (XM.cmd_len < 2u + c[1]) {
             refuse = XM_ERR(EPS_XCP_ERR_CMD_SYNTAX);
         } else {
-            refuse = xm_download(&c[2], c[1]); /* a stage, a commit: on the model now */
+            if (!XM.download_run) {
+                XM_FAIL("the DOWNLOAD did not reach the model before the switch");
+            }
+            refuse = XM.download_refuse; /* its stage or commit, on the model before the switch */
         }
     } else {
         refuse = xm_refusals(c);
@@ -1310,6 +1320,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (eps_loop_init(&H.loop, &cfg, &xcp_port) != EPS_OK) {
         abort();
     }
+    H.pre_switch = xm_pre_switch;
 
     for (; size >= 12; data += 12, size -= 12) {
         const uint8_t ctrl = data[0];
