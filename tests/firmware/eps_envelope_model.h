@@ -65,8 +65,11 @@
  *    moves INIT and TIMEOUT to NORMAL, and CLOCK_FAULT to NORMAL only while the clock is
  *    usable. NORMAL -> TIMEOUT when start - start of the last command tick > timeout_us, or
  *    more than N ticks ran since that tick. CLOCK_FAULT stays until a command arrives with the
- *    clock usable. The ramp's k is 1 in state CLOCK_FAULT, also in the ticks after the clock is
- *    usable again and before the next command (note 18 says "in CLOCK_FAULT"; reading).
+ *    clock usable. The ramp's k is 1 while the clock is unusable; in the ticks of CLOCK_FAULT
+ *    after the clock is usable again and before the next command it is min(periods, 2), the
+ *    grid's (reading: note 18 and "The steering torque envelope" say "1 in CLOCK_FAULT", note
+ *    18b "while it is unusable ... by tick count"; 18b is the clock monitor's own rule, and
+ *    from that tick on every other timing, SAT_STATUS, grid and overruns, is the clock's again).
  *  - Envelope (note 18, per tick after the answers and the timeout check): a valid answer
  *    sets the target to its library torque clamped to +-torque_limit_mNm; one of another
  *    (model, param_set) than the previous valid answer first ends tracking, and then counts
@@ -142,16 +145,18 @@ typedef struct {
 
 /* what the last tick did, for the tests' own assertions and coverage counts */
 typedef struct {
-    uint32_t periods;   /* grid periods the tick earned */
-    uint32_t k;         /* ramp periods the tick earned: 1 in CLOCK_FAULT, else min(periods, 2) */
-    int follow;         /* the tick's move was a tracking one (at the slew) */
-    int reached;        /* tracking began in this tick */
-    int track_end;      /* tracking was on and ended in this tick (answers, state, activation) */
-    int clock_bad;      /* the clock was unusable in this tick */
-    int clock_fault;    /* the clock became unusable in this tick */
-    int clock_good;     /* the clock became usable again in this tick */
-    uint32_t activated; /* the slot activated (models rebuilt) at its end, else EM_SLOTS */
-    uint32_t switched;  /* the slot the switch took (rebuilt or equal), else EM_SLOTS */
+    uint32_t periods;    /* grid periods the tick earned */
+    uint32_t k;          /* ramp periods the tick earned: 1 in CLOCK_FAULT, else min(periods, 2) */
+    int follow;          /* the tick's move was a tracking one (at the slew) */
+    int reached;         /* tracking began in this tick */
+    int track_end;       /* tracking was on and ended in this tick (answers, state, activation) */
+    int clock_bad;       /* the clock was unusable in this tick */
+    int clock_fault;     /* the clock became unusable in this tick */
+    int clock_good;      /* the clock became usable again in this tick */
+    uint32_t clock_step; /* start - the previous tick's start, modulo 2^32 */
+    int backstop;        /* TIMEOUT by the tick count, the clock within the timeout */
+    uint32_t activated;  /* the slot activated (models rebuilt) at its end, else EM_SLOTS */
+    uint32_t switched;   /* the slot the switch took (rebuilt or equal), else EM_SLOTS */
     uint32_t func_changes; /* valid answers of another (model, param_set) than the previous */
     uint32_t accepted_cmd; /* accepted SAT_SLIP_CMD, dropped by the limit included */
     uint32_t accepted_pw;
@@ -743,6 +748,7 @@ static inline uint32_t em_clock(em_t *h, uint32_t start)
     em_add(&h->ticks_since_status, 1u);
     const uint32_t d = start - h->prev_start;
     h->prev_start = start;
+    h->last.clock_step = d;
     const int advanced = (d != 0u) && (d < UINT32_C(0x80000000));
     if (h->clock_bad == 0) {
         if (d >= UINT32_C(0x80000000)) {
@@ -865,10 +871,13 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         }
     }
     /* state (notes 17, 18b): the timeout by time, and its backstop by tick count */
-    if ((h->state == (uint8_t)EPS_STATUS_STATE_NORMAL) &&
-        (((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us) ||
-         (h->ticks_since_cmd > h->monitor_n))) {
-        h->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
+    if (h->state == (uint8_t)EPS_STATUS_STATE_NORMAL) {
+        const int by_time = ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us);
+        const int by_ticks = (h->ticks_since_cmd > h->monitor_n);
+        if (by_time || by_ticks) {
+            h->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
+            h->last.backstop = !by_time;
+        }
     }
     /* steering torque (note 18) */
     if (h->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
@@ -876,9 +885,9 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
         h->target[0] = 0;
         h->target[1] = 0;
     }
-    const uint32_t k = (h->state == (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT) ? 1u
-                       : (periods > 2u)                                    ? 2u
-                                                                           : periods;
+    /* one period per tick while the clock is unusable (see the readings above) */
+    const int by_count = (h->state == (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT) && h->clock_bad;
+    const uint32_t k = by_count ? 1u : (periods > 2u) ? 2u : periods;
     h->last.k = k;
     if (h->tracking) {
         const uint64_t e = (periods >= 1u) ? h->track_q16 : 0u;
