@@ -1,9 +1,11 @@
 /* Fault injection into the loop through the fake port: transmit queue full for N ticks,
  * transmit errors (whole ticks and single frames), receive error bursts beyond
  * max_rx_per_tick, bus-off and recovery, the clock jumping forward (stall beyond the
- * timeout), backward, wrapping at 2^32 us, jumps that saturate the overrun counter, one tick
- * delayed beyond the timeout, a commit racing commands in the same tick, bursts at exactly
- * the per-tick limit.
+ * timeout), backward (CLOCK_FAULT), by 2^31 us, stopping with and without commands, wrapping
+ * at 2^32 us, jumps that saturate the overrun counter, one tick delayed beyond the timeout, a
+ * commit racing commands in the same tick, commits into the tracked slot, model and set
+ * switches, the absolute limit, commits of 16 slots in one tick, bursts at exactly the
+ * per-tick limit.
  *
  * Every tick runs through eps_envelope_model.h (frames handed to tx, state, every counter,
  * the envelope of eps_loop_steering_torque). On top, each case asserts in its own terms:
@@ -111,7 +113,9 @@ static void recovers(void)
         const uint32_t before = S()->cmds_answered;
         cmd5();
         tick();
-        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
+        /* after a clock fault: NORMAL with the first command once the clock is usable */
+        assert_int_equal(loop_state(),
+                         H.last.clock_bad ? EPS_STATUS_STATE_CLOCK_FAULT : EPS_STATUS_STATE_NORMAL);
         if (H.q_count == 0u && H.rx_err_pending == 0u) {
             assert_int_equal(S()->cmds_answered, before + 1u);
             assert_int_equal(on_bus(EPS_ID_TORQUE), 1u);
@@ -122,10 +126,12 @@ static void recovers(void)
     assert_int_equal(le16(&H.tx[0].d[2]), VI3_MTMAX_DNM);
 }
 
-/* the output did not move more than the ramp earns in the tick's periods (outside tracking) */
+/* the output did not move more than the ramp earns in the tick (outside tracking): k ramp
+ * periods, k = min(periods, 2), or 1 while the clock is unusable */
 static void no_step(int32_t before)
 {
-    const uint64_t bound = em_ceil_bound(&H, H.last.periods);
+    const uint64_t bound = em_ceil_bound(&H, H.last.k);
+    assert_true(H.last.k <= 2u);
     assert_false(H.last.follow);
     assert_true((uint64_t)em_absdiff(out_fl(), before) <= bound);
 }
@@ -299,28 +305,30 @@ static void test_clock_stall_beyond_the_timeout(void **state)
     (void)state;
     start(7000u);
     track();
-    /* 30 ms without a tick and without a command: TIMEOUT, the stall's periods earn 30
-     * periods of ramp (3000 N·m: the whole way to 0), 29 releases without a tick */
+    /* 30 ms without a tick and without a command: TIMEOUT, of the stall's 30 periods two
+     * count (note 18): 200 N·m of ramp, 29 releases without a tick */
     uint32_t ov = S()->overruns;
     tick_at(T + 30000u);
     assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
     assert_int_equal(H.last.periods, 30u);
+    assert_int_equal(H.last.k, 2u);
     no_step(VI3_MTMAX_MNM);
+    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 200000);
     assert_int_equal(S()->overruns - ov, 29u);
     recovers();
-    /* the same stall at 1000 N·m/s: only 30 N·m of travel */
+    /* the same stall at 1000 N·m/s: 2 N·m of travel */
     cfg.ramp_Nm_per_s = 1000u;
     start(7000u);
     track();
     ov = S()->overruns;
     tick_at(T + 30000u);
     assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
-    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 30000);
+    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 2000);
     assert_int_equal(S()->overruns - ov, 29u);
-    /* a stall of 10 s: one SAT_STATUS, the status grid restarts from that tick */
+    /* a stall of 10 s: one SAT_STATUS, the status grid restarts from that tick; 2 N·m more */
     const uint32_t st = S()->status_sent;
     tick_at(T + 10000000u);
-    assert_int_equal(out_fl(), 0);
+    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 4000);
     assert_int_equal(S()->status_sent - st, 1u);
     tick_at(T + 99000u);
     assert_int_equal(S()->status_sent - st, 1u);
@@ -334,39 +342,313 @@ static void test_clock_backward(void **state)
     (void)state;
     start(50000u);
     track();
-    /* 5 ms back, commands still flowing: NORMAL, the output follows the answers, no
-     * period elapses until the clock is back on the grid, no overrun */
+    /* 5 ms back, commands still flowing: the clock ran backwards (note 18b), CLOCK_FAULT at
+     * once and counted; every command answered, the state stays; the output ramps to 0 by
+     * tick count (one period, 100 N·m, per tick), no overrun while the clock is unusable */
     const uint32_t ov = S()->overruns;
-    const uint32_t base = T; /* the grid point of the last tick */
-    const uint32_t t_back = base - 5000u;
-    for (uint32_t k = 0; k < 5u; k++) {
+    const uint32_t t_back = T - 5000u;
+    int32_t prev = out_fl();
+    for (uint32_t k = 0; k < 8u; k++) {
         cmd5();
         tick_at(t_back + k * 1000u);
-        assert_int_equal(H.last.periods, 0u);
-        assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
-        assert_true(H.last.follow);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
         assert_int_equal(H.last.answered_cmd, 1u);
+        assert_int_equal(le16(&H.tx[0].d[2]), VI3_MTMAX_DNM);
+        no_step(prev);
+        const int32_t want = VI3_MTMAX_MNM - (int32_t)(k + 1u) * 100000;
+        assert_int_equal(out_fl(), (want > 0) ? want : 0);
+        prev = out_fl();
     }
+    assert_int_equal(S()->clock_faults, 1u);
     assert_int_equal(S()->overruns, ov);
-    /* while ramping, a clock behind the grid earns no travel: the output waits */
-    assert_true(em_cmd(&H, 0u, 5000, -5000, 9u, seq++)); /* degraded: ramp to 0 begins */
-    tick_at(base + 1000u);
-    assert_int_equal(H.last.periods, 1u);
-    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 100000);
-    const uint32_t t2 = T - 3000u;
-    for (uint32_t k = 0; k < 3u; k++) {
-        assert_true(em_cmd(&H, 0u, 5000, -5000, 0u, seq++)); /* valid again: ramps back */
-        tick_at(t2 + k * 1000u);
-        assert_int_equal(H.last.periods, 0u);
-        assert_int_equal(out_fl(), VI3_MTMAX_MNM - 100000);
-        assert_false(H.last.follow);
-    }
-    /* back without a command: modular time makes the gap to the last command huge, so
-     * TIMEOUT at once (the safe state); the output does not move (0 periods) */
-    tick_at(T - 1u);
-    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
-    assert_int_equal(out_fl(), VI3_MTMAX_MNM - 100000);
     recovers();
+    assert_int_equal(S()->clock_faults, 1u);
+}
+
+/* At the defaults (N = 40): recovery from CLOCK_FAULT needs 40 consecutive advancing ticks,
+ * then a command; a command before that leaves the state as it is. */
+static void test_recovery_after_n_good_ticks_and_a_command(void **state)
+{
+    (void)state;
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    start(1000000u);
+    track();
+    tick_at(T - 10000000u); /* 10 s back */
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+    for (uint32_t k = 1; k <= 39u; k++) {
+        cmd5(); /* answered, but the clock is not usable yet */
+        tick();
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+    }
+    tick_at(T); /* not advanced: the count of advancing ticks starts again */
+    for (uint32_t k = 1; k <= 39u; k++) {
+        tick();
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+    }
+    tick(); /* the 40th advancing tick: usable, but no command yet */
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+    assert_true(H.last.clock_good);
+    cmd5();
+    tick();
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_NORMAL);
+    assert_int_equal(S()->clock_faults, 1u);
+    recovers();
+}
+
+/* Holding 489.5 N·m (set 0 at 5 deg: M_tmax = 1.1 * 267 * 5 / 3 N·m, (12)), the clock jumps
+ * forward by exactly 2^31 us, by 2^31 + 7 us, or 10 s backward: each is a clock run backwards
+ * (note 18b), CLOCK_FAULT, and without commands the output ramps to 0 within 1000 ticks, at
+ * most two ramp steps (2 N·m at the defaults) per tick. */
+static void test_clock_jumps_while_holding_mtmax(void **state)
+{
+    (void)state;
+    static const uint32_t jumps[] = {0x80000000u, 0x80000007u, 0u - 10000000u};
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    for (size_t j = 0; j < sizeof jumps / sizeof jumps[0]; j++) {
+        start(123456u);
+        track();
+        const int32_t held = out_fl();
+        tick_at(T + jumps[j]);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+        assert_int_equal(S()->clock_faults, 1u);
+        int32_t prev = held;
+        uint32_t n = 1u;
+        for (; n < 1000u && out_fl() != 0; n++) {
+            assert_true(em_absdiff(out_fl(), prev) <= 2000u);
+            prev = out_fl();
+            tick();
+        }
+        assert_int_equal(out_fl(), 0);
+        assert_true(n <= 1000u);
+        assert_int_equal(loop_state(), EPS_STATUS_STATE_CLOCK_FAULT);
+        recovers();
+    }
+}
+
+/* From the limit (a set of M_tmax far beyond it: C_theta 100000 N·m/deg, theta_A 30 deg,
+ * K_t 2: 2e6 N·m by (12)) at the defaults; commands until the output tracks the limit */
+static void to_the_limit(void)
+{
+    static const int32_t big[8] = {0, 100000000, 30000, 45000, 20000, 0, 7000, 0};
+    for (uint8_t id = 1; id <= 7; id++) {
+        assert_true(em_pw(&H, 2u, id, EPS_PARAM_WRITE_OP_STAGE, big[id]));
+    }
+    assert_true(em_pw(&H, 2u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
+    tick();
+    for (int k = 0; k < 4000 && !(H.last.follow && out_fl() == (int32_t)cfg.torque_limit_mNm);
+         k++) {
+        assert_true(em_cmd(&H, 0u, 30000, -30000, 2u, seq++));
+        tick();
+    }
+    assert_true(H.last.follow);
+    assert_int_equal(out_fl(), (int32_t)cfg.torque_limit_mNm);
+    assert_int_equal(eps_loop_steering_torque(&H.loop).fr_mNm, -(int32_t)cfg.torque_limit_mNm);
+}
+
+static void test_timeout_from_the_limit(void **state)
+{
+    (void)state;
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    start(1000u);
+    to_the_limit();
+    uint32_t n = 0u;
+    while (out_fl() != 0 && n < 3500u) {
+        const int32_t prev = out_fl();
+        tick();
+        n++;
+        if (!H.last.follow) {
+            no_step(prev);
+        }
+    }
+    assert_int_equal(out_fl(), 0);
+    assert_true(n <= 3500u);
+    assert_int_equal(loop_state(), EPS_STATUS_STATE_TIMEOUT);
+    recovers();
+}
+
+/* the clock stops at the limit: NORMAL ends within 40 ticks (CLOCK_FAULT), the output
+ * reaches 0 within 5000 ticks, SAT_STATUS goes out every 100 ticks while it is stopped */
+static void stopped_clock(int with_commands)
+{
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    start(777u);
+    to_the_limit();
+    const uint32_t stopped = T;
+    uint32_t n = 0u, last_status = 0u, statuses = 0u;
+    int fault_at = 0;
+    while (n < 5000u && (out_fl() != 0 || statuses < 3u)) {
+        const int32_t prev = out_fl();
+        if (with_commands) {
+            assert_true(em_cmd(&H, 0u, 30000, -30000, 2u, seq++));
+        }
+        tick_at(stopped);
+        n++;
+        if (!H.last.follow) {
+            no_step(prev);
+        }
+        if (fault_at == 0 && loop_state() == EPS_STATUS_STATE_CLOCK_FAULT) {
+            fault_at = (int)n;
+        }
+        if (H.last.status && fault_at != 0) {
+            if (statuses > 0u) {
+                assert_int_equal(n - last_status, 100u);
+            }
+            statuses++;
+            last_status = n;
+            assert_int_equal(on_bus(EPS_ID_STATUS), 1u);
+        }
+    }
+    assert_true(fault_at > 0 && fault_at <= 40);
+    assert_int_equal(out_fl(), 0);
+    assert_true(n <= 5000u);
+    assert_true(statuses >= 3u);
+    assert_int_equal(S()->clock_faults, 1u);
+    recovers();
+}
+
+static void test_stopped_clock_with_commands(void **state)
+{
+    (void)state;
+    stopped_clock(1);
+}
+
+static void test_stopped_clock_without_commands(void **state)
+{
+    (void)state;
+    stopped_clock(0);
+}
+
+/* the limit holds with a set whose torque exceeds it: 300 N·m below set 0's 489.5 N·m; the
+ * bus still carries the model's torque */
+static void test_limit_below_the_set(void **state)
+{
+    (void)state;
+    cfg.torque_limit_mNm = 300000u;
+    start(0u);
+    for (int k = 0; k < 10; k++) {
+        cmd5();
+        tick();
+        assert_true(out_fl() <= 300000);
+        assert_int_equal(le16(&H.tx[0].d[2]), VI3_MTMAX_DNM);
+    }
+    assert_true(H.last.follow);
+    assert_int_equal(out_fl(), 300000);
+    assert_int_equal(eps_loop_steering_torque(&H.loop).fr_mNm, -300000);
+}
+
+/* a commit into the tracked slot of a set with 10 x M_tmax (C_theta 2670 N·m/deg: 4895 N·m at
+ * 5 deg, beyond the default limit): tracking ends with the activation, the output moves by at
+ * most one ramp step (1 N·m at the defaults) per tick */
+static void test_commit_of_10x_mtmax_into_the_tracked_slot(void **state)
+{
+    (void)state;
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    start(0u);
+    track();
+    assert_true(em_pw(&H, 0u, 1u, EPS_PARAM_WRITE_OP_STAGE, 2670000));
+    assert_true(em_pw(&H, 0u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
+    cmd5();
+    tick();
+    assert_int_equal(S()->activations, 1u);
+    for (int k = 1; k <= 300; k++) {
+        const int32_t prev = out_fl();
+        cmd5();
+        tick();
+        assert_int_equal(le16(&H.tx[0].d[2]), 32767); /* 4895 N·m: the bus code saturates */
+        assert_false(H.last.follow);
+        assert_int_equal(out_fl() - prev, 1000);
+        assert_int_equal(out_fl(), VI3_MTMAX_MNM + k * 1000);
+    }
+}
+
+/* model 0 -> 2 at 12 deg on set 0 (114.7 N·m by (14) -> 301.5 N·m by (5)) and set 0 -> 1 at
+ * 5 deg (489.5 -> 979 N·m by (12)-(13)) at the defaults: each change ramps at 1 N·m per tick,
+ * then the output tracks again */
+static void switch_ramps_then_tracks(uint8_t m0, uint8_t s0, uint8_t m1, uint8_t s1, int16_t slip,
+                                     int32_t from_lo, int32_t from_hi, int32_t to_lo, int32_t to_hi)
+{
+    for (int k = 0; k < 2000; k++) {
+        assert_true(em_cmd(&H, m0, slip, slip, s0, seq++));
+        tick();
+        if (H.last.follow) {
+            break;
+        }
+    }
+    for (int k = 0; k < 3; k++) {
+        assert_true(em_cmd(&H, m0, slip, slip, s0, seq++));
+        tick();
+    }
+    assert_true(H.last.follow);
+    assert_in_range(out_fl(), from_lo, from_hi);
+    int ramped = 0;
+    for (int k = 0; k < 2000; k++) {
+        const int32_t prev = out_fl();
+        assert_true(em_cmd(&H, m1, slip, slip, s1, seq++));
+        tick();
+        if (H.last.follow) {
+            break;
+        }
+        ramped++;
+        assert_true(em_absdiff(out_fl(), prev) <= 1000u);
+    }
+    assert_true(H.last.follow);
+    assert_true(ramped > 100);
+    assert_in_range(out_fl(), to_lo, to_hi);
+}
+
+static void test_model_and_set_switches_ramp_then_track(void **state)
+{
+    (void)state;
+    cfg.ramp_Nm_per_s = EPS_DEFAULT_RAMP_NM_PER_S;
+    start(0u);
+    /* (14): 489.5 * (1 - (7/8)^2) = 114.727 N·m; (5): 0.1125 * (0.2925 * 0.7 * 27000 - 0.1 *
+     * 2373.33 * 12) = 301.53 N·m (k_s = 2 * 267 / 0.225 N/deg, (10)), within model 2's table
+     * error 10^-4 * 510.3 N·m */
+    switch_ramps_then_tracks(0u, 0u, 2u, 0u, 12000, 114726, 114728, 301450, 301610);
+    switch_ramps_then_tracks(0u, 0u, 0u, 1u, 5000, 489499, 489500, 978999, 979000);
+}
+
+/* 16 commits of 16 slots in one tick become active one per tick in commit order (note 12):
+ * read back with op 1 after each tick */
+static void test_16_commits_in_one_tick(void **state)
+{
+    (void)state;
+    start(0u);
+    static const uint8_t order[16] = {9, 3, 15, 0, 7, 12, 1, 5, 14, 2, 11, 6, 8, 13, 4, 10};
+    for (uint32_t i = 0; i < 16u; i++) {
+        const int32_t v[8] = {0, 100000 + (int32_t)order[i] * 1000, 5000, 13000, 11000, 0, 7000, 0};
+        for (uint8_t id = 1; id <= 7; id++) {
+            assert_true(em_pw(&H, order[i], id, EPS_PARAM_WRITE_OP_STAGE, v[id]));
+        }
+        if ((i % 2u) == 1u) {
+            tick(); /* 14 writes per tick */
+        }
+    }
+    for (uint32_t i = 0; i < 16u; i++) {
+        assert_true(em_pw(&H, order[i], 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
+    }
+    tick();
+    assert_int_equal(H.last.commits_ok, 16u);
+    for (uint32_t j = 1; j <= 16u; j++) {
+        for (uint8_t s = 0; s < 16u; s++) {
+            assert_true(em_pw(&H, s, 1u, EPS_PARAM_WRITE_OP_READ, 0));
+        }
+        tick();
+        assert_int_equal(S()->activations, (j < 16u) ? j + 1u : 16u);
+        for (uint32_t i = 0; i < 16u; i++) {
+            const em_tx_t *a = &H.tx[order[i]];
+            assert_int_equal(a->id, EPS_ID_PARAM_ACK);
+            const int32_t want_new = 100000 + (int32_t)order[i] * 1000;
+            if (i < j) {
+                assert_int_equal(a->d[3], EPS_PARAM_ACK_RESULT_OK);
+                assert_int_equal(le32(&a->d[4]), want_new);
+            } else if (order[i] < 2u) {
+                assert_int_equal(le32(&a->d[4]), sat_builtin_params[order[i]].c_theta_mNm_per_deg);
+            } else {
+                assert_int_equal(a->d[3], EPS_PARAM_ACK_RESULT_SET_EMPTY);
+            }
+        }
+    }
 }
 
 static void test_clock_wraps_at_2_pow_32(void **state)
@@ -505,12 +787,19 @@ static void test_commit_racing_commands(void **state)
             assert_int_equal(H.tx[i].d[3], EPS_PARAM_ACK_RESULT_OK);
         }
     }
-    /* next tick: the new set; tracking, so the output follows the valid answer: 979 N·m */
+    /* next tick: the new set (979 N·m); its activation ended tracking (note 18): the output
+     * ramps (100 N·m per tick here) and tracks again once it has reached it */
     cmd5();
     tick();
-    assert_true(H.last.follow);
-    assert_int_equal(out_fl(), 2 * VI3_MTMAX_MNM);
+    assert_false(H.last.follow);
+    assert_int_equal(out_fl(), VI3_MTMAX_MNM + 100000);
     assert_int_equal(le16(&H.tx[0].d[2]), 2 * VI3_MTMAX_DNM);
+    for (int k = 2; k <= 5; k++) {
+        cmd5();
+        tick();
+        assert_int_equal(out_fl(), (k < 5) ? VI3_MTMAX_MNM + k * 100000 : 2 * VI3_MTMAX_MNM);
+    }
+    assert_true(H.last.reached);
     /* a free set (7) committed in the same tick as a command on it: that command is
      * degraded (set still empty), tracking ends, the output ramps (no step) */
     for (uint8_t id = 1; id <= 7; id++) {
@@ -545,13 +834,16 @@ static void test_commit_racing_commands(void **state)
     tick();
     assert_int_equal(le16(&H.tx[0].d[2]), 2 * VI3_MTMAX_DNM);
     assert_int_equal(S()->acks_answered - s0.acks_answered, 8u + 8u + 2u);
-    /* VI-3 back on set 0, racing a command once more: the output follows the valid answers
-     * (979 N·m this tick, from the old set; 489.5 N·m from the next) */
+    /* VI-3 back on set 0, racing a command once more: 979 N·m this tick, from the old set,
+     * while the output still ramps after the switch from set 7 back to set 0 */
     assert_true(em_pw(&H, 0u, 1u, EPS_PARAM_WRITE_OP_STAGE, 267000));
     assert_true(em_pw(&H, 0u, 0u, EPS_PARAM_WRITE_OP_COMMIT, 0));
     cmd5();
+    prev = out_fl();
     tick();
-    assert_int_equal(out_fl(), 2 * VI3_MTMAX_MNM);
+    assert_int_equal(H.tx[2].id, EPS_ID_TORQUE); /* after the two acks */
+    assert_int_equal(le16(&H.tx[2].d[2]), 2 * VI3_MTMAX_DNM);
+    no_step(prev);
     recovers();
 }
 
@@ -623,6 +915,15 @@ int main(void)
         cmocka_unit_test_setup(test_bus_off_and_recovery, setup),
         cmocka_unit_test_setup(test_clock_stall_beyond_the_timeout, setup),
         cmocka_unit_test_setup(test_clock_backward, setup),
+        cmocka_unit_test_setup(test_recovery_after_n_good_ticks_and_a_command, setup),
+        cmocka_unit_test_setup(test_clock_jumps_while_holding_mtmax, setup),
+        cmocka_unit_test_setup(test_timeout_from_the_limit, setup),
+        cmocka_unit_test_setup(test_stopped_clock_with_commands, setup),
+        cmocka_unit_test_setup(test_stopped_clock_without_commands, setup),
+        cmocka_unit_test_setup(test_limit_below_the_set, setup),
+        cmocka_unit_test_setup(test_commit_of_10x_mtmax_into_the_tracked_slot, setup),
+        cmocka_unit_test_setup(test_model_and_set_switches_ramp_then_track, setup),
+        cmocka_unit_test_setup(test_16_commits_in_one_tick, setup),
         cmocka_unit_test_setup(test_clock_wraps_at_2_pow_32, setup),
         cmocka_unit_test_setup(test_clock_jumps_saturate_overruns, setup),
         cmocka_unit_test_setup(test_tick_delayed_beyond_the_timeout, setup),
