@@ -314,8 +314,8 @@ static int32_t approach(int32_t v, int32_t target, uint64_t earned_q16, uint32_t
 }
 
 /* The envelope of eps_loop_steering_torque() for one tick (docs/protocol.md, note 18), after
- * the tick's answers and its timeout check; periods: the grid periods of the tick (1 while
- * the clock is unusable: by tick count). */
+ * the tick's answers and its timeout check; periods: the grid periods of the tick (not used
+ * while the clock is unusable: one period per tick then). */
 static void steer(eps_loop_t *l, uint32_t periods)
 {
     if (l->state != (uint8_t)EPS_STATUS_STATE_NORMAL) {
@@ -326,6 +326,8 @@ static void steer(eps_loop_t *l, uint32_t periods)
     uint64_t earned;
     if (l->tracking != 0u) {
         earned = (periods != 0u) ? l->cfg.track_step_q16 : 0u; /* one period per tick */
+    } else if (l->clock_bad != 0u) {
+        earned = l->cfg.ramp_step_q16; /* by tick count */
     } else {
         earned = (periods > 1u) ? (2u * l->cfg.ramp_step_q16) : (periods * l->cfg.ramp_step_q16);
     }

@@ -154,7 +154,7 @@ typedef struct {
     int clock_fault;     /* the clock became unusable in this tick */
     int clock_good;      /* the clock became usable again in this tick */
     uint32_t clock_step; /* start - the previous tick's start, modulo 2^32 */
-    int backstop;        /* TIMEOUT by the tick count, the clock within the timeout */
+    int backstop;        /* the timeout's backstop by tick count found the clock too slow */
     uint32_t activated;  /* the slot activated (models rebuilt) at its end, else EM_SLOTS */
     uint32_t switched;   /* the slot the switch took (rebuilt or equal), else EM_SLOTS */
     uint32_t func_changes; /* valid answers of another (model, param_set) than the previous */
@@ -870,13 +870,21 @@ static inline void em_model_tick(em_t *h, uint32_t start, uint32_t adv)
             em_answer_pw(h, kept[i]);
         }
     }
-    /* state (notes 17, 18b): the timeout by time, and its backstop by tick count */
+    /* state (notes 17, 18b): the timeout by time; its backstop by tick count, with the clock
+     * within the timeout, finds the clock too slow: unusable from this tick on */
     if (h->state == (uint8_t)EPS_STATUS_STATE_NORMAL) {
         const int by_time = ((uint32_t)(start - h->last_cmd) > h->cfg.timeout_us);
         const int by_ticks = (h->ticks_since_cmd > h->monitor_n);
-        if (by_time || by_ticks) {
+        if (by_time) {
             h->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
-            h->last.backstop = !by_time;
+        } else if (by_ticks) {
+            h->last.backstop = 1;
+            h->clock_bad = 1;
+            h->clock_run = 0u;
+            h->last.clock_fault = 1;
+            h->last.clock_bad = 1;
+            h->state = (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT;
+            em_add(&h->st.clock_faults, 1u);
         }
     }
     /* steering torque (note 18) */

@@ -258,7 +258,7 @@ eps_status_state_t eps_loop_state(const eps_loop_t *l);
  *    to the next valid answer and tracks again once it has reached it;
  *  - outside tracking it ramps: each tick earns k * ramp_Nm_per_s * period_us / 1000 mN·m per
  *    wheel, k = min(periods, 2) (periods = grid periods elapsed since the previous tick) or 1
- *    in CLOCK_FAULT (by tick count).
+ *    while the clock is unusable (by tick count).
  * Travel is counted in 2^-16 mN·m, the per-period steps rounded down once at init, so no
  * configured rate is ever exceeded: the output moves in whole mN·m and keeps the unspent
  * fraction for the next tick (dropped when the target is reached and when tracking begins or
