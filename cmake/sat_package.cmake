@@ -1,6 +1,6 @@
 # Install rules and the CMake package `sat` (SAT_INSTALL, default ON when the checkout is the
 # top-level project). A consumer writes
-#   find_package(sat 0.2 CONFIG REQUIRED)
+#   find_package(sat 0.3 CONFIG REQUIRED)
 #   target_link_libraries(app PRIVATE sat::eps)   # or sat::sat for lib/ alone
 # and gets the same targets as a project that adds the checkout (examples/).
 #
@@ -9,9 +9,9 @@
 # <libdir>/cmake/sat/{satConfig,satConfigVersion,satTargets*}.cmake and the licence.
 #
 # Compatibility SameMinorVersion: while the major version is 0 a minor step may change the API
-# (0.2.0 moved the port header to <eps/eps_port.h>), so a request for 0.2 accepts 0.2.x at or
-# above the version asked for, and neither 0.1 nor 0.3; SameMajorVersion would let 0.3
-# satisfy find_package(sat 0.2). The version file also checks the pointer size (the libraries
+# (0.3.0 changed eps_params_switch() and eps_config_t), so a request for 0.3 accepts 0.3.x at
+# or above the version asked for, and neither 0.2 nor 0.4; SameMajorVersion would let 0.4
+# satisfy find_package(sat 0.3). The version file also checks the pointer size (the libraries
 # are built for one target).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(sat_example_find_package LANGUAGES C)
 
-find_package(sat 0.2 CONFIG REQUIRED)
+find_package(sat 0.3 CONFIG REQUIRED)
 
 add_executable(sat_example ../sat_example.c)
 target_link_libraries(sat_example PRIVATE sat::eps) # sat::eps links sat::sat

@@ -39,9 +39,9 @@ extern "C" {
  * sat-tools (host_tools/setup.py) read these lines. SAT_VERSION_STRING spells the three.
  */
 #define SAT_VERSION_MAJOR 0
-#define SAT_VERSION_MINOR 2
+#define SAT_VERSION_MINOR 3
 #define SAT_VERSION_PATCH 0
-#define SAT_VERSION_STRING "0.2.0"
+#define SAT_VERSION_STRING "0.3.0"
 
 /**
  * Checks one value against its own range (the rule applied when a value is staged).
