@@ -42,7 +42,9 @@ volatile int32_t bench_sink;
 volatile float bench_sink_f;
 volatile double bench_sink_d;
 volatile uint32_t bench_tx_frames;
+volatile uint32_t bench_tx_status; /* of them SAT_STATUS */
 static uint8_t bench_counter;
+static uint8_t bench_param_counter;
 
 /* the measured functions of the float and double variants: the formula alone (slip in deg,
  * torque in N·m), and as a drop-in for sat_analytic_eval (int32 mdeg in, the torque rounded
@@ -61,6 +63,11 @@ void bench_double(int32_t slip_mdeg);
 void bench_float_drop_in(int32_t slip_mdeg);
 void bench_double_drop_in(int32_t slip_mdeg);
 void bench_tick(int32_t slip_mdeg, int32_t with_cmd);
+void bench_push_cmds(int32_t n, int32_t model, int32_t set_even, int32_t set_odd);
+void bench_push_param(int32_t slot, int32_t op, int32_t param_id, int32_t value);
+int32_t bench_attach(int32_t slot);
+void bench_step(int32_t advance_us);
+uint32_t bench_info(int32_t what);
 void Reset_Handler(void);
 
 static inline float formula_float(const bench_model_float_t *m, float slip)
@@ -172,29 +179,113 @@ void bench_double_drop_in(int32_t slip_mdeg)
     bench_sink = bench_double_mNm(&bench_md, slip_mdeg);
 }
 
+/* Queues one SAT_SLIP_CMD: slip on the left wheel, its negative on the right. */
+static void push_cmd(int32_t model, int32_t set, int32_t slip_mdeg)
+{
+    eps_slip_cmd_t c;
+    (void)memset(&c, 0, sizeof c);
+    c.counter = bench_counter;
+    bench_counter = eps_e2e_next_counter(bench_counter);
+    c.model = (uint8_t)model;
+    c.slip_fl_mdeg = (int16_t)slip_mdeg;
+    c.slip_fr_mdeg = (int16_t)-slip_mdeg;
+    c.param_set = (uint8_t)set;
+    c.seq = bench_counter;
+    uint8_t data[8];
+    eps_pack_slip_cmd(&c, data);
+    eps_e2e_p01_protect(data, (uint16_t)EPS_ID_SLIP_CMD);
+    (void)eps_fake_push8(&bench_fake, EPS_ID_SLIP_CMD, data);
+}
+
 /* One period: with_cmd != 0 queues one SAT_SLIP_CMD (model 0, set 0, slip on the left wheel,
  * its negative on the right) first; the clock advances by the default period. */
 void bench_tick(int32_t slip_mdeg, int32_t with_cmd)
 {
     if (with_cmd != 0) {
-        eps_slip_cmd_t c;
-        (void)memset(&c, 0, sizeof c);
-        c.counter = bench_counter;
-        bench_counter = eps_e2e_next_counter(bench_counter);
-        c.model = 0u;
-        c.slip_fl_mdeg = (int16_t)slip_mdeg;
-        c.slip_fr_mdeg = (int16_t)-slip_mdeg;
-        c.param_set = 0u;
-        c.seq = bench_counter;
-        uint8_t data[8];
-        eps_pack_slip_cmd(&c, data);
-        eps_e2e_p01_protect(data, (uint16_t)EPS_ID_SLIP_CMD);
-        (void)eps_fake_push8(&bench_fake, EPS_ID_SLIP_CMD, data);
+        push_cmd(0, 0, slip_mdeg);
     }
-    bench_fake.now_us += EPS_DEFAULT_PERIOD_US;
+    bench_step((int32_t)EPS_DEFAULT_PERIOD_US);
+}
+
+/* Queues n SAT_SLIP_CMD of one model: frame k (0..n-1) on set set_even or set_odd (k even,
+ * odd), slip -14 deg + k * 1.75 deg (beyond theta_B, zone B and zone A of the built-in sets,
+ * both signs). */
+void bench_push_cmds(int32_t n, int32_t model, int32_t set_even, int32_t set_odd)
+{
+    for (int32_t k = 0; k < n; k++) {
+        push_cmd(model, ((k & 1) == 0) ? set_even : set_odd, -14000 + (k * 1750));
+    }
+}
+
+/* Queues one SAT_PARAM_WRITE (op: eps_param_write_op_t). */
+void bench_push_param(int32_t slot, int32_t op, int32_t param_id, int32_t value)
+{
+    eps_param_write_t w;
+    (void)memset(&w, 0, sizeof w);
+    w.counter = bench_param_counter;
+    bench_param_counter = eps_e2e_next_counter(bench_param_counter);
+    w.param_set = (uint8_t)slot;
+    w.param_id = (uint8_t)param_id;
+    w.op = (uint8_t)op;
+    w.value = value;
+    uint8_t data[8];
+    eps_pack_param_write(&w, data);
+    eps_e2e_p01_protect(data, (uint16_t)EPS_ID_PARAM_WRITE);
+    (void)eps_fake_push8(&bench_fake, EPS_ID_PARAM_WRITE, data);
+}
+
+/* Attaches lib/'s measured example to slot's model 3 (active from the next tick's end, like a
+ * commit: eps_params_attach); 0 when attached. */
+int32_t bench_attach(int32_t slot)
+{
+    return (eps_params_attach(&bench_loop.params, (uint32_t)slot, &sat_lut_measured_example) ==
+            EPS_OK)
+               ? 0
+               : 1;
+}
+
+/* One tick with what is queued; the clock advances by advance_us first (0: a stopped clock). */
+void bench_step(int32_t advance_us)
+{
+    bench_fake.now_us += (uint32_t)advance_us;
     eps_fake_clear_tx(&bench_fake);
     eps_loop_tick(&bench_loop);
     bench_tx_frames = bench_fake.tx_count;
+    uint32_t status = 0u;
+    for (uint32_t i = 0u; i < bench_fake.tx_count; i++) {
+        status += (bench_fake.tx[i].id == EPS_ID_STATUS) ? 1u : 0u;
+    }
+    bench_tx_status = status;
+}
+
+/* What the script checks between ticks: 0 state, 1 activations, 2 tracking, 3 SAT_TORQUE
+ * answered, 4 SAT_PARAM_ACK answered, 5 clock_faults, 6 slots waiting for their activation,
+ * 7 ticks since the last SAT_STATUS, 8 switch_errors, else the clock monitor's N. */
+uint32_t bench_info(int32_t what)
+{
+    const eps_loop_t *l = &bench_loop;
+    switch (what) {
+    case 0:
+        return l->state;
+    case 1:
+        return l->stats.activations;
+    case 2:
+        return l->tracking;
+    case 3:
+        return l->stats.cmds_answered;
+    case 4:
+        return l->stats.acks_answered;
+    case 5:
+        return l->stats.clock_faults;
+    case 6:
+        return l->params.n_waiting;
+    case 7:
+        return l->ticks_since_status;
+    case 8:
+        return l->stats.switch_errors;
+    default:
+        return l->cfg.monitor_ticks;
+    }
 }
 
 /*

@@ -84,6 +84,7 @@ GOALS = {
     "tire_overhead": 10,
     "lut_ratio": 2.0,
     "tick_m4_cycles": 1000,
+    "commit16_ratio": 3.0,
     "m0_speedup": 10.0,
     "lib_text_m4": 4096,
     "eval_stack": 64,
@@ -377,6 +378,8 @@ class Emu:
             uc.emu_start(self.syms[func][0] | 1, RET)
         finally:
             self.hook = uc.hook_add(self.uc_mod.UC_HOOK_CODE, self._hook)
+            # the code translated without the hook would run without it
+            uc.ctl_flush_tb()
         return uc.reg_read(arm.UC_ARM_REG_R0)
 
     def read_u32(self, name: str, offset: int = 0) -> int:
@@ -392,8 +395,10 @@ class Emu:
                 hi = mid
         return self.func_starts[lo][1]
 
-    def mix(self, trace: list[int], ret: int) -> dict:
-        """Instruction classes, taken branches and the Cortex-M4 cycle estimate of one trace."""
+    def mix(self, trace: list[int], ret: int, per_func: dict | None = None) -> dict:
+        """Instruction classes, taken branches and the Cortex-M4 cycle estimate of one trace;
+        per_func: also adds each function's own instructions and cycles (callees apart) into
+        it, name -> [instructions, cycles]."""
         counts = collections.Counter()
         cycles = 0
         prev_ls_dest = None
@@ -415,6 +420,10 @@ class Emu:
                 counts["taken"] += 1
             counts[cls] += 1
             cycles += cyc
+            if per_func is not None:
+                f = per_func.setdefault(self.function_of(addr), [0, 0])
+                f[0] += 1
+                f[1] += cyc
         counts["cycles"] = cycles
         return counts
 
@@ -480,7 +489,139 @@ def measure_speed(build: Build) -> dict:
             record(key, r)
     # every int16 slip of four sets, all models: the hash of the outputs (see bench_hash)
     hashes = [emu.run_plain("bench_hash", k) for k in range(4)]
-    return {"res": res, "outputs": outputs, "hashes": hashes}
+    return {"res": res, "outputs": outputs, "hashes": hashes, "worst": measure_worst(emu, build)}
+
+
+# the worst-case ticks: 16 = the default answers per tick and kind (EPS_DEFAULT_MAX_PER_TICK)
+PER_TICK = 16
+PERIOD_US = 1000  # EPS_DEFAULT_PERIOD_US
+OP_STAGE, OP_COMMIT = 0, 2
+INFO = {"state": 0, "activations": 1, "tracking": 2, "cmds": 3, "acks": 4, "clock_faults": 5,
+        "waiting": 6, "since_status": 7, "switch_errors": 8, "monitor_ticks": 9}
+NORMAL, CLOCK_FAULT = 1, 3
+AFTER_COMMITS = 40  # the ticks measured after the one with 16 commits
+
+
+def bench_set(k: int) -> list[int]:
+    """The values of parameter ids 1..7 of a valid set, k = 0..: VI-3 with C_theta, theta_A,
+    R_N varied (no two k alike, none equal to a built-in set), so every commit rebuilds."""
+    return [267000 + 1000 * (k + 1), 5000 + 10 * k, 13000, 11000, 2250, 7000, 27000 + 100 * k]
+
+
+def measure_worst(emu: Emu, build: Build) -> dict:
+    """The worst-case ticks (WORST_ROWS): each a list of measured ticks, each tick
+    {"n": instructions, "stack": B, "init": instructions in sat_tire_init, "cycles": M4
+    estimate (CYCLE_CORE only), "frames", "status": SAT_STATUS sent, "prof": per function}."""
+    core = build.core
+    cycle = core == CYCLE_CORE
+    if emu.run_plain("bench_setup") != 0:
+        die(f"{core}: bench_setup failed")
+    info = lambda k: emu.run_plain("bench_info", INFO[k])  # noqa: E731
+    since = [0]  # ticks since the last one that sent SAT_STATUS
+
+    def tick(cmds: int = PER_TICK, sets: tuple[int, int] = (0, 0), params=(),
+             advance: int = PERIOD_US, measure: bool = True, prof: bool = False) -> dict:
+        for p in params:
+            emu.run_plain("bench_push_param", *p)
+        if cmds:
+            emu.run_plain("bench_push_cmds", cmds, 0, *sets)
+        d: dict = {}
+        if measure:
+            r = emu.call("bench_step", advance, target="eps_loop_tick", inner="sat_tire_init")
+            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"]}
+            if cycle:
+                per: dict | None = {} if prof else None
+                d["cycles"] = emu.mix(r["trace"], -1, per)["cycles"]
+                d["prof"] = per
+        else:
+            emu.run_plain("bench_step", advance)
+        d["frames"] = emu.read_u32("bench_tx_frames")
+        d["status"] = emu.read_u32("bench_tx_status")
+        since[0] = 0 if d["status"] else since[0] + 1
+        want = cmds + len(params) + d["status"]
+        if d["frames"] != want:
+            die(f"{core}: a worst-case tick sent {d['frames']} frames, not {want}")
+        return d
+
+    def stage(slot: int, values: list[int]) -> list[tuple[int, int, int, int]]:
+        return [(slot, OP_STAGE, pid, v) for pid, v in enumerate(values, start=1)]
+
+    def commit(slot: int) -> tuple[int, int, int, int]:
+        return (slot, OP_COMMIT, 0, 0)
+
+    def expect(what: str, value: int, case: str) -> None:
+        if info(what) != value:
+            die(f"{core}: {case}: {what} is {info(what)}, not {value}")
+
+    out: dict[str, list[dict]] = {}
+    # settle: NORMAL, tracking the answers of 16 commands, the tick after a SAT_STATUS
+    for _ in range(2000):
+        tick(measure=False)
+        if info("tracking") and since[0] == 0:
+            break
+    else:
+        die(f"{core}: the loop does not settle into tracking")
+    expect("state", NORMAL, "settle")
+    # (a) the reference: 16 SAT_SLIP_CMD, tracking
+    out["cmd16"] = [tick() for _ in range(5)]
+    # (d) the output ramps: the commands alternate between sets 0 and 1 (the built-in VI-3 and
+    # RHS, 88 and 176 N·m apart at the last slip), so every answer ends tracking (note 18) and
+    # the output does not reach the target in these ticks
+    out["ramp"] = []
+    for _ in range(10):
+        out["ramp"].append(tick(sets=(0, 1)))
+        expect("tracking", 0, "alternating sets")
+    # (b) 16 commits of 16 slots, sets unlike the active ones, then 40 ticks: one activation
+    # per tick, oldest first (docs/protocol.md, note 12); every tick answers 16 commands
+    staged = [p for slot in range(16) for p in stage(slot, bench_set(slot))]
+    for i in range(0, len(staged), PER_TICK):
+        tick(params=staged[i:i + PER_TICK], measure=False)
+    act = info("activations")
+    seq = [tick(params=[commit(slot) for slot in range(16)], prof=True)]
+    expect("waiting", 15, "16 commits")
+    seq += [tick(prof=True) for _ in range(AFTER_COMMITS)]
+    expect("activations", act + 16, "16 commits")
+    expect("waiting", 0, "16 commits")
+    out["commit16"] = seq
+    # (c) one commit (slot 2, a set it does not hold) and (c') one of the active set (slot 0:
+    # rebuilds nothing)
+    tick(params=stage(2, bench_set(16)), measure=False)
+    act = info("activations")
+    out["commit1"] = [tick(params=[commit(2)], prof=True)]
+    expect("activations", act + 1, "one commit")
+    out["commit_same"] = [tick(params=[commit(0)])]
+    expect("activations", act + 1, "a commit of the active set")
+    # (f) a measured table attached to slot 0 (the one the commands use), active at the end
+    # of the next tick
+    if emu.run_plain("bench_attach", 0) != 0:
+        die(f"{core}: bench_attach refused the example table")
+    out["attach"] = [tick(prof=True)]
+    expect("activations", act + 2, "an attach")
+    # (a') 16 SAT_SLIP_CMD and SAT_STATUS
+    while since[0] < 99:
+        tick(measure=False)
+    out["cmd16_status"] = [tick()]
+    if not out["cmd16_status"][0]["status"]:
+        die(f"{core}: no SAT_STATUS where due")
+    # (e) CLOCK_FAULT: the clock stopped; the N-th tick that finds it so enters the state,
+    # then the ticks in it (by tick count), up to the one that sends SAT_STATUS by tick count
+    n = info("monitor_ticks")
+    for _ in range(n - 1):
+        tick(advance=0, measure=False)
+    faults = info("clock_faults")
+    cf = [tick(advance=0)]
+    expect("clock_faults", faults + 1, "stopped clock")
+    expect("state", CLOCK_FAULT, "stopped clock")
+    cf += [tick(advance=0) for _ in range(4)]
+    while info("since_status") < 99:
+        tick(advance=0, measure=False)
+    cf.append(tick(advance=0))
+    if not cf[-1]["status"]:
+        die(f"{core}: no SAT_STATUS by tick count in CLOCK_FAULT")
+    expect("state", CLOCK_FAULT, "stopped clock")
+    out["clock_fault"] = cf
+    expect("switch_errors", 0, "the worst-case ticks")
+    return out
 
 
 def mean(v: list[int]) -> float:
@@ -676,6 +817,88 @@ ROWS = [
     ("tick_cmd_status", "`eps_loop_tick`, command tick that also sends SAT_STATUS"),
     ("tick_idle_status", "`eps_loop_tick`, idle tick that sends SAT_STATUS"),
 ]
+
+
+WORST_ROWS = [
+    ("cmd16", "(a) 16 SAT_SLIP_CMD in, 16 SAT_TORQUE out, tracking (the reference)"),
+    ("cmd16_status", "(a') the same and SAT_STATUS"),
+    ("commit16", f"(b) 16 SAT_PARAM_WRITE commits of slots 0..15 (new sets) and 16 SAT_SLIP_CMD, "
+                 f"and each of the {AFTER_COMMITS} ticks after it (16 SAT_SLIP_CMD each): the "
+                 "worst of the 41"),
+    ("commit1", "(c) 1 commit (slot 2, a new set) and 16 SAT_SLIP_CMD"),
+    ("commit_same", "(c') 1 commit of the active set (slot 0: rebuilds nothing) and 16 "
+                    "SAT_SLIP_CMD"),
+    ("ramp", "(d) 16 SAT_SLIP_CMD alternating between sets 0 and 1 (tracking ends at every "
+             "answer, the output ramps): the worst of 10"),
+    ("clock_fault", "(e) CLOCK_FAULT, 16 SAT_SLIP_CMD, clock stopped: the tick that enters it "
+                    "(the N-th stopped one), 4 after it, and the one that sends SAT_STATUS by "
+                    "tick count: the worst"),
+    ("attach", "(f) the activation of a measured table attached to slot 0 "
+               "(`eps_params_attach`, `sat_lut_measured_example`) and 16 SAT_SLIP_CMD"),
+]
+CLOCK_MHZ = 100
+
+
+def worst_of(ticks: list[dict], cycle: bool) -> dict:
+    return max(ticks, key=lambda t: (t["cycles"], t["n"]) if cycle else (t["n"], 0))
+
+
+def report_worst(cores: list[str], speed: dict[str, dict], lines: list[str]) -> None:
+    lines.append("## Worst-case ticks")
+    lines.append("")
+    lines.append(f"`eps_loop_tick` through the fake port at the defaults ({PER_TICK} answers per "
+                 "tick and kind, 1 ms period, no measured table attached at init), instructions "
+                 "from its first instruction to its return (callees included), as above; the "
+                 "commands are model 0 on set 0 unless said, left slips -14 deg + k x 1.75 deg "
+                 "(k = 0..15), the right ones negated. Stack: measured as above (the largest of "
+                 "the case's ticks); init: instructions inside `sat_tire_init`. A case of "
+                 "several ticks shows the tick with the most M4 cycles (on the other cores the "
+                 "one with the most instructions); no tick of (a), (b), (c), (d), (f) sends "
+                 "SAT_STATUS.")
+    lines.append("")
+    hdr, sep = "| tick |", "|---|"
+    for c in cores:
+        hdr += f" {CORES[c][2]}: instructions (of it init) | stack B |"
+        sep += "---|---|"
+        if c == CYCLE_CORE:
+            hdr += f" M4 cycles (estimate) | µs at {CLOCK_MHZ} MHz |"
+            sep += "---|---|"
+    lines += [hdr, sep]
+    for key, label in WORST_ROWS:
+        row = f"| {label} |"
+        for c in cores:
+            ticks = speed[c]["worst"][key]
+            w = worst_of(ticks, c == CYCLE_CORE)
+            row += f" {w['n']:,} ({w['init']:,}) | {max(t['stack'] for t in ticks)} |"
+            if c == CYCLE_CORE:
+                row += f" {w['cycles']:,} | {w['cycles'] / CLOCK_MHZ:.1f} |"
+        lines.append(row)
+    lines.append("")
+    for c in cores:
+        cyc = c == CYCLE_CORE
+        w = speed[c]["worst"]
+        ref = worst_of(w["cmd16"], cyc)
+        seq = w["commit16"]
+        i = seq.index(worst_of(seq, cyc))
+        per = ", ".join(f"{t['n']:,}" for t in seq[:17])
+        line = (f"{CORES[c][2]}: (b) tick by tick, instructions, the commit tick first: {per}, "
+                f"then {min(t['n'] for t in seq[17:]):,}..{max(t['n'] for t in seq[17:]):,}; "
+                f"the worst is tick {i} ({'the commit tick' if i == 0 else 'after the commits'}"
+                f"), {seq[i]['n'] / ref['n']:.2f} x (a) in instructions")
+        if cyc:
+            line += f", {seq[i]['cycles'] / ref['cycles']:.2f} x in M4 cycles"
+        lines.append(line + ".")
+    lines.append("")
+    if CYCLE_CORE in cores:
+        w = speed[CYCLE_CORE]["worst"]
+        for key, what in (("commit16", "the worst tick of (b)"), ("commit1", "(c)"),
+                          ("attach", "(f)")):
+            t = worst_of(w[key], True)
+            prof = sorted(t["prof"].items(), key=lambda kv: -kv[1][1])
+            top = ", ".join(f"`{f}` {n:,} / {cy:,}" for f, (n, cy) in prof[:8])
+            lines.append(f"{CORES[CYCLE_CORE][2]}, {what}: own instructions / M4 cycles per "
+                         f"function (callees apart), the largest: {top}.")
+        lines.append("")
 
 
 def report_speed(cores: list[str], speed: dict[str, dict], lines: list[str],
@@ -908,6 +1131,13 @@ def report_goals(cores: list[str], speed: dict | None, foot: dict | None, lines:
         cyc = r["tick_cmd"]["mix"]["cycles"] / k
         lines.append(f"| M4: command tick <= {g['tick_m4_cycles']} cycles (estimate) | {cyc:.0f} | "
                      f"{met(cyc <= g['tick_m4_cycles'])} |")
+        w = speed[CYCLE_CORE]["worst"]
+        ref = worst_of(w["cmd16"], True)["cycles"]
+        top = worst_of(w["commit16"], True)["cycles"]
+        lines.append(f"| M4: worst tick of 16 commits and the {AFTER_COMMITS} after <= "
+                     f"{g['commit16_ratio']:g} x the 16-command tick (cycles, estimate) | "
+                     f"{top:,} vs {ref:,}: {top / ref:.2f} x | "
+                     f"{met(top <= g['commit16_ratio'] * ref)} |")
     if speed and "cortex-m0plus" in speed:
         r = speed["cortex-m0plus"]["res"]
         a = mean(r["analytic"]["n"])
@@ -960,6 +1190,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.only != "footprint":
         speed = {c: measure_speed(builds[c]) for c in cores}
         report_speed(cores, speed, lines, host_hashes(pathlib.Path(args.build_dir)))
+        report_worst(cores, speed, lines)
     if args.only != "speed":
         foot = report_footprint(cores, builds, lines)
     report_goals(cores, speed, foot, lines)
