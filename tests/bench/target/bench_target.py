@@ -9,14 +9,18 @@ instructions each measured function executes from its first instruction to its r
 callees included: sat_analytic_eval, sat_lut_model_eval and sat_tire_eval per model, the same
 formula (13)-(14) in float and in double (alone, and as a drop-in with sat_analytic_eval's
 interface), and eps_loop_tick through the fake port (a command tick and an idle one); the mean
-over the slips -14..14 deg. It also measures the stack of every call (the stack painted
+over the slips -14..14 deg. The worst-case ticks (WORST_ROWS, measure_worst): 16 SAT_SLIP_CMD,
+16 commits of 16 slots and the 40 ticks after, one commit, an equal commit, a ramping output,
+CLOCK_FAULT, a table attach, each with 16 commands, with a per-function profile of the
+activations on the M4F. It also measures the stack of every call (the stack painted
 before each call, the lowest word written after it), estimates Cortex-M4 cycles from the
 executed instruction mix (CYCLE_MODEL), and checks that every fixed-point output is the same
 on every core and in a host build (bench_hash: every int16 slip of four sets). The footprint
 part reports text/data/bss per object, per archive and of two minimal images, the external
 symbols of libsat.a per target (tests/lib_checks/check_symbols.sh), the worst-case stack of
-each eval and of the tick from -fstack-usage and -fcallgraph-info=su (plus objdump for the
-precompiled helpers of libgcc and newlib), and the sizes of the caller-owned structs.
+each eval and of the tick (also its deepest path through an activation, eps_params_switch)
+from -fstack-usage and -fcallgraph-info=su (plus objdump for the precompiled helpers of libgcc
+and newlib), and the sizes of the caller-owned structs.
 Output: Markdown tables, with the goals and whether each is met. Needs arm-none-eabi-gcc with
 newlib-nano, the Python package unicorn (host_tools' [test] extra) and, for the host
 comparison, cc.
@@ -688,6 +692,11 @@ def call_graph(build: Build) -> tuple[dict[str, int], dict[str, set[str]]]:
     dis = run([TOOL + "objdump", "-d", str(build.bench_elf)])
     helper_frames, helper_edges = objdump_frames(dis)
     build.tail_only = tail_calls(dis)
+    # -fstack-usage leaves out the words a function spills its by-value arguments from the
+    # registers to (the `sub sp` before its push: 8 B of sat_lut_model_init's sat_ratio_t
+    # arguments): the larger of the two counts
+    for fn in frames:
+        frames[fn] = max(frames[fn], helper_frames.get(fn, 0))
     pending = [t for s in list(edges.values()) for t in s if t not in frames]
     while pending:
         t = pending.pop()
@@ -759,8 +768,13 @@ def tail_calls(dis: str) -> set[tuple[str, str]]:
 
 
 def worst_stack(frames: dict[str, int], edges: dict[str, set[str]], root: str,
-                indirect: set[str], tail_only: set[tuple[str, str]]) -> tuple[int, list[str]]:
+                indirect: set[str], tail_only: set[tuple[str, str]],
+                via: str | None = None) -> tuple[int, list[str]]:
+    """The deepest path from root (via: only the paths through that function; (0, []) if
+    none)."""
     memo: dict[str, tuple[int, list[str]]] = {}
+    if via is not None:
+        below, path_below = worst_stack(frames, edges, via, indirect, tail_only)
 
     def go(fn: str, path: tuple[str, ...]) -> tuple[int, list[str]]:
         if fn in path:
@@ -768,7 +782,10 @@ def worst_stack(frames: dict[str, int], edges: dict[str, set[str]], root: str,
         if fn in memo:
             return memo[fn]
         own = frames.get(fn, 0)
-        best = (own, [fn])
+        if via is not None and fn == via:
+            memo[fn] = (below, path_below)
+            return memo[fn]
+        best = (own, [fn]) if via is None else (0, [])
         for c in edges.get(fn, ()):
             # the port's functions are the loop's only indirect calls; the fake port's own
             # (its on_tx hook) is not set in the benchmark
@@ -777,6 +794,8 @@ def worst_stack(frames: dict[str, int], edges: dict[str, set[str]], root: str,
                 targets = set() if fn.startswith("fake_") else indirect
             for cc in targets:
                 d, p = go(cc, path + (fn,))
+                if not p:
+                    continue  # no path through via
                 # a tail call runs in the caller's place, the others below its frame
                 depth = d if (fn, cc) in tail_only else own + d
                 if depth > best[0]:
@@ -1065,8 +1084,10 @@ def report_footprint(cores: list[str], builds: dict[str, Build], lines: list[str
     # stack
     lines.append("Worst-case stack (bytes) from `-fstack-usage` and the call graph of "
                  "`-fcallgraph-info=su` (precompiled libgcc/newlib helpers: every push and "
-                 "`sub sp` of their disassembly; a call that is only ever a tail call, a branch "
-                 "without link in the image, does not add its caller's frame); the tick through "
+                 "`sub sp` of their disassembly; for the others the larger of the two counts, "
+                 "since gcc's leaves out the spill of by-value arguments; a call that is only "
+                 "ever a tail call, a branch without link in the image, does not add its "
+                 "caller's frame); the tick through "
                  "the fake port (its rx, tx and clock are the indirect calls):")
     lines.append("")
     lines.append("| root |" + "".join(f" {c} |" for c in cores) + " deepest path (" + cores[-1] + ") |")
@@ -1079,8 +1100,15 @@ def report_footprint(cores: list[str], builds: dict[str, Build], lines: list[str
         for r in roots:
             stacks[(c, r)] = worst_stack(frames, edges, r, {"fake_rx", "fake_tx", "fake_now_us"},
                                          builds[c].tail_only)
-    for r in roots:
-        row = f"| `{r}` |" + "".join(f" {stacks[(c, r)][0]} |" for c in cores)
+    for c in cores:
+        frames, edges = call_graph(builds[c])
+        stacks[(c, "activation")] = worst_stack(
+            frames, edges, "eps_loop_tick", {"fake_rx", "fake_tx", "fake_now_us"},
+            builds[c].tail_only, via="eps_params_switch")
+    for r in roots + ["activation"]:
+        label = (f"`{r}`" if r != "activation" else
+                 "`eps_loop_tick` through an activation (`eps_params_switch`)")
+        row = f"| {label} |" + "".join(f" {stacks[(c, r)][0]} |" for c in cores)
         row += " " + " > ".join(stacks[(cores[-1], r)][1]) + " |"
         lines.append(row)
     lines.append("")
