@@ -179,7 +179,8 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
         a.range_fl = ((fl.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.range_fr = ((fr.flags & SAT_FLAG_OUT_OF_RANGE) != 0u) ? 1u : 0u;
         a.degraded = 0u;
-        if ((l->have_valid != 0u) && ((c.model != l->valid_model) || (c.param_set != l->valid_set))) {
+        if ((l->have_valid != 0u) &&
+            ((c.model != l->valid_model) || (c.param_set != l->valid_set))) {
             end_tracking(l); /* another function: ramp to it (note 18) */
         }
         l->have_valid = 1u;

@@ -26,9 +26,9 @@ bool eps_xcp_table_write(eps_xcp_tables_t *t, uint32_t off, uint32_t n, const ui
  * model 3 table from the next eps_params_switch() (eps_params_attach). Returns a
  * SAT_PARAM_ACK result: EPS_PARAM_ACK_RESULT_OK; _OUT_OF_RANGE when another slot holds the
  * loaded table (unload it first) or the slot holding it still waits for the activation of its
- * previous load (eps_params_waiting: try again after a tick); _SET_INCONSISTENT when n is outside 2..the area's points,
- * n_buckets above its bucket entries, or sat_measured_init() refuses the table. A refusal
- * changes nothing.
+ * previous load (eps_params_waiting: try again after a tick); _SET_INCONSISTENT when n is
+ * outside 2..the area's points, n_buckets above its bucket entries, or sat_measured_init() refuses
+ * the table. A refusal changes nothing.
  */
 uint8_t eps_xcp_table_load(eps_xcp_tables_t *t, eps_params_t *ps, uint32_t slot);
 

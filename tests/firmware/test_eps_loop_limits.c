@@ -20,7 +20,7 @@
 
 #include "eps_loop_harness.h"
 
-#define RAMP_STEP_MNM 1000  /* the default ramp, 1000 N·m/s, per 1 ms tick */
+#define RAMP_STEP_MNM 1000   /* the default ramp, 1000 N·m/s, per 1 ms tick */
 #define TRACK_STEP_MNM 10000 /* the default tracking slew, 10 000 N·m/s, per 1 ms tick */
 #define LIMIT_MNM 3276700    /* the default limit */
 #define N_MONITOR 40u        /* ceil(2 x 20 ms / 1 ms) */
@@ -153,8 +153,8 @@ static void test_a_commit_into_the_tracked_slot_ramps(void **state)
     while (prev != LIMIT_MNM) {
         push_cmd(0, 5000, -5000, 0, 3);
         next_tick();
-        assert_int_equal(out().fl_mNm, prev + RAMP_STEP_MNM < LIMIT_MNM ? prev + RAMP_STEP_MNM
-                                                                        : LIMIT_MNM);
+        assert_int_equal(out().fl_mNm,
+                         prev + RAMP_STEP_MNM < LIMIT_MNM ? prev + RAMP_STEP_MNM : LIMIT_MNM);
         assert_int_equal(out().fr_mNm, -out().fl_mNm);
         prev = out().fl_mNm;
         assert_true(++ticks <= 2788u); /* (3276.7 - 489.5) N·m at 1 N·m per tick */
@@ -207,8 +207,9 @@ static void switch_ramps(uint8_t model0, uint8_t set0, uint8_t model1, uint8_t s
     while (prev != to) {
         push_cmd(model1, slip, (int16_t)-slip, set1, 5);
         next_tick();
-        const int32_t want = (to > prev) ? ((prev + RAMP_STEP_MNM < to) ? prev + RAMP_STEP_MNM : to)
-                                         : ((prev - RAMP_STEP_MNM > to) ? prev - RAMP_STEP_MNM : to);
+        const int32_t want = (to > prev)
+                                 ? ((prev + RAMP_STEP_MNM < to) ? prev + RAMP_STEP_MNM : to)
+                                 : ((prev - RAMP_STEP_MNM > to) ? prev - RAMP_STEP_MNM : to);
         assert_int_equal(out().fl_mNm, want);
         assert_int_equal(out().fr_mNm, -want);
         prev = want;
@@ -217,9 +218,8 @@ static void switch_ramps(uint8_t model0, uint8_t set0, uint8_t model1, uint8_t s
     /* and tracks again */
     push_cmd(model1, 0, 0, set1, 6);
     next_tick();
-    assert_int_equal(absdiff(out().fl_mNm, to), (absdiff(to, 0) < TRACK_STEP_MNM)
-                                                    ? absdiff(to, 0)
-                                                    : TRACK_STEP_MNM);
+    assert_int_equal(absdiff(out().fl_mNm, to),
+                     (absdiff(to, 0) < TRACK_STEP_MNM) ? absdiff(to, 0) : TRACK_STEP_MNM);
 }
 
 static void test_a_model_switch_at_12_degrees_ramps(void **state)

@@ -169,12 +169,11 @@ static void test_bad_values_name_option_and_reason(void **state)
                     NULL);
     expect_bad_line(PARSE("--can", "vcan0", "--track-nm-per-s", "0"), "--track-nm-per-s",
                     "1..10000000");
-    expect_bad_line(PARSE("--can", "vcan0", "--track-nm-per-s=10000001"), "--track-nm-per-s",
-                    NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--track-nm-per-s=10000001"), "--track-nm-per-s", NULL);
     expect_bad_line(PARSE("--can", "vcan0", "--torque-limit-mnm", "0"), "--torque-limit-mnm",
                     "1..3276700");
-    expect_bad_line(PARSE("--can", "vcan0", "--torque-limit-mnm", "3276701"),
-                    "--torque-limit-mnm", NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--torque-limit-mnm", "3276701"), "--torque-limit-mnm",
+                    NULL);
     expect_bad_line(PARSE("--can", "vcan0", "--attach-measured", "16"), "--attach-measured",
                     "0..15");
     expect_bad_line(PARSE("--can", "vcan0", "--attach-measured", "x"), "--attach-measured", NULL);

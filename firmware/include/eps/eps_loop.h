@@ -62,11 +62,11 @@ extern "C" {
 #define EPS_DEFAULT_MAX_PER_TICK 16u
 #define EPS_DEFAULT_MAX_RX_PER_TICK 256u
 #define EPS_DEFAULT_RAMP_NM_PER_S 1000u
-#define EPS_DEFAULT_TRACK_NM_PER_S 10000u       /**< 10 N·m per 1 ms tick */
-#define EPS_DEFAULT_TORQUE_LIMIT_MNM 3276700u  /**< the range of the bus code, ±3276.7 N·m */
-#define EPS_DEFAULT_XCP_CMD_ID 0x7F0u /**< XCP host -> ECU (docs/xcp.md) */
-#define EPS_DEFAULT_XCP_RES_ID 0x7F1u /**< XCP ECU -> host */
-#define EPS_XCP_ID_MAX 0x7FFu         /**< the XCP identifiers are 11-bit */
+#define EPS_DEFAULT_TRACK_NM_PER_S 10000u     /**< 10 N·m per 1 ms tick */
+#define EPS_DEFAULT_TORQUE_LIMIT_MNM 3276700u /**< the range of the bus code, ±3276.7 N·m */
+#define EPS_DEFAULT_XCP_CMD_ID 0x7F0u         /**< XCP host -> ECU (docs/xcp.md) */
+#define EPS_DEFAULT_XCP_RES_ID 0x7F1u         /**< XCP ECU -> host */
+#define EPS_XCP_ID_MAX 0x7FFu                 /**< the XCP identifiers are 11-bit */
 
 /* The XCP slave's state and its table load RAM (eps/eps_xcp.h); the loop holds a pointer to
  * the state only. */
@@ -94,20 +94,20 @@ struct eps_xcp_tables;
 
 /** Loop configuration; start from eps_loop_config_default(). */
 typedef struct {
-    uint32_t period_us;       /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
-    uint32_t timeout_us;      /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
-                                   this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
-    uint16_t max_per_tick;    /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
-                                   default 16 */
-    uint16_t max_rx_per_tick; /**< port rx calls per tick (frames and events), >= 1, default
-                                   256; what is beyond stays in the port's queue */
-    uint32_t ramp_Nm_per_s;   /**< the most the steering torque may move while it ramps
-                                   (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
-                                   an upper bound for every period (see
-                                   eps_loop_steering_torque) */
-    uint32_t track_Nm_per_s;  /**< the most the steering torque may move per period while it
-                                   tracks valid answers, 1..EPS_RAMP_NM_PER_S_MAX, default
-                                   10000 (10 N·m per 1 ms tick) */
+    uint32_t period_us;        /**< tick period, EPS_PERIOD_US_MIN..MAX, default 1000 */
+    uint32_t timeout_us;       /**< TIMEOUT after no accepted SAT_SLIP_CMD for longer than
+                                    this, 1..EPS_TIMEOUT_US_MAX, default 20000 */
+    uint16_t max_per_tick;     /**< answers per tick and kind, 1..EPS_MAX_PER_TICK_LIMIT,
+                                    default 16 */
+    uint16_t max_rx_per_tick;  /**< port rx calls per tick (frames and events), >= 1, default
+                                    256; what is beyond stays in the port's queue */
+    uint32_t ramp_Nm_per_s;    /**< the most the steering torque may move while it ramps
+                                    (= mN·m per ms), 1..EPS_RAMP_NM_PER_S_MAX, default 1000;
+                                    an upper bound for every period (see
+                                    eps_loop_steering_torque) */
+    uint32_t track_Nm_per_s;   /**< the most the steering torque may move per period while it
+                                    tracks valid answers, 1..EPS_RAMP_NM_PER_S_MAX, default
+                                    10000 (10 N·m per 1 ms tick) */
     uint32_t torque_limit_mNm; /**< the steering torque's magnitude never exceeds this, mN·m,
                                     1..EPS_TORQUE_LIMIT_MNM_MAX, default 3276700 */
     const sat_lut_t *measured[EPS_PARAM_SLOTS]; /**< model 3 table of each slot, NULL = none */
@@ -170,8 +170,8 @@ typedef struct {
     uint16_t max_per_tick;
     uint16_t max_rx_per_tick;
     int32_t torque_limit_mNm;
-    uint32_t monitor_ticks; /**< N of the clock monitor and the timeout backstop, >= 2 */
-    uint32_t status_ticks;  /**< SAT_STATUS period by tick count, floor(100 ms / period) */
+    uint32_t monitor_ticks;  /**< N of the clock monitor and the timeout backstop, >= 2 */
+    uint32_t status_ticks;   /**< SAT_STATUS period by tick count, floor(100 ms / period) */
     uint64_t ramp_step_q16;  /**< ramp per period, 2^-16 mN·m, rounded down (>= 3276) */
     uint64_t track_step_q16; /**< tracking slew per period, 2^-16 mN·m, rounded down */
 } eps_loop_cfg_t;
@@ -199,12 +199,12 @@ typedef struct {
     uint8_t have_valid;   /**< 1 = a valid answer since start: valid_model, valid_set hold it */
     uint8_t valid_model;  /**< model and param_set of the last valid answer */
     uint8_t valid_set;
-    uint8_t clock_bad;    /**< 1 = the clock is unusable (note 18b) */
-    uint16_t n_cmd;       /**< SAT_SLIP_CMD kept in this tick */
-    uint16_t n_param;     /**< SAT_PARAM_WRITE kept in this tick */
-    uint32_t clock_run;   /**< consecutive ticks whose clock did not advance (clock usable) or
-                               advanced (unusable) */
-    uint32_t ticks_since_cmd;    /**< ticks since the one that accepted the last SAT_SLIP_CMD */
+    uint8_t clock_bad;        /**< 1 = the clock is unusable (note 18b) */
+    uint16_t n_cmd;           /**< SAT_SLIP_CMD kept in this tick */
+    uint16_t n_param;         /**< SAT_PARAM_WRITE kept in this tick */
+    uint32_t clock_run;       /**< consecutive ticks whose clock did not advance (clock usable) or
+                                   advanced (unusable) */
+    uint32_t ticks_since_cmd; /**< ticks since the one that accepted the last SAT_SLIP_CMD */
     uint32_t ticks_since_status; /**< ticks since the one that sent the last SAT_STATUS */
     uint32_t tick_start_us;
     uint32_t release_us;  /**< nominal release of the current tick */

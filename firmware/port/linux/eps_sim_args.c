@@ -94,8 +94,7 @@ static void usage(FILE *out)
         EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
         EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S, EPS_RAMP_NM_PER_S_MAX,
         EPS_DEFAULT_TRACK_NM_PER_S, EPS_TORQUE_LIMIT_MNM_MAX, EPS_DEFAULT_TORQUE_LIMIT_MNM,
-        EPS_DEFAULT_XCP_CMD_ID,
-        EPS_DEFAULT_XCP_RES_ID);
+        EPS_DEFAULT_XCP_CMD_ID, EPS_DEFAULT_XCP_RES_ID);
 }
 
 /* parses a decimal integer in lo..hi (digits only: no sign, no space); 0 on success */
