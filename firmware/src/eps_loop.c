@@ -486,6 +486,8 @@ static void status_if_due(eps_loop_t *l, uint32_t start)
         if (time_is_reached(start, l->next_status_us)) {
             l->next_status_us = start + EPS_STATUS_PERIOD_US;
         }
+    } else {
+        /* not due */
     }
 }
 
