@@ -37,6 +37,38 @@ static int32_t sat_saturate_i32(int64_t v)
     return (int32_t)v;
 }
 
+/* The value of a non-uniform table dx x units into segment i (dx < x[i + 1] - x[i]): the
+ * interpolation of sat_lut_at(), shared by the evaluation and by the check of the slopes. */
+static inline int32_t sat_lut_segment_value(const sat_lut_t *lut, uint32_t i, uint32_t dx)
+{
+    /* |slope| <= 2^31, dx < 2^32: |product| < 2^63 */
+    const int64_t delta = sat_round_shift((int64_t)lut->slope[i] * (int64_t)dx, lut->slope_shift);
+    return sat_saturate_i32((int64_t)lut->y[i] + delta);
+}
+
+/* The slopes of a non-uniform table whose x[] passed the checks (see sat_lut_check): on
+ * every segment the interpolation stays within [min(y[i], y[i+1]) - 1, max(y[i], y[i+1]) + 1].
+ * The value y[i] + round(slope[i] dx / 2^slope_shift), saturated, is monotonic in dx (the
+ * product is, and so are the rounding and the saturation), so its extremes on the segment
+ * are at dx = 0, y[i] itself, and at the last coordinate before x[i + 1]: only that one is
+ * computed, by the evaluation's own arithmetic. |y| <= 2^30: the bounds fit an int32. */
+static sat_status_t sat_lut_check_slopes(const sat_lut_t *lut)
+{
+    const uint32_t n = lut->n;
+    for (uint32_t i = 0u; (i + 1u) < n; i++) {
+        const int32_t y0 = lut->y[i];
+        const int32_t y1 = lut->y[i + 1u];
+        const bool rising = (y0 < y1);
+        const int32_t lo = (rising ? y0 : y1) - 1;
+        const int32_t hi = (rising ? y1 : y0) + 1;
+        const int32_t v = sat_lut_segment_value(lut, i, lut->x[i + 1u] - lut->x[i] - 1u);
+        if ((v < lo) || (v > hi)) {
+            return SAT_ERR_ARG_RANGE;
+        }
+    }
+    return SAT_OK;
+}
+
 /* The bucket index of a non-uniform table whose x[] passed the checks (see sat_lut_check):
  * for every bucket b, bucket[b] is the segment holding lo = b << shift, and the bucket
  * [lo, hi) (hi = x_end for the last one) holds no interior breakpoint past x[bucket[b] + 1],
@@ -102,7 +134,11 @@ sat_status_t sat_lut_check(const sat_lut_t *lut)
             return SAT_ERR_ARG_RANGE;
         }
     }
-    return sat_lut_check_buckets(lut);
+    const sat_status_t st = sat_lut_check_buckets(lut);
+    if (st != SAT_OK) {
+        return st;
+    }
+    return sat_lut_check_slopes(lut);
 }
 
 /* The table's value at c, for a table that passed sat_lut_check() (see sat_lut_at). */
@@ -146,10 +182,7 @@ static int32_t sat_lut_value(const sat_lut_t *lut, uint32_t c)
         }
         lo = (uint32_t)base;
     }
-    /* |slope| <= 2^31, dx < 2^32: |product| < 2^63 */
-    const uint32_t dx = c - x[lo];
-    int64_t delta = sat_round_shift((int64_t)lut->slope[lo] * (int64_t)dx, lut->slope_shift);
-    return sat_saturate_i32((int64_t)lut->y[lo] + delta);
+    return sat_lut_segment_value(lut, lo, c - x[lo]);
 }
 
 int32_t sat_lut_at(const sat_lut_t *lut, uint32_t c)

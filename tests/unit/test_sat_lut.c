@@ -3,12 +3,14 @@
  * Expected values are worked out by hand from the formulas in sat/sat_lut.h. */
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
 #include <cmocka.h>
 
+#include "sat/sat.h" /* sat_tire_init, the built-in sets */
 #include "sat/sat_lut.h"
 
 /* uniform, 3 breakpoints: y = 0, 100, -101 */
@@ -75,6 +77,8 @@ static void test_nonuniform_search(void **state)
     assert_int_equal(sat_lut_at(&half, 1u), -2); /* -1.5 -> -2 */
 }
 
+/* The evaluation saturates its int32 result; sat_lut_check() refuses these tables, whose
+ * slopes leave their points by far (sat_lut_at() is still defined for every c). */
 static void test_nonuniform_saturates(void **state)
 {
     (void)state;
@@ -90,7 +94,7 @@ static void test_nonuniform_saturates(void **state)
                             .y = y,
                             .x = x,
                             .slope = s};
-    assert_int_equal(sat_lut_check(&over), SAT_OK);
+    assert_int_equal(sat_lut_check(&over), SAT_ERR_ARG_RANGE);
     assert_int_equal(sat_lut_at(&over, 0x7FFFFFFFu), INT32_MAX);
     static const int32_t sn[1] = {INT32_MIN};
     const sat_lut_t under = {.kind = SAT_LUT_NONUNIFORM,
@@ -101,6 +105,7 @@ static void test_nonuniform_saturates(void **state)
                              .y = y,
                              .x = x,
                              .slope = sn};
+    assert_int_equal(sat_lut_check(&under), SAT_ERR_ARG_RANGE);
     assert_int_equal(sat_lut_at(&under, 0x7FFFFFFFu), INT32_MIN);
     /* further below INT32_MIN (2^31 - 2^61 + 2^31): saturated as well, not wrapped */
     assert_int_equal(sat_lut_at(&under, 0x7FFFFFFEu), INT32_MIN);
@@ -665,6 +670,336 @@ static void test_model_init_failures(void **state)
     expect(&m, -1, 101, SAT_FLAG_OUT_OF_RANGE);
 }
 
+/* ---------------------------------------------------------------------------------------- */
+/* The slopes against the points (sat_lut_check, sat/sat_lut.h): on every segment the value
+ * stays within [min(y[i], y[i+1]) - 1, max(y[i], y[i+1]) + 1]. */
+
+/* A measured non-uniform table of up to 9 breakpoints, no bucket index, over arrays owned by
+ * the caller. */
+typedef struct {
+    int32_t y[9];
+    uint32_t x[9];
+    int32_t slope[8];
+    uint8_t bucket[1];
+    sat_lut_t lut;
+} seg_table_t;
+
+static const sat_lut_t *seg_table(seg_table_t *t, uint16_t n, uint8_t slope_shift)
+{
+    const sat_lut_t lut = {.kind = SAT_LUT_NONUNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = slope_shift,
+                           .n = n,
+                           .x_end = t->x[n - 1u],
+                           .y = t->y,
+                           .x = t->x,
+                           .slope = t->slope};
+    t->lut = lut;
+    return &t->lut;
+}
+
+/* The example of a table whose slope contradicts its points: every y = 0, slope[0] =
+ * INT32_MAX (2^30 per x unit): the value at x = 99 would be INT32_MAX. Refused by the check,
+ * by the model inits and by sat_tire_init. */
+static void test_contradicting_slope_is_refused(void **state)
+{
+    (void)state;
+    seg_table_t t = {.y = {0, 0, 0}, .x = {0u, 100u, 200u}, .slope = {INT32_MAX, 0}};
+    const sat_lut_t *lut = seg_table(&t, 3u, 1u);
+    assert_int_equal(sat_lut_at(lut, 99u), INT32_MAX); /* what an accepted table would give */
+    assert_int_equal(sat_lut_check(lut), SAT_ERR_ARG_RANGE);
+    sat_lut_model_t m;
+    memset(&m, 0x5A, sizeof m);
+    assert_int_equal(sat_measured_init(&m, lut), SAT_ERR_ARG_RANGE);
+    expect(&m, 50, 0, SAT_FLAG_INVALID);
+    const sat_ratio_t one = {1u, 1u};
+    const sat_ratio_t end = {200u, 1u};
+    assert_int_equal(sat_lut_model_init(&m, lut, one, end, one), SAT_ERR_ARG_RANGE);
+    sat_tire_t tire;
+    assert_int_equal(sat_tire_init(&tire, &sat_builtin_params[SAT_BUILTIN_VI3], lut),
+                     SAT_ERR_ARG_RANGE);
+    /* the same table with its slopes of 0 (the ones the points give) */
+    t.slope[0] = 0;
+    assert_int_equal(sat_measured_init(&m, lut), SAT_OK);
+    expect(&m, 99, 0, 0u);
+}
+
+/* One segment x = {0, 4}, the value at x = 3 (the last before the breakpoint) y0 +
+ * round(slope * 3 / 2^2): accepted at each edge of the band, refused one slope unit past it,
+ * rising and falling, and in either segment of a two-segment table. */
+static void expect_segment(int32_t y1, int32_t slope, sat_status_t want)
+{
+    seg_table_t t = {.y = {0, y1}, .x = {0u, 4u}, .slope = {slope}};
+    assert_int_equal(sat_lut_check(seg_table(&t, 2u, 2u)), want);
+    /* the same segment second, after a flat one: x = {0, 4, 8}, y = {0, 0, y1} */
+    seg_table_t u = {.y = {0, 0, y1}, .x = {0u, 4u, 8u}, .slope = {0, slope}};
+    assert_int_equal(sat_lut_check(seg_table(&u, 3u, 2u)), want);
+    /* and first, before a flat one: x = {0, 4, 8}, y = {0, y1, y1} */
+    seg_table_t w = {.y = {0, y1, y1}, .x = {0u, 4u, 8u}, .slope = {slope, 0}};
+    assert_int_equal(sat_lut_check(seg_table(&w, 3u, 2u)), want);
+}
+
+static void test_slope_band_edges(void **state)
+{
+    (void)state;
+    /* rising 0 -> 10, band [-1, 11] at x = 3: 15 * 3 / 4 = 11.25 -> 11, 16 -> 12;
+     * -1 * 3 / 4 = -0.75 -> -1, -2 -> -1.5 -> -2 (half away from zero) */
+    expect_segment(10, 15, SAT_OK);
+    expect_segment(10, 16, SAT_ERR_ARG_RANGE);
+    expect_segment(10, -1, SAT_OK);
+    expect_segment(10, -2, SAT_ERR_ARG_RANGE);
+    expect_segment(10, 13, SAT_OK); /* 13 * 3 / 4 = 9.75 -> 10: the consistent slope */
+    /* falling 0 -> -10, band [-11, 1]: the mirror images */
+    expect_segment(-10, -15, SAT_OK);
+    expect_segment(-10, -16, SAT_ERR_ARG_RANGE);
+    expect_segment(-10, 1, SAT_OK);
+    expect_segment(-10, 2, SAT_ERR_ARG_RANGE);
+    /* flat 0 -> 0, band [-1, 1]: |slope| * 3 / 4 < 1.5 */
+    expect_segment(0, 1, SAT_OK);
+    expect_segment(0, -1, SAT_OK);
+    expect_segment(0, 2, SAT_ERR_ARG_RANGE);
+    expect_segment(0, -2, SAT_ERR_ARG_RANGE);
+    /* a segment of one x unit has only its breakpoint: any slope is within its points */
+    seg_table_t t = {.y = {0, 0}, .x = {0u, 1u}, .slope = {INT32_MIN}};
+    assert_int_equal(sat_lut_check(seg_table(&t, 2u, 1u)), SAT_OK);
+    /* the built-in tables pass */
+    assert_int_equal(sat_lut_check(&sat_lut_parabola_norm), SAT_OK);
+    assert_int_equal(sat_lut_check(&sat_lut_smiley_horne_norm), SAT_OK);
+    assert_int_equal(sat_lut_check(&sat_lut_measured_example), SAT_OK);
+}
+
+/* The property test's generator: splitmix64, a fixed seed (printed on a failure). */
+#define BAND_SEED 0x5A7C0DE5EEDULL
+#define BAND_TABLES 1500u
+
+static uint64_t band_state;
+
+static uint64_t band_next(void)
+{
+    band_state += 0x9E3779B97F4A7C15ULL;
+    uint64_t z = band_state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+/* uniform in [0, n) (n >= 1; the small bias of the modulo does not matter here) */
+static uint32_t band_below(uint32_t n)
+{
+    return (uint32_t)(band_next() % n);
+}
+
+/* a y value: mostly small, sometimes near +-2^30 */
+static int32_t band_y(void)
+{
+    const uint32_t kind = band_below(4u);
+    if (kind == 0u) {
+        return (int32_t)band_below(2u * (uint32_t)SAT_LUT_Y_ABS_MAX + 1u) - SAT_LUT_Y_ABS_MAX;
+    }
+    if (kind == 1u) {
+        const int32_t near = SAT_LUT_Y_ABS_MAX - (int32_t)band_below(4u);
+        return (band_below(2u) == 0u) ? near : -near;
+    }
+    return (int32_t)band_below(20001u) - 10000;
+}
+
+/* a segment width: mostly a few units, sometimes up to 2^24 */
+static uint32_t band_width(void)
+{
+    const uint32_t kind = band_below(3u);
+    if (kind == 0u) {
+        return 1u + band_below(8u);
+    }
+    if (kind == 1u) {
+        return 1u + band_below(1000u);
+    }
+    return 1u + band_below(1u << 24);
+}
+
+/* A slope for the segment (y0 -> y1, width dx) at slope_shift ss: one in three near the edge
+ * of the band, putting the value at dx - 1 within 2 of min - 1, min, max, max + 1 or the
+ * middle and jittered by a few slope units, else the points' own slope (truncated). */
+static int32_t band_slope(int32_t y0, int32_t y1, uint32_t dx, uint8_t ss)
+{
+    const int64_t lo = ((y0 < y1) ? y0 : y1);
+    const int64_t hi = ((y0 < y1) ? y1 : y0);
+    const int64_t targets[5] = {lo - 1, lo, hi, hi + 1, (lo + hi) / 2};
+    const bool edge = (band_below(3u) == 0u);
+    int64_t target = y1; /* the points' own slope: y1 at dx */
+    int64_t steps = dx;
+    if (edge) {
+        target = targets[band_below(5u)] + (int64_t)band_below(5u) - 2;
+        steps = (dx > 1u) ? (int64_t)dx - 1 : 1;
+    }
+    /* (target - y0) 2^ss / steps, with |target - y0| < 2^32 and the shift kept below 2^63 */
+    const int64_t diff = target - y0;
+    const uint64_t mag = (diff < 0) ? (uint64_t)(-diff) : (uint64_t)diff;
+    int64_t slope = 0;
+    if ((mag << ss) >> ss == mag) {
+        slope = (int64_t)((mag << ss) / (uint64_t)steps);
+        slope = (diff < 0) ? -slope : slope;
+    }
+    if (edge) {
+        slope += (int64_t)band_below(7u) - 3;
+    }
+    if (slope > INT32_MAX) {
+        slope = INT32_MAX;
+    }
+    if (slope < INT32_MIN) {
+        slope = INT32_MIN;
+    }
+    return (int32_t)slope;
+}
+
+/* the largest slope_shift (<= 62) that keeps (y1 - y0) 2^ss / (dx - 1) below 2^31 */
+static uint8_t band_shift_for(int32_t y0, int32_t y1, uint32_t dx)
+{
+    const int64_t diff = (int64_t)y1 - (int64_t)y0;
+    const uint64_t mag = ((diff < 0) ? (uint64_t)(-diff) : (uint64_t)diff) + 2u;
+    const uint64_t steps = (dx > 1u) ? (uint64_t)dx - 1u : 1u;
+    uint8_t ss = 62u;
+    while ((ss > 1u) && ((mag > ((steps << 31) >> ss)) || (((steps << 31) >> ss) == 0u))) {
+        ss--;
+    }
+    return ss;
+}
+
+/* The torque of model m at slip d must lie in [lo - 1, hi + 1] with no flag; a failure names
+ * the seed and the table. */
+static void expect_in_band(const sat_lut_model_t *m, uint32_t table, uint32_t d, int64_t lo,
+                           int64_t hi)
+{
+    const sat_torque_t t = sat_lut_model_eval(m, (int32_t)d);
+    const int64_t v = t.torque_mNm;
+    if ((v < (lo - 1)) || (v > (hi + 1)) || (t.flags != 0u)) {
+        fail_msg("seed 0x%llx table %u: slip %u mdeg gives %d mN·m (flags %u), outside "
+                 "[%lld, %lld]",
+                 (unsigned long long)BAND_SEED, (unsigned)table, (unsigned)d, (int)t.torque_mNm,
+                 (unsigned)t.flags, (long long)(lo - 1), (long long)(hi + 1));
+    }
+    /* odd symmetry */
+    const sat_torque_t neg = sat_lut_model_eval(m, -(int32_t)d);
+    assert_int_equal(neg.torque_mNm, -t.torque_mNm);
+}
+
+/* Every slip of segment [x0, x1) checked: its ends, a few near each, and random ones. */
+static void expect_segment_in_band(const sat_lut_model_t *m, uint32_t table, uint32_t x0,
+                                   uint32_t x1, int32_t y0, int32_t y1)
+{
+    const int64_t lo = (y0 < y1) ? y0 : y1;
+    const int64_t hi = (y0 < y1) ? y1 : y0;
+    const uint32_t w = x1 - x0;
+    for (uint32_t k = 0u; (k < 4u) && (k < w); k++) {
+        expect_in_band(m, table, x0 + k, lo, hi);
+        expect_in_band(m, table, x1 - 1u - k, lo, hi); /* x1 - 1: the last before x1 */
+    }
+    for (uint32_t k = 0u; k < 24u; k++) {
+        expect_in_band(m, table, x0 + band_below(w), lo, hi);
+    }
+    expect_in_band(m, table, x0 + (w / 2u), lo, hi);
+}
+
+/* The value sat_lut_at gives anywhere on a segment of a non-uniform table is outside its
+ * band: at the last coordinate before x[i + 1] or at any of a few others. */
+static bool segment_leaves_band(const sat_lut_t *lut, uint32_t i)
+{
+    const int64_t lo = (lut->y[i] < lut->y[i + 1u]) ? lut->y[i] : lut->y[i + 1u];
+    const int64_t hi = (lut->y[i] < lut->y[i + 1u]) ? lut->y[i + 1u] : lut->y[i];
+    const uint32_t w = lut->x[i + 1u] - lut->x[i];
+    const uint32_t at[4] = {w - 1u, w / 2u, (w > 1u) ? (w - 2u) : 0u, band_below(w)};
+    for (uint32_t k = 0u; k < 4u; k++) {
+        const int64_t v = sat_lut_at(lut, lut->x[i] + at[k]);
+        if ((v < (lo - 1)) || (v > (hi + 1))) {
+            return true;
+        }
+    }
+    return false;
+}
+
+/* Seeded random tables, uniform (power-of-two steps: an exact slip mapping) and non-uniform
+ * (with a bucket index where it has one segment), with slopes near the edge of the band:
+ * every table sat_measured_init accepts gives torques within [min - 1, max + 1] of the two
+ * breakpoints around every slip checked, and every non-uniform table it refuses has a value
+ * outside that band (so both kinds are counted: dropping the check accepts tables whose
+ * torques leave the band, and fails the first half). */
+static void test_random_tables_stay_within_their_points(void **state)
+{
+    (void)state;
+    band_state = BAND_SEED;
+    uint32_t accepted_nonuniform = 0u;
+    uint32_t refused = 0u;
+    for (uint32_t table = 0u; table < BAND_TABLES; table++) {
+        seg_table_t t;
+        memset(&t, 0, sizeof t);
+        const uint16_t n = (uint16_t)(2u + band_below(8u));
+        const bool uniform = (band_below(4u) == 0u);
+        const uint32_t step = 1u << band_below(15u);
+        t.y[0] = 0;
+        t.x[0] = 0u;
+        for (uint32_t i = 1u; i < n; i++) {
+            t.y[i] = band_y();
+            t.x[i] = t.x[i - 1u] + (uniform ? step : band_width());
+        }
+        const sat_lut_t *lut;
+        sat_lut_t u;
+        if (uniform) {
+            const sat_lut_t ul = {.kind = SAT_LUT_UNIFORM,
+                                  .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                                  .n = n,
+                                  .x_step = step,
+                                  .x_end = t.x[n - 1u],
+                                  .y = t.y};
+            u = ul;
+            lut = &u;
+        } else {
+            /* one slope_shift for the table: the smallest any segment needs, less 0..3 */
+            uint8_t ss = 62u;
+            for (uint32_t i = 0u; (i + 1u) < n; i++) {
+                const uint8_t s = band_shift_for(t.y[i], t.y[i + 1u], t.x[i + 1u] - t.x[i]);
+                ss = (s < ss) ? s : ss;
+            }
+            const uint32_t less = band_below(4u);
+            ss = (ss > (uint8_t)(less + 1u)) ? (uint8_t)(ss - less) : 1u;
+            for (uint32_t i = 0u; (i + 1u) < n; i++) {
+                t.slope[i] = band_slope(t.y[i], t.y[i + 1u], t.x[i + 1u] - t.x[i], ss);
+            }
+            lut = seg_table(&t, n, ss);
+            if ((n == 2u) && (band_below(2u) == 0u)) {
+                t.lut.bucket = t.bucket; /* bucket[0] = 0: the short path where it applies */
+                t.lut.n_buckets = 1u;
+                t.lut.bucket_shift = (uint8_t)band_below(32u);
+            }
+        }
+        sat_lut_model_t m;
+        const sat_status_t st = sat_measured_init(&m, lut);
+        if (st == SAT_OK) {
+            accepted_nonuniform += uniform ? 0u : 1u;
+            for (uint32_t i = 0u; (i + 1u) < n; i++) {
+                expect_segment_in_band(&m, table, t.x[i], t.x[i + 1u], t.y[i], t.y[i + 1u]);
+            }
+            expect_in_band(&m, table, t.x[n - 1u], t.y[n - 1u], t.y[n - 1u]);
+        } else {
+            if (uniform) {
+                fail_msg("seed 0x%llx table %u: a uniform table refused",
+                         (unsigned long long)BAND_SEED, (unsigned)table);
+            }
+            assert_int_equal(st, SAT_ERR_ARG_RANGE);
+            refused++;
+            bool leaves = false;
+            for (uint32_t i = 0u; (i + 1u) < n; i++) {
+                leaves = leaves || segment_leaves_band(lut, i);
+            }
+            if (!leaves) {
+                fail_msg("seed 0x%llx table %u: refused, but within its points",
+                         (unsigned long long)BAND_SEED, (unsigned)table);
+            }
+        }
+    }
+    /* both sides of the edge are exercised */
+    assert_true(accepted_nonuniform >= (BAND_TABLES / 8u));
+    assert_true(refused >= (BAND_TABLES / 8u));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -680,6 +1015,9 @@ int main(void)
         cmocka_unit_test(test_check_rejects),
         cmocka_unit_test(test_model_mapping_and_clamp),
         cmocka_unit_test(test_model_init_failures),
+        cmocka_unit_test(test_contradicting_slope_is_refused),
+        cmocka_unit_test(test_slope_band_edges),
+        cmocka_unit_test(test_random_tables_stay_within_their_points),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -188,8 +188,8 @@ static void expect_model(const sat_lut_t *lut, sat_ratio_t end, sat_ratio_t mNm_
 /* Tables at each limit of the short path's rules, where taking it would overflow: a uniform
  * step of 2^31 in the first segment; a non-uniform table without a bucket index, or with a
  * slope_shift of 33; a segment one unit wider than 2^slope_shift; a segment whose largest
- * interpolated |y| is one above INT32_MAX only when its rounding is counted; the largest |y|
- * inside the table or (an inconsistent slope) at its last breakpoint; |y| << the output
+ * |y[0]| plus its step is one above INT32_MAX only when the step's rounding is counted; the
+ * largest |y| inside the table or at its last breakpoint; |y| << the output
  * pre-shift at 2^32 and above; an end below 1 mdeg; an end one unit past the table. */
 static void test_tables_at_the_short_path_limits(void **state)
 {
@@ -268,9 +268,10 @@ static void test_tables_at_the_short_path_limits(void **state)
     const sat_ratio_t end3 = {3u, 1u};
     expect_model(&wide3, end3, one, -6, 6);
 
-    /* y[0] = 2^30 - 1, slope (2^32 + 2) / 3 in 2^-2: at dx = 3 the step is 2^30 + 1/2, so
-     * |y| reaches 2^31 (the table's value saturates to INT32_MAX) */
-    static const int32_t y_edge[2] = {(1 << 30) - 1, 1 << 30};
+    /* y[0] = -(2^30 - 1), slope (2^32 + 2) / 3 in 2^-2: at dx = 3 the step is 2^30 + 1/2,
+     * rounded 2^30 + 1, so |y[0]| + the step reaches 2^31 only with its rounding counted (the
+     * value there, 2, is within the points: sat_lut_check accepts the slope) */
+    static const int32_t y_edge[2] = {-((1 << 30) - 1), 1 << 30};
     static const uint32_t x_edge[2] = {0u, 4u};
     static const int32_t s_edge[1] = {1431655766};
     const sat_lut_t edge = {.kind = SAT_LUT_NONUNIFORM,
@@ -331,10 +332,11 @@ static void test_tables_at_the_short_path_limits(void **state)
                             .x_end = 1000u,
                             .y = y_span};
     expect_model(&span, end1000, one, -1010, 1010);
-    /* an interpolated |y| of 1.5 * 2^30 with 1 mN·m per y: << 2 is beyond 32 bits */
-    static const int32_t y_high[2] = {1 << 30, 1 << 30};
+    /* an interpolated |y| of 2^30, one above both points (the most sat_lut_check accepts),
+     * with 1 mN·m per y: << 2 is beyond 32 bits, the points' 2^30 - 1 << 2 is not */
+    static const int32_t y_high[2] = {(1 << 30) - 1, (1 << 30) - 1};
     static const uint32_t x_high[2] = {0u, 2u};
-    static const int32_t s_high[1] = {1 << 30};
+    static const int32_t s_high[1] = {2};
     const sat_lut_t high = {.kind = SAT_LUT_NONUNIFORM,
                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
                             .slope_shift = 1u,

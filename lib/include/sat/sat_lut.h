@@ -19,6 +19,25 @@
  *  - both: c >= the last breakpoint gives y[n-1] (clamp at the end); 64-bit products,
  *    rounding half away from zero, result saturated to int32: defined for every c.
  *
+ * Slopes against points: on every segment the value stays within [min(y[i], y[i+1]) - 1,
+ * max(y[i], y[i+1]) + 1] (y units: mN·m for a measured table); sat_lut_check() refuses a
+ * table whose stored slopes leave that band anywhere, so that no init (sat_measured_init(),
+ * sat_lut_model_init(), sat_tire_init()) accepts one. Why this holds exactly with one value
+ * per segment, computed at init by the evaluation's own arithmetic:
+ *  - uniform: y[i] + round(dy * f / 2^16) with f <= 2^16 - 1 is within [y[i], y[i+1]]
+ *    (|dy| f / 2^16 < |dy|, and rounding to an integer keeps it <= |dy|): nothing to check;
+ *  - non-uniform: on segment i the coordinates are c = x[i] + dx, dx = 0 .. x[i+1]-x[i]-1;
+ *    slope[i] * dx is monotonic in dx, and so are the rounding half away from zero and the
+ *    saturation, so the value is monotonic on the segment and its extremes are at dx = 0
+ *    (y[i] itself) and at the last coordinate before x[i+1]; the check computes that one
+ *    value with the evaluation's code (sat_lut_at()'s) and compares it with the band.
+ * The slopes are checked, not recomputed from x and y: a table is const data that the model
+ * points to (no copy, no storage for n - 1 slopes, no division at evaluation), and the
+ * generator's rounded slopes are the ones every output bit of a valid table depends on.
+ * The generator's slope, round((y[i+1] - y[i]) / (x[i+1] - x[i]) * 2^slope_shift), puts the
+ * value within dx / 2^(slope_shift + 1) + 1/2 of the chord between the two points, so it
+ * passes wherever the segment is at most 2^slope_shift x units wide.
+ *
  * Units (the table's quantity field):
  *  - SAT_LUT_QTY_NORMALIZED: x in 2^-x_frac_bits of a dimensionless variable, y Q30
  *    (SAT_LUT_NORM_Y_FRAC_BITS) of a dimensionless value. The two built-in tables:
@@ -135,9 +154,12 @@ typedef struct {
  * x_frac_bits <= 31; a bucket index (non-uniform only, n <= 256): n_buckets =
  * (x[n-2] >> bucket_shift) + 1, every bucket[b] the segment holding b << bucket_shift, and
  * at most one breakpoint of x[1..n-2] inside each bucket past that segment's start (the
- * last bucket: up to x_end); without one, bucket NULL, n_buckets and bucket_shift 0.
- * Loops over the table (init time only).
- * @retval SAT_OK, SAT_ERR_NULL (lut or lut->y NULL), SAT_ERR_ARG_RANGE (any other rule)
+ * last bucket: up to x_end); without one, bucket NULL, n_buckets and bucket_shift 0;
+ * non-uniform: the slopes within the points (the value at x[i+1] - 1 of every segment i
+ * within [min(y[i], y[i+1]) - 1, max(y[i], y[i+1]) + 1] y units, see the top of this file).
+ * Loops over the table (init time only: one 64-bit product per segment for the slopes).
+ * @retval SAT_OK, SAT_ERR_NULL (lut or lut->y NULL), SAT_ERR_ARG_RANGE (any other rule,
+ *         a slope that contradicts its points included)
  */
 sat_status_t sat_lut_check(const sat_lut_t *lut);
 
@@ -231,10 +253,13 @@ sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p);
 sat_status_t sat_smiley_horne_init(sat_lut_model_t *m, const sat_params_t *p);
 
 /**
- * Model 3: a measured table (quantity SAT_LUT_QTY_SLIP_TORQUE, y[0] = 0), validity range
- * [0, x_end] mdeg; beyond it the last value.
+ * Model 3: a measured table (quantity SAT_LUT_QTY_SLIP_TORQUE, x_frac_bits 0, y[0] = 0,
+ * x_end <= INT32_MAX), validity range [0, x_end] mdeg; beyond it the last value. Every
+ * sat_lut_check() rule applies, so a non-uniform table whose slopes contradict its points
+ * (a torque outside [min - 1, max + 1] mN·m of the two breakpoints around any slip) is
+ * refused: an accepted table's torque between two breakpoints lies within that band.
  * @retval SAT_OK, SAT_ERR_NULL (m or table NULL), SAT_ERR_ARG_RANGE (not a well-formed
- *         slip/torque table); m zero-filled on every error
+ *         slip/torque table, slopes included); m zero-filled on every error
  */
 sat_status_t sat_measured_init(sat_lut_model_t *m, const sat_lut_t *table);
 
