@@ -1,5 +1,6 @@
 /* Model 3 through the loop: a measured-data table attached per slot by eps_config_t.measured
- * (as eps-sim --attach-measured does), and a malformed table refused by eps_loop_init. */
+ * (as eps-sim --attach-measured does), and a malformed table, or one whose slopes contradict
+ * its points, refused by eps_loop_init and eps_params_attach. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,6 +10,7 @@
 #include <cmocka.h>
 
 #include "eps/eps_loop.h"
+#include "eps/eps_params.h"
 #include "eps_port_fake.h"
 #include "eps_test_util.h"
 #include "sat/sat_lut.h"
@@ -93,11 +95,52 @@ static void test_malformed_table_is_a_config_error(void **state)
     assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_ERR_CONFIG);
 }
 
+/* A table whose stored slope contradicts its points (every y = 0, slope[0] = INT32_MAX: the
+ * value at x = 99 would be INT32_MAX mN·m) is refused by eps_loop_init in cfg.measured, and
+ * by eps_params_attach, which keeps the slot's table; the same table with its slopes of 0 is
+ * accepted by both. */
+static void test_contradicting_slope_is_a_config_error(void **state)
+{
+    (void)state;
+    static const int32_t y[3] = {0, 0, 0};
+    static const uint32_t x[3] = {0u, 100u, 200u};
+    static const int32_t bad_slope[2] = {INT32_MAX, 0};
+    static const int32_t flat_slope[2] = {0, 0};
+    const sat_lut_t bad = {.kind = SAT_LUT_NONUNIFORM,
+                           .quantity = SAT_LUT_QTY_SLIP_TORQUE,
+                           .slope_shift = 1u,
+                           .n = 3u,
+                           .x_end = 200u,
+                           .y = y,
+                           .x = x,
+                           .slope = bad_slope};
+    sat_lut_t flat = bad;
+    flat.slope = flat_slope;
+    assert_int_equal(sat_lut_at(&bad, 99u), INT32_MAX);
+    eps_config_t cfg;
+    eps_loop_config_default(&cfg);
+    cfg.measured[3] = &bad;
+    eps_fake_init(&fake, &port);
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_ERR_CONFIG);
+    cfg.measured[3] = &flat;
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_OK);
+
+    static eps_params_t ps; /* large: not on the stack of a target */
+    assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
+    assert_int_equal(eps_params_attach(&ps, 0u, &bad), EPS_ERR_CONFIG);
+    assert_null(eps_params_table(&ps, 0u));
+    assert_int_equal(eps_params_attach(&ps, 0u, &flat), EPS_OK);
+    assert_ptr_equal(eps_params_table(&ps, 0u), &flat);
+    assert_int_equal(eps_params_attach(&ps, 0u, &bad), EPS_ERR_CONFIG);
+    assert_ptr_equal(eps_params_table(&ps, 0u), &flat); /* nothing changed */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_attached_table_gives_model3),
         cmocka_unit_test(test_malformed_table_is_a_config_error),
+        cmocka_unit_test(test_contradicting_slope_is_a_config_error),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
