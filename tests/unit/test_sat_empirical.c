@@ -155,22 +155,40 @@ static void test_smiley_horne_zones(void **state)
 }
 
 /* The scale of (3)-(5): M = y * a phi R_N, y the normalized table's value (Q30) at the
- * model's coordinate: for VI-3, a phi R_N = 0.225 * 0.7 * 27000 = 4252.5 N·m per 1.0 of y.
- * Within 1 mN·m of y * 4252500 / 2^30 mN·m at every slip of the range (the rounding of the
- * result and of its 32-bit gain), here where |y| reaches 0.12 (the peak, 510.3 N·m). */
+ * coordinate of the slip: for VI-3, a phi R_N = 0.225 * 0.7 * 27000 = 4252.5 N·m per 1.0 of
+ * y. The coordinate is the reference's, not the model's: u = k_bo delta / (phi R_N) (10)
+ * in double, in the table's x units (2^-x_frac_bits), floored. Within 1 mN·m of
+ * y * 4252500 / 2^30 mN·m at every slip of the range (the rounding of the result and of its
+ * 32-bit gain), plus what the mapping error sat_lut.h allows (2 coordinates, and 1 for the
+ * double) can move y: 3 coordinates of the steepest slope and 1 LSB of the interpolation's
+ * rounding, from the table's own slopes (< 0.02 mN·m here), here where |y| reaches 0.12 (the
+ * peak, 510.3 N·m). */
 static void test_smiley_horne_scale(void **state)
 {
     (void)state;
     sat_lut_model_t m;
     assert_int_equal(sat_smiley_horne_init(&m, &sat_builtin_params[SAT_BUILTIN_VI3]), SAT_OK);
+    const sat_lut_t *lut = &sat_lut_smiley_horne_norm;
+    const double mNm_per_y = 4252500.0 / (double)(1u << 30);
+    double steepest = 0.0; /* y per coordinate */
+    for (uint32_t i = 0u; (i + 1u) < lut->n; i++) {
+        const double s = (double)lut->slope[i] / (double)(1ULL << lut->slope_shift);
+        steepest = (s > steepest) ? s : ((-s > steepest) ? -s : steepest);
+    }
+    const double tol = 1.0 + ((3.0 * steepest) + 1.0) * mNm_per_y;
+    assert_true(tol < 1.02);
+    const double coord_per_mdeg =
+        VI3_K / 1000.0 / VI3_PHIR * (double)(1ULL << lut->x_frac_bits); /* u per mdeg */
     int32_t peak = 0;
     for (int32_t d = 0; d <= 23293; d += 7) {
-        const uint64_t c = ((uint64_t)d * m.in_gain) >> m.in_shift; /* the mapping only */
-        const uint32_t cc = (c < m.c_end) ? (uint32_t)c : m.c_end;
-        const double want = (double)sat_lut_at(m.lut, cc) * 4252500.0 / (double)(1u << 30);
+        const double c = (double)d * coord_per_mdeg;
+        const uint32_t cc = (c < (double)lut->x_end) ? (uint32_t)c : lut->x_end;
+        const double want = (double)sat_lut_at(lut, cc) * mNm_per_y;
         const sat_torque_t t = sat_lut_model_eval(&m, d);
-        assert_true((double)t.torque_mNm - want <= 1.0);
-        assert_true(want - (double)t.torque_mNm <= 1.0);
+        if (((double)t.torque_mNm - want > tol) || (want - (double)t.torque_mNm > tol)) {
+            fail_msg("slip %d mdeg: %d mN·m, want %.6f (tolerance %.6f)", (int)d, (int)t.torque_mNm,
+                     want, tol);
+        }
         peak = (t.torque_mNm > peak) ? t.torque_mNm : peak;
     }
     assert_in_range(peak, 510300 - 300, 510300 + 300);
