@@ -151,6 +151,8 @@ def _normalized_nonuniform(curve: Curve, q: int, target: float) -> Generated:
                 lo, hi = (mid, hi) if ok(mid) else (lo, mid)
             xs.append(lo)
         t = make_nonuniform("normalized", q, xs, [round(float(f_x(v))) for v in xs])
+        if not t.slopes_within_points():  # sat_lut_check() would refuse it
+            raise ValueError(f"{curve.c_name}: a slope leaves its points")
         proof = prove(t, f_x, max_df, end, exact_mapping=False, max_d2f=max_d2f)
         claim = _claim(proof.bound, scale_y)
         if claim <= target:
@@ -212,6 +214,8 @@ def _measured_nonuniform(m: Measured, target_mNm: float) -> Generated | None:
         idx = path[::-1]
         bx = m.slip_mdeg[idx]
         t = make_nonuniform("slip_torque", 0, bx, np.round(ys[idx]).astype(np.int64))
+        if not t.slopes_within_points():  # sat_lut_check() would refuse it: uniform only
+            return None
         proof = prove_measured(t, m)
         if proof.bound <= target_mNm:
             return Generated("", t, proof, _claim_abs(proof.bound), {})

@@ -103,6 +103,20 @@ class Table:
             out[~end] = np.clip(y[i] + _round_shift(prod, self.slope_shift), -2**31, 2**31 - 1)
         return out
 
+    def slopes_within_points(self) -> bool:
+        """sat_lut_check()'s rule for the slopes of a non-uniform table: on every segment the
+        value within [min(y[i], y[i+1]) - 1, max(y[i], y[i+1]) + 1]; the value is monotonic on
+        a segment, so its last coordinate before x[i+1] is the one to check. A uniform table
+        interpolates between its points: always."""
+        if self.kind == "uniform":
+            return True
+        x = self.x.astype(np.int64)
+        y = self.y.astype(np.int64)
+        v = self.at(x[1:] - 1)
+        lo = np.minimum(y[:-1], y[1:]) - 1
+        hi = np.maximum(y[:-1], y[1:]) + 1
+        return bool(np.all((v >= lo) & (v <= hi)))
+
 
 def _round_shift(v: np.ndarray, s: int) -> np.ndarray:
     """round(v / 2^s), half away from zero, as sat_round_shift()."""

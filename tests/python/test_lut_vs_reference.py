@@ -2,6 +2,7 @@
 int16 millidegree slip code, both built-in sets and random valid sets; the bound each
 generated header claims holds, and the committed bounds are <= 1e-4 of the model's scale.
 Plus the paper's numbers for (3)-(5) on VI-3 through C, and the CSV reader's rules."""
+import ctypes
 import dataclasses
 import pathlib
 import re
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 
 from sat_tools import bench_csv, codegen, compare, lut_build, lut_model
+from sat_tools import clib as clib_mod
 from sat_tools import reference as ref
 from sat_tools.params import Status
 
@@ -138,6 +140,44 @@ def test_bit_exact_model_matches_c_and_the_index(clib):
             assert np.array_equal(t.at(c), bisect.at(c)), curve.c_name
     sh = lut_build.normalized_table(lut_build.CURVES[1], codegen.TABLE_MAX_ERROR).table
     assert sh.kind == "nonuniform" and sh.bucket is not None  # model 2: one compare, no bisection
+
+
+def _c_table(t: lut_model.Table):
+    """A struct sat_lut of a non-uniform measured Table without a bucket index, and the arrays
+    it points to (keep them alive while it is used)."""
+    y = (ctypes.c_int32 * t.n)(*[int(v) for v in t.y])
+    x = (ctypes.c_uint32 * t.n)(*[int(v) for v in t.x])
+    slope = (ctypes.c_int32 * (t.n - 1))(*[int(v) for v in t.slope])
+    lut = clib_mod.CLut(kind=1, quantity=1, x_frac_bits=0, slope_shift=t.slope_shift, n=t.n,
+                        x_step=0, x_end=t.x_end, y=y, x=x, slope=slope)
+    return lut, (y, x, slope)
+
+
+def test_slopes_within_points_is_sat_lut_check(clib):
+    """Table.slopes_within_points() (the generator's guard) decides as sat_lut_check() does, on
+    seeded random tables whose slopes put the value before each breakpoint within 3 y of the
+    next point (a good part of them refused); the generated tables all pass."""
+    rng = np.random.default_rng(19)
+    verdicts = []
+    for _ in range(400):
+        n = int(rng.integers(2, 7))
+        xs = np.concatenate([[0], np.cumsum(rng.integers(1, 3000, n - 1))])
+        ys = np.concatenate([[0], rng.integers(-50000, 50000, n - 1)])
+        t = lut_model.make_nonuniform("slip_torque", 0, xs, ys)
+        unit = np.maximum((1 << t.slope_shift) // np.diff(xs), 1)  # ~1 y at the segment's end
+        # the value at x[i+1] - 1 moved to about y[i+1] (one x unit's slope further) +- 3
+        step = np.round(np.diff(ys) / np.diff(xs)).astype(np.int64)
+        t.slope = t.slope + (step + rng.integers(-3, 4, n - 1)) * unit
+        t.slope = np.clip(t.slope, -2**31, 2**31 - 1)
+        lut, keep = _c_table(t)
+        st, _ = clib.lut_at(ctypes.addressof(lut), [0])
+        assert (st == Status.OK) == t.slopes_within_points(), (xs, ys, t.slope, t.slope_shift)
+        assert st in (Status.OK, Status.ARG_RANGE)
+        verdicts.append(st == Status.OK)
+        del keep
+    assert 0.2 < np.mean(verdicts) < 0.8
+    for curve in lut_build.CURVES:
+        assert lut_build.normalized_table(curve, codegen.TABLE_MAX_ERROR).table.slopes_within_points()
 
 
 def test_every_table_at_most_1KiB():
