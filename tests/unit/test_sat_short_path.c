@@ -332,14 +332,16 @@ static void test_tables_at_the_short_path_limits(void **state)
                             .x_end = 1000u,
                             .y = y_span};
     expect_model(&span, end1000, one, -1010, 1010);
-    /* an interpolated |y| of 2^30, one above both points (the most sat_lut_check accepts),
-     * with 1 mN·m per y: << 2 is beyond 32 bits, the points' 2^30 - 1 << 2 is not */
+    /* an interpolated |y| of 2^30, one above both points (the most sat_lut_check accepts) and
+     * only by the rounding of 1/2 away from zero (slope 1/2 per x, in 2^-2: the rounding's
+     * half is 2^1), with 1 mN·m per y: << 2 is beyond 32 bits, the points' 2^30 - 1 << 2 is
+     * not */
     static const int32_t y_high[2] = {(1 << 30) - 1, (1 << 30) - 1};
     static const uint32_t x_high[2] = {0u, 2u};
     static const int32_t s_high[1] = {2};
     const sat_lut_t high = {.kind = SAT_LUT_NONUNIFORM,
                             .quantity = SAT_LUT_QTY_SLIP_TORQUE,
-                            .slope_shift = 1u,
+                            .slope_shift = 2u,
                             .n = 2u,
                             .x_end = 2u,
                             .y = y_high,
