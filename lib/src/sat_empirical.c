@@ -22,7 +22,7 @@ sat_status_t sat_parabola_init(sat_lut_model_t *m, const sat_params_t *p)
     const sat_ratio_t end = {6u, 5u};
     const sat_ratio_t mNm_per_y = {
         sat_mtmax_num(p->k_t_e4, p->c_theta_mNm_per_deg, p->theta_a_mdeg), SAT_MTMAX_DEN};
-    return sat_lut_model_init(m, &sat_lut_parabola_norm, x_per_mdeg, end, mNm_per_y);
+    return sat_lut_model_setup(m, &sat_lut_parabola_norm, x_per_mdeg, end, mNm_per_y);
 }
 
 sat_status_t sat_smiley_horne_init(sat_lut_model_t *m, const sat_params_t *p)
@@ -41,7 +41,7 @@ sat_status_t sat_smiley_horne_init(sat_lut_model_t *m, const sat_params_t *p)
     const sat_ratio_t x_per_mdeg = {200u * (uint64_t)p->c_theta_mNm_per_deg, aphir};
     const sat_ratio_t end = {2925u, 1000u};
     const sat_ratio_t mNm_per_y = {aphir, 100000u};
-    return sat_lut_model_init(m, &sat_lut_smiley_horne_norm, x_per_mdeg, end, mNm_per_y);
+    return sat_lut_model_setup(m, &sat_lut_smiley_horne_norm, x_per_mdeg, end, mNm_per_y);
 }
 
 sat_status_t sat_measured_init(sat_lut_model_t *m, const sat_lut_t *table)
@@ -61,5 +61,5 @@ sat_status_t sat_measured_init(sat_lut_model_t *m, const sat_lut_t *table)
     }
     const sat_ratio_t one = {1u, 1u};
     const sat_ratio_t end = {table->x_end, 1u};
-    return sat_lut_model_init(m, table, one, end, one);
+    return sat_lut_model_setup(m, table, one, end, one);
 }

@@ -342,6 +342,12 @@ sat_status_t sat_lut_model_init(sat_lut_model_t *m, const sat_lut_t *lut, sat_ra
     if (sat_lut_check(lut) != SAT_OK) {
         return SAT_ERR_ARG_RANGE;
     }
+    return sat_lut_model_setup(m, lut, x_per_mdeg, end, mNm_per_y);
+}
+
+sat_status_t sat_lut_model_setup(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
+                                 sat_ratio_t end, sat_ratio_t mNm_per_y)
+{
     const bool uniform = (lut->kind == SAT_LUT_UNIFORM);
     const unsigned q = lut->x_frac_bits;
     /* coordinate = x * 2^cq / (uniform ? step : 1) */

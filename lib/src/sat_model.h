@@ -32,6 +32,16 @@ static inline sat_status_t sat_model_init_begin(void *m, size_t size, const sat_
 }
 
 /*
+ * sat_lut_model_init() without its sat_lut_check(), for a table that has passed it already and
+ * a zero-filled m: the library's own normalized tables (const, checked by the unit tests:
+ * test_sat_lut's check of sat_lut_parabola_norm and sat_lut_smiley_horne_norm) and a measured
+ * table that sat_measured_init() has just checked, so that an init checks no table twice.
+ * Returns as sat_lut_model_init() does for a checked table (sat_lut.c).
+ */
+sat_status_t sat_lut_model_setup(sat_lut_model_t *m, const sat_lut_t *lut, sat_ratio_t x_per_mdeg,
+                                 sat_ratio_t end, sat_ratio_t mNm_per_y);
+
+/*
  * The high words of products, the one multiplication of the evaluations: one UMULL (and one
  * UMLAL) where the core has them; on ARMv6-M and ARMv8-M Baseline (Cortex-M0, M0+, M23: no
  * 32 x 32 -> 64-bit multiply) 16 x 16 -> 32-bit products instead of calls of libgcc's
