@@ -575,9 +575,7 @@ void eps_loop_tick(eps_loop_t *l)
     if (l->xcp != NULL) {
         eps_xcp_event(l->xcp, l, start); /* DAQ of event channel 0, when due */
     }
-    if (l->params.pending != 0u) { /* a commit or attach waits: the oldest's activation */
-        activate(l);
-    }
+    activate(l); /* the oldest waiting commit or attach, if any (note 12) */
     stat_add(&l->stats.ticks, 1u);
     measure(l, start);
 }

@@ -165,6 +165,9 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
         }
         break;
     case EPS_PARAM_WRITE_OP_COMMIT: {
+        if (ps->commits < UINT8_MAX) {
+            ps->commits++;
+        }
         sat_params_t staged;
         unpack(&s->staging, &staged);
         if (sat_params_validate(&staged) == SAT_OK) {
@@ -190,7 +193,9 @@ uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt)
 {
     uint32_t failed = 0u;
     uint32_t built = EPS_PARAM_SLOTS;
-    if (ps->n_waiting != 0u) {
+    const uint8_t commits = ps->commits;
+    ps->commits = 0u;
+    if ((ps->n_waiting != 0u) && (commits < 2u)) {
         const uint32_t i = (uint32_t)ps->queue[ps->head] & 0x0Fu;
         const uint32_t bit = slot_bit(i);
         eps_param_slot_t *s = &ps->slot[i];

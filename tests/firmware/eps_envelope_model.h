@@ -86,9 +86,10 @@
  *    wheels equal a target that counts as valid.
  *  - Activations (note 12, eps_params.h): a passed commit of a slot that does not wait joins
  *    the end of the queue; one that waits keeps its place with the latest set. At the end of
- *    a tick, after SAT_STATUS, the oldest waiting slot is activated: if its set equals its
- *    active set (the tables never change here) nothing is rebuilt, else its models are built
- *    and activations + 1.
+ *    a tick, after SAT_STATUS, the oldest waiting slot is activated, unless the tick answered
+ *    two or more commits (op 2, passed or refused, SAT_PARAM_WRITE's and XCP's): if its set
+ *    equals its active set (the tables never change here) nothing is rebuilt, else its models
+ *    are built and activations + 1.
  * The counters saturate at UINT32_MAX (protocol v1, "since start, saturating", and eps_loop.h's
  * eps_stats_t).
  */
@@ -207,6 +208,7 @@ typedef struct {
     uint32_t ticks_since_status; /* ticks since the one that sent the last SAT_STATUS */
     uint8_t aq[EM_SLOTS];        /* waiting slots, oldest first */
     uint32_t aq_n;
+    uint32_t commits_answered; /* commits (op 2, passed or refused) since the last switch */
     uint32_t release;
     uint32_t last_cmd;
     uint32_t next_status;
@@ -617,8 +619,10 @@ static inline void em_switch(em_t *h)
 {
     h->last.activated = EM_SLOTS;
     h->last.switched = EM_SLOTS;
-    if (h->aq_n == 0u) {
-        return;
+    const uint32_t commits = h->commits_answered;
+    h->commits_answered = 0u;
+    if ((h->aq_n == 0u) || (commits >= 2u)) {
+        return; /* nothing waits, or the tick validated several sets: the next tick's */
     }
     const uint32_t i = h->aq[0];
     memmove(&h->aq[0], &h->aq[1], (h->aq_n - 1u) * sizeof h->aq[0]);
@@ -672,6 +676,7 @@ static inline void em_answer_pw(em_t *h, const uint8_t d[8])
             result = 0u;
         }
     } else if (op == 2u) {
+        h->commits_answered++;
         if (sat_params_validate(&s->staging) == SAT_OK) {
             em_commit(h, set);
             result = 0u;

@@ -608,8 +608,9 @@ static void test_model_and_set_switches_ramp_then_track(void **state)
     switch_ramps_then_tracks(0u, 0u, 0u, 1u, 5000, 489499, 489500, 978999, 979000);
 }
 
-/* 16 commits of 16 slots in one tick become active one per tick in commit order (note 12):
- * read back with op 1 after each tick */
+/* 16 commits of 16 slots in one tick become active one per tick in commit order, from the
+ * tick after it (note 12: none at the end of a tick that answered two or more commits): read
+ * back with op 1 after each tick */
 static void test_16_commits_in_one_tick(void **state)
 {
     (void)state;
@@ -629,17 +630,18 @@ static void test_16_commits_in_one_tick(void **state)
     }
     tick();
     assert_int_equal(H.last.commits_ok, 16u);
-    for (uint32_t j = 1; j <= 16u; j++) {
+    assert_int_equal(S()->activations, 0u);
+    for (uint32_t j = 1; j <= 17u; j++) {
         for (uint8_t s = 0; s < 16u; s++) {
             assert_true(em_pw(&H, s, 1u, EPS_PARAM_WRITE_OP_READ, 0));
         }
         tick();
-        assert_int_equal(S()->activations, (j < 16u) ? j + 1u : 16u);
+        assert_int_equal(S()->activations, (j < 16u) ? j : 16u);
         for (uint32_t i = 0; i < 16u; i++) {
             const em_tx_t *a = &H.tx[order[i]];
             assert_int_equal(a->id, EPS_ID_PARAM_ACK);
             const int32_t want_new = 100000 + (int32_t)order[i] * 1000;
-            if (i < j) {
+            if ((i + 1u) < j) { /* read in tick j: the j - 1 activated before it */
                 assert_int_equal(a->d[3], EPS_PARAM_ACK_RESULT_OK);
                 assert_int_equal(le32(&a->d[4]), want_new);
             } else if (order[i] < 2u) {

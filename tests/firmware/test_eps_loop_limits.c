@@ -234,8 +234,8 @@ static void test_a_set_switch_at_5_degrees_ramps(void **state)
     switch_ramps(0, 0, 0, 1, 5000); /* 489.5 -> 979.0 N·m */
 }
 
-/* 16 commits of 16 slots in one tick: one activation per tick, in commit order; each slot
- * answers result 2 (empty) until its activation */
+/* 16 commits of 16 slots in one tick: none activated at its end (it validated 16 sets), then
+ * one per tick, in commit order; each slot answers result 2 (empty) until its activation */
 static void test_one_activation_per_tick(void **state)
 {
     (void)state;
@@ -261,20 +261,20 @@ static void test_one_activation_per_tick(void **state)
     for (uint32_t i = 0u; i < 16u; i++) {
         assert_int_equal(sent(0x121, i)[3], EPS_PARAM_ACK_RESULT_OK);
     }
-    assert_int_equal(loop.stats.activations, 1u); /* slot 15, at the end of that tick */
-    for (uint32_t k = 1u; k <= 15u; k++) {
+    assert_int_equal(loop.stats.activations, 0u); /* that tick's work was 16 validations */
+    for (uint32_t k = 1u; k <= 16u; k++) {
         fake.tx_count = 0;
         for (uint8_t s = 2u; s < 16u; s++) {
             push_cmd(0, 1000, 1000, s, s);
         }
         next_tick();
-        /* before this tick k slots were active: 15, 14, .. 16 - k */
+        /* before this tick k - 1 slots were active: 15, 14, .., 17 - k */
         for (uint32_t i = 0u; i < 14u; i++) {
             const uint8_t *d = sent(0x111, i);
             const uint32_t s = d[6];
-            assert_int_equal(d[7], ((15u - s) < k) ? 0 : 2);
+            assert_int_equal(d[7], ((15u - s) + 1u < k) ? 0 : 2);
         }
-        assert_int_equal(loop.stats.activations, 1u + k);
+        assert_int_equal(loop.stats.activations, k);
     }
     assert_int_equal(eps_params_active(&loop.params, 0)->c_theta_mNm_per_deg, 300000);
     assert_int_equal(eps_params_active(&loop.params, 1)->c_theta_mNm_per_deg, 300000);

@@ -151,6 +151,7 @@ static void test_commit_refused_incomplete_and_reset(void **state)
         expect(op(3, id, EPS_PARAM_WRITE_OP_STAGE, vi3[id]), EPS_PARAM_ACK_RESULT_OK, vi3[id]);
     }
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
+    eps_params_switch(&ps, NULL); /* the end of that tick */
     /* a complete set passes */
     stage_vi3(3);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
@@ -280,7 +281,11 @@ static void test_refused_measured_table_leaves_slot_without_one(void **state)
     expect(op(2, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     stage_vi3(3);
     expect(op(3, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
-    /* one activation per switch, in commit order */
+    /* after two commits that switch activates nothing; then one per switch, in commit order */
+    uint32_t rebuilt = 99u;
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
+    assert_null(eps_params_tire(&ps, 2));
     assert_int_equal(eps_params_switch(&ps, NULL), 0);
     assert_int_equal(model3(2), SAT_ERR_NOT_AVAILABLE);
     assert_null(eps_params_tire(&ps, 3));
@@ -342,6 +347,8 @@ static void test_discard_after_a_pending_commit_keeps_the_commit(void **state)
     expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 15000), EPS_PARAM_ACK_RESULT_OK, 15000);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps, NULL), 0); /* after two commits: the next one */
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
     assert_int_equal(eps_params_switch(&ps, NULL), 0);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
 }
@@ -535,6 +542,10 @@ static void test_one_activation_per_switch_in_commit_order(void **state)
     }
     expect(op(5, 2, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000);
     expect(op(5, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    /* the switch after these four commits activates nothing: they were its tick's work */
+    uint32_t none = 99u;
+    assert_int_equal(eps_params_switch(&ps, &none), 0);
+    assert_int_equal(none, EPS_PARAM_SLOTS);
     for (uint32_t k = 0u; k < 3u; k++) {
         for (uint32_t j = k; j < 3u; j++) {
             assert_true(eps_params_waiting(&ps, order[j]));
@@ -552,6 +563,29 @@ static void test_one_activation_per_switch_in_commit_order(void **state)
     assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
     assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
     assert_false(eps_params_waiting(&ps, 16u));
+}
+
+/* A refused commit is validation work too: with a passed one in the same tick, that tick's
+ * switch activates nothing, the next one does (docs/protocol.md note 12) */
+static void test_a_refused_commit_counts_toward_the_switch_rule(void **state)
+{
+    (void)state;
+    expect(op(6, 2, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000);
+    expect(op(6, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_SET_INCONSISTENT, 0);
+    stage_vi3(9);
+    expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    uint32_t rebuilt = 99u;
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
+    assert_true(eps_params_waiting(&ps, 9u));
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, 9u);
+    /* one commit alone: active at the switch of its own tick */
+    expect(op(9, 2, EPS_PARAM_WRITE_OP_STAGE, 4000), EPS_PARAM_ACK_RESULT_OK, 4000);
+    expect(op(9, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, 9u);
+    assert_int_equal(eps_params_active(&ps, 9)->theta_a_mdeg, 4000);
 }
 
 /* A commit of the active set itself (the table unchanged) rebuilds nothing; the same commit
@@ -649,6 +683,7 @@ int main(void)
         cmocka_unit_test_setup(test_two_attaches_before_one_switch, setup),
         cmocka_unit_test_setup(test_one_activation_per_switch_in_commit_order, setup),
         cmocka_unit_test_setup(test_commit_of_the_active_set_rebuilds_nothing, setup),
+        cmocka_unit_test_setup(test_a_refused_commit_counts_toward_the_switch_rule, setup),
         cmocka_unit_test_setup(test_attach_refusals_change_nothing, setup),
         cmocka_unit_test_setup(test_table_beyond_the_slots, setup),
     };

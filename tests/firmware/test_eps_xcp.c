@@ -2460,13 +2460,15 @@ static void test_table_load_waits_behind_commits(void **state)
         push_pw(slot, 0u, 2u, 0);
     }
     const uint32_t a0 = eps_loop_stats(&loop)->activations;
-    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* this tick activates slot 2 */
+    check_ok(CMD(0xF0, 1, CMD_LOAD)); /* 14 commits in this tick: no activation at its end */
+    assert_int_equal(eps_loop_stats(&loop)->activations, a0);
+    set_mta(CTRL); /* this tick activates slot 2 */
     assert_int_equal(eps_loop_stats(&loop)->activations, a0 + 1u);
-    set_mta(CTRL);
     check_err(CMD(0xF0, 1, CMD_LOAD), ERR_OUT_OF_RANGE); /* the third tick: slot 0 waits */
     assert_true(eps_params_waiting(&loop.params, 0u));
+    const int16_t first = model3(1u, 5555); /* slot 1's own table is the first one */
     while (eps_params_waiting(&loop.params, 0u)) {
-        assert_int_equal(model3(0u, 5555), model3(1u, 5555)); /* still the first table */
+        assert_int_equal(model3(0u, 5555), first); /* still the first table */
     }
     /* behind 14 commits, of which slot 3's equals its active set (setup_tables): 13 rebuilt,
      * then the load */

@@ -469,6 +469,7 @@ static uint64_t xm_download(const uint8_t *data, uint32_t n)
         em_slot_t *s = &H.slot[slot];
         if (data[0] == EPS_XCP_CTRL_COMMIT) { /* SAT_PARAM_WRITE op 2: waits for its switch */
             XM.result_known[slot] = 1u;
+            H.commits_answered++; /* as SAT_PARAM_WRITE's: it counts toward the switch rule */
             const int ok = (sat_params_validate(&s->staging) == SAT_OK);
             if (ok) {
                 em_commit(&H, slot);

@@ -7,9 +7,10 @@
  * passes sat_params_validate() is acknowledged at once and waits for its activation by
  * eps_params_switch(), which the loop calls at the end of a tick, so every answer of one tick
  * uses the sets as they were when the tick started. A switch activates one waiting slot, the
- * one whose commit or table attach came first (docs/protocol.md, note 12), so that a tick
- * builds the models of one slot at most. Slots 0 and 1 start as sat_builtin_params[], 2..15
- * empty (all 0).
+ * one whose commit or table attach came first, and none after two or more commits (their
+ * validation was that tick's work; docs/protocol.md, note 12), so that a tick builds the
+ * models of one slot at most and never in a tick that validated several sets. Slots 0 and 1 start
+ * as sat_builtin_params[], 2..15 empty (all 0).
  */
 #ifndef EPS_PARAMS_H
 #define EPS_PARAMS_H
@@ -54,6 +55,7 @@ typedef struct {
     uint8_t queue[EPS_PARAM_SLOTS]; /**< the waiting slots, oldest first from queue[head] */
     uint8_t head;                   /**< 0..15 */
     uint8_t n_waiting;              /**< the bits set in pending, 0..16 */
+    uint8_t commits; /**< commits answered since the last eps_params_switch(), saturating */
 } eps_params_t;
 
 /**
@@ -80,9 +82,12 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
 
 /**
- * Activates the waiting slot whose commit or attach came first, if any (between two ticks):
- * its latest committed set becomes active. Its models are rebuilt (sat_tire_init) unless that
- * set equals the active one and its table is unchanged; then nothing changes.
+ * Activates the waiting slot whose commit or attach came first, if any (between two ticks),
+ * unless eps_params_write() answered two or more commits (op 2, passed or refused) since the
+ * previous switch: then every slot waits for the next switch. The activated slot's latest
+ * committed set becomes active; its models are rebuilt (sat_tire_init) unless that set equals
+ * the active one and its table is unchanged, and then nothing changes. Call it once per tick,
+ * at its end, whether or not a slot waits (it resets the count of commits).
  * @param rebuilt  may be NULL; else set to the index of the slot whose models were rebuilt,
  *                 or EPS_PARAM_SLOTS when none was (nothing waiting, an equal set, a failure)
  * @return 1 if sat_tire_init() failed (the slot keeps its previous active set and table;
