@@ -83,7 +83,7 @@ foreach(suite params tire lut lut_model_limits)
   sat_target_test(test_sat_${suite} ${PROJECT_SOURCE_DIR}/tests/unit/test_sat_${suite}.c
                   LIBS sat sat_target_cmocka)
 endforeach()
-foreach(suite e2e codec params loop measured xcp xcp_map)
+foreach(suite e2e codec params loop loop_limits measured xcp xcp_map)
   sat_target_test(test_eps_${suite} ${PROJECT_SOURCE_DIR}/tests/firmware/test_eps_${suite}.c
                   LIBS eps_core eps_port_fake sat_target_cmocka)
   target_include_directories(test_eps_${suite} PRIVATE ${PROJECT_SOURCE_DIR}/tests/firmware)

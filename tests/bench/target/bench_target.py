@@ -575,14 +575,15 @@ def measure_worst(emu: Emu, build: Build) -> dict:
     for _ in range(10):
         out["ramp"].append(tick(sets=(0, 1)))
         expect("tracking", 0, "alternating sets")
-    # (b) 16 commits of 16 slots, sets unlike the active ones, then 40 ticks: one activation
-    # per tick, oldest first (docs/protocol.md, note 12); every tick answers 16 commands
+    # (b) 16 commits of 16 slots, sets unlike the active ones, then 40 ticks: none activated at
+    # the end of the commits' tick, then one per tick, oldest first (docs/protocol.md, note
+    # 12); every tick answers 16 commands
     staged = [p for slot in range(16) for p in stage(slot, bench_set(slot))]
     for i in range(0, len(staged), PER_TICK):
         tick(params=staged[i:i + PER_TICK], measure=False)
     act = info("activations")
     seq = [tick(params=[commit(slot) for slot in range(16)], prof=True)]
-    expect("waiting", 15, "16 commits")
+    expect("waiting", 16, "16 commits")
     seq += [tick(prof=True) for _ in range(AFTER_COMMITS)]
     expect("activations", act + 16, "16 commits")
     expect("waiting", 0, "16 commits")
