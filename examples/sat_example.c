@@ -52,7 +52,7 @@ int main(void)
 
     static eps_loop_t loop;
     eps_config_t cfg;
-    const eps_port_t port = {port_rx, port_tx, port_now_us, NULL};
+    const eps_port_t port = {port_rx, port_tx, port_now_us, NULL, NULL}; /* no random source */
     eps_loop_config_default(&cfg);
     if (eps_loop_init(&loop, &cfg, &port) != EPS_OK) {
         (void)fprintf(stderr, "sat_example: eps_loop_init failed\n");

@@ -42,6 +42,10 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->xcp_cmd_id = (uint16_t)EPS_DEFAULT_XCP_CMD_ID;
     cfg->xcp_res_id = (uint16_t)EPS_DEFAULT_XCP_RES_ID;
     cfg->xcp_tables = NULL;
+    cfg->xcp_key_check = NULL;
+    cfg->xcp_key_ctx = NULL;
+    cfg->calibration_allowed = NULL;
+    cfg->calibration_ctx = NULL;
 }
 
 /* true for an 11-bit identifier that no frame of the protocol uses */
@@ -94,9 +98,12 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     eps_xcp_t *const x = cfg->xcp;
     eps_xcp_tables_t *const tables = cfg->xcp_tables;
     if (x != NULL) {
-        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables);
+        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables, cfg->xcp_key_check,
+                     cfg->xcp_key_ctx);
         l->xcp = x;
     }
+    l->calibration_allowed = cfg->calibration_allowed;
+    l->calibration_ctx = cfg->calibration_ctx;
     return EPS_OK;
 }
 
@@ -180,7 +187,9 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     eps_unpack_param_write(data, &w);
     eps_param_ack_t a;
     (void)memset(&a, 0, sizeof a);
-    eps_params_write(&l->params, &w, &a);
+    const bool allowed =
+        (l->calibration_allowed == NULL) || l->calibration_allowed(l->calibration_ctx);
+    eps_params_write(&l->params, &w, allowed, &a);
     a.counter = l->tx_counter_ack;
     l->tx_counter_ack = eps_e2e_next_counter(l->tx_counter_ack);
     eps_can_frame_t f;

@@ -117,7 +117,8 @@ static bool param_id_is_known(uint8_t id)
     return (id >= (uint8_t)SAT_PARAM_ID_MIN) && (id <= (uint8_t)SAT_PARAM_ID_MAX);
 }
 
-void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack)
+void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, bool write_allowed,
+                      eps_param_ack_t *ack)
 {
     const uint32_t i = (uint32_t)w->param_set & 0x0Fu;
     eps_param_slot_t *s = &ps->slot[i];
@@ -135,6 +136,11 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ac
             ack->value = 0;
         }
         ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID;
+        return;
+    }
+    if (!write_allowed && ((w->op == (uint8_t)EPS_PARAM_WRITE_OP_STAGE) ||
+                           (w->op == (uint8_t)EPS_PARAM_WRITE_OP_COMMIT))) {
+        ack->result = (uint8_t)EPS_PARAM_ACK_RESULT_LOCKED; /* the calibration gate says no */
         return;
     }
     switch (w->op) {

@@ -1,10 +1,12 @@
 /*
  * eps_xcp.c - the XCP-on-CAN slave (eps/eps_xcp.h, docs/xcp.md): the commands, the virtual
- * address map, calibration through eps_params_write(), DAQ on event channel 0.
+ * address map, calibration through eps_params_write(), DAQ on event channel 0, the protection
+ * of CAL/PAG and DAQ by seed and key, the calibration gate.
  *
  * Every handler checks everything before it changes anything: a command answered with an
  * error has changed nothing but, for a value or set the parameter rules refuse, the slot's
- * result byte (and, for a refused commit, the staging copy, reset as by SAT_PARAM_WRITE).
+ * result byte (and, for a refused commit, the staging copy, reset as by SAT_PARAM_WRITE); a
+ * refused GET_SEED forgets the seed, and a wrong key ends the session.
  */
 #include "eps/eps_xcp.h"
 
@@ -35,7 +37,7 @@
 /* The answer of CONNECT: RESOURCE = CAL/PAG | DAQ, COMM_MODE_BASIC = Intel, byte granularity,
  * no slave block mode, OPTIONAL (GET_COMM_MODE_INFO), MAX_CTO, MAX_DTO (WORD), protocol layer
  * and transport layer versions 1 */
-#define XCP_RESOURCE 0x05u
+#define XCP_RESOURCE (EPS_XCP_RESOURCE_CAL_PAG | EPS_XCP_RESOURCE_DAQ)
 #define XCP_COMM_MODE_BASIC 0x80u
 #define XCP_LAYER_VERSION 0x01u
 
@@ -54,6 +56,13 @@
 #define XCP_PAGE_MODE_ECU 0x01u
 #define XCP_PAGE_MODE_XCP 0x02u
 #define XCP_PAGE_MODE_ALL 0x80u
+/* eps_xcp_t.seed_state: GET_SEED mode 0 starts a seed, mode 1 answers its remaining bytes;
+ * once all are sent UNLOCK takes the key in parts; the last part ends the sequence */
+#define XCP_SEED_NONE 0u
+#define XCP_SEED_SENDING 1u /* bytes of the seed still to answer */
+#define XCP_SEED_SENT 2u    /* the whole seed answered: UNLOCK */
+/* the data bytes of one GET_SEED answer and of one UNLOCK command (after the length byte) */
+#define XCP_SEED_PART_BYTES (EPS_XCP_MAX_CTO - 2u)
 /* WRITE_DAQ: bit offset "not used" */
 #define XCP_BIT_OFFSET_NONE 0xFFu
 /* The most data bytes of one DAQ frame (after its packet id) and of one UPLOAD, and of one
@@ -62,6 +71,9 @@
 #define XCP_UPLOAD_BYTES (EPS_XCP_MAX_CTO - 1u)
 #define XCP_DOWNLOAD_BYTES (EPS_XCP_MAX_CTO - 2u)
 
+#if (EPS_XCP_SEED_BYTES > 255u) || (EPS_XCP_KEY_MAX_BYTES > 255u)
+#error "the seed and key lengths must fit the length byte of GET_SEED and UNLOCK"
+#endif
 #if EPS_XCP_MEAS_SIZE > 255u
 #error "the measurement area must fit the 8-bit offsets of eps_xcp_odt_entry_t"
 #endif
@@ -123,6 +135,24 @@ static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
     if (l->port.tx(l->port.ctx, f) != EPS_PORT_TX_OK) {
         stat_inc(&x->stats.tx_refused);
     }
+}
+
+/* The calibration gate of l (eps_config_t.calibration_allowed): true without one. */
+static bool xcp_calibration_allowed(const eps_loop_t *l)
+{
+    return (l->calibration_allowed == NULL) || l->calibration_allowed(l->calibration_ctx);
+}
+
+/* Forgets the seed and the key received so far (the sequence starts again at GET_SEED). */
+static void seed_reset(eps_xcp_t *x)
+{
+    (void)memset(x->seed, 0, sizeof x->seed);
+    (void)memset(x->key, 0, sizeof x->key);
+    x->seed_state = XCP_SEED_NONE;
+    x->seed_resource = 0u;
+    x->seed_sent = 0u;
+    x->key_len = 0u;
+    x->key_got = 0u;
 }
 
 /* --- the address map -------------------------------------------------------------------- */
@@ -269,14 +299,38 @@ static void read_region(eps_xcp_t *x, const eps_loop_t *l, uint8_t region, uint3
     }
 }
 
-/* Reads n (1..7) bytes at addr into dst: XCP_NO_ERROR, or ERR_ACCESS_DENIED (nothing read)
- * when they are not inside one region. */
+/* true for a region whose reads need CAL/PAG: all but the identification strings (GET_ID's
+ * texts and the event channel's name, which a master reads before it unlocks) */
+static bool region_is_protected(uint8_t region)
+{
+    return (region != EPS_XCP_REGION_ID_TEXT) && (region != EPS_XCP_REGION_A2L_NAME) &&
+           (region != EPS_XCP_REGION_EVENT_NAME);
+}
+
+/* The region holding [addr, addr + n) as find_region() finds it, for a read: XCP_NO_ERROR,
+ * ERR_ACCESS_DENIED (not inside one region) or ERR_ACCESS_LOCKED (CAL/PAG still locked). */
+static uint8_t read_region_of(const eps_xcp_t *x, uint32_t addr, uint32_t n, uint8_t *region,
+                              uint32_t *off)
+{
+    *region = find_region(x, addr, n, off);
+    if (*region == XCP_REGION_NONE) {
+        return EPS_XCP_ERR_ACCESS_DENIED;
+    }
+    if (region_is_protected(*region) && ((x->locked & EPS_XCP_RESOURCE_CAL_PAG) != 0u)) {
+        return EPS_XCP_ERR_ACCESS_LOCKED;
+    }
+    return XCP_NO_ERROR;
+}
+
+/* Reads n (1..7) bytes at addr into dst: XCP_NO_ERROR, or read_region_of()'s error (nothing
+ * read). */
 static uint8_t read_mem(eps_xcp_t *x, const eps_loop_t *l, uint32_t addr, uint32_t n, uint8_t *dst)
 {
     uint32_t off = 0u;
-    const uint8_t region = find_region(x, addr, n, &off);
-    if (region == XCP_REGION_NONE) {
-        return EPS_XCP_ERR_ACCESS_DENIED;
+    uint8_t region = XCP_REGION_NONE;
+    const uint8_t err = read_region_of(x, addr, n, &region, &off);
+    if (err != XCP_NO_ERROR) {
+        return err;
     }
     read_region(x, l, region, off, n, dst);
     return XCP_NO_ERROR;
@@ -295,7 +349,7 @@ static uint8_t param_op(eps_xcp_t *x, eps_loop_t *l, uint32_t slot, uint8_t op, 
     w.param_id = param_id;
     w.op = op;
     w.value = value;
-    eps_params_write(&l->params, &w, &a);
+    eps_params_write(&l->params, &w, true, &a); /* cmd_download has asked the gate */
     x->cal_result[slot] = a.result;
     return (a.result == (uint8_t)EPS_PARAM_ACK_RESULT_OK) ? XCP_NO_ERROR : EPS_XCP_ERR_OUT_OF_RANGE;
 }
@@ -441,17 +495,32 @@ static void send_dto(eps_xcp_t *x, const eps_loop_t *l, uint32_t odt)
 
 /* --- the commands: each gets a frame of at least its length (min_len) --------------------- */
 
-static uint8_t cmd_connect(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
+/* The end of a session (DISCONNECT, a wrong key): no DAQ list runs without a master, and
+ * the next session starts locked. */
+static void session_end(eps_xcp_t *x)
+{
+    daq_free(x);
+    seed_reset(x);
+    x->locked = XCP_RESOURCE;
+    x->connected = 0u;
+}
+
+static uint8_t cmd_connect(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, uint8_t *res)
 {
     if (c[1] != 0u) {
         return EPS_XCP_ERR_OUT_OF_RANGE; /* normal mode only */
     }
+    if (!xcp_calibration_allowed(l)) {
+        return EPS_XCP_ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE; /* the gate: no session now */
+    }
     if (x->connected == 0u) {
-        /* a new session: nothing of an earlier one remains */
+        /* a new session: nothing of an earlier one remains, CAL/PAG and DAQ are locked */
         daq_free(x);
+        seed_reset(x);
         x->mta = 0u;
         x->xcp_page = 0u;
         (void)memset(x->cal_result, 0, sizeof x->cal_result);
+        x->locked = XCP_RESOURCE;
         x->connected = 1u;
     }
     res[1] = XCP_RESOURCE;
@@ -480,6 +549,89 @@ static uint8_t cmd_get_id(eps_xcp_t *x, const uint8_t *c, uint8_t *res)
         x->mta = addr; /* mode 0: the master uploads it from the MTA */
     }
     xcp_put_u32(&res[4], len);
+    return XCP_NO_ERROR;
+}
+
+/* GET_SEED: mode 0 a new seed for one locked resource (its first part), mode 1 its next part;
+ * each answer: the seed bytes not yet answered (this part included), then up to 6 of them. */
+static uint8_t cmd_get_seed(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, uint8_t *res)
+{
+    const uint8_t mode = c[1];
+    if (mode > 1u) {
+        return EPS_XCP_ERR_OUT_OF_RANGE;
+    }
+    if (mode == 0u) {
+        const uint8_t resource = c[2];
+        if ((resource != EPS_XCP_RESOURCE_CAL_PAG) && (resource != EPS_XCP_RESOURCE_DAQ)) {
+            return EPS_XCP_ERR_OUT_OF_RANGE; /* one resource, and one this slave has */
+        }
+        seed_reset(x); /* every GET_SEED of mode 0 ends the sequence before it */
+        if ((x->locked & resource) == 0u) {
+            return XCP_NO_ERROR; /* unlocked: length 0, no seed needed */
+        }
+        if ((x->key_check == NULL) || (l->port.random == NULL) ||
+            (l->port.random(l->port.ctx, x->seed, EPS_XCP_SEED_BYTES) != 0)) {
+            seed_reset(x); /* none of what a failed source wrote is used */
+            return EPS_XCP_ERR_GENERIC;
+        }
+        x->seed_resource = resource;
+        x->seed_state = XCP_SEED_SENDING;
+    } else if (x->seed_state != XCP_SEED_SENDING) {
+        return EPS_XCP_ERR_SEQUENCE; /* no seed, or all of it answered */
+    } else {
+        /* the next part of the seed */
+    }
+    const uint32_t left = EPS_XCP_SEED_BYTES - (uint32_t)x->seed_sent;
+    const uint32_t k = (left < XCP_SEED_PART_BYTES) ? left : XCP_SEED_PART_BYTES;
+    res[1] = (uint8_t)left;
+    (void)memcpy(&res[2], &x->seed[x->seed_sent], k);
+    x->seed_sent = (uint8_t)((uint32_t)x->seed_sent + k);
+    if (x->seed_sent == EPS_XCP_SEED_BYTES) {
+        x->seed_state = XCP_SEED_SENT;
+    }
+    return XCP_NO_ERROR;
+}
+
+/* UNLOCK: the key in parts, each with the number of its bytes not yet sent (the first: the
+ * whole length), after the whole seed; the last part has the integrator's check decide. */
+static uint8_t cmd_unlock(eps_xcp_t *x, const uint8_t *c, uint8_t len, uint8_t *res)
+{
+    if (x->seed_state != XCP_SEED_SENT) {
+        return EPS_XCP_ERR_SEQUENCE; /* no GET_SEED, or not all of its seed answered */
+    }
+    const uint32_t n = c[1];
+    if (x->key_got == 0u) {
+        if ((n == 0u) || (n > EPS_XCP_KEY_MAX_BYTES)) {
+            return EPS_XCP_ERR_OUT_OF_RANGE;
+        }
+    } else if (n != ((uint32_t)x->key_len - (uint32_t)x->key_got)) {
+        return EPS_XCP_ERR_SEQUENCE; /* not the bytes that remain */
+    } else {
+        /* the next part of the key */
+    }
+    const uint32_t k = (n < XCP_SEED_PART_BYTES) ? n : XCP_SEED_PART_BYTES;
+    if ((uint32_t)len < (2u + k)) {
+        return EPS_XCP_ERR_CMD_SYNTAX; /* fewer key bytes than the part has */
+    }
+    if (x->key_got == 0u) {
+        x->key_len = (uint8_t)n;
+    }
+    (void)memcpy(&x->key[x->key_got], &c[2], k);
+    x->key_got = (uint8_t)((uint32_t)x->key_got + k);
+    if (x->key_got < x->key_len) {
+        res[1] = x->locked; /* more parts to come */
+        return XCP_NO_ERROR;
+    }
+    /* key_check is not NULL: without it GET_SEED gives no seed */
+    const uint8_t resource = x->seed_resource;
+    const bool ok = x->key_check(x->key_ctx, resource, x->seed, x->key, x->key_len);
+    seed_reset(x); /* a seed unlocks once */
+    if (!ok) {
+        session_end(x); /* the answer goes out, then the slave is disconnected */
+        return EPS_XCP_ERR_ACCESS_LOCKED;
+    }
+    x->locked = (uint8_t)(x->locked & (uint8_t)~resource);
+    res[1] = x->locked;
     return XCP_NO_ERROR;
 }
 
@@ -532,9 +684,10 @@ static uint8_t cmd_build_checksum(eps_xcp_t *x, const eps_loop_t *l, const uint8
         return EPS_XCP_ERR_OUT_OF_RANGE; /* ADD_44 takes whole words */
     }
     uint32_t off = 0u;
-    const uint8_t region = find_region(x, x->mta, size, &off);
-    if (region == XCP_REGION_NONE) {
-        return EPS_XCP_ERR_ACCESS_DENIED;
+    uint8_t region = XCP_REGION_NONE;
+    const uint8_t err = read_region_of(x, x->mta, size, &region, &off);
+    if (err != XCP_NO_ERROR) {
+        return err;
     }
     uint32_t sum = 0u;
     uint32_t shift = 0u; /* of the next byte in its word: the words start at the MTA */
@@ -574,6 +727,9 @@ static uint8_t cmd_download(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, uint8
     }
     if ((uint32_t)len < (2u + n)) {
         return EPS_XCP_ERR_CMD_SYNTAX; /* fewer data bytes than announced */
+    }
+    if (!xcp_calibration_allowed(l)) {
+        return EPS_XCP_ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE; /* no write while the gate says no */
     }
     const uint8_t err = write_mem(x, l, x->mta, n, &c[2]);
     if (err == XCP_NO_ERROR) {
@@ -832,11 +988,13 @@ static uint8_t min_len(uint8_t code)
         return 1u;
     case EPS_XCP_CMD_CONNECT:
     case EPS_XCP_CMD_GET_ID:
+    case EPS_XCP_CMD_UNLOCK: /* then 2 + the part's bytes, checked by cmd_unlock */
     case EPS_XCP_CMD_UPLOAD:
     case EPS_XCP_CMD_DOWNLOAD: /* then 2 + n, checked by cmd_download */
     case EPS_XCP_CMD_START_STOP_SYNCH:
         return 2u;
     case EPS_XCP_CMD_GET_CAL_PAGE:
+    case EPS_XCP_CMD_GET_SEED:
         return 3u;
     case EPS_XCP_CMD_SET_CAL_PAGE:
     case EPS_XCP_CMD_ALLOC_DAQ:
@@ -859,17 +1017,41 @@ static uint8_t min_len(uint8_t code)
     }
 }
 
+/* The resource a command needs unlocked (docs/xcp.md, "Protection"), 0 for none; the reads
+ * (UPLOAD, SHORT_UPLOAD, BUILD_CHECKSUM) need CAL/PAG by their region (read_region_of). */
+static uint8_t resource_of(uint8_t code)
+{
+    switch (code) {
+    case EPS_XCP_CMD_DOWNLOAD:
+    case EPS_XCP_CMD_SET_CAL_PAGE:
+    case EPS_XCP_CMD_GET_CAL_PAGE:
+        return EPS_XCP_RESOURCE_CAL_PAG;
+    case EPS_XCP_CMD_FREE_DAQ:
+    case EPS_XCP_CMD_ALLOC_DAQ:
+    case EPS_XCP_CMD_ALLOC_ODT:
+    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
+    case EPS_XCP_CMD_SET_DAQ_PTR:
+    case EPS_XCP_CMD_WRITE_DAQ:
+    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
+    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
+    case EPS_XCP_CMD_START_STOP_SYNCH:
+        return EPS_XCP_RESOURCE_DAQ;
+    default:
+        return 0u;
+    }
+}
+
 /* The commands that answer with fixed bytes, or only change the session. */
 static uint8_t cmd_simple(eps_xcp_t *x, uint8_t code, uint8_t *res)
 {
     switch (code) {
     case EPS_XCP_CMD_DISCONNECT:
-        daq_free(x); /* no DAQ list runs without a master */
-        x->connected = 0u;
+        session_end(x);
         return XCP_NO_ERROR;
     case EPS_XCP_CMD_GET_STATUS:
         res[1] = daq_is_running(x) ? XCP_SESSION_DAQ_RUNNING : 0u;
-        return XCP_NO_ERROR; /* no protection, state 0, session configuration id 0 */
+        res[2] = x->locked;  /* the resources still protected */
+        return XCP_NO_ERROR; /* state 0, session configuration id 0 */
     case EPS_XCP_CMD_SYNCH:
         return EPS_XCP_ERR_CMD_SYNCH;
     case EPS_XCP_CMD_GET_COMM_MODE_INFO:
@@ -907,11 +1089,18 @@ static uint8_t execute(eps_xcp_t *x, eps_loop_t *l, uint8_t *res)
     if (x->cmd_len < need) {
         return EPS_XCP_ERR_CMD_SYNTAX;
     }
+    if ((x->locked & resource_of(c[0])) != 0u) {
+        return EPS_XCP_ERR_ACCESS_LOCKED; /* GET_SEED and UNLOCK first */
+    }
     switch (c[0]) {
     case EPS_XCP_CMD_CONNECT:
-        return cmd_connect(x, c, res);
+        return cmd_connect(x, l, c, res);
     case EPS_XCP_CMD_GET_ID:
         return cmd_get_id(x, c, res);
+    case EPS_XCP_CMD_GET_SEED:
+        return cmd_get_seed(x, l, c, res);
+    case EPS_XCP_CMD_UNLOCK:
+        return cmd_unlock(x, c, x->cmd_len, res);
     case EPS_XCP_CMD_SET_MTA:
         return cmd_set_mta(x, c);
     case EPS_XCP_CMD_UPLOAD:
@@ -961,11 +1150,15 @@ bool eps_xcp_is_connected(const eps_xcp_t *x)
     return x->connected != 0u;
 }
 
-void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables)
+void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables,
+                  eps_xcp_key_check_t key_check, void *key_ctx)
 {
     (void)memset(x, 0, sizeof *x);
     x->cmd_id = cmd_id;
     x->res_id = res_id;
+    x->key_check = key_check;
+    x->key_ctx = key_ctx;
+    x->locked = XCP_RESOURCE;
     if (tables != NULL) {
         (void)memset(tables, 0, sizeof *tables);
         tables->slot = EPS_XCP_NO_SLOT;

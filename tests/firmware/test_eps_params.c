@@ -12,11 +12,14 @@
 #include "sat/sat_lut.h"
 
 static eps_params_t ps;
+/* the calibration gate's answer op() hands to eps_params_write(); true but in the gate's test */
+static bool write_allowed = true;
 
 static int setup(void **state)
 {
     (void)state;
     assert_int_equal(eps_params_init(&ps, NULL), EPS_OK);
+    write_allowed = true;
     return 0;
 }
 
@@ -25,7 +28,7 @@ static eps_param_ack_t op(uint8_t set, uint8_t id, uint8_t o, int32_t value)
     eps_param_write_t w = {0, 0, set, id, o, value};
     eps_param_ack_t a;
     memset(&a, 0xEE, sizeof a);
-    eps_params_write(&ps, &w, &a);
+    eps_params_write(&ps, &w, write_allowed, &a);
     assert_int_equal(a.param_set, set);
     assert_int_equal(a.param_id, id);
     return a;
@@ -214,7 +217,7 @@ static void test_param_set_nibble(void **state)
     /* param_set is 4 bits on the bus; a wider value from a caller is masked */
     eps_param_write_t w = {0, 0, 0x10, 1, EPS_PARAM_WRITE_OP_READ, 0};
     eps_param_ack_t a;
-    eps_params_write(&ps, &w, &a);
+    eps_params_write(&ps, &w, true, &a);
     assert_int_equal(a.param_set, 0);
     assert_int_equal(a.result, EPS_PARAM_ACK_RESULT_OK);
     assert_int_equal(a.value, 267000);
@@ -341,6 +344,35 @@ static void test_discard_after_a_pending_commit_keeps_the_commit(void **state)
     expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
     assert_int_equal(eps_params_switch(&ps), 0);
     expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 14000);
+}
+
+/* The calibration gate (docs/protocol.md, result 6): while it says no, stage and commit answer
+ * LOCKED and change nothing (not the staging copy, no pending commit); read and discard work;
+ * unknown op (5) and, for a stage, unknown param_id (1) come first. */
+static void test_gate_locks_stage_and_commit(void **state)
+{
+    (void)state;
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 14000), EPS_PARAM_ACK_RESULT_OK, 14000);
+    write_allowed = false;
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 15000), EPS_PARAM_ACK_RESULT_LOCKED, 15000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 9), EPS_PARAM_ACK_RESULT_LOCKED, 9);
+    expect(op(9, 0, 4, 1), EPS_PARAM_ACK_RESULT_UNKNOWN_OP, 1);
+    expect(op(0, 8, EPS_PARAM_WRITE_OP_STAGE, 1), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 1);
+    expect(op(0, 8, EPS_PARAM_WRITE_OP_READ, 1), EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID, 0);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_LOCKED, 0);
+    assert_int_equal(ps.pending, 0u); /* nothing committed */
+    sat_params_t staged;
+    eps_params_staged(&ps, 0, &staged);
+    assert_int_equal(staged.theta_b_mdeg, 14000); /* the stage before the gate, not 15000 */
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 13000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_DISCARD, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    eps_params_staged(&ps, 0, &staged);
+    assert_int_equal(staged.theta_b_mdeg, 13000); /* discarded */
+    write_allowed = true;
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_STAGE, 15000), EPS_PARAM_ACK_RESULT_OK, 15000);
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps), 0);
+    expect(op(0, 3, EPS_PARAM_WRITE_OP_READ, 0), EPS_PARAM_ACK_RESULT_OK, 15000);
 }
 
 /* A read answers the active value and changes nothing: what was staged stays staged, and
@@ -570,6 +602,7 @@ int main(void)
         cmocka_unit_test_setup(test_odd_values_round_trip, setup),
         cmocka_unit_test_setup(test_discard_after_a_pending_commit_keeps_the_commit, setup),
         cmocka_unit_test_setup(test_read_does_not_commit, setup),
+        cmocka_unit_test_setup(test_gate_locks_stage_and_commit, setup),
         cmocka_unit_test_setup(test_init_starts_from_nothing, setup),
         cmocka_unit_test_setup(test_staged_copy_and_beyond_the_slots, setup),
         cmocka_unit_test_setup(test_attach_becomes_active_at_the_switch, setup),

@@ -58,6 +58,11 @@
 #define ERR_SEQUENCE 0x29u
 #define ERR_DAQ_CONFIG 0x2Au
 #define ERR_MEMORY_OVERFLOW 0x30u
+#define ERR_ACCESS_LOCKED 0x25u
+#define ERR_GENERIC 0x31u
+#define ERR_TEMPORARY 0x33u /* ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE */
+#define RES_CAL_PAG 0x01u
+#define RES_DAQ 0x04u
 
 /* param ids (docs/protocol.md) and the built-in sets */
 #define P_C_THETA 1u
@@ -79,6 +84,50 @@ static uint32_t now_us;
 static uint8_t cmd_counter;
 static uint8_t pw_counter;
 
+/* The key check of these tests (cfg.xcp_key_check): the key is 16 bytes, byte i = seed[i] ^
+ * resource ^ 0xA5; every call is recorded. */
+typedef struct {
+    uint32_t calls;
+    uint8_t resource;
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    uint32_t key_len;
+} key_log_t;
+static key_log_t key_log;
+
+static uint8_t test_key_byte(uint8_t resource, const uint8_t *seed, uint32_t i)
+{
+    return (uint8_t)(seed[i] ^ resource ^ 0xA5u);
+}
+
+static bool test_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const uint8_t *key,
+                           uint32_t key_len)
+{
+    key_log_t *k = ctx;
+    k->calls++;
+    k->resource = resource;
+    memcpy(k->seed, seed, EPS_XCP_SEED_BYTES);
+    k->key_len = key_len;
+    if (key_len != EPS_XCP_SEED_BYTES) {
+        return false;
+    }
+    for (uint32_t i = 0u; i < key_len; i++) {
+        if (key[i] != test_key_byte(resource, seed, i)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* The calibration gate of these tests (cfg.calibration_allowed): *ctx, counted */
+static bool gate_open;
+static uint32_t gate_calls;
+
+static bool test_gate(void *ctx)
+{
+    gate_calls++;
+    return *(const bool *)ctx;
+}
+
 #define CMD(...) ((const uint8_t[]){__VA_ARGS__}), ((uint8_t)sizeof((const uint8_t[]){__VA_ARGS__}))
 #define WANT(...) ((const uint8_t[8]){__VA_ARGS__})
 
@@ -96,6 +145,11 @@ static int setup(void **state)
     (void)state;
     eps_loop_config_default(&cfg);
     cfg.xcp = &xcp;
+    cfg.xcp_key_check = test_key_check;
+    cfg.xcp_key_ctx = &key_log;
+    memset(&key_log, 0, sizeof key_log);
+    gate_open = true;
+    gate_calls = 0u;
     start();
     return 0;
 }
@@ -197,9 +251,19 @@ static uint32_t get32(const uint8_t *p)
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
 }
 
-static void connect(void)
+/* CONNECT: the session starts with CAL/PAG and DAQ locked */
+static void connect_locked(void)
 {
     check(CMD(0xFF, 0x00), WANT(PID_RES, 0x05, 0x80, 0x08, 0x08, 0x00, 0x01, 0x01));
+}
+
+/* CONNECT, and the session's resources unlocked at once, without the ticks of GET_SEED and
+ * UNLOCK: the tests of the commands run on an unlocked session as a master has it after its
+ * unlock; the tests of the protection (below, "protection") unlock by GET_SEED / UNLOCK. */
+static void connect(void)
+{
+    connect_locked();
+    xcp.locked = 0u;
 }
 
 /* SET_MTA: FF expected */
@@ -953,6 +1017,7 @@ static void run_commit(int via_xcp, eps_steer_torque_t *out, uint32_t n, uint32_
     start();
     push_xcp(CMD(0xFF, 0x00));
     tick();
+    xcp.locked = 0u; /* unlocked at once, as by connect() */
     uint8_t mta[8] = {0xF6, 0, 0, 0, 0, 0, 0, 0};
     put32(&mta[4], cal(0u, P_C_THETA));
     push_xcp(mta, 8u);
@@ -1862,8 +1927,8 @@ static void test_unknown_commands(void **state)
     (void)state;
     connect();
     snapshot(&snap_a);
-    const uint8_t unknown[] = {0xF9, 0xF8, 0xF7, 0xF2, 0xF1, 0xEF, 0xEE, 0xED,       0xEC, 0xE9,
-                               0xE8, 0xE7, 0xE6, 0xE5, 0xE4, 0xE3, 0xDF, 0xDC,       0xDB, 0xD8,
+    const uint8_t unknown[] = {0xF9, 0xF2, 0xF1, 0xEF, 0xEE, 0xED, 0xEC, 0xE9,       0xE8,
+                               0xE7, 0xE6, 0xE5, 0xE4, 0xE3, 0xDF, 0xDC, 0xDB,       0xD8,
                                0xD2, 0xC9, 0xC7, 0xC0, 0x00, 0x01, 0x7F, 0xFB - 0x40};
     for (size_t i = 0; i < sizeof unknown; i++) {
         const uint8_t c[8] = {unknown[i], 0, 0, 0, 0, 0, 0, 0};
@@ -1882,9 +1947,9 @@ static void test_short_frames_are_syntax_errors(void **state)
     const struct {
         uint8_t code, len;
     } cmds[] = {
-        {0xFF, 2}, {0xFA, 2}, {0xF6, 8}, {0xF5, 2}, {0xF4, 8}, {0xF3, 8},
-        {0xF0, 2}, {0xEB, 4}, {0xEA, 3}, {0xE2, 6}, {0xE1, 8}, {0xE0, 8},
-        {0xDE, 4}, {0xDD, 2}, {0xD7, 4}, {0xD5, 4}, {0xD4, 5}, {0xD3, 6},
+        {0xFF, 2}, {0xFA, 2}, {0xF6, 8}, {0xF5, 2}, {0xF4, 8}, {0xF3, 8}, {0xF0, 2},
+        {0xEB, 4}, {0xEA, 3}, {0xE2, 6}, {0xE1, 8}, {0xE0, 8}, {0xDE, 4}, {0xDD, 2},
+        {0xD7, 4}, {0xD5, 4}, {0xD4, 5}, {0xD3, 6}, {0xF8, 3}, {0xF7, 2},
     };
     snapshot(&snap_a);
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
@@ -2169,7 +2234,7 @@ static int setup_tables(void **state)
                                .op = (id <= 7u) ? 0u : 2u,
                                .value = (id <= 7u) ? vi3[id] : 0};
         eps_param_ack_t a;
-        eps_params_write(&loop.params, &w, &a);
+        eps_params_write(&loop.params, &w, true, &a);
         assert_int_equal(a.result, 0);
     }
     assert_int_equal(eps_params_switch(&loop.params), 0);
@@ -2527,10 +2592,435 @@ static void test_table_load_sizes_at_the_limits(void **state)
     load_accepted(img);
 }
 
+/* --- protection: seed and key, the calibration gate (docs/xcp.md, "Protection") ----------- */
+
+/* The bytes the fake port's random source gives next from state (eps_port_fake.h: the top
+ * byte of each LCG step). */
+static void fake_random_bytes(uint32_t state, uint8_t *out, uint32_t n)
+{
+    for (uint32_t i = 0u; i < n; i++) {
+        state = (state * 1664525u) + 1013904223u;
+        out[i] = (uint8_t)(state >> 24);
+    }
+}
+
+/* GET_SEED mode 0 and mode 1 until the whole seed is answered: its 16 bytes into seed */
+static void get_seed(uint8_t resource, uint8_t seed[EPS_XCP_SEED_BYTES])
+{
+    uint32_t got = 0u;
+    uint8_t mode = 0u;
+    while (got < EPS_XCP_SEED_BYTES) {
+        const uint8_t c[3] = {0xF8, mode, resource};
+        const uint8_t *r = xcp_cmd(c, 3u);
+        assert_int_equal(r[0], PID_RES);
+        assert_int_equal(r[1], EPS_XCP_SEED_BYTES - got); /* the bytes not yet answered */
+        const uint32_t k = (r[1] < 6u) ? r[1] : 6u;
+        memcpy(&seed[got], &r[2], k);
+        for (uint32_t i = 2u + k; i < 8u; i++) {
+            assert_int_equal(r[i], 0); /* padding */
+        }
+        got += k;
+        mode = 1u;
+    }
+}
+
+/* UNLOCK with key (len bytes) in parts of 6: the answer to the last part */
+static const uint8_t *unlock(const uint8_t *key, uint32_t len, uint8_t locked_before)
+{
+    uint32_t sent = 0u;
+    for (;;) {
+        uint8_t c[8] = {0xF7, (uint8_t)(len - sent), 0, 0, 0, 0, 0, 0};
+        const uint32_t k = ((len - sent) < 6u) ? (len - sent) : 6u;
+        memcpy(&c[2], &key[sent], k);
+        const uint8_t *r = xcp_cmd(c, 8u);
+        sent += k;
+        if (sent == len) {
+            return r;
+        }
+        /* a part before the last: the protection as it was */
+        assert_memory_equal(r, WANT(PID_RES, locked_before, 0, 0, 0, 0, 0, 0), 8);
+    }
+}
+
+static void key_of(uint8_t resource, const uint8_t *seed, uint8_t key[EPS_XCP_SEED_BYTES])
+{
+    for (uint32_t i = 0u; i < EPS_XCP_SEED_BYTES; i++) {
+        key[i] = test_key_byte(resource, seed, i);
+    }
+}
+
+/* GET_SEED and UNLOCK of resource with the right key: the remaining protection */
+static void unlock_resource(uint8_t resource, uint8_t locked_after)
+{
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    get_seed(resource, seed);
+    key_of(resource, seed, key);
+    assert_memory_equal(unlock(key, sizeof key, xcp.locked),
+                        WANT(PID_RES, locked_after, 0, 0, 0, 0, 0, 0), 8);
+}
+
+static void test_locked_after_connect(void **state)
+{
+    (void)state;
+    connect_locked();
+    /* GET_STATUS: both resources protected */
+    check(CMD(0xFD), WANT(PID_RES, 0, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0));
+    snapshot(&snap_a);
+    /* CAL/PAG: writes, pages, and reads of the calibration data and measurements */
+    check_err(CMD(0xF0, 4, 0x10, 0x27, 0, 0), ERR_ACCESS_LOCKED);             /* DOWNLOAD */
+    check_err(CMD(0xEB, 0x02, 0x00, 0x01), ERR_ACCESS_LOCKED);                /* SET_CAL_PAGE */
+    check_err(CMD(0xEA, 0x02, 0x00), ERR_ACCESS_LOCKED);                      /* GET_CAL_PAGE */
+    check_err(CMD(0xF4, 4, 0, 0, 0x00, 0x00, 0x01, 0x00), ERR_ACCESS_LOCKED); /* SHORT_UPLOAD */
+    check_err(CMD(0xF4, 4, 0, 0, 0x00, 0x00, 0x04, 0x00), ERR_ACCESS_LOCKED); /* measurement */
+    check_err(CMD(0xF4, 4, 0, 0, 0x00, 0x00, 0x03, 0x00), ERR_ACCESS_LOCKED); /* active sets */
+    check_err(CMD(0xF4, 4, 0, 0, 0x00, 0x00, 0x06, 0x00), ERR_ACCESS_LOCKED); /* tables */
+    check_err(CMD(0xF4, 1, 0, 0, 0x00, 0x00, 0x02, 0x00), ERR_ACCESS_LOCKED); /* control */
+    /* DAQ: every command that configures or starts a list */
+    check_err(CMD(0xD6), ERR_ACCESS_LOCKED);                         /* FREE_DAQ */
+    check_err(CMD(0xD5, 0x00, 0x01, 0x00), ERR_ACCESS_LOCKED);       /* ALLOC_DAQ */
+    check_err(CMD(0xD4, 0, 0, 0, 1), ERR_ACCESS_LOCKED);             /* ALLOC_ODT */
+    check_err(CMD(0xD3, 0, 0, 0, 0, 1), ERR_ACCESS_LOCKED);          /* ALLOC_ODT_ENTRY */
+    check_err(CMD(0xE2, 0, 0, 0, 0, 0), ERR_ACCESS_LOCKED);          /* SET_DAQ_PTR */
+    check_err(CMD(0xE1, 0xFF, 4, 0, 0, 0, 4, 0), ERR_ACCESS_LOCKED); /* WRITE_DAQ */
+    check_err(CMD(0xE0, 0, 0, 0, 0, 0, 1, 0), ERR_ACCESS_LOCKED);    /* SET_DAQ_LIST_MODE */
+    check_err(CMD(0xDE, 1, 0, 0), ERR_ACCESS_LOCKED);                /* START_STOP_DAQ_LIST */
+    check_err(CMD(0xDD, 1), ERR_ACCESS_LOCKED);                      /* START_STOP_SYNCH */
+    assert_untouched();
+    /* the MTA moves with SET_MTA, but an UPLOAD from it stays locked; BUILD_CHECKSUM too */
+    set_mta(cal(0u, P_C_THETA));
+    check_err(CMD(0xF5, 4), ERR_ACCESS_LOCKED);
+    check_err(CMD(0xF3, 0, 0, 0, 4, 0, 0, 0), ERR_ACCESS_LOCKED);
+    assert_int_equal(xcp.mta, cal(0u, P_C_THETA)); /* refused: the MTA did not move */
+    /* a range outside the map is denied first (the map is the A2L's, no secret) */
+    check_err(CMD(0xF4, 4, 0, 0, 0x00, 0x00, 0x09, 0x00), ERR_ACCESS_DENIED);
+    /* unprotected: the identification a master reads before it unlocks, the DAQ limits */
+    check(CMD(0xFA, 0x01), WANT(PID_RES, 0, 0, 0, 7, 0, 0, 0));
+    check(CMD(0xF5, 7), WANT(PID_RES, 's', 'a', 't', '_', 'e', 'c', 'u'));
+    check(CMD(0xF4, 4, 0, 0, 0x80, 0x00, 0x05, 0x00), WANT(PID_RES, '1', '0', 'm', 's', 0, 0, 0));
+    check(CMD(0xDA), WANT(PID_RES, 0x03, 0x00, 0x00, 0x01, 0x00, 0x00, 0x30));
+    check(CMD(0xD9), WANT(PID_RES, 0x01, 0x07, 0x01, 0x00, 0x00, 0x00, 0x00));
+    check(CMD(0xD7, 0x00, 0x00, 0x00), WANT(PID_RES, 0x84, 0x04, 0x04, 0x0A, 0x06, 0x00, 0x00));
+    check(CMD(0xFB),
+          WANT(PID_RES, 0, 0, 0, 0, 0, 0, (uint8_t)((SAT_VERSION_MAJOR << 4) | SAT_VERSION_MINOR)));
+    assert_int_equal(key_log.calls, 0u);
+    /* no DAQ frame ever: no list can be started */
+    for (int i = 0; i < 20; i++) {
+        tick();
+        assert_int_equal(count_id(RES_ID), 0);
+    }
+}
+
+static void test_unlock_cal_pag_then_daq(void **state)
+{
+    (void)state;
+    connect_locked();
+    /* GET_SEED CAL/PAG: 16 bytes from the port's random source, in parts of 6, 6 and 4 */
+    uint8_t want_seed[EPS_XCP_SEED_BYTES];
+    fake_random_bytes(EPS_FAKE_RANDOM_START, want_seed, sizeof want_seed);
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    get_seed(RES_CAL_PAG, seed);
+    assert_memory_equal(seed, want_seed, sizeof seed);
+    assert_int_equal(fake.random_calls, 1u);
+    /* the whole seed is answered: one more mode 1 is out of sequence */
+    check_err(CMD(0xF8, 0x01, 0x00), ERR_SEQUENCE);
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    key_of(RES_CAL_PAG, seed, key);
+    /* the parts of the key: 16, 10, 4 remaining; the last answers the remaining protection */
+    assert_memory_equal(unlock(key, sizeof key, RES_CAL_PAG | RES_DAQ),
+                        WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(key_log.calls, 1u);
+    assert_int_equal(key_log.resource, RES_CAL_PAG);
+    assert_int_equal(key_log.key_len, 16u);
+    assert_memory_equal(key_log.seed, seed, sizeof seed);
+    check(CMD(0xFD), WANT(PID_RES, 0, RES_DAQ, 0, 0, 0, 0, 0));
+    /* CAL/PAG is open: a stage, a page, reads */
+    assert_memory_equal(download32(cal(0u, P_K_T), 12000), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(upload32(cal(0u, P_K_T)), 12000);
+    check(CMD(0xEA, 0x02, 0x00), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
+    /* DAQ is still locked; a seed for CAL/PAG now is length 0: nothing to unlock */
+    check_err(CMD(0xD6), ERR_ACCESS_LOCKED);
+    check(CMD(0xF8, 0x00, RES_CAL_PAG), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(fake.random_calls, 1u);
+    /* ... and an UNLOCK after it is out of sequence (no seed) */
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), ERR_SEQUENCE);
+    /* DAQ with its own seed, the next bytes of the source */
+    uint8_t want2[EPS_XCP_SEED_BYTES];
+    fake_random_bytes(EPS_FAKE_RANDOM_START, want_seed, sizeof want_seed);
+    {
+        uint8_t both[2u * EPS_XCP_SEED_BYTES];
+        fake_random_bytes(EPS_FAKE_RANDOM_START, both, sizeof both);
+        memcpy(want2, &both[EPS_XCP_SEED_BYTES], sizeof want2);
+    }
+    get_seed(RES_DAQ, seed);
+    assert_memory_equal(seed, want2, sizeof seed);
+    key_of(RES_DAQ, seed, key);
+    assert_memory_equal(unlock(key, sizeof key, RES_DAQ), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(key_log.resource, RES_DAQ);
+    check(CMD(0xFD), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xD6)); /* FREE_DAQ */
+    check_ok(CMD(0xD5, 0x00, 0x01, 0x00));
+    /* DISCONNECT: the next session starts locked again */
+    check_ok(CMD(0xFE));
+    connect_locked();
+    check(CMD(0xFD), WANT(PID_RES, 0, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0));
+    check_err(CMD(0xD6), ERR_ACCESS_LOCKED);
+}
+
+static void test_a_new_seed_for_every_get_seed(void **state)
+{
+    (void)state;
+    connect_locked();
+    uint8_t s1[EPS_XCP_SEED_BYTES];
+    uint8_t s2[EPS_XCP_SEED_BYTES];
+    get_seed(RES_CAL_PAG, s1);
+    get_seed(RES_CAL_PAG, s2);
+    assert_int_equal(fake.random_calls, 2u);
+    assert_memory_not_equal(s1, s2, sizeof s1);
+    /* the key of the first seed no longer unlocks: wrong key, the session ends */
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    key_of(RES_CAL_PAG, s1, key);
+    assert_memory_equal(unlock(key, sizeof key, RES_CAL_PAG | RES_DAQ),
+                        WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0), 8);
+    assert_false(eps_xcp_is_connected(&xcp));
+    /* a seed unlocks once: the same key again after a right unlock is out of sequence */
+    connect_locked();
+    uint8_t s3[EPS_XCP_SEED_BYTES];
+    get_seed(RES_CAL_PAG, s3);
+    key_of(RES_CAL_PAG, s3, key);
+    assert_memory_equal(unlock(key, sizeof key, RES_CAL_PAG | RES_DAQ),
+                        WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0), 8);
+    check_err(CMD(0xF7, 16, key[0], key[1], key[2], key[3], key[4], key[5]), ERR_SEQUENCE);
+    /* GET_SEED mode 0 during UNLOCK's parts starts over with a new seed */
+    get_seed(RES_DAQ, s1);
+    key_of(RES_DAQ, s1, key);
+    check(CMD(0xF7, 16, key[0], key[1], key[2], key[3], key[4], key[5]),
+          WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0));
+    get_seed(RES_DAQ, s2);
+    assert_memory_not_equal(s1, s2, sizeof s1);
+    /* the part received before is forgotten: what follows is a new key, of 10 bytes */
+    check(CMD(0xF7, 10, key[6], key[7], key[8], key[9], key[10], key[11]),
+          WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0));
+    check(CMD(0xF7, 4, key[12], key[13], key[14], key[15]),
+          WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(key_log.key_len, 10u);
+    assert_false(eps_xcp_is_connected(&xcp));
+}
+
+static void test_a_wrong_key_disconnects(void **state)
+{
+    (void)state;
+    connect_locked();
+    unlock_resource(RES_CAL_PAG, RES_DAQ);
+    set_mta(cal(0u, P_C_THETA));
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    get_seed(RES_DAQ, seed);
+    key_of(RES_DAQ, seed, key);
+    key[15] ^= 0x01u; /* one bit of the last byte */
+    assert_memory_equal(unlock(key, sizeof key, RES_DAQ),
+                        WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(key_log.calls, 2u);
+    assert_false(eps_xcp_is_connected(&xcp));
+    check_silent(CMD(0xFD)); /* nothing but CONNECT is answered now */
+    /* the next session is locked again, CAL/PAG included */
+    connect_locked();
+    check(CMD(0xFD), WANT(PID_RES, 0, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0));
+    /* a key of another length is wrong too (the check sees its length) */
+    get_seed(RES_CAL_PAG, seed);
+    key_of(RES_CAL_PAG, seed, key);
+    assert_memory_equal(unlock(key, 15u, RES_CAL_PAG | RES_DAQ),
+                        WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(key_log.key_len, 15u);
+    assert_false(eps_xcp_is_connected(&xcp));
+}
+
+static void test_seed_and_key_refusals(void **state)
+{
+    (void)state;
+    connect_locked();
+    snapshot(&snap_a);
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), ERR_SEQUENCE);  /* UNLOCK before GET_SEED */
+    check_err(CMD(0xF8, 0x01, 0x00), ERR_SEQUENCE);            /* mode 1 before mode 0 */
+    check_err(CMD(0xF8, 0x02, RES_CAL_PAG), ERR_OUT_OF_RANGE); /* mode 2 */
+    check_err(CMD(0xF8, 0x00, 0x05), ERR_OUT_OF_RANGE);        /* two resources */
+    check_err(CMD(0xF8, 0x00, 0x08), ERR_OUT_OF_RANGE);        /* STIM: not this slave's */
+    check_err(CMD(0xF8, 0x00, 0x10), ERR_OUT_OF_RANGE);        /* PGM */
+    check_err(CMD(0xF8, 0x00, 0x00), ERR_OUT_OF_RANGE);        /* none */
+    check_err(CMD(0xF8, 0x00), ERR_CMD_SYNTAX);                /* no resource byte */
+    check_err(CMD(0xF7), ERR_CMD_SYNTAX);                      /* no length */
+    assert_int_equal(fake.random_calls, 0u);
+    assert_untouched();
+    /* UNLOCK after only the first part of the seed: out of sequence */
+    const uint8_t *r = xcp_cmd(CMD(0xF8, 0x00, RES_DAQ));
+    assert_int_equal(r[0], PID_RES);
+    assert_int_equal(r[1], 16);
+    assert_memory_equal(&r[2], xcp.seed, 6u);
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), ERR_SEQUENCE);
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    get_seed(RES_DAQ, seed);
+    /* lengths 0 and above 32, and a part shorter than its bytes */
+    check_err(CMD(0xF7, 0), ERR_OUT_OF_RANGE);
+    check_err(CMD(0xF7, 33, 1, 2, 3, 4, 5, 6), ERR_OUT_OF_RANGE);
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5), ERR_CMD_SYNTAX);
+    check_err(CMD(0xF7, 2, 1), ERR_CMD_SYNTAX);
+    assert_true(eps_xcp_is_connected(&xcp));
+    /* the parts: the remaining length must be what remains */
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    key_of(RES_DAQ, seed, key);
+    check(CMD(0xF7, 16, key[0], key[1], key[2], key[3], key[4], key[5]),
+          WANT(PID_RES, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0, 0));
+    check_err(CMD(0xF7, 9, key[6], key[7], key[8], key[9], key[10], key[11]), ERR_SEQUENCE);
+    check_err(CMD(0xF7, 16, key[6], key[7], key[8], key[9], key[10], key[11]), ERR_SEQUENCE);
+    check(CMD(0xF7, 10, key[6], key[7], key[8], key[9], key[10], key[11]),
+          WANT(PID_RES, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0, 0));
+    check_err(CMD(0xF7, 4, key[12], key[13], key[14]), ERR_CMD_SYNTAX);
+    assert_int_equal(key_log.calls, 0u);
+    /* the last part of 4 in a frame of DLC 6, the rest not sent: enough */
+    check(CMD(0xF7, 4, key[12], key[13], key[14], key[15]),
+          WANT(PID_RES, RES_CAL_PAG, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(key_log.calls, 1u);
+    /* a key of one byte in one part, 32 in six parts: both reach the check */
+    get_seed(RES_CAL_PAG, seed);
+    check(CMD(0xF7, 1, 0x00), WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0));
+    assert_int_equal(key_log.key_len, 1u);
+    connect_locked();
+    get_seed(RES_CAL_PAG, seed);
+    uint8_t long_key[32];
+    memset(long_key, 0x11, sizeof long_key);
+    assert_memory_equal(unlock(long_key, 32u, RES_CAL_PAG | RES_DAQ),
+                        WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0), 8);
+    assert_int_equal(key_log.key_len, 32u);
+}
+
+static void test_without_a_key_check_nothing_unlocks(void **state)
+{
+    (void)state;
+    cfg.xcp_key_check = NULL;
+    start();
+    connect_locked();
+    check_err(CMD(0xF8, 0x00, RES_CAL_PAG), ERR_GENERIC);
+    check_err(CMD(0xF8, 0x00, RES_DAQ), ERR_GENERIC);
+    check_err(CMD(0xF8, 0x01, 0x00), ERR_SEQUENCE);
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), ERR_SEQUENCE);
+    check_err(CMD(0xF0, 4, 0x10, 0x27, 0, 0), ERR_ACCESS_LOCKED);
+    check_err(CMD(0xD6), ERR_ACCESS_LOCKED);
+    check(CMD(0xFD), WANT(PID_RES, 0, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0));
+    assert_int_equal(fake.random_calls, 0u);
+}
+
+static void test_without_a_random_source_nothing_unlocks(void **state)
+{
+    (void)state;
+    eps_fake_init(&fake, &port);
+    port.random = NULL;
+    assert_int_equal(eps_loop_init(&loop, &cfg, &port), EPS_OK);
+    connect_locked();
+    check_err(CMD(0xF8, 0x00, RES_CAL_PAG), ERR_GENERIC);
+    check_err(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), ERR_SEQUENCE);
+    check_err(CMD(0xF0, 4, 0x10, 0x27, 0, 0), ERR_ACCESS_LOCKED);
+    /* a source that fails: refused, and the seed of before is gone */
+    setup(NULL);
+    connect_locked();
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    get_seed(RES_CAL_PAG, seed);
+    fake.random_fail_next = 1u;
+    check_err(CMD(0xF8, 0x00, RES_CAL_PAG), ERR_GENERIC);
+    assert_int_equal(fake.random_calls, 2u);
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    key_of(RES_CAL_PAG, seed, key);
+    check_err(CMD(0xF7, 16, key[0], key[1], key[2], key[3], key[4], key[5]), ERR_SEQUENCE);
+    assert_true(eps_xcp_is_connected(&xcp));
+    /* the next request works again */
+    unlock_resource(RES_CAL_PAG, RES_DAQ);
+}
+
+static void test_the_gate_refuses_connect_and_downloads(void **state)
+{
+    (void)state;
+    cfg.calibration_allowed = test_gate;
+    cfg.calibration_ctx = &gate_open;
+    start();
+    gate_open = false;
+    check_err(CMD(0xFF, 0x00), ERR_TEMPORARY);
+    assert_false(eps_xcp_is_connected(&xcp));
+    check_silent(CMD(0xFD));
+    check_err(CMD(0xFF, 0x01), ERR_OUT_OF_RANGE); /* the mode first */
+    gate_open = true;
+    connect_locked();
+    unlock_resource(RES_CAL_PAG, RES_DAQ);
+    unlock_resource(RES_DAQ, 0u);
+    assert_memory_equal(download32(cal(0u, P_K_T), 12000), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0), 8);
+    /* the vehicle starts moving: the session stays, every DOWNLOAD is refused, nothing
+     * staged, committed or changed (not the result byte, not the MTA) */
+    gate_open = false;
+    set_mta(cal(0u, P_K_T));
+    snapshot(&snap_a);
+    const uint32_t calls = gate_calls;
+    check_err(CMD(0xF0, 4, 0xE0, 0x2E, 0, 0), ERR_TEMPORARY); /* stage 12000 -> 12000 */
+    assert_int_equal(gate_calls, calls + 1u);
+    assert_untouched();
+    set_mta(CTRL);
+    snapshot(&snap_a);
+    check_err(CMD(0xF0, 1, 1), ERR_TEMPORARY); /* commit */
+    check_err(CMD(0xF0, 1, 2), ERR_TEMPORARY); /* discard */
+    assert_untouched();
+    assert_int_equal(eps_params_switch(&loop.params), 0);
+    assert_int_equal(upload32(active(0u, P_K_T)), vi3[P_K_T]);
+    /* CONNECT is refused while connected too; the session goes on, reads and DAQ work */
+    check_err(CMD(0xFF, 0x00), ERR_TEMPORARY);
+    assert_true(eps_xcp_is_connected(&xcp));
+    assert_int_equal(upload32(cal(0u, P_K_T)), 12000);
+    check_ok(CMD(0xD6));
+    /* a DOWNLOAD's own errors come first: its length, its bytes */
+    check_err(CMD(0xF0, 7, 1, 2, 3, 4, 5, 6), ERR_OUT_OF_RANGE);
+    check_err(CMD(0xF0, 4, 1, 2), ERR_CMD_SYNTAX);
+    /* standing still again: the staged value commits */
+    gate_open = true;
+    assert_memory_equal(download8(CTRL, 1u), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0), 8);
+    tick();
+    assert_int_equal(upload32(active(0u, P_K_T)), 12000);
+}
+
+/* SAT_PARAM_WRITE under the gate, through the loop: result 6 for stage and commit */
+static void test_the_gate_locks_sat_param_write(void **state)
+{
+    (void)state;
+    cfg.calibration_allowed = test_gate;
+    cfg.calibration_ctx = &gate_open;
+    start();
+    gate_open = false;
+    push_pw(4u, P_C_THETA, 0u, 300000);
+    push_pw(4u, 0u, 2u, 0);
+    push_pw(0u, P_K_T, 1u, 0);
+    tick();
+    uint32_t n = 0u;
+    for (uint32_t i = 0u; i < fake.tx_count; i++) {
+        if (fake.tx[i].id == 0x121u) {
+            eps_param_ack_t a;
+            eps_unpack_param_ack(fake.tx[i].data, &a);
+            assert_int_equal(a.result, (n < 2u) ? EPS_PARAM_ACK_RESULT_LOCKED : 0u);
+            n++;
+        }
+    }
+    assert_int_equal(n, 3u);
+    assert_int_equal(gate_calls, 3u);
+    assert_null(eps_params_active(&loop.params, 4u));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_nothing_but_connect_before_connect, setup),
+        cmocka_unit_test_setup(test_locked_after_connect, setup),
+        cmocka_unit_test_setup(test_unlock_cal_pag_then_daq, setup),
+        cmocka_unit_test_setup(test_a_new_seed_for_every_get_seed, setup),
+        cmocka_unit_test_setup(test_a_wrong_key_disconnects, setup),
+        cmocka_unit_test_setup(test_seed_and_key_refusals, setup),
+        cmocka_unit_test_setup(test_without_a_key_check_nothing_unlocks, setup),
+        cmocka_unit_test_setup(test_without_a_random_source_nothing_unlocks, setup),
+        cmocka_unit_test_setup(test_the_gate_refuses_connect_and_downloads, setup),
+        cmocka_unit_test_setup(test_the_gate_locks_sat_param_write, setup),
         cmocka_unit_test_setup(test_connect, setup),
         cmocka_unit_test_setup(test_connect_while_connected_changes_nothing, setup),
         cmocka_unit_test_setup(test_a_new_session_starts_afresh, setup),

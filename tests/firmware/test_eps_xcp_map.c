@@ -88,6 +88,7 @@ static void connect(void)
     uint8_t a[8];
     xcp_cmd(c, 2u, a);
     assert_int_equal(a[0], PID_RES);
+    xcp.locked = 0u; /* unlocked at once (test_eps_xcp.c tests GET_SEED / UNLOCK) */
 }
 
 /* SHORT_UPLOAD of n (1..7) bytes at addr: the answer */

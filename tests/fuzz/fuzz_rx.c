@@ -55,7 +55,14 @@
  *    after the tick's SAT_STATUS; the answer not after the protocol's answers and before
  *    SAT_STATUS;
  *  - eps_xcp_stats() (cmds, ignored, errors, rx_dropped, daq_frames, tx_refused) or
- *    eps_xcp_is_connected() differs from the model after any tick.
+ *    eps_xcp_is_connected() differs from the model after any tick;
+ *  - the protection (docs/xcp.md, "Protection") differs from the model: a command of a locked
+ *    resource (CAL/PAG: DOWNLOAD, the pages, reads outside the identification strings; DAQ:
+ *    the list commands) not answered ERR_ACCESS_LOCKED, GET_STATUS's protection byte, a
+ *    GET_SEED answer (the harness's random source gives the seed xm_seed_byte(), new for
+ *    every request), an UNLOCK answer (the harness's key check takes the 16 bytes
+ *    seed[i] ^ resource ^ 0x3C; a wrong key disconnects), or a random or key check call the
+ *    model does not expect.
  *
  * Input: byte 0 configures: bits 0..3 max_per_tick - 1 (1..16); bits 4..5 ramp (1000,
  * 100000, 1, 10000000 N·m/s; 1 N·m/s at 1 ms is 1 mN·m per period, the edge where eps_loop_init
@@ -94,7 +101,9 @@
  * mapped (xcp_command()): CONNECT mostly mode 0, UPLOAD / SHORT_UPLOAD 1..7 bytes,
  * DOWNLOAD 1..6, SET_MTA / SHORT_UPLOAD to a region of the map ([8] & 7) at -4..size+3 of
  * it ([9..10]), extension 0, BUILD_CHECKSUM 0..260 bytes, WRITE_DAQ 1..7 bytes at
- * -4..size+3 of the measurement area.
+ * -4..size+3 of the measurement area, GET_SEED mode 1 while the model's seed is being sent
+ * (else mode 0) for CAL/PAG ([6] bit 0 clear) or DAQ, UNLOCK with the model's remaining
+ * length and the right key bytes for its seed ([5] bit 7: one bit of them wrong).
  * When the queue has no room for a record, ticks (step 1000 us) make room first. A final tick
  * runs after the last record. The clock starts at 0xFFFF0000 + [0] * 256 (the wrap is 65 ms
  * ahead at most).
@@ -214,6 +223,16 @@ typedef struct {
     /* event channel 0 */
     int event_started;
     uint32_t next_event;
+    /* protection: what is locked, the seed and key sequence (as eps_xcp.c's, from docs) */
+    uint8_t locked;
+    int seed_state; /* 0 none, 1 being sent, 2 all sent: UNLOCK */
+    uint8_t seed_resource;
+    uint32_t seed_sent, key_len, key_got;
+    uint8_t seed[16];
+    uint8_t key[32];
+    uint32_t seeds_expected;               /* random calls the model expects so far */
+    uint32_t seeds_given;                  /* random calls of the harness's source */
+    uint32_t checks_expected, checks_made; /* key check calls */
     /* what eps_xcp_stats() must say */
     eps_xcp_stats_t st;
     char why[400];
@@ -283,6 +302,46 @@ static eps_port_tx_t xm_tx(void *ctx, const eps_can_frame_t *frame)
 static uint32_t xm_now(void *ctx)
 {
     return em_spy_now(ctx);
+}
+
+/* byte i of the seed of the k-th request (k from 0) of the harness's random source */
+static uint8_t xm_seed_byte(uint32_t k, uint32_t i)
+{
+    return (uint8_t)((k * 7u) + (i * 13u) + 1u);
+}
+
+/* the port's random source: the seeds of xm_seed_byte(), always available */
+static int xm_random(void *ctx, uint8_t *buf, uint32_t n)
+{
+    (void)ctx;
+    for (uint32_t i = 0u; i < n; i++) {
+        buf[i] = xm_seed_byte(XM.seeds_given, i);
+    }
+    XM.seeds_given++;
+    return 0;
+}
+
+/* the key of byte i of seed for resource */
+static uint8_t xm_key_byte(uint8_t resource, const uint8_t *seed, uint32_t i)
+{
+    return (uint8_t)(seed[i] ^ resource ^ 0x3Cu);
+}
+
+/* cfg.xcp_key_check of the harness */
+static bool xm_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const uint8_t *key,
+                         uint32_t key_len)
+{
+    (void)ctx;
+    XM.checks_made++;
+    if (key_len != 16u) {
+        return false;
+    }
+    for (uint32_t i = 0u; i < 16u; i++) {
+        if (key[i] != xm_key_byte(resource, seed, i)) {
+            return false;
+        }
+    }
+    return true;
 }
 
 static uint32_t xm_le32(const uint8_t *p)
@@ -394,6 +453,64 @@ static void xm_daq_free(void)
     memset(XM.list, 0, sizeof XM.list);
     memset(XM.odt, 0, sizeof XM.odt);
     memset(XM.entry_size, 0, sizeof XM.entry_size);
+}
+
+/* the seed and key sequence starts again at GET_SEED */
+static void xm_seed_reset(void)
+{
+    XM.seed_state = 0;
+    XM.seed_resource = 0u;
+    XM.seed_sent = 0u;
+    XM.key_len = 0u;
+    XM.key_got = 0u;
+}
+
+/* DISCONNECT, a wrong key: no DAQ list, no seed, the next session locked */
+static void xm_session_end(void)
+{
+    XM.connected = 0;
+    xm_daq_free();
+    xm_seed_reset();
+    XM.locked = 0x05u;
+}
+
+/* the resource a command needs unlocked (docs/xcp.md, "Protection"); the reads by region */
+static uint8_t xm_resource_of(uint8_t code)
+{
+    switch (code) {
+    case EPS_XCP_CMD_DOWNLOAD:
+    case EPS_XCP_CMD_SET_CAL_PAGE:
+    case EPS_XCP_CMD_GET_CAL_PAGE:
+        return 0x01u;
+    case EPS_XCP_CMD_FREE_DAQ:
+    case EPS_XCP_CMD_ALLOC_DAQ:
+    case EPS_XCP_CMD_ALLOC_ODT:
+    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
+    case EPS_XCP_CMD_SET_DAQ_PTR:
+    case EPS_XCP_CMD_WRITE_DAQ:
+    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
+    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
+    case EPS_XCP_CMD_START_STOP_SYNCH:
+        return 0x04u;
+    default:
+        return 0u;
+    }
+}
+
+/* a read of [addr, addr + n): 0, ERR_ACCESS_DENIED outside the map, ERR_ACCESS_LOCKED for a
+ * region other than the identification strings while CAL/PAG is locked */
+static uint64_t xm_read_refusal(uint32_t addr, uint32_t n)
+{
+    uint32_t off = 0u;
+    const uint8_t kind = xm_region(addr, n, &off);
+    if (kind == XR_NONE) {
+        return XM_ERR(EPS_XCP_ERR_ACCESS_DENIED);
+    }
+    if ((kind != XR_ID_TEXT) && (kind != XR_A2L_NAME) && (kind != XR_EVENT_NAME) &&
+        ((XM.locked & 0x01u) != 0u)) {
+        return XM_ERR(EPS_XCP_ERR_ACCESS_LOCKED);
+    }
+    return 0u;
 }
 
 static uint32_t xm_odt_bytes(uint32_t odt)
@@ -516,11 +633,13 @@ static uint8_t xm_min_len(uint8_t code)
         return 1u;
     case EPS_XCP_CMD_CONNECT:
     case EPS_XCP_CMD_GET_ID:
+    case EPS_XCP_CMD_UNLOCK:
     case EPS_XCP_CMD_UPLOAD:
     case EPS_XCP_CMD_DOWNLOAD:
     case EPS_XCP_CMD_START_STOP_SYNCH:
         return 2u;
     case EPS_XCP_CMD_GET_CAL_PAGE:
+    case EPS_XCP_CMD_GET_SEED:
         return 3u;
     case EPS_XCP_CMD_SET_CAL_PAGE:
     case EPS_XCP_CMD_ALLOC_DAQ:
@@ -565,29 +684,22 @@ static uint64_t xm_refusals(const uint8_t *c)
         return (c[1] != 0u) ? XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE) : 0u;
     case EPS_XCP_CMD_SET_MTA:
         return (c[3] != 0u) ? XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE) : 0u;
-    case EPS_XCP_CMD_UPLOAD: {
-        uint32_t off = 0u;
+    case EPS_XCP_CMD_UPLOAD:
         if ((c[1] == 0u) || (c[1] > 7u)) {
             return XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE);
         }
-        return (xm_region(XM.mta, c[1], &off) == XR_NONE) ? XM_ERR(EPS_XCP_ERR_ACCESS_DENIED) : 0u;
-    }
-    case EPS_XCP_CMD_SHORT_UPLOAD: {
-        uint32_t off = 0u;
+        return xm_read_refusal(XM.mta, c[1]);
+    case EPS_XCP_CMD_SHORT_UPLOAD:
         if ((c[1] == 0u) || (c[1] > 7u) || (c[3] != 0u)) {
             return XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE);
         }
-        return (xm_region(xm_le32(&c[4]), c[1], &off) == XR_NONE)
-                   ? XM_ERR(EPS_XCP_ERR_ACCESS_DENIED)
-                   : 0u;
-    }
+        return xm_read_refusal(xm_le32(&c[4]), c[1]);
     case EPS_XCP_CMD_BUILD_CHECKSUM: {
-        uint32_t off = 0u;
         const uint32_t size = xm_le32(&c[4]);
         if ((size == 0u) || ((size % 4u) != 0u) || (size > EPS_XCP_CHECKSUM_MAX_BYTES)) {
             return XM_ERR(EPS_XCP_ERR_OUT_OF_RANGE);
         }
-        return (xm_region(XM.mta, size, &off) == XR_NONE) ? XM_ERR(EPS_XCP_ERR_ACCESS_DENIED) : 0u;
+        return xm_read_refusal(XM.mta, size);
     }
     case EPS_XCP_CMD_SET_CAL_PAGE: {
         const uint8_t mode = c[1];
@@ -736,12 +848,13 @@ static const char *xm_positive(const uint8_t *c, const uint8_t *a)
             memset(XM.result, 0, sizeof XM.result);
             memset(XM.result_known, 1, sizeof XM.result_known);
             xm_daq_free();
+            xm_seed_reset();
+            XM.locked = 0x05u; /* CAL/PAG and DAQ */
         }
         return xm_exact(a, res);
     }
     case EPS_XCP_CMD_DISCONNECT:
-        XM.connected = 0;
-        xm_daq_free();
+        xm_session_end();
         return xm_exact(a, want);
     case EPS_XCP_CMD_GET_STATUS: {
         int running = 0;
@@ -749,6 +862,7 @@ static const char *xm_positive(const uint8_t *c, const uint8_t *a)
             running |= XM.list[i].running;
         }
         want[1] = running ? 0x40u : 0x00u;
+        want[2] = XM.locked; /* the protection */
         return xm_exact(a, want);
     }
     case EPS_XCP_CMD_GET_COMM_MODE_INFO:
@@ -905,6 +1019,81 @@ static const char *xm_positive(const uint8_t *c, const uint8_t *a)
     }
 }
 
+/* GET_SEED and UNLOCK (docs/xcp.md, "Protection"), c at least their length: the answer a,
+ * and their effect on the model. */
+static const char *xm_seed_key(const uint8_t *c, const uint8_t *a)
+{
+    uint8_t want[8] = {EPS_XCP_PID_RES, 0, 0, 0, 0, 0, 0, 0};
+    uint8_t err = 0u;
+    if (c[0] == EPS_XCP_CMD_GET_SEED) {
+        if ((c[1] > 1u) || ((c[1] == 0u) && (c[2] != 0x01u) && (c[2] != 0x04u))) {
+            err = EPS_XCP_ERR_OUT_OF_RANGE;
+        } else if (c[1] == 0u) {
+            xm_seed_reset();
+            if ((XM.locked & c[2]) != 0u) { /* a new seed from the source */
+                for (uint32_t i = 0u; i < 16u; i++) {
+                    XM.seed[i] = xm_seed_byte(XM.seeds_expected, i);
+                }
+                XM.seeds_expected++;
+                XM.seed_resource = c[2];
+                XM.seed_state = 1;
+            }
+        } else if (XM.seed_state != 1) {
+            err = EPS_XCP_ERR_SEQUENCE;
+        }
+        if ((err == 0u) && (XM.seed_state == 1)) {
+            const uint32_t left = 16u - XM.seed_sent;
+            const uint32_t k = (left < 6u) ? left : 6u;
+            want[1] = (uint8_t)left;
+            memcpy(&want[2], &XM.seed[XM.seed_sent], k);
+            XM.seed_sent += k;
+            if (XM.seed_sent == 16u) {
+                XM.seed_state = 2;
+            }
+        }
+    } else { /* UNLOCK */
+        const uint32_t n = c[1];
+        const uint32_t k = (n < 6u) ? n : 6u;
+        if (XM.seed_state != 2) {
+            err = EPS_XCP_ERR_SEQUENCE;
+        } else if ((XM.key_got == 0u) && ((n == 0u) || (n > 32u))) {
+            err = EPS_XCP_ERR_OUT_OF_RANGE;
+        } else if ((XM.key_got != 0u) && (n != XM.key_len - XM.key_got)) {
+            err = EPS_XCP_ERR_SEQUENCE;
+        } else if (XM.cmd_len < 2u + k) {
+            err = EPS_XCP_ERR_CMD_SYNTAX;
+        } else {
+            if (XM.key_got == 0u) {
+                XM.key_len = n;
+            }
+            memcpy(&XM.key[XM.key_got], &c[2], k);
+            XM.key_got += k;
+            if (XM.key_got == XM.key_len) {
+                int ok = (XM.key_len == 16u);
+                for (uint32_t i = 0u; ok && (i < 16u); i++) {
+                    ok = (XM.key[i] == xm_key_byte(XM.seed_resource, XM.seed, i));
+                }
+                XM.checks_expected++;
+                const uint8_t r = XM.seed_resource;
+                xm_seed_reset();
+                if (ok) {
+                    XM.locked = (uint8_t)(XM.locked & ~r);
+                } else {
+                    xm_session_end();
+                    err = EPS_XCP_ERR_ACCESS_LOCKED;
+                }
+            }
+            want[1] = XM.locked;
+        }
+    }
+    if (err != 0u) {
+        memset(want, 0, sizeof want);
+        want[0] = EPS_XCP_PID_ERR;
+        want[1] = err;
+    }
+    return xm_exact(a, want);
+}
+
 /* The answer a (NULL: none was sent) to the command kept in this tick. */
 static const char *xm_answer(const uint8_t *a)
 {
@@ -923,6 +1112,10 @@ static const char *xm_answer(const uint8_t *a)
         refuse = XM_ERR(EPS_XCP_ERR_CMD_UNKNOWN);
     } else if (XM.cmd_len < need) {
         refuse = XM_ERR(EPS_XCP_ERR_CMD_SYNTAX);
+    } else if ((XM.locked & xm_resource_of(c[0])) != 0u) {
+        refuse = XM_ERR(EPS_XCP_ERR_ACCESS_LOCKED); /* before any rule of the command */
+    } else if ((c[0] == EPS_XCP_CMD_GET_SEED) || (c[0] == EPS_XCP_CMD_UNLOCK)) {
+        return xm_seed_key(c, a);
     } else if (c[0] == EPS_XCP_CMD_SYNCH) {
         refuse = XM_ERR(EPS_XCP_ERR_CMD_SYNCH); /* always this negative answer */
     } else if (c[0] == EPS_XCP_CMD_DOWNLOAD) {
@@ -1080,6 +1273,10 @@ static const char *xm_after_tick(void)
     if (eps_xcp_is_connected(&X) != (XM.connected != 0)) {
         XM_FAIL("eps_xcp_is_connected() %d, expected %d", eps_xcp_is_connected(&X), XM.connected);
     }
+    if ((XM.seeds_given != XM.seeds_expected) || (XM.checks_made != XM.checks_expected)) {
+        XM_FAIL("%u random and %u key check calls, expected %u and %u", XM.seeds_given,
+                XM.checks_made, XM.seeds_expected, XM.checks_expected);
+    }
     return NULL;
 }
 
@@ -1185,14 +1382,14 @@ static void action(const uint8_t *r)
  * to the deep paths twice */
 static const uint8_t xcp_codes[32] = {
     EPS_XCP_CMD_CONNECT,
-    EPS_XCP_CMD_CONNECT,
+    EPS_XCP_CMD_GET_SEED,
     EPS_XCP_CMD_DISCONNECT,
     EPS_XCP_CMD_GET_STATUS,
     EPS_XCP_CMD_SYNCH,
     EPS_XCP_CMD_GET_COMM_MODE_INFO,
     EPS_XCP_CMD_GET_ID,
     EPS_XCP_CMD_SET_MTA,
-    EPS_XCP_CMD_SET_MTA,
+    EPS_XCP_CMD_UNLOCK,
     EPS_XCP_CMD_UPLOAD,
     EPS_XCP_CMD_UPLOAD,
     EPS_XCP_CMD_SHORT_UPLOAD,
@@ -1260,6 +1457,21 @@ static void xcp_command(const uint8_t *r, eps_can_frame_t *f)
         f->data[3] = 0u;
         em_put32(&f->data[4], (int32_t)xcp_address(3u, &r[9])); /* region 3: measurement */
         break;
+    case EPS_XCP_CMD_GET_SEED: /* the next part of the model's seed, else a new one */
+        f->data[1] = (XM.seed_state == 1) ? 1u : 0u;
+        f->data[2] = ((r[6] & 1u) != 0u) ? 0x04u : 0x01u;
+        break;
+    case EPS_XCP_CMD_UNLOCK: { /* the model's remaining key bytes, right or one bit wrong */
+        const uint32_t left = (XM.key_got == 0u) ? 16u : (XM.key_len - XM.key_got);
+        f->data[1] = (uint8_t)left;
+        for (uint32_t i = 0u; (i < 6u) && (XM.key_got + i < 16u); i++) {
+            f->data[2u + i] = xm_key_byte(XM.seed_resource, XM.seed, XM.key_got + i);
+        }
+        if ((r[5] & 0x80u) != 0u) {
+            f->data[2] ^= 0x01u; /* a key byte in every part */
+        }
+        break;
+    }
     default:
         break;
     }
@@ -1297,6 +1509,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         break;
     }
     cfg.xcp = &X;
+    cfg.xcp_key_check = xm_key_check;
     if (!em_start(&H, &cfg, 0xFFFF0000u + (uint32_t)c0 * 256u)) {
         abort();
     }
@@ -1307,6 +1520,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     xcp_port.tx = xm_tx;
     xcp_port.now_us = xm_now;
     xcp_port.ctx = &H;
+    xcp_port.random = xm_random;
     if (eps_loop_init(&H.loop, &cfg, &xcp_port) != EPS_OK) {
         abort();
     }

@@ -112,8 +112,18 @@ def stage(value, **kw):
     return download(*struct.pack("<i", value), **kw)
 
 
-def connect(**kw):
-    return xcp(0xFF, 0x00, **kw)
+def unlock(resource_bit=0, wrong=False, step=1000):
+    """GET_SEED (mode 0, then mode 1 twice) and UNLOCK in its three parts, as command records:
+    fuzz_rx.c fills in the model's seed state and the right key (wrong: one bit of each part
+    wrong); resource_bit 0 CAL/PAG, 1 DAQ"""
+    return b"".join([xcpc(1, 0, resource_bit, step=step)] * 3
+                    + [xcpc(8, 0x80 if wrong else 0, step=step)] * 3)
+
+
+def connect(locked=False, **kw):
+    """CONNECT, then (unless locked) CAL/PAG and DAQ unlocked"""
+    step = kw.get("step", 1000)
+    return xcp(0xFF, 0x00, **kw) + (b"" if locked else unlock(0, step=step) + unlock(1, step=step))
 
 
 def seeds():
@@ -317,7 +327,8 @@ def xcp_seeds():
            vcmd(seq=60, tick=True)])
     # command records: the codes of xcp_codes, lengths and addresses mapped into the map
     yield "xcp_command_records", cfg(ramp=1) + b"".join(
-        [xcpc(0), xcpc(3), xcpc(7, 0, 0, 0, 0, 0x40, 0), xcpc(9, 6), xcpc(7, 0, 0, 0, 1, 0, 0),
+        [xcpc(0), unlock(0), unlock(1),
+         xcpc(3), xcpc(7, 0, 0, 0, 0, 0x40, 0), xcpc(9, 6), xcpc(7, 0, 0, 0, 1, 0, 0),
          xcpc(14, 3, 0x10, 0x27, 0, 0), xcpc(11, 6, 0, 0, 0, 0xA0, 0), xcpc(13, 0, 0, 0, 2, 8),
          xcpc(7, 0, 0, 0, 2, 0xA4, 0), xcpc(14, 0, 1), xcpc(31), xcpc(27), xcpc(28, 0, 1),
          xcpc(29, 0, 0, 1), xcpc(30, 0, 0, 0, 1), xcpc(19), xcpc(20, 0, 3, 0, 0, 4, 0),
@@ -327,9 +338,29 @@ def xcp_seeds():
         + [vcmd(seq=i, tick=True) for i in range(12)])
 
 
+def protection_seeds():
+    # the protection: every locked command before UNLOCK, the seed's parts and their
+    # sequence errors, a wrong key (the session ends), CAL/PAG alone, then DAQ
+    locked = [xcp(0xF0, 4, 0x10, 0x27, 0, 0), xcp(0xEB, 2, 0, 1), xcp(0xEA, 2, 0),
+              xcp(0xF4, 4, 0, 0, *u32(CAL)), xcp(0xF4, 4, 0, 0, *u32(MEAS)),
+              xcp(0xF4, 4, 0, 0, *u32(0x00050000)), set_mta(CTRL), xcp(0xF5, 4),
+              xcp(0xF3, 0, 0, 0, *u32(8)), xcp(0xD6), xcp(0xD5, 0, 1, 0), xcp(0xDD, 1),
+              xcp(0xE1, 0xFF, 4, 0, *u32(MEAS)), xcp(0xDA), xcp(0xFD)]
+    yield "xcp_protection", cfg() + b"".join(
+        [connect(locked=True)] + locked
+        + [xcp(0xF7, 16, 1, 2, 3, 4, 5, 6), xcp(0xF8, 1, 0), xcp(0xF8, 2, 1), xcp(0xF8, 0, 5),
+           xcp(0xF8, 0, 8), xcp(0xF8, 0), xcp(0xF7), xcp(0xF8, 0, 1), xcp(0xF7, 16, 1, 2, 3, 4, 5, 6),
+           xcp(0xF8, 1, 0), xcp(0xF8, 1, 0), xcp(0xF8, 1, 0), xcp(0xF7, 0), xcp(0xF7, 33),
+           xcp(0xF7, 16, 1, 2, 3), xcp(0xF7, 16, 1, 2, 3, 4, 5, 6), xcp(0xF7, 9, 1, 2, 3, 4, 5, 6),
+           xcp(0xF7, 10, 1, 2, 3, 4, 5, 6), xcp(0xF7, 4, 1, 2, 3, 4), xcp(0xFD)]
+        + [connect(locked=True), unlock(0, wrong=True), xcp(0xFD), connect(locked=True),
+           unlock(0)] + locked + [xcpc(1, 0, 0), unlock(1)] + locked
+        + [xcp(0xFE), connect(locked=True), xcp(0xFD), xcp(0xF8, 0, 4), xcp(0xF7, 1, 0)])
+
+
 def main():
     OUT.mkdir(exist_ok=True)
-    for name, data in (*seeds(), *xcp_seeds()):
+    for name, data in (*seeds(), *xcp_seeds(), *protection_seeds()):
         (OUT / name).write_bytes(data)
         print(f"{OUT / name}: {len(data)} bytes")
 

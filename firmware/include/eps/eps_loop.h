@@ -33,6 +33,7 @@
 #ifndef EPS_LOOP_H
 #define EPS_LOOP_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "eps/eps_codec.h"
@@ -57,6 +58,27 @@ extern "C" {
 #define EPS_DEFAULT_XCP_CMD_ID 0x7F0u /**< XCP host -> ECU (docs/xcp.md) */
 #define EPS_DEFAULT_XCP_RES_ID 0x7F1u /**< XCP ECU -> host */
 #define EPS_XCP_ID_MAX 0x7FFu         /**< the XCP identifiers are 11-bit */
+#define EPS_XCP_SEED_BYTES 16u        /**< the length of every seed of GET_SEED (docs/xcp.md) */
+#define EPS_XCP_KEY_MAX_BYTES 32u     /**< the longest key UNLOCK takes */
+
+/**
+ * The integrator's key check of XCP's seed & key (docs/xcp.md, "Protection"): true when key
+ * (key_len bytes, 1..EPS_XCP_KEY_MAX_BYTES) is the key of seed (EPS_XCP_SEED_BYTES bytes, the
+ * slave's last GET_SEED) for resource (one XCP resource bit: 0x01 CAL/PAG or 0x04 DAQ). ctx is
+ * eps_config_t.xcp_key_ctx. Called from eps_loop_tick() (the tick of the last UNLOCK), at most
+ * once per tick: it must return within the tick's budget. Compare in constant time.
+ */
+typedef bool (*eps_xcp_key_check_t)(void *ctx, uint8_t resource, const uint8_t *seed,
+                                    const uint8_t *key, uint32_t key_len);
+
+/**
+ * The integrator's calibration gate (docs/protocol.md, result 6; docs/xcp.md, "Protection"):
+ * true while calibration is allowed (e.g. the vehicle stands still), false to refuse it: then
+ * SAT_PARAM_WRITE's stage and commit answer result 6 (locked), XCP's CONNECT and every
+ * DOWNLOAD are refused. ctx is eps_config_t.calibration_ctx. Called from eps_loop_tick()
+ * (once per SAT_PARAM_WRITE and per XCP CONNECT or DOWNLOAD): it must return at once.
+ */
+typedef bool (*eps_calibration_allowed_t)(void *ctx);
 
 /* The XCP slave's state and its table load RAM (eps/eps_xcp.h); the loop holds a pointer to
  * the state only. */
@@ -103,6 +125,12 @@ typedef struct {
                               default EPS_DEFAULT_XCP_RES_ID (0x7F1) */
     struct eps_xcp_tables *xcp_tables; /**< with xcp: the RAM of table loading (eps/eps_xcp.h),
                                             NULL (default) = no table load area */
+    eps_xcp_key_check_t xcp_key_check; /**< with xcp: the key check of UNLOCK, NULL (default)
+                                            = none: no XCP resource is ever unlocked */
+    void *xcp_key_ctx;                 /**< handed to xcp_key_check, default NULL */
+    eps_calibration_allowed_t calibration_allowed; /**< the calibration gate, NULL (default)
+                                                        = calibration always allowed */
+    void *calibration_ctx; /**< handed to calibration_allowed, default NULL */
 } eps_config_t;
 
 /**
@@ -190,10 +218,12 @@ typedef struct {
     /** n_cmd + n_param frames, arrival order (see EPS_KEPT_FRAME_BYTES); kept[0] pads, so
      *  that frame i read as 8 bytes from kept[7 i] stays inside the array */
     uint8_t kept[1u + (2u * EPS_MAX_PER_TICK_LIMIT * EPS_KEPT_FRAME_BYTES)];
+    eps_calibration_allowed_t calibration_allowed; /**< cfg.calibration_allowed (NULL: allowed) */
+    void *calibration_ctx;                         /**< cfg.calibration_ctx */
 } eps_loop_t;
 
 /** Fills *cfg with the defaults (1 ms, 20 ms, 16, 256, 1000 N·m/s, no measured tables, no XCP
- *  slave, XCP identifiers 0x7F0 and 0x7F1). */
+ *  slave, XCP identifiers 0x7F0 and 0x7F1, no XCP key check, no calibration gate). */
 void eps_loop_config_default(eps_config_t *cfg);
 
 /**

@@ -12,6 +12,7 @@
 #ifndef EPS_PARAMS_H
 #define EPS_PARAMS_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "eps/eps_codec.h"
@@ -61,16 +62,21 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 
 /**
  * Executes one SAT_PARAM_WRITE and fills the answer (every field but crc and counter).
- * Results, in the protocol's precedence: op > 3: EPS_PARAM_ACK_RESULT_UNKNOWN_OP; stage/read with
- * param_id outside 1..7: EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID; stage:
+ * write_allowed is the calibration gate's answer (eps_config_t.calibration_allowed; true
+ * without a gate): false refuses stage and commit. Results, in the protocol's precedence:
+ * op > 3: EPS_PARAM_ACK_RESULT_UNKNOWN_OP; stage/read with param_id outside 1..7:
+ * EPS_PARAM_ACK_RESULT_UNKNOWN_PARAM_ID; stage/commit while !write_allowed:
+ * EPS_PARAM_ACK_RESULT_LOCKED (nothing staged or committed, staging unchanged); stage:
  * EPS_PARAM_ACK_RESULT_OUT_OF_RANGE (sat_param_check fails; staging unchanged) else
  * EPS_PARAM_ACK_RESULT_OK; read: EPS_PARAM_ACK_RESULT_SET_EMPTY (value 0) else
  * EPS_PARAM_ACK_RESULT_OK with the active value; commit: EPS_PARAM_ACK_RESULT_SET_INCONSISTENT
  * (sat_params_validate fails) else EPS_PARAM_ACK_RESULT_OK, staging reset either way; discard:
- * EPS_PARAM_ACK_RESULT_OK, staging reset. The value is echoed as received except for a read (the
- * active value, 0 when the result is not OK).
+ * EPS_PARAM_ACK_RESULT_OK, staging reset (read and discard whatever write_allowed says). The
+ * value is echoed as received except for a read (the active value, 0 when the result is not
+ * OK).
  */
-void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, eps_param_ack_t *ack);
+void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, bool write_allowed,
+                      eps_param_ack_t *ack);
 
 /**
  * Makes every pending commit and attach active (between two ticks). Returns the number of

@@ -1,10 +1,12 @@
 /*
  * eps_port.h - the only thing a target implements to run the firmware core: non-blocking
- * receive and send of one classic CAN frame, and a monotonic microsecond clock.
+ * receive and send of one classic CAN frame, a monotonic microsecond clock, and optionally a
+ * random source (the seeds of the XCP slave's seed & key, docs/xcp.md "Protection").
  *
  * The core calls these from eps_loop_tick() only, never from an interrupt, and never concurrently.
- * A port fills an eps_port_t with its three functions and a context pointer that is handed
- * back to them unchanged. Nothing else crosses the boundary: no allocation, no OS calls.
+ * A port fills an eps_port_t with its three functions (and the optional random source, NULL
+ * without one) and a context pointer that is handed back to them unchanged. Nothing else crosses
+ * the boundary: no allocation, no OS calls.
  *
  * Ports in the tree: port/linux/ (SocketCAN, eps-sim), port/fake/ (queues in RAM for the
  * tests, the fuzzer, the benchmark and the Python bindings), port/blank/ (the template a new
@@ -61,7 +63,8 @@ typedef enum {
     EPS_PORT_TX_ERROR = 2 /**< bus off / interface down / other: dropped (counted) */
 } eps_port_tx_t;
 
-/** The port: three functions and their context. */
+/** The port: three functions, their context and an optional fourth. Zero-fill it first
+ *  (memset, or an initializer), so that random is NULL unless the port sets it. */
 typedef struct {
     /** Non-blocking: takes the oldest received frame, if any. Must not block. */
     eps_port_rx_t (*rx)(void *ctx, eps_can_frame_t *frame);
@@ -70,6 +73,12 @@ typedef struct {
     /** Monotonic time in µs, free-running, wrapping modulo 2^32 (every 71.6 minutes). */
     uint32_t (*now_us)(void *ctx);
     void *ctx;
+    /** Optional, NULL = none: fills buf[0..n-1] with n unpredictable bytes (a hardware TRNG,
+     *  or a CSPRNG seeded from one; n is 1..16 here) and returns 0; any other return = no
+     *  bytes (the caller uses none of buf). Non-blocking like rx. Called only by the XCP
+     *  slave's GET_SEED, at most once per tick; without it (or when it fails) GET_SEED is
+     *  refused and no XCP resource can be unlocked (docs/xcp.md, "Protection"). */
+    int (*random)(void *ctx, uint8_t *buf, uint32_t n);
 } eps_port_t;
 
 #ifdef __cplusplus

@@ -85,7 +85,8 @@ typedef enum {
     EPS_PARAM_ACK_RESULT_OUT_OF_RANGE = 2,
     EPS_PARAM_ACK_RESULT_SET_INCONSISTENT = 3,
     EPS_PARAM_ACK_RESULT_SET_EMPTY = 4,
-    EPS_PARAM_ACK_RESULT_UNKNOWN_OP = 5
+    EPS_PARAM_ACK_RESULT_UNKNOWN_OP = 5,
+    EPS_PARAM_ACK_RESULT_LOCKED = 6
 } eps_param_ack_result_t;
 
 /* Raw range, both ends included (the DBC's [min|max] / scale), of each signal whose range
@@ -243,8 +244,9 @@ typedef struct {
     uint8_t param_id;
     /**
      * 0 OK; 1 unknown param_id; 2 value out of range; 3 set inconsistent (commit refused); 4
-     * param_set empty (read); 5 unknown op. Precedence: 5, then 1 (stage and read), then the
-     * rules of the op. (bits 24..31, eps_param_ack_result_t)
+     * param_set empty (read); 5 unknown op; 6 locked (stage and commit refused while the ECU's
+     * calibration gate says no). Precedence: 5, then 1 (stage and read), then 6 (stage and
+     * commit), then the rules of the op. (bits 24..31, eps_param_ack_result_t)
      */
     uint8_t result;
     /**

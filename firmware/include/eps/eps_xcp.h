@@ -9,7 +9,13 @@
  * Addresses are virtual (eps/eps_xcp_layout.h, generated from the parameter table
  * host_tools/sat_tools/data/sat_params.toml): an address names a datum of the map, never a
  * memory location of the ECU, so nothing outside the map can be read or written. Extension 0,
- * byte granularity, Intel byte order, MAX_CTO = MAX_DTO = 8, no block modes, no seed & key.
+ * byte granularity, Intel byte order, MAX_CTO = MAX_DTO = 8, no block modes.
+ *
+ * Protection (docs/xcp.md, "Protection"): after CONNECT the resources CAL/PAG and DAQ are
+ * locked; GET_SEED (16 bytes from the port's random source, new for every request) and UNLOCK
+ * (the key checked by eps_config_t.xcp_key_check) unlock one at a time, and a wrong key ends
+ * the session. The calibration gate (eps_config_t.calibration_allowed) refuses CONNECT and
+ * every DOWNLOAD while it says no.
  * The map's descriptor eps_xcp_map (generated, const) holds the regions the slave checks every
  * access against, so every image that links the slave carries it: `sat-gen a2l` reads the A2L
  * file's addresses and DAQ limits from the ELF image (docs/xcp.md, "The A2L").
@@ -89,6 +95,8 @@ extern "C" {
 #define EPS_XCP_CMD_SYNCH 0xFCu
 #define EPS_XCP_CMD_GET_COMM_MODE_INFO 0xFBu
 #define EPS_XCP_CMD_GET_ID 0xFAu
+#define EPS_XCP_CMD_GET_SEED 0xF8u
+#define EPS_XCP_CMD_UNLOCK 0xF7u
 #define EPS_XCP_CMD_SET_MTA 0xF6u
 #define EPS_XCP_CMD_UPLOAD 0xF5u
 #define EPS_XCP_CMD_SHORT_UPLOAD 0xF4u
@@ -111,19 +119,30 @@ extern "C" {
 
 /* The error codes the slave sends (byte 1 of a negative response), as the standard defines
  * them; docs/xcp.md says which command sends which and when */
-#define EPS_XCP_ERR_CMD_SYNCH 0x00u         /**< the answer to SYNCH */
-#define EPS_XCP_ERR_DAQ_ACTIVE 0x11u        /**< a DAQ list's configuration while it runs */
-#define EPS_XCP_ERR_CMD_UNKNOWN 0x20u       /**< a command this slave does not implement */
-#define EPS_XCP_ERR_CMD_SYNTAX 0x21u        /**< the frame is shorter than its command */
-#define EPS_XCP_ERR_OUT_OF_RANGE 0x22u      /**< a parameter out of range; refused by the rules */
-#define EPS_XCP_ERR_WRITE_PROTECTED 0x23u   /**< a write to a read-only byte of the map */
-#define EPS_XCP_ERR_ACCESS_DENIED 0x24u     /**< a range that is not inside one region */
+#define EPS_XCP_ERR_CMD_SYNCH 0x00u       /**< the answer to SYNCH */
+#define EPS_XCP_ERR_DAQ_ACTIVE 0x11u      /**< a DAQ list's configuration while it runs */
+#define EPS_XCP_ERR_CMD_UNKNOWN 0x20u     /**< a command this slave does not implement */
+#define EPS_XCP_ERR_CMD_SYNTAX 0x21u      /**< the frame is shorter than its command */
+#define EPS_XCP_ERR_OUT_OF_RANGE 0x22u    /**< a parameter out of range; refused by the rules */
+#define EPS_XCP_ERR_WRITE_PROTECTED 0x23u /**< a write to a read-only byte of the map */
+#define EPS_XCP_ERR_ACCESS_DENIED 0x24u   /**< a range that is not inside one region */
+#define EPS_XCP_ERR_ACCESS_LOCKED                                                                  \
+    0x25u                                   /**< a protected resource before its UNLOCK; a         \
+                                                 wrong key */
 #define EPS_XCP_ERR_PAGE_NOT_VALID 0x26u    /**< a page other than 0 and 1 */
 #define EPS_XCP_ERR_MODE_NOT_VALID 0x27u    /**< a mode this slave does not support */
 #define EPS_XCP_ERR_SEGMENT_NOT_VALID 0x28u /**< a segment other than 0 */
 #define EPS_XCP_ERR_SEQUENCE 0x29u          /**< a DAQ command out of its order */
 #define EPS_XCP_ERR_DAQ_CONFIG 0x2Au        /**< a DAQ list or ODT that is not complete */
 #define EPS_XCP_ERR_MEMORY_OVERFLOW 0x30u   /**< more lists, ODTs or entries than there are */
+#define EPS_XCP_ERR_GENERIC                                                                        \
+    0x31u /**< GET_SEED without a random source or key                                             \
+               check, or the source failed */
+#define EPS_XCP_ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE 0x33u /**< the calibration gate says no */
+
+/* The resources (CONNECT's RESOURCE, GET_SEED's and GET_STATUS's protection bits) */
+#define EPS_XCP_RESOURCE_CAL_PAG 0x01u /**< calibration and paging */
+#define EPS_XCP_RESOURCE_DAQ 0x04u     /**< data acquisition */
 
 /** BUILD_CHECKSUM's type: XCP_ADD_44, the sum of the block's 32-bit words (Intel) mod 2^32 */
 #define EPS_XCP_CHECKSUM_ADD_44 0x06u
@@ -218,6 +237,16 @@ typedef struct eps_xcp {
     eps_xcp_stats_t stats;
     uint8_t meas[EPS_XCP_MEAS_SIZE]; /**< the measurement area's image (an event, a read) */
     eps_xcp_tables_t *tables;        /**< the table load RAM, NULL = none */
+    eps_xcp_key_check_t key_check;   /**< eps_config_t.xcp_key_check, NULL = none */
+    void *key_ctx;                   /**< eps_config_t.xcp_key_ctx */
+    uint8_t locked;                  /**< EPS_XCP_RESOURCE_* still protected in the session */
+    uint8_t seed_state;              /**< the GET_SEED / UNLOCK sequence (eps_xcp.c) */
+    uint8_t seed_resource;           /**< the resource of the seed */
+    uint8_t seed_sent;               /**< the seed's bytes answered so far */
+    uint8_t key_len;                 /**< the key's length, from the first UNLOCK */
+    uint8_t key_got;                 /**< the key's bytes received so far */
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    uint8_t key[EPS_XCP_KEY_MAX_BYTES];
 } eps_xcp_t;
 
 /** The slave's counters (x as eps_loop_init() set it up). */
@@ -230,9 +259,10 @@ bool eps_xcp_is_connected(const eps_xcp_t *x);
  * loop: zero-fills *x and sets its identifiers (eps_loop_init() has checked them: 11 bits,
  * distinct, none of the protocol's). Disconnected, no DAQ list, page 0 for XCP. tables (may
  * be NULL: no table load area) is zero-filled too: the area reads 0, no slot holds a loaded
- * table.
+ * table. key_check (NULL: none, nothing is ever unlocked) and key_ctx: UNLOCK's key check.
  */
-void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables);
+void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables_t *tables,
+                  eps_xcp_key_check_t key_check, void *key_ctx);
 
 /**
  * loop: one frame with the command identifier (standard, 11-bit) from the tick's drain. Keeps
@@ -246,6 +276,8 @@ void eps_xcp_receive(eps_xcp_t *x, const eps_can_frame_t *f);
  * negative response, DLC 8, padded with 0x00) through l's port; a write to the calibration
  * area goes through eps_params_write() on l's slots (a passed commit becomes active at the
  * end of this tick). Without a connection only CONNECT is executed; the rest is ignored.
+ * GET_SEED calls l's port.random, the last UNLOCK of a key the key check, CONNECT and
+ * DOWNLOAD the calibration gate (l's cfg.calibration_allowed).
  */
 void eps_xcp_answer(eps_xcp_t *x, eps_loop_t *l);
 

@@ -72,6 +72,10 @@ void eps_blank_init(eps_blank_port_t *b, eps_port_t *port)
     port->tx = blank_tx;
     port->now_us = blank_now_us;
     port->ctx = b;
+    /* Integrator: point port->random at the target's TRNG (or a CSPRNG seeded from it) for
+     * the seeds of XCP's seed & key (eps_port.h); NULL, as here, refuses GET_SEED: no XCP
+     * resource can be unlocked. Never a counter or a rand(): a predictable seed is none. */
+    port->random = NULL;
     /* Integrator: start the CAN controller (bit rate, filter on 0x110 and 0x120, receive
      * interrupt writing b->rx[b->rx_in % EPS_BLANK_RX_QUEUE], then b->rx_in + 1, or setting
      * b->rx_lost when rx_in - rx_out reaches EPS_BLANK_RX_QUEUE) and the µs timer here. */

@@ -50,6 +50,23 @@ static eps_port_tx_t fake_tx(void *ctx, const eps_can_frame_t *frame)
     return EPS_PORT_TX_OK;
 }
 
+/* The test sequence: a 32-bit LCG (Numerical Recipes' constants) from random_state, the top
+ * byte of each step; random_fail_next calls fail first. */
+static int fake_random(void *ctx, uint8_t *buf, uint32_t n)
+{
+    eps_fake_port_t *f = ctx;
+    f->random_calls++;
+    if (f->random_fail_next > 0u) {
+        f->random_fail_next--;
+        return -1;
+    }
+    for (uint32_t i = 0u; i < n; i++) {
+        f->random_state = (f->random_state * 1664525u) + 1013904223u;
+        buf[i] = (uint8_t)(f->random_state >> 24);
+    }
+    return 0;
+}
+
 static uint32_t fake_now_us(void *ctx)
 {
     eps_fake_port_t *f = ctx;
@@ -66,6 +83,8 @@ void eps_fake_init(eps_fake_port_t *f, eps_port_t *port)
     port->tx = fake_tx;
     port->now_us = fake_now_us;
     port->ctx = f;
+    port->random = fake_random;
+    f->random_state = EPS_FAKE_RANDOM_START;
 }
 
 eps_fake_result_t eps_fake_push(eps_fake_port_t *f, const eps_can_frame_t *frame)

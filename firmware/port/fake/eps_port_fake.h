@@ -15,6 +15,7 @@ extern "C" {
 #endif
 
 #define EPS_FAKE_QUEUE 512u
+#define EPS_FAKE_RANDOM_START 1u /**< random_state after eps_fake_init */
 
 typedef struct {
     eps_can_frame_t rx[EPS_FAKE_QUEUE]; /**< ring: rx_head is the oldest */
@@ -39,6 +40,12 @@ typedef struct {
     uint32_t tx_refuse_next;
     eps_port_tx_t tx_refuse_next_result; /**< EPS_PORT_TX_FULL or _ERROR; the zero default
                                               (EPS_PORT_TX_OK) refuses with EPS_PORT_TX_FULL */
+    /** port.random, deterministic (never for a target): each byte the top byte of the next
+     *  step of the LCG state = state * 1664525 + 1013904223 (mod 2^32); a test sets the
+     *  state to get the sequence it wants */
+    uint32_t random_state;
+    uint32_t random_fail_next; /**< so many random calls fail next (return -1, no bytes) */
+    uint32_t random_calls;     /**< random calls, failed ones included */
 } eps_fake_port_t;
 
 /** Results of the eps_fake_push* functions: 0 = the entry was queued. */
@@ -49,7 +56,8 @@ typedef enum {
                                added */
 } eps_fake_result_t;
 
-/** Empties *f and points *port at it. */
+/** Empties *f and points *port at it (with the test random source: random_state
+ *  EPS_FAKE_RANDOM_START; set port->random NULL for a port without one). */
 void eps_fake_init(eps_fake_port_t *f, eps_port_t *port);
 
 /** Appends one frame to the receive queue: EPS_FAKE_OK, or EPS_FAKE_FULL (frame not added). */

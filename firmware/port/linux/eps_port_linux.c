@@ -13,6 +13,7 @@
 #include <net/if.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/random.h>
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
@@ -113,6 +114,15 @@ static uint32_t linux_now_us(void *ctx)
     return (uint32_t)(((uint64_t)ts.tv_sec * 1000000u) + ((uint64_t)ts.tv_nsec / 1000u));
 }
 
+/* getrandom(2) from the kernel's CSPRNG, non-blocking: 0 when all n bytes came (n <= 256
+ * is never cut short once the pool is initialised), -1 otherwise. */
+static int linux_random(void *ctx, uint8_t *buf, uint32_t n)
+{
+    (void)ctx;
+    const ssize_t got = getrandom(buf, n, GRND_NONBLOCK);
+    return (got == (ssize_t)n) ? 0 : -1;
+}
+
 eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, uint32_t xcp_cmd_id,
                                       eps_port_t *port, char *err, size_t err_len)
 {
@@ -166,6 +176,7 @@ eps_linux_result_t eps_linux_can_open(eps_linux_can_t *c, const char *ifname, ui
     port->tx = linux_tx;
     port->now_us = linux_now_us;
     port->ctx = c;
+    port->random = linux_random;
     return EPS_LINUX_OK;
 }
 

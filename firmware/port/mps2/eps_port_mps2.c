@@ -67,6 +67,7 @@ eps_mps2_result_t eps_mps2_init(eps_mps2_port_t *p, eps_port_t *port, uint32_t p
     port->tx = mps2_tx;
     port->now_us = mps2_now_us;
     port->ctx = p;
+    port->random = NULL; /* QEMU's MPS2 boards have no TRNG: XCP stays locked */
 
     MPS2_SYST_CSR = 0u;
     mps2_period_us = period_us;
