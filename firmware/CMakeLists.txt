@@ -55,10 +55,13 @@ sat_target_warnings(eps_port_fake)
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   # eps-sim: the core on SocketCAN (--attach-measured gives a slot lib/'s example table).
+  # --xcp-secret's HMAC-SHA-256 (port/linux/eps_sim_key.c) is OpenSSL's libcrypto (Debian
+  # libssl-dev, host_tools/setup): a dependency of eps-sim only, never of lib/ or the core.
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)
   add_executable(eps-sim port/linux/main.c port/linux/eps_port_linux.c
-                         port/linux/eps_sim_args.c)
+                         port/linux/eps_sim_args.c port/linux/eps_sim_key.c)
   target_include_directories(eps-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port/linux)
-  target_link_libraries(eps-sim PRIVATE eps_core)
+  target_link_libraries(eps-sim PRIVATE eps_core OpenSSL::Crypto)
   sat_target_warnings(eps-sim)
   # eps-sim.a2l: the A2L file of its XCP slave, the addresses from the linked image (sat-gen
   # a2l, docs/xcp.md "The A2L"); skipped with a STATUS message without the checkout's .venv/.

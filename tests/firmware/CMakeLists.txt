@@ -5,12 +5,19 @@ foreach(suite e2e codec params loop loop_rules measured rounding envelope faults
   target_link_libraries(test_eps_${suite} PRIVATE eps_core eps_port_fake)
 endforeach()
 
-# eps-sim's option parser (getopt_long), on its own: Linux only, as eps-sim.
+# eps-sim's option parser (getopt_long) and its HMAC key check, on their own: Linux only, as
+# eps-sim.
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   sat_unit_test(test_eps_sim_args test_eps_sim_args.c
                 ${PROJECT_SOURCE_DIR}/firmware/port/linux/eps_sim_args.c)
   target_include_directories(test_eps_sim_args PRIVATE ${PROJECT_SOURCE_DIR}/firmware/port/linux)
   target_link_libraries(test_eps_sim_args PRIVATE eps_core)
+  # eps-sim's HMAC key check, on OpenSSL's libcrypto as eps-sim links it
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+  sat_unit_test(test_eps_sim_key test_eps_sim_key.c
+                ${PROJECT_SOURCE_DIR}/firmware/port/linux/eps_sim_key.c)
+  target_include_directories(test_eps_sim_key PRIVATE ${PROJECT_SOURCE_DIR}/firmware/port/linux)
+  target_link_libraries(test_eps_sim_key PRIVATE eps_core OpenSSL::Crypto)
 endif()
 
 # The core plus lib/ (their non-PIC objects) need no external symbol but memset/memcpy: no malloc, no stdio, no

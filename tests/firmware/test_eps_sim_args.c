@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -22,6 +23,7 @@
 static eps_config_t cfg;
 static eps_xcp_t slave; /* cfg.xcp before each parse, as main() has it */
 static const char *ifname;
+static eps_sim_secret_t secret;
 static char out_text[8192];
 static char err_text[1024];
 
@@ -43,7 +45,9 @@ static eps_sim_args_result_t parse_words(const char *const *words)
     FILE *err = tmpfile();
     assert_non_null(out);
     assert_non_null(err);
-    const eps_sim_args_result_t r = eps_sim_parse_args(argc, argv, &cfg, &ifname, out, err);
+    memset(&secret, 0xA5, sizeof secret);
+    const eps_sim_args_result_t r =
+        eps_sim_parse_args(argc, argv, &cfg, &ifname, &secret, out, err);
     rewind(out);
     rewind(err);
     const size_t no = fread(out_text, 1, sizeof out_text - 1u, out);
@@ -345,13 +349,91 @@ static void test_help_shows_xcp_options(void **state)
 {
     (void)state;
     assert_int_equal(PARSE("--help"), EPS_SIM_ARGS_HELP);
-    assert_non_null(strstr(out_text, "[--xcp-ids CMD,RES | --no-xcp]\n"));
+    assert_non_null(strstr(out_text, "[--xcp-ids CMD,RES] [--xcp-secret FILE] | [--no-xcp]\n"));
+    assert_non_null(strstr(out_text, "  --xcp-secret FILE "));
+    assert_non_null(strstr(out_text, "HMAC-SHA-256(secret, resource\n"));
     assert_non_null(strstr(out_text, "  --xcp-ids CMD,RES "));
     assert_non_null(strstr(out_text, "  --no-xcp "));
     /* the identifiers are configurable: printed once, as the default */
     assert_non_null(strstr(out_text, "(default 0x7F0/0x7F1)"));
     assert_int_equal(count_of(out_text, "0x7F0"), 1);
     assert_int_equal(count_of(out_text, "0x7F1"), 1);
+}
+
+/* a file in the temporary directory holding n bytes of text; its path */
+static const char *secret_file(const char *name, const char *text, size_t n)
+{
+    static char path[8][256];
+    static unsigned k;
+    char *p = path[k++ % 8u];
+    const char *dir = getenv("TMPDIR");
+    (void)snprintf(p, 256, "%s/eps_sim_args_%ld_%s", (dir != NULL) ? dir : "/tmp", (long)getpid(),
+                   name);
+    FILE *f = fopen(p, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1u, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    return p;
+}
+
+static void test_xcp_secret(void **state)
+{
+    (void)state;
+    /* without it: no secret (main() leaves the key check NULL: XCP stays locked) */
+    assert_int_equal(PARSE("--can", "vcan0"), EPS_SIM_ARGS_RUN);
+    assert_int_equal(secret.len, 0u);
+    /* the bytes of the file, one trailing newline dropped (only one), any bytes */
+    const char *nl = secret_file("nl", "s3cret\n", 7u);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-secret", nl), EPS_SIM_ARGS_RUN);
+    assert_int_equal(secret.len, 6u);
+    assert_memory_equal(secret.bytes, "s3cret", 6u);
+    assert_string_equal(err_text, "");
+    assert_non_null(cfg.xcp); /* the slave stays; the config is main()'s to complete */
+    const char *two = secret_file("two", "a\n\n", 3u);
+    assert_int_equal(PARSE("--xcp-secret="
+                           "x",
+                           "--can", "vcan0", "--xcp-secret", two),
+                     EPS_SIM_ARGS_BAD); /* the first, x, does not exist: stops there */
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-secret", two), EPS_SIM_ARGS_RUN);
+    assert_int_equal(secret.len, 2u);
+    assert_memory_equal(secret.bytes, "a\n", 2u);
+    const char *bin = secret_file("bin", "\0\xff\n\0", 4u);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-secret", bin, "--xcp-ids", "0x7E0,0x7E1"),
+                     EPS_SIM_ARGS_RUN);
+    assert_int_equal(secret.len, 4u);
+    assert_memory_equal(secret.bytes, "\0\xff\n\0", 4u);
+    assert_int_equal(cfg.xcp_cmd_id, 0x7E0);
+    /* the largest, and one byte more */
+    static char big[EPS_SIM_SECRET_MAX + 2u];
+    memset(big, 'k', sizeof big);
+    big[EPS_SIM_SECRET_MAX] = '\n';
+    const char *max = secret_file("max", big, EPS_SIM_SECRET_MAX + 1u);
+    assert_int_equal(PARSE("--can", "vcan0", "--xcp-secret", max), EPS_SIM_ARGS_RUN);
+    assert_int_equal(secret.len, EPS_SIM_SECRET_MAX);
+    memset(big, 'k', sizeof big);
+    const char *over = secret_file("over", big, EPS_SIM_SECRET_MAX + 1u);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret", over), "--xcp-secret", "1..4096 bytes");
+    /* missing, empty (a newline alone too), a directory: one line, BAD (exit 2) */
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret", "/nonexistent/secret"),
+                    "cannot read --xcp-secret file '/nonexistent/secret'", "No such file");
+    const char *empty = secret_file("empty", "", 0u);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret", empty), "bad --xcp-secret file",
+                    "1..4096 bytes");
+    const char *only_nl = secret_file("only_nl", "\n", 1u);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret", only_nl), "bad --xcp-secret file",
+                    NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret", "/"), "cannot read --xcp-secret", NULL);
+    expect_bad_line(PARSE("--can", "vcan0", "--xcp-secret"), "option --xcp-secret needs a value",
+                    NULL);
+    /* not with --no-xcp, in either order */
+    expect_bad_line(PARSE("--can", "vcan0", "--no-xcp", "--xcp-secret", nl),
+                    "--no-xcp and --xcp-secret exclude each other", NULL);
+    expect_bad_line(PARSE("--xcp-secret", nl, "--no-xcp", "--can", "vcan0"),
+                    "--no-xcp and --xcp-secret exclude each other", NULL);
+    const char *files[] = {nl, two, bin, max, over, empty, only_nl};
+    for (size_t i = 0u; i < sizeof files / sizeof files[0]; i++) {
+        (void)remove(files[i]);
+    }
 }
 
 int main(void)
@@ -366,6 +448,7 @@ int main(void)
         cmocka_unit_test(test_no_xcp),
         cmocka_unit_test(test_bad_xcp_ids),
         cmocka_unit_test(test_help_shows_xcp_options),
+        cmocka_unit_test(test_xcp_secret),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

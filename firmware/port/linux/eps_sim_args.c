@@ -27,6 +27,7 @@
 #define OPT_VERSION 262 /* no value */
 #define OPT_XCP_IDS 263
 #define OPT_NO_XCP 264 /* no value */
+#define OPT_XCP_SECRET 265
 
 static const struct option long_options[] = {
     {"can", required_argument, NULL, OPT_CAN},
@@ -37,6 +38,7 @@ static const struct option long_options[] = {
     {"attach-measured", required_argument, NULL, OPT_ATTACH_MEASURED},
     {"xcp-ids", required_argument, NULL, OPT_XCP_IDS},
     {"no-xcp", no_argument, NULL, OPT_NO_XCP},
+    {"xcp-secret", required_argument, NULL, OPT_XCP_SECRET},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0},
@@ -48,11 +50,11 @@ static void usage(FILE *out)
         out,
         "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
         "               [--ramp-nm-per-s N] [--attach-measured SLOT]\n"
-        "               [--xcp-ids CMD,RES | --no-xcp]\n\n"
+        "               [--xcp-ids CMD,RES] [--xcp-secret FILE] | [--no-xcp]\n\n"
         "The SAT ECU (CAN protocol v1, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
         "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
         "SAT_PARAM_ACK (0x121), sends SAT_STATUS (0x112) every 100 ms; an XCP-on-CAN slave\n"
-        "(calibration and DAQ, docs/xcp.md; see --xcp-ids and --no-xcp).\n\n"
+        "(calibration and DAQ, docs/xcp.md; see --xcp-ids, --xcp-secret and --no-xcp).\n\n"
         "options (each value as --opt VALUE or --opt=VALUE; names in full):\n"
         "  --can IFNAME         CAN interface, e.g. vcan0, 1..15 characters (required)\n"
         "  --period-us N        loop period in us, %u..%u (default %u); at most the\n"
@@ -73,6 +75,10 @@ static void usage(FILE *out)
         "                       ECU -> host: 11-bit, 0x000..0x7FF (hex with 0x, or\n"
         "                       decimal), different, none of the protocol's 0x110 0x111\n"
         "                       0x112 0x120 0x121 (default 0x%03X/0x%03X)\n"
+        "  --xcp-secret FILE    the secret of XCP's seed & key: the bytes of FILE (one\n"
+        "                       trailing newline dropped, 1..%u bytes); the key of a seed\n"
+        "                       is the first 16 bytes of HMAC-SHA-256(secret, resource\n"
+        "                       byte || seed). Without it CAL/PAG and DAQ stay locked\n"
         "  --no-xcp             no XCP slave: its identifiers are ignored like any other\n"
         "                       (the kernel filter passes 0x110 and 0x120 only)\n"
         "  -h, --help           this text\n"
@@ -84,7 +90,7 @@ static void usage(FILE *out)
         EPS_PERIOD_US_MIN, EPS_PERIOD_US_MAX, EPS_DEFAULT_PERIOD_US, EPS_TIMEOUT_US_MAX / 1000u,
         EPS_DEFAULT_TIMEOUT_US / 1000u, (unsigned)EPS_MAX_PER_TICK_LIMIT, EPS_DEFAULT_MAX_PER_TICK,
         EPS_RAMP_NM_PER_S_MAX, EPS_DEFAULT_RAMP_NM_PER_S, EPS_DEFAULT_XCP_CMD_ID,
-        EPS_DEFAULT_XCP_RES_ID);
+        EPS_DEFAULT_XCP_RES_ID, (unsigned)EPS_SIM_SECRET_MAX);
 }
 
 /* parses a decimal integer in lo..hi (digits only: no sign, no space); 0 on success */
@@ -200,23 +206,67 @@ static eps_sim_args_result_t apply_xcp_ids(const char *name, const char *val, ep
     return EPS_SIM_ARGS_RUN;
 }
 
+/* --xcp-secret FILE: its bytes into *secret, one trailing newline dropped; 1..max bytes. */
+static eps_sim_args_result_t apply_xcp_secret(const char *name, const char *val,
+                                              eps_sim_secret_t *secret, FILE *err)
+{
+    FILE *f = fopen(val, "rb");
+    if (f == NULL) {
+        (void)fprintf(err, "eps-sim: cannot read --%s file '%s': %s\n", name, val, strerror(errno));
+        return EPS_SIM_ARGS_BAD;
+    }
+    /* one byte more than the largest secret and its newline: a larger file is seen */
+    static uint8_t buf[EPS_SIM_SECRET_MAX + 2u];
+    const size_t n = fread(buf, 1u, sizeof buf, f);
+    const int failed = ferror(f);
+    (void)fclose(f);
+    if (failed != 0) {
+        (void)fprintf(err, "eps-sim: cannot read --%s file '%s' (a read error; a directory?)\n",
+                      name, val);
+        return EPS_SIM_ARGS_BAD;
+    }
+    const size_t len = ((n > 0u) && (buf[n - 1u] == (uint8_t)'\n')) ? (n - 1u) : n;
+    if ((len == 0u) || (len > EPS_SIM_SECRET_MAX) || (n > (EPS_SIM_SECRET_MAX + 1u))) {
+        (void)fprintf(err,
+                      "eps-sim: bad --%s file '%s' (the secret must be 1..%u bytes, one "
+                      "trailing newline not counted)\n",
+                      name, val, (unsigned)EPS_SIM_SECRET_MAX);
+        return EPS_SIM_ARGS_BAD;
+    }
+    (void)memcpy(secret->bytes, buf, len);
+    secret->len = len;
+    return EPS_SIM_ARGS_RUN;
+}
+
 /* apply_xcp_option()'s record of the XCP options given so far */
 #define XCP_SEEN_NO_XCP 1u
 #define XCP_SEEN_IDS 2u
+#define XCP_SEEN_SECRET 4u
 
-/* --no-xcp (cfg->xcp NULL) or --xcp-ids (c), refused once both have been given. */
+/* --no-xcp (cfg->xcp NULL), --xcp-ids or --xcp-secret (c); --no-xcp is refused with either
+ * of the others. */
 static eps_sim_args_result_t apply_xcp_option(int c, const char *name, const char *val,
-                                              unsigned *seen, eps_config_t *cfg, FILE *err)
+                                              unsigned *seen, eps_config_t *cfg,
+                                              eps_sim_secret_t *secret, FILE *err)
 {
-    *seen |= (c == OPT_NO_XCP) ? XCP_SEEN_NO_XCP : XCP_SEEN_IDS;
-    if (*seen == (XCP_SEEN_NO_XCP | XCP_SEEN_IDS)) {
+    *seen |=
+        (c == OPT_NO_XCP) ? XCP_SEEN_NO_XCP : ((c == OPT_XCP_IDS) ? XCP_SEEN_IDS : XCP_SEEN_SECRET);
+    if ((*seen & (XCP_SEEN_NO_XCP | XCP_SEEN_IDS)) == (XCP_SEEN_NO_XCP | XCP_SEEN_IDS)) {
         (void)fprintf(err, "eps-sim: --no-xcp and --xcp-ids exclude each other: no XCP "
                            "slave, or one on these identifiers (see --help)\n");
+        return EPS_SIM_ARGS_BAD;
+    }
+    if ((*seen & (XCP_SEEN_NO_XCP | XCP_SEEN_SECRET)) == (XCP_SEEN_NO_XCP | XCP_SEEN_SECRET)) {
+        (void)fprintf(err, "eps-sim: --no-xcp and --xcp-secret exclude each other: no XCP "
+                           "slave, or one unlocked with this secret (see --help)\n");
         return EPS_SIM_ARGS_BAD;
     }
     if (c == OPT_NO_XCP) {
         cfg->xcp = NULL;
         return EPS_SIM_ARGS_RUN;
+    }
+    if (c == OPT_XCP_SECRET) {
+        return apply_xcp_secret(name, val, secret, err);
     }
     return apply_xcp_ids(name, val, cfg, err);
 }
@@ -225,13 +275,14 @@ static eps_sim_args_result_t apply_xcp_option(int c, const char *name, const cha
  * long_options); *xcp_seen: apply_xcp_option()'s. */
 static eps_sim_args_result_t apply_option(int c, const char *name, const char *val,
                                           eps_config_t *cfg, const char **ifname,
-                                          unsigned *xcp_seen, FILE *err)
+                                          unsigned *xcp_seen, eps_sim_secret_t *secret, FILE *err)
 {
     uint32_t v = 0u;
     switch (c) {
     case OPT_NO_XCP:
     case OPT_XCP_IDS:
-        return apply_xcp_option(c, name, val, xcp_seen, cfg, err);
+    case OPT_XCP_SECRET:
+        return apply_xcp_option(c, name, val, xcp_seen, cfg, secret, err);
     case OPT_CAN:
         if ((*val == '\0') || (strlen(val) >= 16u)) {
             return bad_value(err, name, val, "an interface name of 1..15 characters");
@@ -322,8 +373,10 @@ static eps_sim_args_result_t refused(int c, const char *word, FILE *err)
 }
 
 eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
-                                         const char **ifname, FILE *out, FILE *err)
+                                         const char **ifname, eps_sim_secret_t *secret, FILE *out,
+                                         FILE *err)
 {
+    secret->len = 0u;
     optind = 0;             /* glibc and musl: start over (a second call, the tests) */
     opterr = 0;             /* its messages are ours, one line each */
     unsigned xcp_seen = 0u; /* XCP_SEEN_*: which of --no-xcp and --xcp-ids came so far */
@@ -365,7 +418,7 @@ eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *c
             return EPS_SIM_ARGS_BAD;
         }
         const eps_sim_args_result_t r =
-            apply_option(c, long_options[li].name, optarg, cfg, ifname, &xcp_seen, err);
+            apply_option(c, long_options[li].name, optarg, cfg, ifname, &xcp_seen, secret, err);
         if (r != EPS_SIM_ARGS_RUN) {
             return r;
         }

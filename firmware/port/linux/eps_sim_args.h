@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "eps/eps_loop.h"
+#include "eps_sim_key.h"
 
 /** Results of eps_sim_parse_args(); 0 = run. */
 typedef enum {
@@ -25,13 +26,17 @@ typedef enum {
  * at the first that is bad or at --help or --version. Options: --can IFNAME (required),
  * --period-us N, --timeout-ms N, --max-per-tick N, --ramp-nm-per-s N, --attach-measured SLOT,
  * --xcp-ids CMD,RES (cfg->xcp_cmd_id, cfg->xcp_res_id), --no-xcp (cfg->xcp = NULL: the caller
- * points cfg->xcp at its slave before the call, as main() does; not with --xcp-ids),
+ * points cfg->xcp at its slave before the call, as main() does; not with --xcp-ids or
+ * --xcp-secret), --xcp-secret FILE (the bytes of FILE, one trailing newline dropped, into
+ * *secret: 1..EPS_SIM_SECRET_MAX bytes; a missing, unreadable, empty or larger file is BAD;
+ * secret->len stays 0 without the option; main() then sets cfg's key check),
  * -h/--help, --version; each value as "--opt VALUE" or "--opt=VALUE", names in full (no
  * abbreviations), "--" ends the options, eps-sim takes no operands. Ranges: those of
  * eps_loop_init (eps_loop.h); an identifier of --xcp-ids as "0x" and hex digits or decimal
  * digits. Uses getopt_long (resets it first: optind = 0), so not reentrant.
  */
 eps_sim_args_result_t eps_sim_parse_args(int argc, char *argv[], eps_config_t *cfg,
-                                         const char **ifname, FILE *out, FILE *err);
+                                         const char **ifname, eps_sim_secret_t *secret, FILE *out,
+                                         FILE *err);
 
 #endif /* EPS_SIM_ARGS_H */

@@ -16,6 +16,7 @@
 #include "eps/eps_xcp.h"
 #include "eps_port_linux.h"
 #include "eps_sim_args.h"
+#include "eps_sim_key.h"
 
 static volatile sig_atomic_t stop_requested;
 
@@ -56,7 +57,8 @@ int main(int argc, char **argv)
     cfg.xcp = &xcp;
     cfg.xcp_tables = &xcp_tables;
     const char *ifname = NULL;
-    switch (eps_sim_parse_args(argc, argv, &cfg, &ifname, stdout, stderr)) {
+    static eps_sim_secret_t secret; /* --xcp-secret: the key check's; len 0 = none */
+    switch (eps_sim_parse_args(argc, argv, &cfg, &ifname, &secret, stdout, stderr)) {
     case EPS_SIM_ARGS_RUN:
         break;
     case EPS_SIM_ARGS_HELP:
@@ -64,6 +66,10 @@ int main(int argc, char **argv)
         return 0;
     default: /* EPS_SIM_ARGS_BAD: its line is on stderr */
         return 2;
+    }
+    if (secret.len != 0u) {
+        cfg.xcp_key_check = eps_sim_key_check; /* seed & key (docs/xcp.md, "Protection") */
+        cfg.xcp_key_ctx = &secret;
     }
 
     eps_linux_can_t can;
@@ -88,10 +94,12 @@ int main(int argc, char **argv)
     (void)sigaction(SIGTERM, &sa, NULL);
 
     const char *xcp_text = "no XCP slave";
-    char xcp_ids[32];
+    char xcp_ids[96];
     if (cfg.xcp != NULL) {
-        (void)snprintf(xcp_ids, sizeof xcp_ids, "XCP on 0x%03X/0x%03X", (unsigned)cfg.xcp_cmd_id,
-                       (unsigned)cfg.xcp_res_id);
+        (void)snprintf(xcp_ids, sizeof xcp_ids, "XCP on 0x%03X/0x%03X (%s)",
+                       (unsigned)cfg.xcp_cmd_id, (unsigned)cfg.xcp_res_id,
+                       (secret.len != 0u) ? "seed & key: HMAC-SHA-256 of --xcp-secret"
+                                          : "locked: no --xcp-secret");
         xcp_text = xcp_ids;
     }
     (void)fprintf(stderr,
