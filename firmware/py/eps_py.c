@@ -4,6 +4,7 @@
  * the fake port that a test drives frame by frame. Built as build/<preset>/firmware/
  * libeps_py.so; the binding is tests/python/eps_ctypes.py.
  */
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -19,9 +20,13 @@ int32_t eps_py_crc_check(const uint8_t *data, uint32_t data_id);
 int32_t eps_py_pack(uint32_t id, const int64_t *sig, uint8_t *data);
 int32_t eps_py_unpack(uint32_t id, const uint8_t *data, int64_t *sig);
 int32_t eps_py_trunc_mNm_to_dNm(int32_t trunc_mNm);
+/* the key check of XCP's UNLOCK, in the caller (Python through ctypes): 1 = the key is right */
+typedef int32_t (*eps_py_key_check_t)(uint32_t resource, const uint8_t *seed, const uint8_t *key,
+                                      uint32_t key_len);
 uint32_t eps_py_sim_size(void);
 int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
-                        uint32_t ramp_Nm_per_s);
+                        uint32_t ramp_Nm_per_s, eps_py_key_check_t key_check);
+void eps_py_sim_set_calibration_allowed(void *mem, int32_t allowed);
 int32_t eps_py_sim_push(void *mem, uint32_t id, uint32_t flags, uint32_t dlc, const uint8_t *data);
 void eps_py_sim_set_time(void *mem, uint32_t now_us);
 void eps_py_sim_tick(void *mem);
@@ -68,15 +73,33 @@ typedef struct {
     eps_port_t port;
     eps_xcp_t xcp;               /* the XCP slave on the default identifiers, as eps-sim has it */
     eps_xcp_tables_t xcp_tables; /* and its table load area */
+    eps_py_key_check_t key_check; /* the caller's, NULL = none (nothing unlocks) */
+    int32_t calibration_allowed;  /* the calibration gate's answer, 1 after init */
 } sim_t;
+
+/* cfg.xcp_key_check: the caller's check (the seed is EPS_XCP_SEED_BYTES long) */
+static bool sim_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const uint8_t *key,
+                          uint32_t key_len)
+{
+    const sim_t *s = ctx;
+    return s->key_check((uint32_t)resource, seed, key, key_len) == 1;
+}
+
+/* cfg.calibration_allowed: what eps_py_sim_set_calibration_allowed set */
+static bool sim_calibration_allowed(void *ctx)
+{
+    return ((const sim_t *)ctx)->calibration_allowed != 0;
+}
 
 uint32_t eps_py_sim_size(void)
 {
     return (uint32_t)sizeof(sim_t);
 }
 
+/* the loop on the fake port (its deterministic random source, eps_port_fake.h) with the XCP
+ * slave; key_check NULL: no key check, nothing unlocks. The calibration gate allows. */
 int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
-                        uint32_t ramp_Nm_per_s)
+                        uint32_t ramp_Nm_per_s, eps_py_key_check_t key_check)
 {
     sim_t *s = mem;
     memset(s, 0, sizeof *s);
@@ -89,7 +112,22 @@ int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint
     cfg.ramp_Nm_per_s = ramp_Nm_per_s;
     cfg.xcp = &s->xcp;
     cfg.xcp_tables = &s->xcp_tables;
+    s->key_check = key_check;
+    if (key_check != NULL) {
+        cfg.xcp_key_check = sim_key_check;
+        cfg.xcp_key_ctx = s;
+    }
+    s->calibration_allowed = 1;
+    cfg.calibration_allowed = sim_calibration_allowed;
+    cfg.calibration_ctx = s;
     return (int32_t)eps_loop_init(&s->loop, &cfg, &s->port);
+}
+
+/* the calibration gate from now on: 0 refuses (SAT_PARAM_WRITE result 6, XCP CONNECT and
+ * DOWNLOAD refused), else allows */
+void eps_py_sim_set_calibration_allowed(void *mem, int32_t allowed)
+{
+    ((sim_t *)mem)->calibration_allowed = allowed;
 }
 
 int32_t eps_py_sim_push(void *mem, uint32_t id, uint32_t flags, uint32_t dlc, const uint8_t *data)

@@ -4,7 +4,8 @@
                                  [--range A B STEP | --slips ... | --csv F | --bench-csv F]
   sat-host [bus options] config  read|write|discard --set N [--tire F.toml|NAME] [--param NAME=VALUE ...]
   sat-host [bus options] monitor [--duration S]
-  sat-host [bus options] xcp [--a2l F] read NAME ... | write --set N [--tire F] [--param K=V ...]
+  sat-host [bus options] xcp [--a2l F] [--xcp-secret F]
+                             read NAME ... | write --set N [--tire F] [--param K=V ...]
                              | daq NAME ... [--duration S] [--csv F] | table CURVE [-o F.csv]
   sat-host check LOG [--measured-csv F --measured-set N ...] [--out-csv F]
 
@@ -314,6 +315,7 @@ def prepare_xcp(args) -> None:
         raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
     if args.xcp_action == "table" and not args.a2l:
         raise EcuError("xcp table needs --a2l: a table's length is the image's, the A2L's CURVE")
+    args.secret = xcp_host.read_secret(args.xcp_secret) if args.xcp_secret else None
     args.symbols, args.curves = (xcp_host.load_a2l(args.a2l) if args.a2l
                                  else (xcp_host.symbols_from_layout(), {}))
     if args.xcp_action == "table":
@@ -359,7 +361,8 @@ def _table_of_csv(args):
 
 
 def cmd_xcp(bus, args) -> int:
-    with xcp_host.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout) as x:
+    with xcp_host.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout,
+                             secret=args.secret) as x:
         print(f"sat-host: XCP slave {x.identifier(0)!r} on 0x{args.cmd_id:03X}/0x{args.res_id:03X}",
               file=sys.stderr, flush=True)
         if args.xcp_action == "read":
@@ -610,6 +613,10 @@ def parser() -> argparse.ArgumentParser:
                    "calibration tool takes them (default: the package's copy of the address map)")
     x.add_argument("--cmd-id", type=_can_id, default=0x7F0, help="host -> ECU identifier (0x7F0)")
     x.add_argument("--res-id", type=_can_id, default=0x7F1, help="ECU -> host identifier (0x7F1)")
+    x.add_argument("--xcp-secret", metavar="FILE", help="unlock the ECU's CAL/PAG and DAQ by seed "
+                   "& key with the secret of FILE (its bytes, one trailing newline dropped; "
+                   "key = HMAC-SHA-256(secret, resource || seed)[:16], as eps-sim --xcp-secret); "
+                   "without it the ECU refuses reads, writes and DAQ (ERR_ACCESS_LOCKED)")
     xs = x.add_subparsers(dest="xcp_action", required=True)
     xr = xs.add_parser("read", help="values by name: set<S>.<key> (staged), active<S>.<key>, "
                        "set<S>.command|result|flags, a measurement (state, steer_fl_mNm, ...)")
@@ -673,7 +680,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 3
     except xcp_host.XcpRefused as exc:  # a request the ECU refused
-        print(f"sat-host: {exc}", file=sys.stderr)
+        hint = ("; CAL/PAG and DAQ are locked: give --xcp-secret FILE"
+                if exc.code == 0x25 and getattr(args, "secret", None) is None else "")
+        print(f"sat-host: {exc}{hint}", file=sys.stderr)
         return 1
     except (EcuError, sweep_plan.PlanError) as exc:
         print(f"sat-host: {exc}", file=sys.stderr)

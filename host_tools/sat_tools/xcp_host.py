@@ -1,7 +1,7 @@
 """The XCP-on-CAN master of `sat-host xcp`, on pyxcp (the extra [xcp]): a session with the
 ECU's XCP slave (docs/xcp.md) that reads and writes by name.
 
-    with XcpSession(bus, symbols_from_layout()) as x:      # or symbols_from_a2l("eps-sim.a2l")
+    with XcpSession(bus, symbols_from_layout(), secret=b"...") as x:  # or symbols_from_a2l(...)
         x.read_param(0, "theta_a_deg")                      # 5.0 (SI, the catalogue's unit)
         x.stage_param(6, "theta_a_deg", 4.5)                # a DOWNLOAD into page 0 of slot 6
         x.commit(6)                                         # set6.command = 1; XcpRefused if refused
@@ -18,6 +18,11 @@ built-in sets, read only), `active<S>.<key>` the active set (read only), `set<S>
 area by its name (`state`, `steer_fl_mNm`, `max_exec_us`, ...), and `table_load.<field>` the
 table load area (header fields, arrays x, y, slope, bucket). symbols_from_a2l() takes the
 addresses from an A2L instead (pya2ldb), as a calibration tool does.
+
+Protection (docs/xcp.md, "Protection"): the slave locks CAL/PAG and DAQ after CONNECT; with a
+secret (`sat-host xcp --xcp-secret FILE`, read_secret()) the session unlocks both by GET_SEED and
+UNLOCK, the key being the first 16 bytes of HMAC-SHA-256(secret, resource byte || seed), as
+eps-sim computes it (key_of()). pyxcp takes the function as its seed_n_key_function.
 
 Errors: XcpRefused (the slave's negative response: its code and name, e.g. ERR_WRITE_PROTECTED;
 a refused commit also carries the slot's result byte), NoAnswer (no response within the
@@ -40,15 +45,42 @@ XCP_EXTRA = "pip install 'sat-tools[xcp]'"
 SLOTS = xcp_layout.SLOTS
 SPEC = {p.toml_key: p for p in PARAMS}
 # the slot's result byte: SAT_PARAM_ACK's results (docs/xcp.md)
-RESULTS = {0: "OK", 2: "value out of range", 3: "set inconsistent"}
+RESULTS = {0: "OK", 2: "value out of range", 3: "set inconsistent", 6: "locked"}
 # ... and of a load or unload (docs/xcp.md, "Loading a table")
 TABLE_RESULTS = {0: "OK", 2: "another slot holds the loaded table, or no table load area",
                  3: "table inconsistent"}
 DOWNLOAD_BYTES = 6  # the data of one DOWNLOAD: MAX_CTO (8, classic CAN) less 2 (docs/xcp.md)
 _FMT = {(1, False): "<B", (2, False): "<H", (4, False): "<I", (1, True): "<b", (2, True): "<h",
         (4, True): "<i"}
+SEED_PART_BYTES = 6  # the seed or key bytes of one GET_SEED answer / UNLOCK (MAX_CTO - 2)
+RESOURCES = (("CAL/PAG", "calpag", 0x01), ("DAQ", "daq", 0x04))  # what the slave protects
+KEY_BYTES = 16
+SECRET_MAX = 4096  # as eps-sim's --xcp-secret
 _DAQ_TYPE = {(1, False): "U8", (2, False): "U16", (4, False): "U32", (1, True): "I8",
              (2, True): "I16", (4, True): "I32"}
+
+
+def read_secret(path) -> bytes:
+    """The secret of --xcp-secret: the bytes of the file, one trailing newline dropped (as
+    eps-sim reads it). EcuError (one line) when it cannot be read or is empty or too long."""
+    try:
+        data = pathlib.Path(path).read_bytes()
+    except OSError as exc:
+        raise EcuError(f"cannot read --xcp-secret file {path}: {exc.strerror or exc}") from None
+    if data.endswith(b"\n"):
+        data = data[:-1]
+    if not 1 <= len(data) <= SECRET_MAX:
+        raise EcuError(f"bad --xcp-secret file {path}: the secret must be 1..{SECRET_MAX} bytes "
+                       "(one trailing newline not counted)")
+    return data
+
+
+def key_of(secret: bytes, resource: int, seed: bytes) -> bytes:
+    """The key of seed for resource: the first 16 bytes of HMAC-SHA-256(secret, resource byte
+    || seed) (eps-sim's eps_sim_key.c)."""
+    import hashlib
+    import hmac
+    return hmac.new(secret, bytes([resource]) + bytes(seed), hashlib.sha256).digest()[:KEY_BYTES]
 
 
 class XcpRefused(EcuError):
@@ -238,9 +270,10 @@ class XcpSession:
     options). CONNECT on enter, DISCONNECT on exit."""
 
     def __init__(self, bus, symbols: dict[str, Symbol], cmd_id: int = 0x7F0, res_id: int = 0x7F1,
-                 timeout: float = 1.0):
+                 timeout: float = 1.0, secret: bytes | None = None):
         self.bus, self.symbols = bus, symbols
         self.cmd_id, self.res_id, self.timeout = cmd_id, res_id, timeout
+        self.secret = secret  # None: no unlock (the slave's CAL/PAG and DAQ stay locked)
         self.master = None
         self._daq_policy = None
 
@@ -248,10 +281,17 @@ class XcpSession:
     def __enter__(self) -> XcpSession:
         create_app, Master, self._XcpResponseError, self._XcpTimeoutError = _pyxcp()
         logging.getLogger("pyxcp").setLevel(logging.ERROR)
+        general = {"disable_error_handling": True, "connect_retries": 0}
+        if self.secret is not None:
+            secret = self.secret
+
+            def seed_n_key(resource: int, seed: bytes) -> bytes:
+                return key_of(secret, resource, seed)
+
+            general["seed_n_key_function"] = seed_n_key
         app = create_app({"Transport": {"CAN": {"can_id_master": self.cmd_id,
                                                 "can_id_slave": self.res_id}},
-                          "General": {"disable_error_handling": True, "connect_retries": 0}},
-                         log_level=logging.ERROR)
+                          "General": general}, log_level=logging.ERROR)
         app.transport.timeout = self.timeout
         from pyxcp.config import set_application
         from pyxcp.daq_stim import DaqOnlinePolicy
@@ -276,8 +316,13 @@ class XcpSession:
         self._daq_policy = _Rows()
         self.master = Master("can", config=app, policy=self._daq_policy, transport_layer_interface=self.bus)
         self.master.transport.connect()  # the transport's listener on the bus (Master.__enter__)
-        self._call("CONNECT", self.master.connect)
-        self._call("GET_COMM_MODE_INFO", self.master.getCommModeInfo)
+        try:
+            self._call("CONNECT", self.master.connect)
+            self._call("GET_COMM_MODE_INFO", self.master.getCommModeInfo)
+            self.unlock()
+        except BaseException:
+            self.__exit__(None, None, None)
+            raise
         return self
 
     def __exit__(self, *exc) -> None:
@@ -298,6 +343,42 @@ class XcpSession:
         except self._XcpTimeoutError:
             raise NoAnswer(f"{what}: no XCP response within {self.timeout:g} s "
                            f"(CAN ids 0x{self.cmd_id:03X}/0x{self.res_id:03X})") from None
+
+    def protection(self) -> dict[str, bool]:
+        """GET_STATUS's protection: {"calpag": locked, "daq": locked}."""
+        st = self._call("GET_STATUS", self.master.getStatus).resourceProtectionStatus
+        return {name: bool(getattr(st, name)) for _, name, _ in RESOURCES}
+
+    def unlock(self) -> None:
+        """Unlocks every locked resource by GET_SEED and UNLOCK with pyxcp's
+        seed_n_key_function (the secret's); nothing without a secret. The seed is assembled
+        here, as the standard has it (each answer: the bytes not yet sent, then up to 6 of
+        them): pyxcp 0.29's cond_unlock counts a seed longer than 12 bytes short over CAN.
+        XcpRefused (ERR_ACCESS_LOCKED: a wrong key, the slave has disconnected)."""
+        fn = self.master.seed_n_key_function
+        if fn is None:
+            return
+        for label, name, bit in RESOURCES:
+            if not self.protection()[name]:
+                continue
+            r = self._call(f"GET_SEED {label}", self.master.getSeed, 0, bit)
+            total, seed = r.length, bytes(r.seed)[:SEED_PART_BYTES]
+            while len(seed) < total:
+                r = self._call(f"GET_SEED {label}", self.master.getSeed, 1, bit)
+                if r.length != total - len(seed):
+                    raise EcuError(f"GET_SEED {label}: {r.length} bytes left, expected "
+                                   f"{total - len(seed)}")
+                seed += bytes(r.seed)[:SEED_PART_BYTES]
+            if total == 0:
+                continue  # not protected after all
+            key = bytes(fn(bit, seed))
+            try:
+                for k in range(0, len(key), SEED_PART_BYTES):
+                    self._call(f"UNLOCK {label}", self.master.unlock, len(key) - k,
+                               key[k:k + SEED_PART_BYTES])
+            except XcpRefused as exc:
+                raise XcpRefused(f"UNLOCK {label} (the secret is not the ECU's: the ECU has "
+                                 "ended the session)", exc.code, exc.name) from None
 
     def identifier(self, id_type: int = 0) -> str:
         return self._call("GET_ID", self.master.identifier, id_type)

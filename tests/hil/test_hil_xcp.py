@@ -4,7 +4,9 @@ the A2L the build writes beside eps-sim: load the A2L, connect, read every param
 the protocol then matches the reference of the new value), load a table from a bench CSV
 through the generator as a set's model 3 (a sweep then matches the CSV within the generator's
 bound), measure by DAQ every 10 ms, and every refused request with the error code docs/xcp.md
-gives it."""
+gives it. eps-sim runs with --xcp-secret: the session unlocks CAL/PAG and DAQ by seed & key
+(HMAC-SHA-256 of the secret, docs/xcp.md "Protection"); without the secret, or with another,
+everything but the identification stays locked."""
 from __future__ import annotations
 
 import statistics
@@ -13,7 +15,7 @@ import time
 import can
 import pytest
 
-from hilsim import CHANNEL, EPS_SIM, sat_host
+from hilsim import CHANNEL, EPS_SIM, Sim, sat_host
 from sat_tools import sweep_plan, sweep_report, xcp_host
 from sat_tools.ecu import open_bus
 from sat_tools.params import PARAMS, TireParams, builtin_tires
@@ -23,6 +25,25 @@ VI3, RHS = (t.params for t in builtin_tires())
 A2L = EPS_SIM.with_suffix(".a2l")
 FREE_SET = 9
 ERR_CMD_UNKNOWN, ERR_OUT_OF_RANGE, ERR_WRITE_PROTECTED, ERR_ACCESS_DENIED = 0x20, 0x22, 0x23, 0x24
+ERR_ACCESS_LOCKED = 0x25
+SECRET = b"hil calibration secret"
+
+
+@pytest.fixture(scope="module")
+def secret_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("xcp") / "secret"
+    path.write_bytes(SECRET + b"\n")  # eps-sim and sat-host drop the trailing newline
+    return path
+
+
+@pytest.fixture(scope="module")
+def sim(secret_file):
+    """eps-sim with the secret of seed & key, shared by the tests of this module."""
+    s = Sim("--xcp-secret", str(secret_file))
+    yield s
+    code, err = s.stop()
+    assert code == 0, f"eps-sim exited {code}: {err}"
+    assert "XCP on 0x7F0/0x7F1 (seed & key: HMAC-SHA-256 of --xcp-secret)" in err, err
 
 
 @pytest.fixture(scope="module")
@@ -36,10 +57,52 @@ def symbols():
 def xcp(sim, symbols):
     bus = open_bus("socketcan", CHANNEL)
     try:
-        with xcp_host.XcpSession(bus, symbols, timeout=2.0) as x:
+        with xcp_host.XcpSession(bus, symbols, timeout=2.0, secret=SECRET) as x:
             yield x
     finally:
         bus.shutdown()
+
+
+def _session(secret, cmd_id=0x7F0, res_id=0x7F1):
+    bus = open_bus("socketcan", CHANNEL)
+    return bus, xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), cmd_id, res_id,
+                                    timeout=2.0, secret=secret)
+
+
+def test_locked_without_the_secret_and_a_wrong_key_disconnects(sim):
+    bus, session = _session(None)
+    try:
+        with session as x:
+            assert x.protection() == {"calpag": True, "daq": True}
+            assert x.identifier(0).startswith("SAT ECU ")  # identification stays readable
+            for fn, args in ((x.read_raw, ("active0.k_t",)), (x.write_raw, ("set9.k_t", 10000)),
+                             (x.daq, (["state"], 0.1))):
+                with pytest.raises(xcp_host.XcpRefused) as exc:
+                    fn(*args)
+                assert exc.value.code == ERR_ACCESS_LOCKED, exc.value
+    finally:
+        bus.shutdown()
+    bus, session = _session(b"another secret")
+    try:
+        with pytest.raises(xcp_host.XcpRefused) as exc:
+            session.__enter__()
+        assert exc.value.code == ERR_ACCESS_LOCKED and "UNLOCK CAL/PAG" in str(exc.value)
+    finally:
+        bus.shutdown()
+
+
+def test_eps_sim_without_a_secret_stays_locked(sim, start_sim):
+    s = start_sim("--xcp-ids", "0x7E0,0x7E1")  # beside the module's eps-sim on 0x7F0/0x7F1
+    bus, session = _session(SECRET, 0x7E0, 0x7E1)
+    try:
+        with pytest.raises(xcp_host.XcpRefused) as exc:
+            session.__enter__()
+        assert exc.value.code == 0x31 and "GET_SEED CAL/PAG" in str(exc.value)  # ERR_GENERIC
+    finally:
+        bus.shutdown()
+    code, err = s.stop()
+    assert code == 0 and "XCP on 0x7E0/0x7E1 (locked: no --xcp-secret)" in err, err
+    sim.drain()  # the other eps-sim's status frames, which the module's Ecu would decode
 
 
 def test_a2l_addresses_are_the_map(symbols):
@@ -157,11 +220,11 @@ def test_refused_requests(sim, xcp):
 # one sat-host process: its imports (python-can, pyxcp) take tens of seconds in the TCG VM; the
 # command line's other cases run against the firmware core in tests/python/test_xcp_host.py
 @pytest.mark.timeout(400)
-def test_sat_host_xcp_command_line(sim):
-    """sat-host xcp write on eps-sim: staged over XCP, committed by set<S>.command, read back
-    over the protocol's SAT_PARAM_WRITE."""
-    r = sat_host("xcp", "write", "--set", "11", "--tire", "rhs", "--param", "theta_b_deg=12.5",
-                 timeout=360)
+def test_sat_host_xcp_command_line(sim, secret_file):
+    """sat-host xcp write on eps-sim: unlocked with --xcp-secret, staged over XCP, committed by
+    set<S>.command, read back over the protocol's SAT_PARAM_WRITE."""
+    r = sat_host("xcp", "--xcp-secret", str(secret_file), "write", "--set", "11", "--tire", "rhs",
+                 "--param", "theta_b_deg=12.5", timeout=360)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "set11.theta_b_deg = 12.5: staged (raw 12500)" in r.stdout
     assert "set 11: commit: OK" in r.stdout

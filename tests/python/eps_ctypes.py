@@ -19,6 +19,10 @@ DEFAULT_PATH = REPO_ROOT / "build" / "host" / "firmware" / "libeps_py.so"
 SIGNALS = {m.frame_id: [s.name for s in m.signals] for m in database().messages}
 
 FLAG_EXT, FLAG_RTR, FLAG_FD = 0x01, 0x02, 0x04
+SEED_BYTES = 16  # EPS_XCP_SEED_BYTES
+# eps_py_key_check_t: (resource, seed, key, key_len) -> 1 when the key is right
+KEY_CHECK = ctypes.CFUNCTYPE(ctypes.c_int32, ctypes.c_uint32, ctypes.POINTER(ctypes.c_uint8),
+                             ctypes.POINTER(ctypes.c_uint8), ctypes.c_uint32)
 
 
 class EpsLib:
@@ -38,7 +42,8 @@ class EpsLib:
             "eps_py_unpack": ([u32, u8p, i64p], i32),
             "eps_py_trunc_mNm_to_dNm": ([i32], i32),
             "eps_py_sim_size": ([], u32),
-            "eps_py_sim_init": ([vp, u32, u32, u32, u32], i32),
+            "eps_py_sim_init": ([vp, u32, u32, u32, u32, KEY_CHECK], i32),
+            "eps_py_sim_set_calibration_allowed": ([vp, i32], None),
             "eps_py_sim_push": ([vp, u32, u32, u32, u8p], i32),
             "eps_py_sim_set_time": ([vp, u32], None),
             "eps_py_sim_tick": ([vp], None),
@@ -95,13 +100,30 @@ class Sim:
     """One eps_loop_t on the fake port: push frames, set the clock, tick, read what was sent."""
 
     def __init__(self, eps: EpsLib, period_us=1000, timeout_us=20000, max_per_tick=16,
-                 ramp_Nm_per_s=1000):
+                 ramp_Nm_per_s=1000, key_check=None):
+        """key_check(resource, seed: bytes, key: bytes) -> bool: the XCP slave's key check
+        (None: none, nothing unlocks)."""
         self._lib = eps._lib
         self._mem = ctypes.create_string_buffer(self._lib.eps_py_sim_size() + 16)
         self._p = ctypes.c_void_p((ctypes.addressof(self._mem) + 15) & ~15)
-        rc = self._lib.eps_py_sim_init(self._p, period_us, timeout_us, max_per_tick, ramp_Nm_per_s)
+
+        def check(resource, seed, key, key_len):
+            try:
+                return 1 if key_check(resource, ctypes.string_at(seed, SEED_BYTES),
+                                      ctypes.string_at(key, key_len)) else 0
+            except Exception:  # never into C: a failing check is a wrong key
+                return 0
+
+        # kept alive as long as the loop that calls it
+        self._key_check = KEY_CHECK(check) if key_check is not None else KEY_CHECK()
+        rc = self._lib.eps_py_sim_init(self._p, period_us, timeout_us, max_per_tick, ramp_Nm_per_s,
+                                       self._key_check)
         if rc != 0:
             raise ValueError(f"eps_loop_init refused the configuration ({rc})")
+
+    def set_calibration_allowed(self, allowed: bool) -> None:
+        """The calibration gate (eps_config_t.calibration_allowed) from the next tick on."""
+        self._lib.eps_py_sim_set_calibration_allowed(self._p, 1 if allowed else 0)
 
     def push(self, frame_id: int, data: bytes, flags: int = 0, dlc: int = 8) -> None:
         data = bytes(data).ljust(8, b"\0")[:8]

@@ -2,6 +2,7 @@
 and `fake` in conftest.py)."""
 from __future__ import annotations
 
+import hmac
 import threading
 import time
 
@@ -9,6 +10,17 @@ import can
 
 from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR
 from sat_tools import protocol as proto
+from sat_tools import xcp_host
+
+# the secret of the fake's XCP key check (eps-sim's rule: HMAC-SHA-256 of resource || seed)
+XCP_SECRET = b"fake ECU secret"
+
+
+def key_check_of(secret: bytes):
+    """The XCP key check of secret: eps-sim's HMAC rule (xcp_host.key_of), in constant time."""
+    def check(resource: int, seed: bytes, key: bytes) -> bool:
+        return hmac.compare_digest(key, xcp_host.key_of(secret, resource, seed))
+    return check
 
 
 class FakeEcu(threading.Thread):
@@ -24,12 +36,17 @@ class FakeEcu(threading.Thread):
       drop_every=k: every k-th SAT_SLIP_CMD never reaches the core (no answer);
       corrupt_every=k: the answer to every k-th SAT_SLIP_CMD gets a broken CRC.
     SAT_SLIP_CMD frames are counted from 1 as they arrive, sat-host's synchronising one
-    included."""
+    included.
 
-    def __init__(self, eps, channel, wrong_at=None, wrong_by=2, drop_every=0, corrupt_every=0):
+    XCP: the slave's key check takes the keys of xcp_secret (XCP_SECRET; None: no key check,
+    nothing unlocks); calibration_allowed False closes the calibration gate."""
+
+    def __init__(self, eps, channel, wrong_at=None, wrong_by=2, drop_every=0, corrupt_every=0,
+                 xcp_secret=XCP_SECRET, calibration_allowed=True):
         super().__init__(daemon=True)
         self.eps = eps
-        self.core = eps.sim()
+        self.core = eps.sim(key_check=key_check_of(xcp_secret) if xcp_secret is not None else None)
+        self.core.set_calibration_allowed(calibration_allowed)
         self.bus = can.Bus(interface="virtual", channel=channel)
         self.wrong_at, self.wrong_by = wrong_at, wrong_by
         self.drop_every, self.corrupt_every = drop_every, corrupt_every

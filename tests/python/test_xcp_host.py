@@ -7,8 +7,11 @@ from __future__ import annotations
 
 import pathlib
 
+import can
 import pytest
+from fake_ecu import XCP_SECRET
 
+from sat_tools import protocol as proto
 from sat_tools import xcp_host, xcp_layout
 from sat_tools.params import PARAMS, TireParams, builtin_tires
 from sat_tools.sweep_rule import TABLE_MAX_ERROR
@@ -18,8 +21,22 @@ VI3, RHS = (t.params for t in builtin_tires())
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def _xcp(capsys, ch, *argv):
-    return run(capsys, "--interface", "virtual", "--channel", ch, "xcp", *argv)
+SECRET_FILE: pathlib.Path | None = None  # XCP_SECRET in a file, with a trailing newline
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _secret_file(tmp_path_factory):
+    global SECRET_FILE
+    SECRET_FILE = tmp_path_factory.mktemp("xcp") / "secret"
+    SECRET_FILE.write_bytes(XCP_SECRET + b"\n")
+    yield
+
+
+def _xcp(capsys, ch, *argv, secret=True):
+    """sat-host xcp on the fake's channel, unlocked with the fake's secret (secret=False: no
+    --xcp-secret; a path: that file)"""
+    opts = [] if secret is False else ["--xcp-secret", str(SECRET_FILE if secret is True else secret)]
+    return run(capsys, "--interface", "virtual", "--channel", ch, "xcp", *opts, *argv)
 
 
 def test_read_every_parameter_of_the_builtin_sets(fake, capsys):
@@ -62,7 +79,7 @@ def test_refusals(fake, capsys):
     # the active sets and the measurement area are read only
     bus = __import__("can").Bus(interface="virtual", channel=ch)
     try:
-        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout()) as x:
+        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), secret=XCP_SECRET) as x:
             for name in ("active0.theta_a_deg", "state"):
                 with pytest.raises(xcp_host.XcpRefused) as exc:
                     x.write_raw(name, 1)
@@ -70,6 +87,82 @@ def test_refusals(fake, capsys):
             assert x.read_set(0) == VI3  # untouched
     finally:
         bus.shutdown()
+
+
+def test_locked_without_the_secret(fake, capsys, tmp_path):
+    """docs/xcp.md, "Protection": without --xcp-secret the ECU refuses reads, writes and DAQ
+    (ERR_ACCESS_LOCKED) but identifies itself; a wrong secret's key ends the session."""
+    ch = fake()
+    code, out, err = _xcp(capsys, ch, "read", "active0.k_t", secret=False)
+    assert code == 1 and out == ""
+    assert "SHORT_UPLOAD active0.k_t: refused with ERR_ACCESS_LOCKED (0x25)" in err
+    assert "--xcp-secret" in err  # the hint
+    code, out, err = _xcp(capsys, ch, "daq", "state", "--duration", "0.1", secret=False)
+    assert code == 1 and "ERR_ACCESS_LOCKED" in err
+    wrong = tmp_path / "wrong"
+    wrong.write_bytes(b"not the secret")
+    code, out, err = _xcp(capsys, ch, "read", "state", secret=wrong)
+    assert code == 1 and out == ""
+    assert "UNLOCK CAL/PAG (the secret is not the ECU's" in err and "ERR_ACCESS_LOCKED" in err
+    # the right one (here without its trailing newline) unlocks again
+    exact = tmp_path / "exact"
+    exact.write_bytes(XCP_SECRET)
+    code, out, _ = _xcp(capsys, ch, "read", "state", secret=exact)
+    assert (code, out) == (0, "state = 0\n")
+
+
+def test_the_session_unlocks_both_resources(fake):
+    ch = fake()
+    bus = can.Bus(interface="virtual", channel=ch)
+    try:
+        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout()) as x:  # no secret
+            assert x.protection() == {"calpag": True, "daq": True}
+            assert x.identifier(0).startswith("SAT ECU ")  # the identification stays readable
+            with pytest.raises(xcp_host.XcpRefused) as exc:
+                x.read_raw("state")
+            assert exc.value.code == 0x25
+            seeds = {bytes(x.master.getSeed(0, 1).seed) for _ in range(3)}
+            assert len(seeds) == 3  # a new seed for every GET_SEED
+    finally:
+        bus.shutdown()
+    bus = can.Bus(interface="virtual", channel=ch)  # pyxcp's close() ends its bus's use
+    try:
+        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), secret=XCP_SECRET) as x:
+            assert x.protection() == {"calpag": False, "daq": False}
+            assert x.read_raw("state") == 0
+    finally:
+        bus.shutdown()
+
+
+def test_no_key_check_never_unlocks(fake, capsys):
+    ch = fake(xcp_secret=None)
+    code, _, err = _xcp(capsys, ch, "read", "state")
+    assert code == 1 and "GET_SEED CAL/PAG: refused with ERR_GENERIC (0x31)" in err
+
+
+def test_secret_file_refused_before_traffic(capsys, tmp_path):
+    empty = tmp_path / "empty"
+    empty.write_bytes(b"\n")
+    for path, why in ((tmp_path / "missing", "cannot read --xcp-secret file"),
+                      (empty, "the secret must be 1..4096 bytes")):
+        code, out, err = _xcp(capsys, "sat-test-none", "read", "state", secret=path)
+        assert code == 2 and out == "" and why in err and err.count("\n") == 1, err
+
+
+def test_the_calibration_gate(fake, capsys):
+    """While the ECU's gate says no: CONNECT refused (ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE),
+    SAT_PARAM_WRITE stage and commit answered result 6 (LOCKED), reads still answered."""
+    ch = fake(calibration_allowed=False)
+    code, out, err = _xcp(capsys, ch, "read", "state")
+    assert code == 1 and "CONNECT: refused with ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE (0x33)" in err
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "write",
+                         "--set", "6", "--tire", "vi3")
+    assert code == 1, out + err
+    assert f"set 6: commit: {proto.AckResult.LOCKED.name}" in out
+    assert proto.AckResult.LOCKED == 6
+    code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "config", "read",
+                         "--set", "0")
+    assert code == 0, out + err
 
 
 def test_daq_every_10_ms(fake, capsys, tmp_path):
