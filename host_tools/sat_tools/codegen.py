@@ -262,6 +262,9 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"CAN_ID_SLAVE, ECU -> host (default 0x{gen_a2l.RES_ID:X})")
     a.add_argument("--baudrate", type=int, default=gen_a2l.BAUDRATE,
                    help=f"the bus's bit rate for the tool, bit/s (default {gen_a2l.BAUDRATE})")
+    a.add_argument("--seed-key-function", metavar="NAME",
+                   help="SEED_AND_KEY_EXTERNAL_FUNCTION: the seed & key library the calibration "
+                   "tool loads to compute UNLOCK's key (the integrator's; default: not named)")
     return ap
 
 
@@ -281,7 +284,8 @@ def _a2l(args) -> int:
     if diff:
         print(f"sat-gen: {args.elf}: not an image of this source: {diff}", file=sys.stderr)
         return 1
-    text = gen_a2l.render(image, lay, args.cmd_id, args.res_id, args.baudrate)
+    text = gen_a2l.render(image, lay, args.cmd_id, args.res_id, args.baudrate,
+                          args.seed_key_function)
     if args.output is None:
         if args.check:
             raise ValueError("a2l --check needs -o FILE.a2l")

@@ -37,7 +37,7 @@ A2ML = "xcp.aml"  # the A2ML of IF_DATA XCP, package data
 CMD_ID, RES_ID, BAUDRATE = 0x7F0, 0x7F1, 500_000
 # The optional commands the slave executes (docs/xcp.md, "Commands": every one but the four
 # mandatory CONNECT, DISCONNECT, GET_STATUS, SYNCH)
-OPTIONAL_CMDS = ("GET_COMM_MODE_INFO", "GET_ID", "SET_MTA", "UPLOAD", "SHORT_UPLOAD",
+OPTIONAL_CMDS = ("GET_COMM_MODE_INFO", "GET_ID", "GET_SEED", "UNLOCK", "SET_MTA", "UPLOAD", "SHORT_UPLOAD",
                  "BUILD_CHECKSUM", "DOWNLOAD", "SET_CAL_PAGE", "GET_CAL_PAGE", "SET_DAQ_PTR",
                  "WRITE_DAQ", "SET_DAQ_LIST_MODE", "START_STOP_DAQ_LIST", "START_STOP_SYNCH",
                  "GET_DAQ_PROCESSOR_INFO", "GET_DAQ_RESOLUTION_INFO", "GET_DAQ_EVENT_INFO",
@@ -390,12 +390,16 @@ def _segments(m: ImageMap) -> list[str]:
     return out
 
 
-def _if_data_xcp(m: ImageMap, cmd_id: int, res_id: int, baudrate: int) -> list[str]:
-    """The module's IF_DATA XCP: protocol layer, DAQ, PAG, the CAN transport layer."""
+def _if_data_xcp(m: ImageMap, cmd_id: int, res_id: int, baudrate: int,
+                 seed_key_function: str | None = None) -> list[str]:
+    """The module's IF_DATA XCP: protocol layer (with GET_SEED and UNLOCK, and the seed & key
+    function the tool loads when one is named), DAQ, PAG, the CAN transport layer."""
     w = m.words
     protocol = [f"0x0100 {' '.join(str(t) for t in TIMEOUTS_MS)} {w['max_cto']} {w['max_dto']} "
                 "BYTE_ORDER_MSB_LAST ADDRESS_GRANULARITY_BYTE",
                 *(f"OPTIONAL_CMD {c}" for c in OPTIONAL_CMDS)]
+    if seed_key_function is not None:
+        protocol.append(f"SEED_AND_KEY_EXTERNAL_FUNCTION {_q(seed_key_function)}")
     name = m.strings[2]
     event = _block("EVENT", f"{_q(name)} {_q(name[:8])} 0 DAQ {w['max_daq']} {w['event_period_ms']} "
                    f"{EVENT_TIME_UNIT_1MS} 0", ["CONSISTENCY EVENT"], "")
@@ -530,8 +534,10 @@ def _conversions(lay: xcp_layout.Layout) -> list[str]:
 
 
 def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: int = RES_ID,
-           baudrate: int = BAUDRATE) -> str:
-    """The A2L file of the image m (whose descriptor mismatch() found equal to lay)."""
+           baudrate: int = BAUDRATE, seed_key_function: str | None = None) -> str:
+    """The A2L file of the image m (whose descriptor mismatch() found equal to lay);
+    seed_key_function: the name of the tool's seed & key library (SEED_AND_KEY_EXTERNAL_FUNCTION,
+    the integrator's; None: not named)."""
     w = m.words
     version = m.strings[0].removeprefix(lay.id_text).strip()
     name = lay.a2l_name
@@ -543,7 +549,8 @@ def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: in
         f"   {m.elf}; the map's descriptor {xcp_layout.MAP_SYMBOL} at 0x{m.symbol_address:X} in "
         f"{m.section}, version {w['version']}",
         "   Every address is an XCP address of the slave's virtual map (extension 0), as the",
-        "   descriptor gives it. */",
+        "   descriptor gives it. CAL/PAG and DAQ are protected after CONNECT: GET_SEED and UNLOCK",
+        "   (docs/xcp.md, \"Protection\"). */",
         "ASAP2_VERSION 1 71",
         f"/begin PROJECT {name} {_q('SAT ECU: the XCP slave of the firmware core')}",
         *_block("HEADER", _q(f"{name} {version}"), [f'VERSION "{version}"', f"PROJECT_NO {name}"], "  "),
@@ -559,7 +566,7 @@ def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: in
     mod_par = [f"VERSION {_q(version)}", f"ADDR_EPK 0x{epk_addr:08X}", f"EPK {_q(m.strings[0])}",
                f"ECU {_q(name)}", "NO_OF_INTERFACES 1", *_segments(m)]
     out += _block("MOD_PAR", _q("the XCP map of the image"), mod_par, "    ")
-    out += _if_data_xcp(m, cmd_id, res_id, baudrate)
+    out += _if_data_xcp(m, cmd_id, res_id, baudrate, seed_key_function)
     table_conv, axes, curves = _tables(m, lay)
     out += _conversions(lay) + table_conv
     for rl, body in (("RL_SLONG", "FNC_VALUES 1 SLONG ROW_DIR DIRECT"),

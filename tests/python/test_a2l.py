@@ -98,6 +98,21 @@ def test_a2ltool_finds_no_problem(a2l, tmp_path):
     assert "CAN baudrate: 500 kbps" in out
 
 
+def test_seed_and_key_in_the_protocol_layer(a2l, tmp_path):
+    """GET_SEED and UNLOCK are optional commands of the protocol layer (docs/xcp.md,
+    "Protection"); --seed-key-function names the tool's seed & key library in it, which
+    a2ltool's A2ML accepts."""
+    layer = lambda t: t.split("/begin PROTOCOL_LAYER", 1)[1].split("/end PROTOCOL_LAYER", 1)[0]
+    text = layer(a2l.read_text())
+    assert "OPTIONAL_CMD GET_SEED" in text and "OPTIONAL_CMD UNLOCK" in text
+    assert "SEED_AND_KEY_EXTERNAL_FUNCTION" not in text  # none named by default
+    out = tmp_path / "seed_key.a2l"
+    r = sat_gen("a2l", "--elf", _image(), "-o", out, "--seed-key-function", "SatEcuSeedKey.dll")
+    assert r.returncode == 0, r.stderr
+    assert 'SEED_AND_KEY_EXTERNAL_FUNCTION "SatEcuSeedKey.dll"' in layer(out.read_text())
+    _check_with_a2ltool(out, tmp_path)
+
+
 def _physical(p: params.ParamSpec, raw: int) -> float:
     return float(decimal.Decimal(raw) * decimal.Decimal(repr(p.si_per_lsb)))
 
