@@ -20,7 +20,7 @@
  * access against, so every image that links the slave carries it: `sat-gen a2l` reads the A2L
  * file's addresses and DAQ limits from the ELF image (docs/xcp.md, "The A2L").
  *
- * Use: the caller owns one eps_xcp_t per loop (static storage, 508 B on Cortex-M) and hands it to
+ * Use: the caller owns one eps_xcp_t per loop (static storage, 572 B on Cortex-M) and hands it to
  * eps_loop_init() in eps_config_t.xcp with the two identifiers (default 0x7F0 host -> ECU,
  * 0x7F1 ECU -> host, 11 bits). With cfg.xcp NULL the loop has no XCP slave and ignores those
  * identifiers like any other. eps_loop_t does not hold the XCP state, only a pointer to it.
