@@ -71,8 +71,8 @@ typedef struct {
     eps_loop_t loop;
     eps_fake_port_t fake;
     eps_port_t port;
-    eps_xcp_t xcp;               /* the XCP slave on the default identifiers, as eps-sim has it */
-    eps_xcp_tables_t xcp_tables; /* and its table load area */
+    eps_xcp_t xcp;                /* the XCP slave on the default identifiers, as eps-sim has it */
+    eps_xcp_tables_t xcp_tables;  /* and its table load area */
     eps_py_key_check_t key_check; /* the caller's, NULL = none (nothing unlocks) */
     int32_t calibration_allowed;  /* the calibration gate's answer, 1 after init */
 } sim_t;
