@@ -495,13 +495,12 @@ static void send_dto(eps_xcp_t *x, const eps_loop_t *l, uint32_t odt)
 
 /* --- the commands: each gets a frame of at least its length (min_len) --------------------- */
 
-/* The end of a session (DISCONNECT, a wrong key): no DAQ list runs without a master, and
- * the next session starts locked. */
+/* The end of a session (DISCONNECT, a wrong key): no DAQ list runs without a master, no
+ * seed or key stays (the next session starts locked: cmd_connect). */
 static void session_end(eps_xcp_t *x)
 {
     daq_free(x);
     seed_reset(x);
-    x->locked = XCP_RESOURCE;
     x->connected = 0u;
 }
 
@@ -514,9 +513,9 @@ static uint8_t cmd_connect(eps_xcp_t *x, const eps_loop_t *l, const uint8_t *c, 
         return EPS_XCP_ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE; /* the gate: no session now */
     }
     if (x->connected == 0u) {
-        /* a new session: nothing of an earlier one remains, CAL/PAG and DAQ are locked */
+        /* a new session: nothing of an earlier one remains (no seed either: session_end),
+         * CAL/PAG and DAQ are locked */
         daq_free(x);
-        seed_reset(x);
         x->mta = 0u;
         x->xcp_page = 0u;
         (void)memset(x->cal_result, 0, sizeof x->cal_result);
@@ -1157,8 +1156,7 @@ void eps_xcp_init(eps_xcp_t *x, uint16_t cmd_id, uint16_t res_id, eps_xcp_tables
     x->cmd_id = cmd_id;
     x->res_id = res_id;
     x->key_check = key_check;
-    x->key_ctx = key_ctx;
-    x->locked = XCP_RESOURCE;
+    x->key_ctx = key_ctx; /* locked is set by CONNECT: nothing else is answered before it */
     if (tables != NULL) {
         (void)memset(tables, 0, sizeof *tables);
         tables->slot = EPS_XCP_NO_SLOT;

@@ -2835,6 +2835,54 @@ static void test_a_wrong_key_disconnects(void **state)
     assert_false(eps_xcp_is_connected(&xcp));
 }
 
+/* nothing of a seed or a key stays in the slave once its sequence has ended */
+static void assert_no_seed_left(void)
+{
+    static const uint8_t zero[EPS_XCP_KEY_MAX_BYTES];
+    assert_memory_equal(xcp.seed, zero, sizeof xcp.seed);
+    assert_memory_equal(xcp.key, zero, sizeof xcp.key);
+    assert_int_equal(xcp.seed_state, 0);
+    assert_int_equal(xcp.seed_resource, 0);
+    assert_int_equal(xcp.seed_sent, 0);
+    assert_int_equal(xcp.key_len, 0);
+    assert_int_equal(xcp.key_got, 0);
+}
+
+static void test_used_seeds_and_keys_are_wiped(void **state)
+{
+    (void)state;
+    connect_locked();
+    uint8_t seed[EPS_XCP_SEED_BYTES];
+    uint8_t key[EPS_XCP_SEED_BYTES];
+    /* a right key */
+    unlock_resource(RES_CAL_PAG, RES_DAQ);
+    assert_no_seed_left();
+    /* a wrong key (the session ends) */
+    get_seed(RES_DAQ, seed);
+    key_of(RES_DAQ, seed, key);
+    key[0] ^= 0x80u;
+    assert_memory_equal(unlock(key, sizeof key, RES_DAQ),
+                        WANT(PID_ERR, ERR_ACCESS_LOCKED, 0, 0, 0, 0, 0, 0), 8);
+    assert_no_seed_left();
+    /* DISCONNECT in the middle of the key, and a GET_SEED the source refuses */
+    connect_locked();
+    get_seed(RES_DAQ, seed);
+    check(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), WANT(PID_RES, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0, 0));
+    check_ok(CMD(0xFE));
+    assert_no_seed_left();
+    connect_locked();
+    get_seed(RES_CAL_PAG, seed);
+    check(CMD(0xF7, 16, 1, 2, 3, 4, 5, 6), WANT(PID_RES, RES_CAL_PAG | RES_DAQ, 0, 0, 0, 0, 0, 0));
+    fake.random_fail_next = 1u;
+    check_err(CMD(0xF8, 0x00, RES_CAL_PAG), ERR_GENERIC);
+    assert_no_seed_left();
+    /* a seed of an unlocked resource: none, and none left from before */
+    unlock_resource(RES_CAL_PAG, RES_DAQ);
+    get_seed(RES_DAQ, seed);
+    check(CMD(0xF8, 0x00, RES_CAL_PAG), WANT(PID_RES, 0, 0, 0, 0, 0, 0, 0));
+    assert_no_seed_left();
+}
+
 static void test_seed_and_key_refusals(void **state)
 {
     (void)state;
@@ -3017,6 +3065,7 @@ int main(void)
         cmocka_unit_test_setup(test_a_new_seed_for_every_get_seed, setup),
         cmocka_unit_test_setup(test_a_wrong_key_disconnects, setup),
         cmocka_unit_test_setup(test_seed_and_key_refusals, setup),
+        cmocka_unit_test_setup(test_used_seeds_and_keys_are_wiped, setup),
         cmocka_unit_test_setup(test_without_a_key_check_nothing_unlocks, setup),
         cmocka_unit_test_setup(test_without_a_random_source_nothing_unlocks, setup),
         cmocka_unit_test_setup(test_the_gate_refuses_connect_and_downloads, setup),

@@ -58,6 +58,7 @@ static int fake_random(void *ctx, uint8_t *buf, uint32_t n)
     f->random_calls++;
     if (f->random_fail_next > 0u) {
         f->random_fail_next--;
+        (void)memset(buf, 0xEE, n); /* a failing source may have written part of buf */
         return -1;
     }
     for (uint32_t i = 0u; i < n; i++) {

@@ -44,7 +44,8 @@ typedef struct {
      *  step of the LCG state = state * 1664525 + 1013904223 (mod 2^32); a test sets the
      *  state to get the sequence it wants */
     uint32_t random_state;
-    uint32_t random_fail_next; /**< so many random calls fail next (return -1, no bytes) */
+    uint32_t random_fail_next; /**< so many random calls fail next (return -1, buf filled
+                                    with 0xEE: what a failed source wrote is not a seed) */
     uint32_t random_calls;     /**< random calls, failed ones included */
 } eps_fake_port_t;
 

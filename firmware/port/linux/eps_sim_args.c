@@ -225,7 +225,10 @@ static eps_sim_args_result_t apply_xcp_secret(const char *name, const char *val,
                       name, val);
         return EPS_SIM_ARGS_BAD;
     }
-    const size_t len = ((n > 0u) && (buf[n - 1u] == (uint8_t)'\n')) ? (n - 1u) : n;
+    size_t len = n;
+    if ((n > 0u) && (buf[n - 1u] == (uint8_t)'\n')) {
+        len = n - 1u; /* one trailing newline dropped */
+    }
     if ((len == 0u) || (len > EPS_SIM_SECRET_MAX) || (n > (EPS_SIM_SECRET_MAX + 1u))) {
         (void)fprintf(err,
                       "eps-sim: bad --%s file '%s' (the secret must be 1..%u bytes, one "

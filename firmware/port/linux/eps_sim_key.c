@@ -9,6 +9,12 @@
 
 #include "eps/eps_loop.h"
 
+/* room for any digest of libcrypto (SHA-256's is 32 bytes) */
+#define EPS_SIM_MAC_MAX 64u
+#if EVP_MAX_MD_SIZE > 64
+#error "EVP_MAX_MD_SIZE exceeds EPS_SIM_MAC_MAX"
+#endif
+
 bool eps_sim_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const uint8_t *key,
                        uint32_t key_len)
 {
@@ -21,7 +27,7 @@ bool eps_sim_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const u
     for (uint32_t i = 0u; i < EPS_XCP_SEED_BYTES; i++) {
         msg[1u + i] = seed[i];
     }
-    uint8_t mac[EVP_MAX_MD_SIZE];
+    uint8_t mac[EPS_SIM_MAC_MAX];
     unsigned int mac_len = 0u;
     if ((HMAC(EVP_sha256(), s->bytes, (int)s->len, msg, sizeof msg, mac, &mac_len) == NULL) ||
         (mac_len < EPS_SIM_KEY_BYTES)) {
