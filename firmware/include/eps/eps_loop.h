@@ -228,8 +228,9 @@ void eps_loop_config_default(eps_config_t *cfg);
 
 /**
  * Prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
- * state INIT, counters 0, and with cfg->xcp the XCP slave (eps_xcp_init: disconnected). The
- * port's functions are first called by the first eps_loop_tick().
+ * state INIT, counters 0, and with cfg->xcp the XCP slave (eps_xcp_init: disconnected, with
+ * cfg->xcp_key_check). cfg->calibration_allowed and its context are kept: the ticks ask it.
+ * The port's functions (and these callbacks) are first called by the first eps_loop_tick().
  * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, an XCP identifier above
  *         EPS_XCP_ID_MAX, equal to the other or to one of the protocol's, or a measured table
  *         that sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does
