@@ -97,9 +97,10 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     l->started = 0u;
     eps_xcp_t *const x = cfg->xcp;
     eps_xcp_tables_t *const tables = cfg->xcp_tables;
+    eps_xcp_key_check_t key_check = cfg->xcp_key_check;
     void *const key_ctx = cfg->xcp_key_ctx;
     if (x != NULL) {
-        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables, cfg->xcp_key_check, key_ctx);
+        eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables, key_check, key_ctx);
         l->xcp = x;
     }
     l->calibration_allowed = cfg->calibration_allowed;

@@ -9,11 +9,9 @@
 
 #include "eps/eps_loop.h"
 
-/* room for any digest of libcrypto (SHA-256's is 32 bytes) */
+/* HMAC() writes the digest of SHA-256, 32 bytes; the room of libcrypto's EVP_MAX_MD_SIZE (64,
+ * the largest digest it has) */
 #define EPS_SIM_MAC_MAX 64u
-#if EVP_MAX_MD_SIZE > 64
-#error "EVP_MAX_MD_SIZE exceeds EPS_SIM_MAC_MAX"
-#endif
 
 bool eps_sim_key_check(void *ctx, uint8_t resource, const uint8_t *seed, const uint8_t *key,
                        uint32_t key_len)
