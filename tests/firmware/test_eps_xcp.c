@@ -2776,7 +2776,7 @@ static void test_a_new_seed_for_every_get_seed(void **state)
     get_seed(RES_CAL_PAG, s1);
     get_seed(RES_CAL_PAG, s2);
     assert_int_equal(fake.random_calls, 2u);
-    assert_memory_not_equal(s1, s2, sizeof s1);
+    assert_true(memcmp(s1, s2, sizeof s1) != 0);
     /* the key of the first seed no longer unlocks: wrong key, the session ends */
     uint8_t key[EPS_XCP_SEED_BYTES];
     key_of(RES_CAL_PAG, s1, key);
@@ -2797,7 +2797,7 @@ static void test_a_new_seed_for_every_get_seed(void **state)
     check(CMD(0xF7, 16, key[0], key[1], key[2], key[3], key[4], key[5]),
           WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0));
     get_seed(RES_DAQ, s2);
-    assert_memory_not_equal(s1, s2, sizeof s1);
+    assert_true(memcmp(s1, s2, sizeof s1) != 0);
     /* the part received before is forgotten: what follows is a new key, of 10 bytes */
     check(CMD(0xF7, 10, key[6], key[7], key[8], key[9], key[10], key[11]),
           WANT(PID_RES, RES_DAQ, 0, 0, 0, 0, 0, 0));
