@@ -521,12 +521,6 @@ static void measure(eps_loop_t *l, uint32_t start)
     }
 }
 
-/* saturating +1 */
-static uint32_t inc_sat(uint32_t v)
-{
-    return (v == UINT32_MAX) ? v : (v + 1u);
-}
-
 /* The tick's grid periods, after the clock monitor (the first tick: 1, the grid starts). */
 static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
 {
@@ -536,8 +530,8 @@ static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
         l->next_status_us = start;
         return 1u;
     }
-    l->ticks_since_cmd = inc_sat(l->ticks_since_cmd);
-    l->ticks_since_status = inc_sat(l->ticks_since_status);
+    stat_add(&l->ticks_since_cmd, 1u); /* saturating, as the counters */
+    stat_add(&l->ticks_since_status, 1u);
     const uint32_t periods = clock_check(l, start);
     return (periods != UINT32_MAX) ? periods : grid_periods(l, start);
 }
