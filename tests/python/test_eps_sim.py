@@ -191,14 +191,19 @@ def test_runs_and_stops_on_signal(sig):
 
 @pytest.mark.skipif(not (kernel_has_can() and has_interface("vcan0")), reason="needs vcan0")
 @pytest.mark.parametrize("xcp, running, counters", [
-    ((), "XCP on 0x7F0/0x7F1", True),
-    (("--xcp-ids", "0x7E0,0x7E1"), "XCP on 0x7E0/0x7E1", True),
+    ((), "XCP on 0x7F0/0x7F1 (locked: no --xcp-secret)", True),
+    (("--xcp-ids", "0x7E0,0x7E1"), "XCP on 0x7E0/0x7E1 (locked: no --xcp-secret)", True),
+    (("--xcp-secret", "SECRET_FILE"), "XCP on 0x7F0/0x7F1 (seed & key: HMAC-SHA-256 of "
+     "--xcp-secret)", True),
     (("--no-xcp",), "no XCP slave", False),
 ])
-def test_start_and_stop_lines_name_the_xcp_slave(xcp, running, counters):
-    """The start line names the slave's identifiers (or that there is none), the stop line
-    ends with its counters only when there is one."""
+def test_start_and_stop_lines_name_the_xcp_slave(xcp, running, counters, tmp_path):
+    """The start line names the slave's identifiers and whether it can unlock (or that there is
+    none), the stop line ends with its counters only when there is one."""
     import re
+    secret = tmp_path / "secret"
+    secret.write_bytes(b"a secret of the test\n")
+    xcp = tuple(str(secret) if a == "SECRET_FILE" else a for a in xcp)
     p = subprocess.Popen([str(EPS_SIM), "--can", "vcan0", *xcp], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     time.sleep(0.5)
