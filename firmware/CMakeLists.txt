@@ -44,7 +44,7 @@ endif()
 add_library(eps_core_no_os OBJECT ${EPS_CORE_SOURCES})
 target_include_directories(eps_core_no_os PRIVATE ${EPS_CORE_INCLUDE_DIRS}
                                                   ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include)
-target_compile_options(eps_core_no_os PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_no_os.h)
+target_compile_options(eps_core_no_os PRIVATE -include ${CMAKE_CURRENT_LIST_DIR}/../cmake/eps_no_os.h)
 sat_target_warnings(eps_core_no_os)
 
 # The RAM port of the tests, the fuzzer, the benchmark and the Python bindings.

@@ -8,19 +8,8 @@
 #include <string.h>
 
 #include "eps/eps_xcp.h"
+#include "eps_int.h"
 
-/* a modular clock difference at or above this is a clock that ran backwards (note 18b) */
-#define EPS_CLOCK_BACKWARDS 0x80000000u
-
-/* Counters "since start, saturating" (protocol v1): they stop at UINT32_MAX, never wrap. */
-static void stat_add(uint32_t *counter, uint32_t n)
-{
-    if (n > (UINT32_MAX - *counter)) {
-        *counter = UINT32_MAX;
-    } else {
-        *counter += n;
-    }
-}
 
 static uint8_t saturate_u8(uint32_t v)
 {
@@ -124,9 +113,9 @@ static void transmit(eps_loop_t *l, eps_can_frame_t *f, uint32_t id)
     eps_e2e_p01_protect(f->data, (uint16_t)id);
     eps_port_tx_t r = l->port.tx(l->port.ctx, f);
     if (r == EPS_PORT_TX_FULL) {
-        stat_add(&l->stats.tx_full, 1u);
+        eps_count_add(&l->stats.tx_full, 1u);
     } else if (r != EPS_PORT_TX_OK) {
-        stat_add(&l->stats.tx_errors, 1u);
+        eps_count_add(&l->stats.tx_errors, 1u);
     } else {
         /* handed to the port: the caller counts it (cmds_answered, ...) */
     }
@@ -212,7 +201,7 @@ static void answer_slip_cmd(eps_loop_t *l, const uint8_t data[8])
     eps_can_frame_t f;
     eps_pack_torque(&a, f.data);
     transmit(l, &f, EPS_ID_TORQUE);
-    stat_add(&l->stats.cmds_answered, 1u);
+    eps_count_add(&l->stats.cmds_answered, 1u);
 }
 
 /* data: as answer_slip_cmd's */
@@ -230,28 +219,28 @@ static void answer_param_write(eps_loop_t *l, const uint8_t data[8])
     eps_can_frame_t f;
     eps_pack_param_ack(&a, f.data);
     transmit(l, &f, EPS_ID_PARAM_ACK);
-    stat_add(&l->stats.acks_answered, 1u);
+    eps_count_add(&l->stats.acks_answered, 1u);
 }
 
 static void rx_event(eps_loop_t *l, eps_port_rx_t r)
 {
     switch (r) {
     case EPS_PORT_RX_BUS_ERROR:
-        stat_add(&l->stats.bus_errors, 1u);
+        eps_count_add(&l->stats.bus_errors, 1u);
         break;
     case EPS_PORT_RX_OVERFLOW:
-        stat_add(&l->stats.rx_overflows, 1u);
+        eps_count_add(&l->stats.rx_overflows, 1u);
         break;
     case EPS_PORT_RX_BUS_OFF:
-        stat_add(&l->stats.bus_off_events, 1u);
+        eps_count_add(&l->stats.bus_off_events, 1u);
         l->stats.bus_off = 1u;
         break;
     case EPS_PORT_RX_BUS_RESTARTED:
-        stat_add(&l->stats.bus_restarts, 1u);
+        eps_count_add(&l->stats.bus_restarts, 1u);
         l->stats.bus_off = 0u;
         break;
     default: /* EPS_PORT_RX_ERROR, or a value a faulty port made up */
-        stat_add(&l->stats.rx_errors, 1u);
+        eps_count_add(&l->stats.rx_errors, 1u);
         break;
     }
 }
@@ -270,17 +259,17 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
         return; /* other identifiers, our own included: not counted */
     }
     if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc != EPS_FRAME_DLC)) {
-        stat_add(&l->stats.e2e_errors, 1u);
+        eps_count_add(&l->stats.e2e_errors, 1u);
         return;
     }
     uint8_t lost = 0u;
     eps_e2e_result_t r = eps_e2e_rx_check((is_cmd != 0u) ? &l->rx_cmd : &l->rx_param,
                                           (uint16_t)f->id, f->data, &lost);
     if (!EPS_E2E_ACCEPTED(r)) {
-        stat_add(&l->stats.e2e_errors, 1u);
+        eps_count_add(&l->stats.e2e_errors, 1u);
         return;
     }
-    stat_add(&l->stats.lost_frames, lost);
+    eps_count_add(&l->stats.lost_frames, lost);
     if (is_cmd != 0u) {
         l->last_cmd_us = l->tick_start_us;
         l->ticks_since_cmd = 0u;
@@ -290,7 +279,7 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     }
     uint16_t *n = (is_cmd != 0u) ? &l->n_cmd : &l->n_param;
     if (*n >= l->cfg.max_per_tick) {
-        stat_add(&l->stats.overload_drops, 1u);
+        eps_count_add(&l->stats.overload_drops, 1u);
         return;
     }
     (*n)++;
@@ -366,15 +355,9 @@ static void send_status(eps_loop_t *l)
     eps_can_frame_t f;
     eps_pack_status(&s, f.data);
     transmit(l, &f, EPS_ID_STATUS);
-    stat_add(&l->stats.status_sent, 1u);
+    eps_count_add(&l->stats.status_sent, 1u);
     l->window_exec_us = 0u;
     l->ticks_since_status = 0u;
-}
-
-/* true when the modular time now is at or after t (their distance below 2^31 µs). */
-static bool time_is_reached(uint32_t now, uint32_t t)
-{
-    return (uint32_t)(now - t) < EPS_CLOCK_BACKWARDS;
 }
 
 static void clock_fault(eps_loop_t *l)
@@ -382,7 +365,7 @@ static void clock_fault(eps_loop_t *l)
     l->clock_bad = 1u;
     l->clock_run = 0u;
     l->state = (uint8_t)EPS_STATUS_STATE_CLOCK_FAULT;
-    stat_add(&l->stats.clock_faults, 1u);
+    eps_count_add(&l->stats.clock_faults, 1u);
 }
 
 /* The clock monitor (docs/protocol.md, note 18b) on this tick's start. Returns the tick's
@@ -429,7 +412,7 @@ static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
 {
     const uint32_t period = l->cfg.period_us;
     uint32_t periods = 0u;
-    if (time_is_reached(start, l->release_us)) {
+    if (eps_time_is_reached(start, l->release_us)) {
         /* the nearest grid point, floor((elapsed + period / 2) / period): 1 when
          * period - half <= elapsed < 2 period - half (every tick on time, no division) */
         const uint32_t elapsed = start - l->release_us;
@@ -441,7 +424,7 @@ static uint32_t grid_periods(eps_loop_t *l, uint32_t start)
         }
     }
     if (periods > 1u) {
-        stat_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
+        eps_count_add(&l->stats.overruns, periods - 1u); /* releases that got no tick */
     }
     l->release_us += periods * period;
     return periods;
@@ -490,10 +473,10 @@ static void status_if_due(eps_loop_t *l, uint32_t start)
         if (l->ticks_since_status >= l->cfg.status_ticks) {
             send_status(l);
         }
-    } else if (time_is_reached(start, l->next_status_us)) {
+    } else if (eps_time_is_reached(start, l->next_status_us)) {
         send_status(l);
         l->next_status_us += EPS_STATUS_PERIOD_US;
-        if (time_is_reached(start, l->next_status_us)) {
+        if (eps_time_is_reached(start, l->next_status_us)) {
             l->next_status_us = start + EPS_STATUS_PERIOD_US;
         }
     } else {
@@ -517,7 +500,7 @@ static void measure(eps_loop_t *l, uint32_t start)
     }
     const uint32_t late = end - l->release_us;
     if ((l->clock_bad == 0u) && (late < EPS_CLOCK_BACKWARDS) && (late > l->cfg.period_us)) {
-        stat_add(&l->stats.overruns, 1u);
+        eps_count_add(&l->stats.overruns, 1u);
     }
 }
 
@@ -530,8 +513,8 @@ static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
         l->next_status_us = start;
         return 1u;
     }
-    stat_add(&l->ticks_since_cmd, 1u); /* saturating, as the counters */
-    stat_add(&l->ticks_since_status, 1u);
+    eps_count_add(&l->ticks_since_cmd, 1u); /* saturating, as the counters */
+    eps_count_add(&l->ticks_since_status, 1u);
     const uint32_t periods = clock_check(l, start);
     return (periods != UINT32_MAX) ? periods : grid_periods(l, start);
 }
@@ -541,9 +524,9 @@ static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
 static void activate(eps_loop_t *l)
 {
     uint32_t rebuilt = EPS_PARAM_SLOTS;
-    stat_add(&l->stats.switch_errors, eps_params_switch(&l->params, &rebuilt));
+    eps_count_add(&l->stats.switch_errors, eps_params_switch(&l->params, &rebuilt));
     if (rebuilt < EPS_PARAM_SLOTS) {
-        stat_add(&l->stats.activations, 1u);
+        eps_count_add(&l->stats.activations, 1u);
         if ((l->have_valid != 0u) && (rebuilt == l->valid_set)) {
             end_tracking(l);
         }
@@ -580,7 +563,7 @@ void eps_loop_tick(eps_loop_t *l)
         eps_xcp_event(l->xcp, l, start); /* DAQ of event channel 0, when due */
     }
     activate(l); /* the oldest waiting commit or attach, if any (note 12) */
-    stat_add(&l->stats.ticks, 1u);
+    eps_count_add(&l->stats.ticks, 1u);
     measure(l, start);
 }
 

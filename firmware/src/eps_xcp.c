@@ -10,6 +10,7 @@
  */
 #include "eps/eps_xcp.h"
 
+#include "eps_int.h"
 #include "eps_xcp_table.h"
 
 #include <stddef.h>
@@ -88,14 +89,6 @@
 #error "the table stride must be a power of two of at least 32 (its division a shift)"
 #endif
 
-/* Counters saturate at UINT32_MAX (as eps_stats_t's). */
-static void stat_inc(uint32_t *counter)
-{
-    if (*counter < UINT32_MAX) {
-        (*counter)++;
-    }
-}
-
 static uint16_t xcp_get_u16(const uint8_t *p)
 {
     return (uint16_t)((uint16_t)p[0] | (uint16_t)((uint16_t)p[1] << 8));
@@ -120,12 +113,6 @@ static void xcp_put_u32(uint8_t *p, uint32_t v)
     p[3] = (uint8_t)(v >> 24);
 }
 
-/* true when the modular time now is at or after t (their distance below 2^31 µs). */
-static bool xcp_time_is_reached(uint32_t now, uint32_t t)
-{
-    return (uint32_t)(now - t) < 0x80000000u;
-}
-
 /* One frame on the answer identifier, DLC 8; a refusal is counted, never retried. */
 static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
 {
@@ -133,7 +120,7 @@ static void xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f)
     f->flags = 0u;
     f->dlc = EPS_XCP_MAX_CTO;
     if (l->port.tx(l->port.ctx, f) != EPS_PORT_TX_OK) {
-        stat_inc(&x->stats.tx_refused);
+        eps_count_add(&x->stats.tx_refused, 1u);
     }
 }
 
@@ -490,7 +477,7 @@ static void send_dto(eps_xcp_t *x, const eps_loop_t *l, uint32_t odt)
         f.data[1u + i] = x->meas[o->src[i]];
     }
     xcp_transmit(x, l, &f);
-    stat_inc(&x->stats.daq_frames);
+    eps_count_add(&x->stats.daq_frames, 1u);
 }
 
 /* --- the commands: each gets a frame of at least its length (min_len) --------------------- */
@@ -1168,7 +1155,7 @@ void eps_xcp_receive(eps_xcp_t *x, const eps_can_frame_t *f)
 {
     if (((f->flags & (EPS_CAN_FLAG_RTR | EPS_CAN_FLAG_FD)) != 0u) || (f->dlc == 0u) ||
         (f->dlc > EPS_XCP_MAX_CTO) || (x->have_cmd != 0u)) {
-        stat_inc(&x->stats.rx_dropped);
+        eps_count_add(&x->stats.rx_dropped, 1u);
         return;
     }
     (void)memset(x->cmd, 0, sizeof x->cmd);
@@ -1184,7 +1171,7 @@ void eps_xcp_answer(eps_xcp_t *x, eps_loop_t *l)
     }
     x->have_cmd = 0u;
     if ((x->connected == 0u) && (x->cmd[0] != EPS_XCP_CMD_CONNECT)) {
-        stat_inc(&x->stats.ignored); /* the standard: nothing but CONNECT before CONNECT */
+        eps_count_add(&x->stats.ignored, 1u); /* the standard: nothing but CONNECT before CONNECT */
         return;
     }
     eps_can_frame_t f;
@@ -1194,9 +1181,9 @@ void eps_xcp_answer(eps_xcp_t *x, eps_loop_t *l)
     if (err != XCP_NO_ERROR) {
         f.data[0] = EPS_XCP_PID_ERR;
         f.data[1] = err;
-        stat_inc(&x->stats.errors);
+        eps_count_add(&x->stats.errors, 1u);
     }
-    stat_inc(&x->stats.cmds);
+    eps_count_add(&x->stats.cmds, 1u);
     xcp_transmit(x, l, &f);
 }
 
@@ -1206,11 +1193,11 @@ void eps_xcp_event(eps_xcp_t *x, const eps_loop_t *l, uint32_t start_us)
         x->event_started = 1u;
         x->next_event_us = start_us;
     }
-    if (!xcp_time_is_reached(start_us, x->next_event_us)) {
+    if (!eps_time_is_reached(start_us, x->next_event_us)) {
         return;
     }
     x->next_event_us += XCP_EVENT_PERIOD_US;
-    if (xcp_time_is_reached(start_us, x->next_event_us)) {
+    if (eps_time_is_reached(start_us, x->next_event_us)) {
         x->next_event_us = start_us + XCP_EVENT_PERIOD_US; /* after a stall: a new grid */
     }
     bool sampled = false;

@@ -2,17 +2,8 @@
  * sat_fixed.h - internal integer helpers shared by the init functions of lib/ (not public).
  * All of them run at init time; none is called per evaluation.
  *
- * Layering of lib/ (each header includes only those below it; none calls back up):
- *   lib/src/sat_fixed.h   <stdint.h> only: pure integer arithmetic, nothing of the library
- *   sat/sat_types.h       <stdint.h> (generated): sat_status_t, parameter ids, sat_params_t
- *   sat/sat_torque.h      <stdint.h>: sat_torque_t, SAT_FLAG_*, sat_torque_trunc_mNm()
- *   sat/sat_lut.h         sat_types.h, sat_torque.h: the table types, engine, models 1..3
- *   sat/sat.h             sat_types.h, sat_torque.h, sat_lut.h: the whole public API
- *   lib/src/sat_model.h   sat/sat.h: the common start of a model init and the short paths of
- *                         the evaluations (private)
- *   lib/src/generated/sat_param_rules.h  sat/sat_types.h (generated): the range table,
- *                         for sat_params.c only
- * This header is included by sat_params.c, sat_analytic.c, sat_lut.c, sat_empirical.c.
+ * It depends on nothing of the library (lib/'s include graph: the overview of sat/sat.h) and
+ * is included by sat_params.c, sat_analytic.c, sat_lut.c, sat_empirical.c.
  */
 #ifndef SAT_FIXED_H
 #define SAT_FIXED_H

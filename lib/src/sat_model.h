@@ -6,8 +6,8 @@
  *
  * Layering: sits on top of the public API (sat/sat.h, for sat_params_validate()); included by
  * the model sources sat_analytic.c, sat_empirical.c, sat_lut.c and sat_tire.c only, never by
- * sat_params.c, whose validation it calls, nor by any header. See lib/src/sat_fixed.h for the
- * whole graph.
+ * sat_params.c, whose validation it calls, nor by any header. See sat/sat.h's overview for
+ * the whole graph.
  */
 #ifndef SAT_MODEL_H
 #define SAT_MODEL_H

@@ -31,7 +31,7 @@ add_test(NAME lib_undefined_symbols_rejects_unreadable
 set_tests_properties(lib_undefined_symbols_rejects_unreadable PROPERTIES WILL_FAIL TRUE)
 endif()
 
-# The one-way include graph of lib/ (the top of lib/src/sat_fixed.h): each header compiles on
+# The one-way include graph of lib/ (the overview of lib/include/sat/sat.h): each header compiles on
 # its own and pulls in exactly the headers of lib/ below it. Negative control: sat/sat_lut.h
 # held to the bottom layer's rule (nothing of the library) must fail.
 set(SAT_LAYER_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${CMAKE_C_COMPILER})

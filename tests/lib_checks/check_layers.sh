@@ -2,7 +2,7 @@
 # check_layers.sh CC HEADER [ALLOWED...]: HEADER (a path under lib/) compiles on its own (C99,
 # -Werror) and the headers of lib/ it pulls in, directly or not, are exactly ALLOWED (file
 # names; none = it depends on nothing of the library). Holds lib/ to its one-way include graph
-# (the top of lib/src/sat_fixed.h): a lower header that includes a higher one fails.
+# (the overview of lib/include/sat/sat.h): a lower header that includes a higher one fails.
 cc=$1; header=$2; shift 2
 lib=$(cd "$(dirname "$0")/../../lib" && pwd)
 # -H lists every header opened, one per line on stderr, prefixed with dots for the depth

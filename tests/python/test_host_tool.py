@@ -312,8 +312,9 @@ def point(p, model, slip_mdeg, code, measured=None):
     return pt
 
 
-def old_rule_passes(pt, p) -> bool:
-    """The rule before: |code - reference| <= 0.5 + max(1 mN·m, 1e-6 M_tmax) / 100 mN·m."""
+def loose_rule_passes(pt, p) -> bool:
+    """A looser rule than the nearest code: |code - reference| <= 0.5 + max(1 mN·m, 1e-6 M_tmax)
+    / 100 codes."""
     return pt.err_codes <= 0.5 + max(1.0, 1e-6 * ref.mtmax(p) * 1e3) / 100 + 1e-9
 
 
@@ -326,7 +327,7 @@ def test_model0_one_code_off_the_nearest_is_a_mismatch():
     assert good.ref_mNm / 100 == pytest.approx(exact, abs=1e-9)  # the reference agrees
     assert good.expected_code == 3986 and good.mismatch is None
     assert off.err_codes == pytest.approx(0.509, abs=1e-9)
-    assert old_rule_passes(off, RHS)  # 0.509 <= 0.5 + 1 mN·m: the old rule let it pass
+    assert loose_rule_passes(off, RHS)  # 0.509 <= 0.5 + 1 mN·m: the looser rule lets it pass
     assert off.mismatch is not None and "nearest code 3986" in off.mismatch
     # and mirrored (M(-d) = -M(d)); two codes off never passed
     assert point(RHS, 0, -1150, -3986).mismatch is None

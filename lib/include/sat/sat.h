@@ -14,10 +14,18 @@
  * Units are in the names: _mdeg = 0.001 deg, _mNm = 0.001 N·m, _e4 = 0.0001 (dimensionless or
  * in the named SI unit), _N = newton.
  *
- * Layering: the top of lib/'s public headers. It includes sat/sat_types.h (result codes,
- * parameter ids and ranges, sat_params_t; generated), sat/sat_torque.h (sat_torque_t and its
- * flags) and sat/sat_lut.h (the table types and models 1..3), none of which includes it
- * (include graph of lib/: lib/src/sat_fixed.h).
+ * Layering of lib/ (each header includes only those below it; none calls back up; checked by
+ * tests/lib_checks):
+ *   lib/src/sat_fixed.h   <stdint.h> only: pure integer arithmetic, nothing of the library
+ *   sat/sat_types.h       <stdint.h> (generated): sat_status_t, parameter ids, sat_params_t
+ *   sat/sat_torque.h      <stdint.h>: sat_torque_t, SAT_FLAG_*, sat_torque_trunc_mNm()
+ *   sat/sat_lut.h         sat_types.h, sat_torque.h: the table types, engine, models 1..3
+ *   sat/sat.h             sat_types.h, sat_torque.h, sat_lut.h: the whole public API (this
+ *                         header, the top of the public ones)
+ *   lib/src/sat_model.h   sat/sat.h: the common start of a model init and the short paths of
+ *                         the evaluations (private)
+ *   lib/src/generated/sat_param_rules.h  sat/sat_types.h (generated): the range table,
+ *                         for sat_params.c only
  */
 #ifndef SAT_SAT_H
 #define SAT_SAT_H
