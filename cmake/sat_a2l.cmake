@@ -1,7 +1,7 @@
 # sat_a2l(TARGET OUTPUT): the A2L file of the XCP slave of the linked image TARGET (an
 # executable that links the firmware core), written to OUTPUT after TARGET is linked and again
 # when the generator or the map's source changes: `sat-gen a2l --elf <image> -o OUTPUT`
-# (host_tools/sat_tools/gen_a2l.py, docs/xcp.md "The A2L"), run by the checkout's .venv/
+# (host_tools/sat_tools/gen/a2l.py, docs/xcp.md "The A2L"), run by the checkout's .venv/
 # (host_tools/setup), part of `all`. Without that Python, or without pyelftools and sat_tools
 # in it, the rule is left out with a STATUS message: the build goes on without the A2L.
 # SAT_A2L=OFF leaves it out as well. A2L rules are added by this repository's own builds only.
@@ -18,7 +18,7 @@ function(sat_a2l target output)
   if(NOT checked)
     set(ready OFF)
     if(EXISTS "${SAT_A2L_PYTHON}")
-      execute_process(COMMAND "${SAT_A2L_PYTHON}" -c "import elftools, sat_tools.gen_a2l"
+      execute_process(COMMAND "${SAT_A2L_PYTHON}" -c "import elftools, sat_tools.gen.a2l"
                       RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
       if(rc EQUAL 0)
         set(ready ON)
@@ -37,10 +37,10 @@ function(sat_a2l target output)
   set(root "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/..")
   set(tools "${root}/host_tools/sat_tools")
   add_custom_command(OUTPUT "${output}"
-    COMMAND "${SAT_A2L_PYTHON}" -m sat_tools.codegen a2l --elf $<TARGET_FILE:${target}> -o "${output}"
+    COMMAND "${SAT_A2L_PYTHON}" -m sat_tools.gen.cli a2l --elf $<TARGET_FILE:${target}> -o "${output}"
     COMMAND "${CMAKE_COMMAND}" -E touch "${output}"
-    DEPENDS ${target} "${tools}/gen_a2l.py" "${tools}/xcp_layout.py" "${tools}/params.py"
-            "${tools}/codegen.py" "${tools}/data/sat_params.toml" "${tools}/data/xcp.aml"
+    DEPENDS ${target} "${tools}/gen/a2l.py" "${tools}/spec/xcp_map.py" "${tools}/model/params.py"
+            "${tools}/gen/cli.py" "${tools}/data/sat_params.toml" "${tools}/data/xcp.aml"
             "${root}/firmware/can/sat_ecu.dbc" "${root}/lib/include/sat/sat.h"
     COMMENT "sat-gen a2l: ${output} from ${target}"
     VERBATIM)

@@ -15,10 +15,12 @@ import sys
 
 import numpy as np
 
-from sat_tools import protocol as proto
-from sat_tools import sweep_engine, sweep_plan, sweep_rule
-from sat_tools.ecu import Ecu, open_bus
-from sat_tools.params import builtin_tires
+from sat_tools.host.ecu import Ecu, open_bus
+from sat_tools.host.sweep import engine as sweep_engine
+from sat_tools.host.sweep import plan as sweep_plan
+from sat_tools.host.sweep import rule as sweep_rule
+from sat_tools.model.params import builtin_tires
+from sat_tools.spec import can as proto
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EPS_SIM = ROOT / "build" / "host" / "firmware" / "eps-sim"

@@ -10,8 +10,8 @@ import time
 
 import can
 
-from sat_tools import protocol as proto
-from sat_tools.ecu import Ecu, open_bus
+from sat_tools.host.ecu import Ecu, open_bus
+from sat_tools.spec import can as proto
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EPS_SIM = pathlib.Path(os.environ.get("SAT_EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import pytest
 
-from sat_tools import protocol as proto
-from sat_tools import reference as ref
-from sat_tools import sweep_engine, sweep_plan, sweep_report
-from sat_tools.params import PARAMS, TireParams, builtin_tires
+from sat_tools.host.sweep import engine as sweep_engine
+from sat_tools.host.sweep import plan as sweep_plan
+from sat_tools.host.sweep import report as sweep_report
+from sat_tools.model import reference as ref
+from sat_tools.model.params import PARAMS, TireParams, builtin_tires
+from sat_tools.spec import can as proto
 
 VI3, RHS = (t.params for t in builtin_tires())
 
@@ -107,7 +109,7 @@ def test_parameter_configuration_and_sweep_of_the_new_set(sim):
 def test_paper_figures_from_eps_sim(sim, tmp_path):
     """The paper's Fig. 1 and Fig. 2 with eps-sim's answers over vcan0 laid over the double
     reference of the catalogue: every drawn answer on its curve (exit 0), every curve drawn."""
-    from sat_tools import paper_figures
+    from sat_tools.verify import paper_figures
     res, _ = sweep(sim, [0, 1], [0, 1, 2], sweep_plan.slip_range_mdeg(0, 14, 0.25),
                    params_of={0: VI3, 1: RHS})
     assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)

@@ -19,10 +19,10 @@ import numpy as np
 import pytest
 
 from hilsim import sat_host
-from sat_tools import fit
-from sat_tools import protocol as proto
-from sat_tools import reference as ref
-from sat_tools.params import TireParams, load_tire
+from sat_tools.fit import cli as fit
+from sat_tools.model import reference as ref
+from sat_tools.model.params import TireParams, load_tire
+from sat_tools.spec import can as proto
 
 # a tire unlike the built-in sets: C_theta 300 N·m/deg, theta_A 4.2 deg, theta_B 11.5 deg,
 # K_t 1.25, phi 0.7

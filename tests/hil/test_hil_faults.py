@@ -3,7 +3,7 @@ falls silent, and bursts at and beyond the per-tick limit. Every case checks thr
 
 - no accepted command is lost within the per-tick limit: every SAT_SLIP_CMD sent while the
   bus is up gets its SAT_TORQUE with the right seq, correct against the double reference
-  (sat_tools.sweep_rule's acceptance rule, as test_hil.py's sweeps), and eps-sim's stop line
+  (sat_tools.host.sweep.rule's acceptance rule, as test_hil.py's sweeps), and eps-sim's stop line
   agrees: SAT_TORQUE sent = answers the host accepted, commands = SAT_TORQUE + overload_drops;
 - the fault is counted, in eps-sim's stop line on stderr (hilsim.parse_stop_line), and
   nothing else is;
@@ -42,9 +42,9 @@ import numpy as np
 import pytest
 
 from hilsim import CHANNEL
-from sat_tools import protocol as proto
-from sat_tools import sweep_rule
-from sat_tools.ecu import Ecu
+from sat_tools.host.ecu import Ecu
+from sat_tools.host.sweep import rule as sweep_rule
+from sat_tools.spec import can as proto
 from test_hil import VI3
 
 # linux/can/error.h: error classes (can_id bits) and the detail bytes used here

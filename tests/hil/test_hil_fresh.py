@@ -10,10 +10,10 @@ import can
 import pytest
 
 from hilsim import CHANNEL, sat_host
-from sat_tools import protocol as proto
-from sat_tools import reference as ref
-from sat_tools.ecu import Ecu, EcuError
-from sat_tools.params import TireParams
+from sat_tools.host.ecu import Ecu, EcuError
+from sat_tools.model import reference as ref
+from sat_tools.model.params import TireParams
+from sat_tools.spec import can as proto
 from test_hil import VI3, _slip_cmd
 
 
@@ -170,8 +170,11 @@ def test_measured_table_attached_by_option(start_sim):
     """eps-sim --attach-measured 0: model 3 on set 0 answers from the example table, which
     must match the bench points it was made from (linear between them)."""
     from hilsim import ROOT
-    from sat_tools import sweep_engine, sweep_plan, sweep_report, sweep_rule
-    from sat_tools.bench_csv import read_measured_csv
+    from sat_tools.host.sweep import engine as sweep_engine
+    from sat_tools.host.sweep import plan as sweep_plan
+    from sat_tools.host.sweep import report as sweep_report
+    from sat_tools.host.sweep import rule as sweep_rule
+    from sat_tools.model.bench_csv import read_measured_csv
     sim = start_sim("--attach-measured", "0")
     m = read_measured_csv(ROOT / "host_tools" / "sat_tools" / "data" / "measured_example.csv",
                           zero_tol_Nm=float("inf"))
@@ -199,7 +202,7 @@ def test_sat_host_command_line_runs_back_to_back(start_sim, tmp_path):
     r = sat_host("config", "write", "--set", "6", "--tire", str(tire), "--param", "k_t=1.36")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "commit: OK" in r.stdout
-    from sat_tools.params import load_tire
+    from sat_tools.model.params import load_tire
     want = load_tire(tire).params
     assert sim.ecu.read_set(6) == TireParams(**{**want.__dict__, "k_t_e4": 13600})
     log = tmp_path / "sweep.asc"

@@ -16,9 +16,11 @@ import can
 import pytest
 
 from hilsim import CHANNEL, EPS_SIM, Sim, sat_host
-from sat_tools import sweep_plan, sweep_report, xcp_host
-from sat_tools.ecu import open_bus
-from sat_tools.params import PARAMS, TireParams, builtin_tires
+from sat_tools.host import xcp_master as xcp_host
+from sat_tools.host.ecu import open_bus
+from sat_tools.host.sweep import plan as sweep_plan
+from sat_tools.host.sweep import report as sweep_report
+from sat_tools.model.params import PARAMS, TireParams, builtin_tires
 from test_hil import sweep
 
 VI3, RHS = (t.params for t in builtin_tires())
@@ -137,8 +139,9 @@ def test_load_a_table_from_a_bench_csv_and_sweep_it(sim, xcp, tmp_path):
     model 3 table: a sweep of set 0's model 3 then matches the CSV's piecewise-linear data
     within the generator's bound E3 (sweep_rule's model 3 rule); a load into another set while
     set 0 holds it is refused (result 2); unloaded, set 0 has no model 3 table again."""
-    from sat_tools import codegen, sweep_rule
-    from sat_tools.bench_csv import read_measured_csv
+    from sat_tools.gen import cli as codegen
+    from sat_tools.host.sweep import rule as sweep_rule
+    from sat_tools.model.bench_csv import read_measured_csv
     csv = tmp_path / "rhs.csv"
     assert codegen.main(["synthetic-csv", "-o", str(csv), "--tire", "1", "--to-deg", "13",
                          "--step-deg", "0.5", "--noise-Nm", "2", "--seed", "7"]) == 0

@@ -4,8 +4,8 @@ import pytest
 from fake_ecu import FakeEcu
 
 from eps_ctypes import EpsLib
-from sat_tools.clib import SatLib
-from sat_tools.params import builtin_tires
+from sat_tools.model.params import builtin_tires
+from sat_tools.verify.clib import SatLib
 
 
 def pytest_configure(config):

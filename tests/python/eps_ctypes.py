@@ -9,7 +9,7 @@ import ctypes
 import os
 import pathlib
 
-from sat_tools.protocol import database
+from sat_tools.spec.can import database
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
 DEFAULT_PATH = REPO_ROOT / "build" / "host" / "firmware" / "libeps_py.so"

@@ -9,8 +9,8 @@ import time
 import can
 
 from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR
-from sat_tools import protocol as proto
-from sat_tools import xcp_host
+from sat_tools.host import xcp_master as xcp_host
+from sat_tools.spec import can as proto
 
 # the secret of the fake's XCP key check (eps-sim's rule: HMAC-SHA-256 of resource || seed)
 XCP_SECRET = b"fake ECU secret"

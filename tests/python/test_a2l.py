@@ -1,7 +1,7 @@
-"""The A2L file of the XCP slave (`sat-gen a2l`, sat_tools.gen_a2l, docs/xcp.md "The A2L"):
+"""The A2L file of the XCP slave (`sat-gen a2l`, sat_tools.gen.a2l, docs/xcp.md "The A2L"):
 the host build writes eps-sim.a2l from the linked eps-sim; a2ltool's consistency check finds
 no problem in it; read back with pya2ldb it has every object the map has, at the address
-sat_tools.xcp_layout gives, with the parameter table's limits; the IF_DATA is the slave's
+sat_tools.spec.xcp_map gives, with the parameter table's limits; the IF_DATA is the slave's
 (CAN identifiers, DAQ limits); a Cortex-M image of a cross build gives the same A2L. An image
 whose descriptor differs from this source exits 1 naming the difference; bad input exits 2.
 
@@ -19,7 +19,10 @@ import sys
 
 import pytest
 
-from sat_tools import codegen, gen_a2l, params, xcp_layout
+from sat_tools.gen import a2l as gen_a2l
+from sat_tools.gen import cli as codegen
+from sat_tools.model import params
+from sat_tools.spec import xcp_map as xcp_layout
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EPS_SIM = pathlib.Path(os.environ.get("EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))
@@ -46,7 +49,7 @@ def _cortex_image() -> pathlib.Path:
 
 
 def sat_gen(*args):
-    return subprocess.run([sys.executable, "-m", "sat_tools.codegen", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "sat_tools.gen.cli", *map(str, args)],
                           capture_output=True, text=True, timeout=60)
 
 

@@ -6,9 +6,9 @@ import pathlib
 import numpy as np
 import pytest
 
-from sat_tools import compare
-from sat_tools import reference as ref
-from sat_tools.params import PARAMS, Status, TireParams, check_value
+from sat_tools.model import reference as ref
+from sat_tools.model.params import PARAMS, Status, TireParams, check_value
+from sat_tools.verify import compare
 
 REPORT = pathlib.Path(__file__).resolve().parents[2] / "build" / "reports" / "c_vs_reference.md"
 SEED = 20261214

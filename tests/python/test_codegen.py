@@ -8,7 +8,9 @@ import subprocess
 
 import pytest
 
-from sat_tools import codegen, gen_params, gen_protocol
+from sat_tools.gen import cli as codegen
+from sat_tools.gen import params_c as gen_params
+from sat_tools.gen import protocol_c as gen_protocol
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -99,7 +101,7 @@ def test_stale_tables_are_detected(tmp_path, monkeypatch):
     i = next(k for k, line in enumerate(lines) if line.startswith("1.000,"))
     lines[i] = "1.000,175.0000"
     csv_copy.write_text("\n".join(lines) + "\n")
-    monkeypatch.setattr(codegen, "EXAMPLE_CSV", csv_copy)
+    monkeypatch.setattr(codegen, "example_csv", lambda: csv_copy)
     assert codegen.main(args) == 1
     assert codegen.main(["tables", "--root", str(root)]) == 0  # regenerates
     assert codegen.main(args) == 0

@@ -13,7 +13,7 @@ import cantools
 import pytest
 
 from eps_ctypes import SIGNALS, EpsLib
-from sat_tools import protocol as proto
+from sat_tools.spec import can as proto
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"

@@ -1,4 +1,4 @@
-"""`sat-fit` (sat_tools.fit): tires generated from known parameters are recovered, the synthetic
+"""`sat-fit` (sat_tools.fit.cli): tires generated from known parameters are recovered, the synthetic
 example gives back the VI-3 set, bad data exit 2 with one line and write nothing, the
 catalogue file it writes loads with params.load_tire().
 
@@ -16,7 +16,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from sat_tools import fit, params, reference, resources
+from sat_tools import resources
+from sat_tools.fit import cli as fit
+from sat_tools.model import params, reference
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLE = resources.data_file("measured_example.csv")
@@ -180,7 +182,7 @@ def test_version_and_entry_point(capsys):
     assert exc.value.code == 0
     assert capsys.readouterr().out.startswith("sat-fit ")
     scripts = tomllib.loads((ROOT / "host_tools" / "pyproject.toml").read_text())["project"]["scripts"]
-    assert scripts["sat-fit"] == "sat_tools.fit:main"
+    assert scripts["sat-fit"] == "sat_tools.fit.cli:main"
 
 
 def _grouped_csv(path: pathlib.Path, groups: dict[tuple[str, str], tuple]) -> pathlib.Path:

@@ -1,7 +1,7 @@
 """The host side of protocol v1: E2E vector, receiver rules, torque quantisation."""
 import pytest
 
-from sat_tools import protocol as proto
+from sat_tools.spec import can as proto
 
 
 def frame(frame_id, counter, payload=b"\0" * 7):

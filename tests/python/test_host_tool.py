@@ -13,10 +13,17 @@ import can
 import numpy as np
 import pytest
 
-from sat_tools import bench_csv, cli, codegen, lut_build, sweep_engine, sweep_plan, sweep_report, sweep_rule
-from sat_tools import protocol as proto
-from sat_tools import reference as ref
-from sat_tools.params import builtin_tires
+from sat_tools.gen import cli as codegen
+from sat_tools.host import cli
+from sat_tools.host.sweep import engine as sweep_engine
+from sat_tools.host.sweep import plan as sweep_plan
+from sat_tools.host.sweep import report as sweep_report
+from sat_tools.host.sweep import rule as sweep_rule
+from sat_tools.lut import build as lut_build
+from sat_tools.model import bench_csv
+from sat_tools.model import reference as ref
+from sat_tools.model.params import builtin_tires
+from sat_tools.spec import can as proto
 
 TIRES = [t.params for t in builtin_tires()]
 VI3, RHS = TIRES
@@ -301,7 +308,7 @@ def test_expectation_measured_needs_a_reference():
 
 # --- the acceptance rule ------------------------------------------------------------------
 # Expected codes come from the paper's formulas with the built-in sets' values (the numbers
-# in the comments) and from sat_tools.reference, never from the C code.
+# in the comments) and from sat_tools.model.reference, never from the C code.
 
 def point(p, model, slip_mdeg, code, measured=None):
     """A point of a sweep of (p, model) at one slip, answered with `code` (result 0)."""
@@ -657,7 +664,7 @@ def test_check_a_corrupted_crc_is_an_e2e_failure(fake, capsys, tmp_path):
 def test_check_uses_the_committed_sets_of_the_log(fake, capsys, tmp_path):
     ch = fake()
     log = tmp_path / "cfg.log"
-    tire = pathlib.Path(cli.__file__).parent / "catalogue" / "rhs.toml"
+    tire = pathlib.Path(cli.__file__).parents[1] / "catalogue" / "rhs.toml"
     code, _, err = run(capsys, "--log", str(log), "--interface", "virtual", "--channel", ch,
                        "config", "write", "--set", "5", "--tire", str(tire))
     assert code == 0, err
@@ -844,7 +851,7 @@ def _figure_sweep(fake, capsys, tmp_path) -> pathlib.Path:
 
 
 def test_paper_figures_from_a_sweep(fake, capsys, tmp_path):
-    from sat_tools import paper_figures
+    from sat_tools.verify import paper_figures
     csv_path = _figure_sweep(fake, capsys, tmp_path)
     figs = tmp_path / "figs"
     assert paper_figures.main([str(csv_path), "--out", str(figs)]) == 0
@@ -874,7 +881,7 @@ def _edit_row(csv_path: pathlib.Path, pick, edit) -> None:
 
 
 def test_paper_figures_refuse_an_answer_off_its_curve(fake, capsys, tmp_path):
-    from sat_tools import paper_figures
+    from sat_tools.verify import paper_figures
     csv_path = _figure_sweep(fake, capsys, tmp_path)
     at_3deg = (lambda c: c["set"] == "0" and c["model"] == "0" and c["slip_mdeg"] == "3000")
     _edit_row(csv_path, at_3deg, lambda c: c.update(torque_code=str(int(c["torque_code"]) + 1)))
@@ -895,7 +902,7 @@ def test_paper_figures_refuse_an_answer_off_its_curve(fake, capsys, tmp_path):
     ("set,model,slip_mdeg,result,torque_code,mismatch\n0,0,1000\n", "line 2: not a row of sweep.csv"),
 ])
 def test_paper_figures_bad_input_exit_2(capsys, tmp_path, text, expect):
-    from sat_tools import paper_figures
+    from sat_tools.verify import paper_figures
     src = tmp_path / "s.csv"
     src.write_text(text)
     assert paper_figures.main([str(src), "--out", str(tmp_path / "o")]) == 2
@@ -907,7 +914,7 @@ def test_paper_figures_bad_input_exit_2(capsys, tmp_path, text, expect):
 
 
 def test_paper_figures_a_curve_without_answers_fails(capsys, tmp_path):
-    from sat_tools import paper_figures
+    from sat_tools.verify import paper_figures
     src = tmp_path / "s.csv"
     src.write_text("set,model,slip_mdeg,result,torque_code,mismatch\n")
     assert paper_figures.main([str(src)]) == 1

@@ -20,7 +20,7 @@ import sys
 
 import pytest
 
-from sat_tools import cli
+from sat_tools.host import cli
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONSTRAINTS = ROOT / "host_tools" / "constraints.txt"

@@ -10,10 +10,14 @@ import re
 import numpy as np
 import pytest
 
-from sat_tools import bench_csv, codegen, compare, lut_build, lut_model
-from sat_tools import clib as clib_mod
-from sat_tools import reference as ref
-from sat_tools.params import Status
+from sat_tools.gen import cli as codegen
+from sat_tools.lut import build as lut_build
+from sat_tools.lut import table as lut_model
+from sat_tools.model import bench_csv
+from sat_tools.model import reference as ref
+from sat_tools.model.params import Status
+from sat_tools.verify import clib as clib_mod
+from sat_tools.verify import compare
 
 CODES = np.arange(-32768, 32768, dtype=np.int64)
 N_RANDOM = 300
@@ -302,15 +306,15 @@ def test_csv_to_table_and_cli(tmp_path, capsys):
 
 
 def test_ctypes_mirrors_match_the_c_structs(clib):
-    """clib.py's CParams and CLut have the C layout (SatLib refuses to load otherwise), and
+    """verify/clib.py's CParams and CLut have the C layout (SatLib refuses to load otherwise), and
     the check notices a mirror that lacks the last fields of sat_lut_t."""
     import ctypes
 
-    from sat_tools import clib as clib_mod
+    from sat_tools.verify import clib as clib_mod
     assert clib_mod.layout_mismatches(clib._lib) == []
     assert clib._lib.sat_py_layout(99) == -1
 
-    class Truncated(ctypes.Structure):  # what clib.py mirrored before the bucket fields
+    class Truncated(ctypes.Structure):  # what verify/clib.py mirrored before the bucket fields
         _fields_ = clib_mod.CLut._fields_[:10]
     bad = clib_mod.layout_mismatches(clib._lib, lut_cls=Truncated)
     assert any("sizeof(sat_lut_t)" in b for b in bad) and any("bucket_shift" in b for b in bad)

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from sat_tools import paper_claims as pc
+from sat_tools.verify import paper_claims as pc
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from sat_tools import reference as ref
+from sat_tools.model import reference as ref
 
 A_VI3 = 0.225          # m
 K_VI3 = 2 * 267 / 0.225  # (10), N/deg

@@ -12,7 +12,10 @@ import subprocess
 import pytest
 
 import sat_tools
-from sat_tools import cli, codegen, compare, version
+from sat_tools import version
+from sat_tools.gen import cli as codegen
+from sat_tools.host import cli
+from sat_tools.verify import compare
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HEADER = ROOT / "lib" / "include" / "sat" / "sat.h"

@@ -1,4 +1,4 @@
-"""`sat-host xcp` (sat_tools.xcp_host on pyxcp) against the firmware core's XCP slave on
+"""`sat-host xcp` (sat_tools.host.xcp_master on pyxcp) against the firmware core's XCP slave on
 python-can's virtual bus (the FakeEcu of test_host_tool: libeps_py.so, the loop on its fake
 port with an XCP slave on 0x7F0/0x7F1, as eps-sim has it). Expected values come from the
 catalogue, the parameter table and docs/xcp.md; eps-sim itself is tested over vcan in
@@ -11,10 +11,11 @@ import can
 import pytest
 from fake_ecu import XCP_SECRET
 
-from sat_tools import protocol as proto
-from sat_tools import xcp_host, xcp_layout
-from sat_tools.params import PARAMS, TireParams, builtin_tires
-from sat_tools.sweep_rule import TABLE_MAX_ERROR
+from sat_tools.host import xcp_master as xcp_host
+from sat_tools.host.sweep.rule import TABLE_MAX_ERROR
+from sat_tools.model.params import PARAMS, TireParams, builtin_tires
+from sat_tools.spec import can as proto
+from sat_tools.spec import xcp_map as xcp_layout
 from test_host_tool import run
 
 VI3, RHS = (t.params for t in builtin_tires())
@@ -239,7 +240,7 @@ def test_table_needs_the_a2l(capsys):
 
 def _synthetic_csv(path: pathlib.Path, *args) -> pathlib.Path:
     """A bench CSV of the double reference plus seeded noise (sat-gen synthetic-csv)."""
-    from sat_tools import codegen
+    from sat_tools.gen import cli as codegen
     assert codegen.main(["synthetic-csv", "-o", str(path), *args]) == 0
     return path
 
@@ -316,8 +317,8 @@ def test_table_area_bytes_and_limits():
     tables that cannot be loaded refused."""
     import numpy as np
 
-    from sat_tools.ecu import EcuError
-    from sat_tools.lut_model import Table
+    from sat_tools.host.ecu import EcuError
+    from sat_tools.lut.table import Table
     x = np.array([0, 1000, 2500, 4000], dtype=np.int64)
     t = Table("nonuniform", "slip_torque", 0, np.array([0, 150000, 300000, -20], dtype=np.int64),
               x=x, slope=np.array([9830400, 6553600, -13108906], dtype=np.int64), slope_shift=16,

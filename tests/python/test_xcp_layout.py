@@ -1,4 +1,4 @@
-"""The XCP slave's address map (sat_tools.xcp_layout, from data/sat_params.toml): the rules it
+"""The XCP slave's address map (sat_tools.spec.xcp_map, from data/sat_params.toml): the rules it
 must meet, its generated C and docs (`sat-gen xcp`) fresh and following a changed table, and
 the measurement area covering what docs/xcp.md promises (state, steering torque, every counter
 of eps_stats_t, the execution time)."""
@@ -9,7 +9,10 @@ import shutil
 
 import pytest
 
-from sat_tools import codegen, gen_params, params, xcp_layout
+from sat_tools.gen import cli as codegen
+from sat_tools.gen import params_c as gen_params
+from sat_tools.model import params
+from sat_tools.spec import xcp_map as xcp_layout
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 

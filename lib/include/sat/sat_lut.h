@@ -3,7 +3,7 @@
  * model 1 (2), model 2 (3)-(5) and model 3 (measured bench data).
  *
  * A table (struct sat_lut) is const data written by the generator (`sat-gen tables`,
- * host_tools/sat_tools/lut_build.py) into lib/src/generated/; the C code never builds one.
+ * host_tools/sat_tools/lut/build.py) into lib/src/generated/; the C code never builds one.
  *
  * Table coordinate c (uint32), the engine's input:
  *  - SAT_LUT_UNIFORM: breakpoints x_i = i * x_step (i = 0..n-1); c is the position in steps,
@@ -49,7 +49,7 @@
  *  - SAT_LUT_QTY_SLIP_TORQUE: x in mdeg of slip (x_frac_bits 0), y in mN·m (measured data,
  *    model 3). Validity range [0, x_end] mdeg; the first value is 0 (odd symmetry).
  *
- * Error bounds (against the double reference, host_tools/sat_tools/reference.py; stated and
+ * Error bounds (against the double reference, host_tools/sat_tools/model/reference.py; stated and
  * proven by the generator in the header of each generated file, checked exhaustively over
  * every int16 mdeg slip code by tests/python/test_lut_vs_reference.py):
  *  - model 1: |M_lut - M_(2)| <= E1 * M_tmax + 1 mN·m, E1 <= 1e-4;

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .params import PARAMS, TABLE, ParamSpec
+from ..model.params import PARAMS, TABLE, ParamSpec
 
 SOURCE = "host_tools/sat_tools/data/sat_params.toml"
 SLOTS = 16  # the protocol's parameter slots (eps_params.h: EPS_PARAM_SLOTS)

@@ -9,11 +9,11 @@ import pathlib
 
 import numpy as np
 
-from . import plotting
-from . import protocol as proto
-from .ecu import EcuError
-from .sweep_engine import SweepResult
-from .sweep_rule import MODEL_NAMES, Point
+from ... import plotting
+from ...spec import can as proto
+from ..ecu import EcuError
+from .engine import SweepResult
+from .rule import MODEL_NAMES, Point
 
 PLOT_EXTRA = plotting.PLOT_EXTRA
 

@@ -26,7 +26,7 @@ ones are fresh. One subcommand per job, each with its own --help:
     sat-gen a2l --elf IMAGE [-o FILE.a2l] [--check]
                                           the A2L file (ASAM MCD-2 MC 1.7) of the XCP slave of a
                                           linked firmware image, its addresses from the image's
-                                          map descriptor eps_xcp_map (gen_a2l.py, docs/xcp.md);
+                                          map descriptor eps_xcp_map (gen/a2l.py, docs/xcp.md);
                                           without -o on standard output
 
 --root DIR is the repository the repository jobs read the DBC from and write into; by default
@@ -47,13 +47,15 @@ import importlib.resources
 import pathlib
 import sys
 
-from . import __version__, bench_csv, lut_build, lut_render, params, resources
+from .. import __version__, resources
+from ..lut import build as lut_build
+from ..lut.build import TABLE_MAX_ERROR, measured_generated
+from ..model import bench_csv, params
+from . import tables_c as lut_render
 
-_PACKAGE_DIR = pathlib.Path(str(importlib.resources.files(__package__)))
-EXAMPLE_CSV = resources.data_file("measured_example.csv")
+EXAMPLE_CSV_NAME = "measured_example.csv"  # of data/
 EXAMPLE_NAME = "sat_lut_measured_example"
 EXAMPLE_SOURCE = "host_tools/sat_tools/data/measured_example.csv"  # as the generated file names it
-TABLE_MAX_ERROR = 1e-4  # of the model's scale: M_tmax, 0.12 a phi R_N, max |torque| of the data
 
 BUILTINS_REL = "lib/src/generated/sat_builtin_params.c"
 TABLES_REL = "lib/src/generated/sat_lut_tables.c"
@@ -66,14 +68,30 @@ def _is_checkout(root: pathlib.Path) -> bool:
 
 def default_root() -> pathlib.Path | None:
     """The checkout holding this package (editable install), else the cwd if it is one."""
-    for root in (_PACKAGE_DIR.parents[1], pathlib.Path.cwd()):
+    package_dir = pathlib.Path(str(importlib.resources.files(resources.PACKAGE)))
+    for root in (package_dir.parents[1], pathlib.Path.cwd()):
         if _is_checkout(root):
             return root.resolve()
     return None
 
 
-REPO_ROOT = default_root()  # None when installed outside a checkout and run elsewhere
-TABLES_C = (REPO_ROOT or pathlib.Path(".")) / TABLES_REL  # the checkout's, for the tests
+def example_csv() -> pathlib.Path:
+    """The package's data/measured_example.csv, the bench points of the committed example."""
+    return resources.data_file(EXAMPLE_CSV_NAME)
+
+
+def __getattr__(name: str):
+    """The names that need the file system, found when first asked for (nothing is read at
+    import): REPO_ROOT, default_root() (None when installed outside a checkout and run
+    elsewhere); TABLES_C, the checkout's sat_lut_tables.c (for the tests); EXAMPLE_CSV, the
+    package's data/measured_example.csv."""
+    if name == "REPO_ROOT":
+        return default_root()
+    if name == "TABLES_C":
+        return (default_root() or pathlib.Path(".")) / TABLES_REL
+    if name == "EXAMPLE_CSV":
+        return example_csv()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def render_builtins(tires: list[params.Tire]) -> str:
@@ -130,22 +148,6 @@ def render_tables() -> str:
     return lut_render.render_normalized(gens, lut_build.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
 
 
-def measured_generated(csv_path: pathlib.Path, name: str, max_error: float | None,
-                       max_error_Nm: float | None):
-    """`sat-gen measured`'s table of a bench CSV: (lut_build.Generated, the CSV's points, the
-    target in N·m, the target's text). The target is max_error_Nm, else max_error (default
-    TABLE_MAX_ERROR) * max |torque|. bench_csv.CsvError, ValueError (no table within it)."""
-    probe = bench_csv.read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
-    full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
-    target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
-    m = bench_csv.read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
-    g = lut_build.measured_table(m, name, target_Nm * 1000.0)
-    target_text = f"target: {target_Nm:.6g} N·m" + (
-        "" if max_error_Nm is not None else
-        f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| {full_scale_Nm:.6g} N·m")
-    return g, m, target_Nm, target_text
-
-
 def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
                     max_error_Nm: float | None, command: str, source: str | None = None) -> str:
     """A measured table (measured_generated()); source names the CSV in the file's header
@@ -167,7 +169,8 @@ def _load_dbc(root: pathlib.Path):
 
 def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]:
     """The files one repository job writes: (path under root, text)."""
-    from . import gen_params, gen_protocol
+    from . import params_c as gen_params
+    from . import protocol_c as gen_protocol
 
     if job == "protocol":
         db = _load_dbc(root)
@@ -194,7 +197,7 @@ def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]
         return [(root / BUILTINS_REL, render_builtins(params.builtin_tires()))]
     if job == "tables":
         return [(root / TABLES_REL, render_tables()),
-                (root / EXAMPLE_REL, render_measured(EXAMPLE_CSV, EXAMPLE_NAME, TABLE_MAX_ERROR,
+                (root / EXAMPLE_REL, render_measured(example_csv(), EXAMPLE_NAME, TABLE_MAX_ERROR,
                                                      None, "sat-gen tables", EXAMPLE_SOURCE))]
     raise AssertionError(job)
 
@@ -245,7 +248,7 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--step-deg", type=float, default=0.25)
     c.add_argument("--noise-Nm", type=float, default=2.0)
     c.add_argument("--seed", type=int, default=20261214)
-    from . import gen_a2l
+    from . import a2l as gen_a2l
 
     a = sub.add_parser("a2l", parents=[common], help="the A2L file of a linked firmware image",
                        description="The A2L file (ASAM MCD-2 MC 1.7) of the XCP-on-CAN slave of "
@@ -276,7 +279,8 @@ def _can_id(text: str) -> int:
 
 
 def _a2l(args) -> int:
-    from . import gen_a2l, xcp_layout
+    from ..spec import xcp_map as xcp_layout
+    from . import a2l as gen_a2l
 
     lay = xcp_layout.layout()
     image = gen_a2l.read_map(args.elf, tuple(tb.lut for tb in lay.tables))
@@ -291,12 +295,13 @@ def _a2l(args) -> int:
             raise ValueError("a2l --check needs -o FILE.a2l")
         sys.stdout.write(text)
         return 0
-    return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
+    return 0 if _emit(args.output.resolve(), text, args.check, default_root()) else 1
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = _parser()
     args = ap.parse_args(argv)
+    repo_root = default_root()
     job = args.job or "all"
     try:
         if job == "measured":
@@ -306,7 +311,7 @@ def main(argv: list[str] | None = None) -> int:
                    + (f" --max-error {args.max_error:g}" if args.max_error is not None else "")
                    + (f" --max-error-Nm {args.max_error_Nm:g}" if args.max_error_Nm is not None else ""))
             text = render_measured(args.csv, args.name, args.max_error, args.max_error_Nm, cmd)
-            return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
+            return 0 if _emit(args.output.resolve(), text, args.check, repo_root) else 1
         if job == "a2l":
             return _a2l(args)
         if job == "synthetic-csv":
@@ -319,8 +324,8 @@ def main(argv: list[str] | None = None) -> int:
                    f"--step-deg {args.step_deg:g} --noise-Nm {args.noise_Nm:g} --seed {args.seed}")
             text = bench_csv.synthetic_csv(tires[args.tire], args.to_deg, args.step_deg,
                                         args.noise_Nm, args.seed, cmd)
-            return 0 if _emit(args.output.resolve(), text, args.check, REPO_ROOT) else 1
-        root = args.root.resolve() if args.root else REPO_ROOT
+            return 0 if _emit(args.output.resolve(), text, args.check, repo_root) else 1
+        root = args.root.resolve() if args.root else repo_root
         if root is None or not _is_checkout(root):
             raise ValueError(f"{root or pathlib.Path.cwd()} is not a checkout of the repository "
                              "(no firmware/can/sat_ecu.dbc): pass --root DIR")

@@ -14,7 +14,7 @@ further columns (load, surface, ...): then the rows are grouped by the text of t
 --png then write one file per group, FILE.<column>-<cell>_....EXT, with consecutive slots
 from --slot (nothing is written unless every group fits). (12)-(14) depend on
 K_t and C_theta only through their product K_t C_theta, so one of the two is given and the
-other fitted. Each model is fitted with the reference's own function (sat_tools.reference:
+other fitted. Each model is fitted with the reference's own function (sat_tools.model.reference:
 model0_analytic, model1_parabola, model2_smiley_horne, with their range rules: beyond the
 range, the value at its end) by bounded least squares (scipy.optimize.least_squares, the extra
 [fit]); the bounds are the ranges of the parameter table (params.PARAMS), and theta_A < theta_B
@@ -48,7 +48,8 @@ import sys
 
 import numpy as np
 
-from . import __version__, bench_csv, params, plotting, reference
+from .. import __version__, plotting
+from ..model import bench_csv, params, reference
 
 MIN_POINTS = 5
 SLOT_MAX = 15  # parameter sets 0..15 hold a set (SAT_PARAM_WRITE)

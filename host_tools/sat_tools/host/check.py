@@ -22,10 +22,12 @@ import pathlib
 
 import can
 
-from . import protocol as proto
-from . import sweep_engine, sweep_plan, sweep_rule
+from ..model.params import PARAM_BY_ID, PARAMS, TireParams, builtin_tires
+from ..spec import can as proto
 from .ecu import EcuError
-from .params import PARAM_BY_ID, PARAMS, TireParams, builtin_tires
+from .sweep import engine as sweep_engine
+from .sweep import plan as sweep_plan
+from .sweep import rule as sweep_rule
 
 PROTOCOL_IDS = (proto.ID_SLIP_CMD, proto.ID_TORQUE, proto.ID_STATUS, proto.ID_PARAM_WRITE,
                 proto.ID_PARAM_ACK)

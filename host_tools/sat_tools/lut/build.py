@@ -1,7 +1,7 @@
 """Building lookup tables: the breakpoints that meet a maximum error with the fewest bytes.
 
 Normalized tables (models 1 and 2, one for every tire) come from the curves of the double
-reference (`reference.py`, CURVES); a measured table (model 3) from bench points
+reference (`model/reference.py`, CURVES); a measured table (model 3) from bench points
 (bench_csv.Measured), its source being the piecewise-linear interpolation of those points.
 For each, the uniform and the non-uniform layout (lut_model) are fitted, each candidate's
 bound is proven (lut_proof), and the one with the fewest bytes that meets the target is
@@ -12,15 +12,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import pathlib
 from collections.abc import Callable
 from fractions import Fraction
 
 import numpy as np
 
-from . import reference
-from .bench_csv import Measured
-from .lut_model import N_MAX, Y_FRAC_BITS, Table, make_nonuniform, make_uniform
-from .lut_proof import Proof, prove, prove_measured
+from ..model import reference
+from ..model.bench_csv import Measured, read_measured_csv
+from .proof import Proof, prove, prove_measured
+from .table import N_MAX, Y_FRAC_BITS, Table, make_nonuniform, make_uniform
+
+# the error bound every committed table is held to (sat-gen tables, sat-gen measured's default), of
+# the model's scale: M_tmax, 0.12 a phi R_N, max |torque| of the data
+TABLE_MAX_ERROR = 1e-4
 
 POW2_PREFERENCE = 1.125  # a power-of-two step is taken when it costs at most 12.5 % more bytes
 
@@ -263,3 +268,19 @@ def measured_table(m: Measured, name: str, target_mNm: float) -> Generated:
     g = _pick(cands or [pow2], pow2 if cands else None)
     g.name = name
     return g
+
+
+def measured_generated(csv_path: pathlib.Path, name: str, max_error: float | None,
+                       max_error_Nm: float | None):
+    """`sat-gen measured`'s table of a bench CSV: (Generated, the CSV's points, the
+    target in N·m, the target's text). The target is max_error_Nm, else max_error (default
+    TABLE_MAX_ERROR) * max |torque|. bench_csv.CsvError, ValueError (no table within it)."""
+    probe = read_measured_csv(csv_path, zero_tol_Nm=float("inf"))
+    full_scale_Nm = float(max(abs(probe.torque_mNm))) / 1000.0
+    target_Nm = max_error_Nm if max_error_Nm is not None else (max_error or TABLE_MAX_ERROR) * full_scale_Nm
+    m = read_measured_csv(csv_path, zero_tol_Nm=target_Nm)
+    g = measured_table(m, name, target_Nm * 1000.0)
+    target_text = f"target: {target_Nm:.6g} N·m" + (
+        "" if max_error_Nm is not None else
+        f" = {max_error or TABLE_MAX_ERROR:g} * max |torque| {full_scale_Nm:.6g} N·m")
+    return g, m, target_Nm, target_text

@@ -12,7 +12,7 @@ import enum
 import pathlib
 import tomllib
 
-from . import resources
+from .. import resources
 
 CATALOGUE_DIR = resources.catalogue_dir()
 
@@ -121,7 +121,7 @@ class TireParams:
 
 
 if tuple(f.name for f in dataclasses.fields(TireParams)) != tuple(s.field for s in PARAMS):
-    raise ImportError("sat_tools.params.TireParams does not list the fields of data/sat_params.toml"
+    raise ImportError("sat_tools.model.params.TireParams does not list the fields of data/sat_params.toml"
                       " in id order")
 
 

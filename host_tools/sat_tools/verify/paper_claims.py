@@ -1,6 +1,6 @@
-"""The paper's stated numbers beside what the double reference (reference.py) gives for them.
+"""The paper's stated numbers beside what the double reference (model/reference.py) gives for them.
 
-    python -m sat_tools.paper_claims        the Markdown table of the README's "The paper's
+    python -m sat_tools.verify.paper_claims        the Markdown table of the README's "The paper's
                                             claims, checked"
 
 Each claim is one row: where the paper says it, the paper's number, ours, the relative
@@ -16,8 +16,8 @@ import sys
 
 import numpy as np
 
-from . import params
-from . import reference as ref
+from ..model import params
+from ..model import reference as ref
 
 
 @dataclasses.dataclass(frozen=True)
@@ -105,7 +105,7 @@ def render(rows: list[Claim]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     if argv or (argv is None and len(sys.argv) > 1):
-        print("usage: python -m sat_tools.paper_claims (no arguments)", file=sys.stderr)
+        print("usage: python -m sat_tools.verify.paper_claims (no arguments)", file=sys.stderr)
         return 2
     print(render(claims()))
     return 0

@@ -10,8 +10,8 @@ from collections.abc import Callable
 
 import can
 
-from . import protocol as proto
-from .params import PARAMS, TireParams
+from ..model.params import PARAMS, TireParams
+from ..spec import can as proto
 
 
 def signal_range(frame: str, signal: str) -> tuple[int, int]:

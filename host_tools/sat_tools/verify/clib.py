@@ -17,10 +17,10 @@ import pathlib
 
 import numpy as np
 
-from . import resources
-from .params import PARAMS, Status, TireParams
+from .. import resources
+from ..model.params import PARAMS, Status, TireParams
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]  # the checkout, in an editable install
+REPO_ROOT = pathlib.Path(__file__).resolve().parents[3]  # the checkout (sat_tools/verify/ in it), editable
 DEFAULT_PATH = REPO_ROOT / "build" / "host" / "host_tools" / "libsat_py.so"
 ENV_VAR = "SAT_PY_LIB"
 
@@ -113,7 +113,7 @@ class SatLib:
             raise OSError(f"{exc} (not a libsat_py.so?)") from None
         bad = layout_mismatches(lib)
         if bad:
-            raise RuntimeError(f"{path}: the ctypes mirrors of clib.py do not match the C structs: "
+            raise RuntimeError(f"{path}: the ctypes mirrors of verify/clib.py do not match the C structs: "
                                + "; ".join(bad))
         self.builtin = [TireParams(*[getattr(b, s.field) for s in PARAMS]) for b in builtin]
 

@@ -4,7 +4,7 @@ and the double reference (Expectation, expectation()), and whether one answered 
 
 A point is a mismatch when the ECU's answer differs from what the protocol and the reference
 say: another result code or degraded flag, another range flag, or a torque code that breaks
-the acceptance rule. Torques are compared in 0.1 N·m codes, the reference (reference.py) being
+the acceptance rule. Torques are compared in 0.1 N·m codes, the reference (model/reference.py) being
 the exact torque:
 - model 0 (analytical; exact rational arithmetic in the ECU): the code must be the nearest
   code of the reference, rounded half away from zero and saturated to ±32767, as the
@@ -15,7 +15,7 @@ the exact torque:
   table's full bound documented in lib/include/sat/sat_lut.h (and stated by the generator,
   lut_render, in the header of every generated table): model 1 E1 M_tmax + 1 mN·m, model 2
   E2 0.12 a phi R_N (6) + 1 mN·m, model 3 E3 + 1 mN·m, with E1, E2 <= 1e-4
-  (codegen.TABLE_MAX_ERROR) and E3 from the measured table's header (MeasuredReference); the
+  (lut.build.TABLE_MAX_ERROR) and E3 from the measured table's header (MeasuredReference); the
   reference saturated to ±32767.
 """
 from __future__ import annotations
@@ -26,10 +26,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import protocol as proto
-from . import reference as ref
-from .codegen import TABLE_MAX_ERROR
-from .params import TireParams
+from ...lut.build import TABLE_MAX_ERROR
+from ...model import reference as ref
+from ...model.params import TireParams
+from ...spec import can as proto
 
 # model 0: where the reference is this close to a half code (in codes), both neighbours pass
 TIE_MARGIN_CODES = 1e-9

@@ -13,7 +13,7 @@ source's names, units and ranges.
     mismatch(m, lay, version) -> str  the first difference, "" when the image is of this source
     render(m, lay) -> str             the A2L text
 
-Names (a contract with the host side, sat_tools.xcp_host): `set<S>.<key>` the parameter <key>
+Names (a contract with the host side, sat_tools.host.xcp_master): `set<S>.<key>` the parameter <key>
 (the catalogue's TOML key) of slot S in calibration segment 0, `set<S>.command`,
 `set<S>.result`, `set<S>.flags` the slot's control bytes, `active<S>.<key>` the active set,
 and every field of the measurement area by its xcp_layout name. docs/xcp.md, "The A2L".
@@ -26,8 +26,9 @@ import hashlib
 import pathlib
 import struct
 
-from . import resources, xcp_layout
-from .params import ParamSpec
+from .. import resources
+from ..model.params import ParamSpec
+from ..spec import xcp_map as xcp_layout
 
 XCP_EXTRA = "pip install 'sat-tools[xcp]'"
 A2ML = "xcp.aml"  # the A2ML of IF_DATA XCP, package data

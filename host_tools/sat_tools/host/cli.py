@@ -43,10 +43,15 @@ import time
 import can
 import can.cli
 
-from . import __version__, resources, sweep_engine, sweep_plan, sweep_report, sweep_rule, xcp_host
-from . import protocol as proto
+from .. import __version__, resources
+from ..model.params import PARAM_BY_ID, PARAMS, load_tire
+from ..spec import can as proto
+from . import xcp_master as xcp_host
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus, signal_range
-from .params import PARAM_BY_ID, PARAMS, load_tire
+from .sweep import engine as sweep_engine
+from .sweep import plan as sweep_plan
+from .sweep import report as sweep_report
+from .sweep import rule as sweep_rule
 
 SET_TITLES = {0: "Set 0: 1300x530-533 mod. VI-3, 27 kN (paper Fig. 1)",
               1: "Set 1: RHS 315/80 R22.5, 53.4 kN (paper Fig. 2)"}
@@ -109,7 +114,7 @@ def _measured_reference(args) -> sweep_rule.MeasuredReference | None:
 def _reading_bench_csv(label: str):
     """Turns the errors of reading a bench CSV into one-line EcuErrors, the file's own named
     by label (its option and path)."""
-    from .bench_csv import CsvError
+    from ..model.bench_csv import CsvError
     try:
         yield
     except OSError as exc:
@@ -123,7 +128,7 @@ def _reading_bench_csv(label: str):
 def _bench(path: str, option: str = "--bench-csv"):
     """The points of a bench CSV given by option (bench_csv.read_measured_csv's rules; any
     torque at slip 0); EcuError (one line) otherwise."""
-    from .bench_csv import read_measured_csv
+    from ..model.bench_csv import read_measured_csv
     with _reading_bench_csv(f"{option} {path}"):
         return read_measured_csv(_data_path(path), zero_tol_Nm=float("inf"))
 
@@ -158,7 +163,7 @@ def prepare_sweep(args) -> None:
                           args.measured_set)
     args.out_dir = _output_folder(pathlib.Path(args.out), f"--out {args.out}")
     if not args.no_plot:
-        from . import sweep_plot
+        from .sweep import plot as sweep_plot
         sweep_plot.pyplot()
 
 
@@ -177,7 +182,7 @@ def cmd_sweep(ecu: Ecu, args) -> int:
     _write_csv(res, out / "sweep.csv")
     pngs = []
     if not args.no_plot:
-        from . import sweep_plot
+        from .sweep import plot as sweep_plot
         try:
             pngs = sweep_plot.plot(res, plan.expectations, out, SET_TITLES)
         except OSError as exc:
@@ -193,7 +198,7 @@ def _count(n: int, what: str) -> str:
 
 
 def cmd_check(args) -> int:
-    """A recorded log re-checked offline (check.py): exit 0 all match, 1 a mismatch or a
+    """A recorded log re-checked offline (host/check.py): exit 0 all match, 1 a mismatch or a
     missing answer."""
     from . import check
     msgs = check.read_log(args.file)
@@ -349,11 +354,12 @@ def _table_of_csv(args):
     """`sat-gen measured`'s table of the bench CSV of load-table (checked before any traffic):
     (Generated, the target's text); EcuError (one line) when there is none or it does not fit
     the ECU's table load area."""
-    from . import codegen
+    from ..lut.build import measured_generated
+
     try:
         with _reading_bench_csv(args.csv):
-            g, _, _, target_text = codegen.measured_generated(_data_path(args.csv), "xcp_loaded",
-                                                              args.max_error, args.max_error_Nm)
+            g, _, _, target_text = measured_generated(_data_path(args.csv), "xcp_loaded",
+                                                      args.max_error, args.max_error_Nm)
     except ValueError as exc:  # the table's error bound
         raise EcuError(f"{args.csv}: {exc}") from None
     xcp_host.table_area(g.table)  # EcuError when it does not fit

@@ -18,9 +18,9 @@ import dataclasses
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
-from . import sweep_rule
-from .ecu import signal_range
-from .params import TireParams
+from ...model.params import TireParams
+from ..ecu import signal_range
+from . import rule as sweep_rule
 
 SLIP_MDEG_MIN, SLIP_MDEG_MAX = signal_range("SAT_SLIP_CMD", "slip_fl")  # -32768, 32767
 SET_MAX = signal_range("SAT_SLIP_CMD", "param_set")[1]  # 255

@@ -11,9 +11,9 @@ import pathlib
 
 import numpy as np
 
-from . import protocol as proto
-from .sweep_engine import SweepResult
-from .sweep_rule import MODEL_NAMES, TABLE_MAX_ERROR, TIE_MARGIN_CODES, Point
+from ...spec import can as proto
+from .engine import SweepResult
+from .rule import MODEL_NAMES, TABLE_MAX_ERROR, TIE_MARGIN_CODES, Point
 
 
 def _e(x: float) -> str:

@@ -1,7 +1,7 @@
 """The paper's Fig. 1 and Fig. 2 redrawn from the double reference, with eps-sim's answers laid
 over them.
 
-    python -m sat_tools.paper_figures SWEEP_CSV [--out DIR]
+    python -m sat_tools.verify.paper_figures SWEEP_CSV [--out DIR]
 
 Fig. 1: the 1300x530-533 mod. VI-3 tire (built-in set 0; 27 kN, 0.4 MPa), torque by (2), by
 (3)-(5) and by (13)-(14); Fig. 2: the RHS 315/80 R22.5 (set 1; 53.4 kN, 0.4275 MPa) by (2) and
@@ -36,9 +36,10 @@ import sys
 
 import numpy as np
 
-from . import __version__, params, plotting, reference
-from . import protocol as proto
-from .sweep_rule import TABLE_MAX_ERROR
+from .. import __version__, plotting
+from ..lut.build import TABLE_MAX_ERROR
+from ..model import params, reference
+from ..spec import can as proto
 
 SLIP_MAX_MDEG = 14_000
 MARKER_STEP_MDEG = 250
@@ -204,7 +205,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = _Parser(prog="python -m sat_tools.paper_figures", description=__doc__,
+    ap = _Parser(prog="python -m sat_tools.verify.paper_figures", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     ap.add_argument("sweep_csv", type=pathlib.Path, help="sweep.csv of sat-host sweep on eps-sim")

@@ -6,7 +6,7 @@ the parameter table of docs/protocol.md (between its `sat-gen params` markers).
 """
 from __future__ import annotations
 
-from .params import PARAMS, TABLE, ParamSpec
+from ..model.params import PARAMS, TABLE, ParamSpec
 
 TYPES_H = "lib/include/sat/sat_types.h"
 RULES_H = "lib/src/generated/sat_param_rules.h"
@@ -188,7 +188,7 @@ def _comment(text: str) -> str:
 
 
 def render_xcp_layout_h() -> str:
-    from . import xcp_layout
+    from ..spec import xcp_map as xcp_layout
 
     lay = xcp_layout.layout()
     params = "\n".join(
@@ -358,7 +358,7 @@ extern const sat_lut_t *const eps_xcp_tables[EPS_XCP_TABLE_COUNT];
 
 
 def render_xcp_layout_c() -> str:
-    from . import xcp_layout
+    from ..spec import xcp_map as xcp_layout
 
     lay = xcp_layout.layout()
     body, pos, sizes = [], 0, set()
@@ -454,7 +454,7 @@ const sat_lut_t *const eps_xcp_tables[EPS_XCP_TABLE_COUNT] = {{
 
 
 def render_xcp_md_table() -> str:
-    from . import xcp_layout
+    from ..spec import xcp_map as xcp_layout
 
     lay = xcp_layout.layout()
     rows = []

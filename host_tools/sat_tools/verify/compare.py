@@ -19,9 +19,10 @@ import sys
 
 import numpy as np
 
-from . import __version__, reference
+from .. import __version__
+from ..model import reference
+from ..model.params import PARAMS, TireParams
 from .clib import SatLib
-from .params import PARAMS, TireParams
 
 SLIP_CODES = np.arange(-32768, 32768, dtype=np.int64)
 INT32_MIN, INT32_MAX = -(2**31), 2**31 - 1

@@ -11,7 +11,7 @@ import math
 import cantools
 import e2e.p01
 
-from . import resources
+from .. import resources
 
 DBC_PATH = resources.dbc()  # the package's copy of firmware/can/sat_ecu.dbc
 

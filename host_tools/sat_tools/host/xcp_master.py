@@ -11,7 +11,7 @@ ECU's XCP slave (docs/xcp.md) that reads and writes by name.
         x.load_table(6, table)                              # a measured table as set 6's model 3
         x.unload_table(6)                                   # set 6's own table again
 
-Names (the A2L's, from the same map: sat_tools.xcp_layout): `set<S>.<key>` the staged value of
+Names (the A2L's, from the same map: sat_tools.spec.xcp_map): `set<S>.<key>` the staged value of
 parameter <key> (a catalogue TOML key: theta_a_deg, k_t, ...) of slot S (page 0; page 1 is the
 built-in sets, read only), `active<S>.<key>` the active set (read only), `set<S>.command`,
 `set<S>.result`, `set<S>.flags` the slot's control bytes, every field of the measurement
@@ -37,9 +37,9 @@ import struct
 import threading
 import time
 
-from . import xcp_layout
+from ..model.params import PARAMS, TireParams
+from ..spec import xcp_map as xcp_layout
 from .ecu import EcuError, NoAnswer
-from .params import PARAMS, TireParams
 
 XCP_EXTRA = "pip install 'sat-tools[xcp]'"
 SLOTS = xcp_layout.SLOTS
@@ -121,7 +121,7 @@ def _unit(p) -> str:
 
 
 def symbols_from_layout() -> dict[str, Symbol]:
-    """Every name of the map, from sat_tools.xcp_layout (the package's own copy of the map the
+    """Every name of the map, from sat_tools.spec.xcp_map (the package's own copy of the map the
     firmware is generated from)."""
     lay = xcp_layout.layout()
     out: dict[str, Symbol] = {}

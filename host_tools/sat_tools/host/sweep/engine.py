@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import protocol as proto
-from .ecu import Ecu
-from .sweep_plan import Job
-from .sweep_rule import Point
+from ...spec import can as proto
+from ..ecu import Ecu
+from .plan import Job
+from .rule import Point
 
 
 @dataclasses.dataclass

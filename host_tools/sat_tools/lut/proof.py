@@ -15,8 +15,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .bench_csv import Measured
-from .lut_model import Table
+from ..model.bench_csv import Measured
+from .table import Table
 
 
 @dataclasses.dataclass

@@ -1,0 +1,1 @@
+"""`sat-host sweep`: its plan, acceptance rule, engine, report and plots."""
