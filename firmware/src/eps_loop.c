@@ -10,7 +10,6 @@
 #include "eps/eps_xcp.h"
 #include "eps_int.h"
 
-
 static uint8_t saturate_u8(uint32_t v)
 {
     return (v > 255u) ? 255u : (uint8_t)v;
