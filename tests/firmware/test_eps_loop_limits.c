@@ -71,6 +71,27 @@ static void reach(uint8_t model, int16_t slip, uint8_t set, uint32_t ticks)
     fail_msg("the output did not reach %d mN·m in %u ticks", (int)want, (unsigned)ticks);
 }
 
+/* commands (model, slip, -slip, set) until the output, ramping from where it is, has reached
+ * `to` on the front left (-to on the front right): each tick exactly one ramp step toward it,
+ * or what is left; returns the ticks it took (at most `most`) */
+static uint32_t ramp_to(int32_t to, uint8_t model, int16_t slip, uint8_t set, uint32_t most)
+{
+    int32_t prev = out().fl_mNm;
+    uint32_t ticks = 0u;
+    while (prev != to) {
+        push_cmd(model, slip, (int16_t)-slip, set, 5);
+        next_tick();
+        const int32_t want = (to > prev)
+                                 ? ((prev + RAMP_STEP_MNM < to) ? prev + RAMP_STEP_MNM : to)
+                                 : ((prev - RAMP_STEP_MNM > to) ? prev - RAMP_STEP_MNM : to);
+        assert_int_equal(out().fl_mNm, want);
+        assert_int_equal(out().fr_mNm, -want);
+        prev = want;
+        assert_true(++ticks <= most);
+    }
+    return ticks;
+}
+
 static int setup_limits(void **state)
 {
     now_t = 0u;
@@ -148,18 +169,8 @@ static void test_a_commit_into_the_tracked_slot_ramps(void **state)
     next_tick(); /* answered with the old set; the activation at the end of the tick */
     assert_int_equal(out().fl_mNm, 489500);
     assert_int_equal(loop.stats.activations, 1u);
-    int32_t prev = out().fl_mNm;
-    uint32_t ticks = 0u;
-    while (prev != LIMIT_MNM) {
-        push_cmd(0, 5000, -5000, 0, 3);
-        next_tick();
-        assert_int_equal(out().fl_mNm,
-                         prev + RAMP_STEP_MNM < LIMIT_MNM ? prev + RAMP_STEP_MNM : LIMIT_MNM);
-        assert_int_equal(out().fr_mNm, -out().fl_mNm);
-        prev = out().fl_mNm;
-        assert_true(++ticks <= 2788u); /* (3276.7 - 489.5) N·m at 1 N·m per tick */
-    }
-    assert_int_equal(ticks, 2788u);
+    /* (3276.7 - 489.5) N·m at 1 N·m per tick */
+    assert_int_equal(ramp_to(LIMIT_MNM, 0, 5000, 0, 2788u), 2788u);
     /* tracking again: at the slew, not the ramp */
     push_cmd(0, 0, 0, 0, 4);
     next_tick();
@@ -202,19 +213,7 @@ static void switch_ramps(uint8_t model0, uint8_t set0, uint8_t model1, uint8_t s
     const int32_t from = lib_torque(set0, model0, slip);
     const int32_t to = lib_torque(set1, model1, slip);
     assert_true(absdiff(from, to) > 100 * RAMP_STEP_MNM); /* a step the slew would allow */
-    int32_t prev = from;
-    uint32_t ticks = 0u;
-    while (prev != to) {
-        push_cmd(model1, slip, (int16_t)-slip, set1, 5);
-        next_tick();
-        const int32_t want = (to > prev)
-                                 ? ((prev + RAMP_STEP_MNM < to) ? prev + RAMP_STEP_MNM : to)
-                                 : ((prev - RAMP_STEP_MNM > to) ? prev - RAMP_STEP_MNM : to);
-        assert_int_equal(out().fl_mNm, want);
-        assert_int_equal(out().fr_mNm, -want);
-        prev = want;
-        assert_true(++ticks <= 5000u);
-    }
+    (void)ramp_to(to, model1, slip, set1, 5000u);
     /* and tracks again */
     push_cmd(model1, 0, 0, set1, 6);
     next_tick();
