@@ -2,7 +2,7 @@
 example gives back the VI-3 set, bad data exit 2 with one line and write nothing, the
 catalogue file it writes loads with params.load_tire().
 
-Tolerances (also in the README, "Calibration: sat-fit"): points 0..14 deg every 0.25 deg,
+Tolerances (also in docs/host-tools.md, "Calibration: sat-fit"): points 0..14 deg every 0.25 deg,
 Gaussian noise of sigma 2 N·m (fixed seeds): theta_A and theta_B within 0.05 deg, K_t within
 1 % (C_theta within 1 % with --fit-c-theta), and every fitted value within 4 of its standard
 errors of the truth; for the example (VI-3 + noise of sigma 2 N·m, 0..13 deg) the same

@@ -52,8 +52,9 @@ def test_main_refuses_arguments(capsys):
     assert capsys.readouterr().out.startswith("| where |")
 
 
-def test_the_readme_shows_this_table(rows):
+def test_the_verification_document_shows_this_table(rows):
     import pathlib
 
-    readme = (pathlib.Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    assert pc.render(rows) in readme
+    root = pathlib.Path(__file__).resolve().parents[2]
+    doc = (root / "docs" / "verification.md").read_text(encoding="utf-8")
+    assert pc.render(rows) in doc

@@ -1,7 +1,7 @@
 """The paper's stated numbers beside what the double reference (model/reference.py) gives for them.
 
-    python -m sat_tools.verify.paper_claims        the Markdown table of the README's "The paper's
-                                            claims, checked"
+    python -m sat_tools.verify.paper_claims        the Markdown table of docs/verification.md's "The
+                                            paper's claims, checked"
 
 Each claim is one row: where the paper says it, the paper's number, ours, the relative
 difference, and a remark where they differ. Everything is computed from the built-in sets
