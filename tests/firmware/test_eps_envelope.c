@@ -804,7 +804,7 @@ static void run_many(const char *what, uint64_t seed0, unsigned n, int cfg_kind)
                   "tracked slot ended tracking, %llu huge-M_tmax commits, %llu equal sets, %llu "
                   "ticks of several commits, %llu ticks with slots waiting; clock: %llu faults "
                   "(%llu stopped, %llu backward), %llu recoveries, %llu moves, %llu SAT_STATUS and "
-                  "%llu answers while unusable; %llu backstop timeouts\n",
+                  "%llu answers while unusable; %llu backstop clock faults\n",
                   what, (unsigned long long)cov.slew_limited, (unsigned long long)cov.two_periods,
                   (unsigned long long)cov.limit_hits, (unsigned long long)cov.func_changes,
                   (unsigned long long)cov.end_by_change, (unsigned long long)cov.end_by_commit,
