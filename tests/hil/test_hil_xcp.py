@@ -16,7 +16,7 @@ import can
 import pytest
 
 from hilsim import CHANNEL, EPS_SIM, Sim, sat_host
-from sat_tools.host import xcp_master as xcp_host
+from sat_tools.host import xcp_master
 from sat_tools.host.ecu import open_bus
 from sat_tools.host.sweep import plan as sweep_plan
 from sat_tools.host.sweep import report as sweep_report
@@ -52,14 +52,14 @@ def sim(secret_file):
 def symbols():
     if not A2L.exists():
         pytest.fail(f"{A2L} not built (cmake --build --preset host writes it beside eps-sim)")
-    return xcp_host.symbols_from_a2l(A2L)
+    return xcp_master.symbols_from_a2l(A2L)
 
 
 @pytest.fixture
 def xcp(sim, symbols):
     bus = open_bus("socketcan", CHANNEL)
     try:
-        with xcp_host.XcpSession(bus, symbols, timeout=2.0, secret=SECRET) as x:
+        with xcp_master.XcpSession(bus, symbols, timeout=2.0, secret=SECRET) as x:
             yield x
     finally:
         bus.shutdown()
@@ -67,7 +67,7 @@ def xcp(sim, symbols):
 
 def _session(secret, cmd_id=0x7F0, res_id=0x7F1):
     bus = open_bus("socketcan", CHANNEL)
-    return bus, xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), cmd_id, res_id,
+    return bus, xcp_master.XcpSession(bus, xcp_master.symbols_from_layout(), cmd_id, res_id,
                                     timeout=2.0, secret=secret)
 
 
@@ -79,14 +79,14 @@ def test_locked_without_the_secret_and_a_wrong_key_disconnects(sim):
             assert x.identifier(0).startswith("SAT ECU ")  # identification stays readable
             for fn, args in ((x.read_raw, ("active0.k_t",)), (x.write_raw, ("set9.k_t", 10000)),
                              (x.daq, (["state"], 0.1))):
-                with pytest.raises(xcp_host.XcpRefused) as exc:
+                with pytest.raises(xcp_master.XcpRefused) as exc:
                     fn(*args)
                 assert exc.value.code == ERR_ACCESS_LOCKED, exc.value
     finally:
         bus.shutdown()
     bus, session = _session(b"another secret")
     try:
-        with pytest.raises(xcp_host.XcpRefused) as exc:
+        with pytest.raises(xcp_master.XcpRefused) as exc:
             session.__enter__()
         assert exc.value.code == ERR_ACCESS_LOCKED and "UNLOCK CAL/PAG" in str(exc.value)
     finally:
@@ -97,7 +97,7 @@ def test_eps_sim_without_a_secret_stays_locked(sim, start_sim):
     s = start_sim("--xcp-ids", "0x7E0,0x7E1")  # beside the module's eps-sim on 0x7F0/0x7F1
     bus, session = _session(SECRET, 0x7E0, 0x7E1)
     try:
-        with pytest.raises(xcp_host.XcpRefused) as exc:
+        with pytest.raises(xcp_master.XcpRefused) as exc:
             session.__enter__()
         assert exc.value.code == 0x31 and "GET_SEED CAL/PAG" in str(exc.value)  # ERR_GENERIC
     finally:
@@ -108,7 +108,7 @@ def test_eps_sim_without_a_secret_stays_locked(sim, start_sim):
 
 
 def test_a2l_addresses_are_the_map(symbols):
-    assert symbols == xcp_host.symbols_from_layout()
+    assert symbols == xcp_master.symbols_from_layout()
 
 
 def test_read_every_parameter_of_set_0(xcp):
@@ -139,13 +139,13 @@ def test_load_a_table_from_a_bench_csv_and_sweep_it(sim, xcp, tmp_path):
     model 3 table: a sweep of set 0's model 3 then matches the CSV's piecewise-linear data
     within the generator's bound E3 (sweep_rule's model 3 rule); a load into another set while
     set 0 holds it is refused (result 2); unloaded, set 0 has no model 3 table again."""
-    from sat_tools.gen import cli as codegen
+    from sat_tools.gen import cli as gen_cli
     from sat_tools.host.sweep import rule as sweep_rule
     from sat_tools.model.bench_csv import read_measured_csv
     csv = tmp_path / "rhs.csv"
-    assert codegen.main(["synthetic-csv", "-o", str(csv), "--tire", "1", "--to-deg", "13",
+    assert gen_cli.main(["synthetic-csv", "-o", str(csv), "--tire", "1", "--to-deg", "13",
                          "--step-deg", "0.5", "--noise-Nm", "2", "--seed", "7"]) == 0
-    g, _, _, _ = codegen.measured_generated(csv, "hil_loaded", None, None)
+    g, _, _, _ = gen_cli.measured_generated(csv, "hil_loaded", None, None)
     measured = sweep_rule.measured_reference(read_measured_csv(csv, zero_tol_Nm=float("inf")),
                                              g.bound_rel)
     slips = sweep_plan.slip_range_mdeg(-16, 16, 0.1)  # beyond the data at both ends
@@ -156,7 +156,7 @@ def test_load_a_table_from_a_bench_csv_and_sweep_it(sim, xcp, tmp_path):
         res, _ = sweep(sim, [0], [3], slips, measured, [0], params_of={0: VI3})
         assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
         assert {p.result for p in res.points} == {0}
-        with pytest.raises(xcp_host.XcpRefused) as exc:
+        with pytest.raises(xcp_master.XcpRefused) as exc:
             xcp.load_table(1, g.table)
         assert (exc.value.code, exc.value.result) == (ERR_OUT_OF_RANGE, 2)
     finally:
@@ -181,7 +181,7 @@ def test_daq_delivers_the_state_every_10_ms(sim, xcp):
 
 def test_refused_requests(sim, xcp):
     def refused(code, fn, *args):
-        with pytest.raises(xcp_host.XcpRefused) as exc:
+        with pytest.raises(xcp_master.XcpRefused) as exc:
             fn(*args)
         assert exc.value.code == code, exc.value
         return exc.value
@@ -221,7 +221,7 @@ def test_refused_requests(sim, xcp):
 
 
 # one sat-host process: its imports (python-can, pyxcp) take tens of seconds in the TCG VM; the
-# command line's other cases run against the firmware core in tests/python/test_xcp_host.py
+# command line's other cases run against the firmware core in tests/python/host/test_xcp_host.py
 @pytest.mark.timeout(400)
 def test_sat_host_xcp_command_line(sim, secret_file):
     """sat-host xcp write on eps-sim: unlocked with --xcp-secret, staged over XCP, committed by

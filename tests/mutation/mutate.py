@@ -465,7 +465,7 @@ def pytest_suites(root: pathlib.Path) -> tuple[list[str], list[str]]:
     load only libsat_py.so), by what they use: eps_ctypes.EpsLib / $EPS_PY_LIB, the clib
     fixture / $SAT_PY_LIB / sat-compare. The install tests (marker install) are left out."""
     eps, sat = [], []
-    for p in sorted((root / "tests" / "python").glob("test_*.py")):
+    for p in sorted((root / "tests" / "python").rglob("test_*.py")):
         text = p.read_text(encoding="utf-8")
         if "pytest.mark.install" in text:
             continue

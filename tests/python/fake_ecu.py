@@ -9,7 +9,7 @@ import time
 import can
 
 from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR
-from sat_tools.host import xcp_master as xcp_host
+from sat_tools.host import xcp_master
 from sat_tools.spec import can as proto
 
 # the secret of the fake's XCP key check (eps-sim's rule: HMAC-SHA-256 of resource || seed)
@@ -17,9 +17,9 @@ XCP_SECRET = b"fake ECU secret"
 
 
 def key_check_of(secret: bytes):
-    """The XCP key check of secret: eps-sim's HMAC rule (xcp_host.key_of), in constant time."""
+    """The XCP key check of secret: eps-sim's HMAC rule (xcp_master.key_of), in constant time."""
     def check(resource: int, seed: bytes, key: bytes) -> bool:
-        return hmac.compare_digest(key, xcp_host.key_of(secret, resource, seed))
+        return hmac.compare_digest(key, xcp_master.key_of(secret, resource, seed))
     return check
 
 

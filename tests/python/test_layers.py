@@ -176,3 +176,18 @@ def test_the_checker_counts_levels(monkeypatch):
     graph["sat_tools.top_mod"] = set()
     graph["sat_tools.model.m"] = {"sat_tools.top_mod"}
     assert any("6 levels" in line for line in violations(graph)), violations(graph)
+
+
+def test_the_tests_follow_the_wings():
+    """tests/python/<wing>/ for every folder of the package and no other folder; only the
+    package-wide tests (layers, README, version, install) and eps-sim's command line stay at
+    tests/python's top."""
+    tests_dir = pathlib.Path(__file__).resolve().parent
+    wings = {p.name for p in PACKAGE_DIR.iterdir() if (p / "__init__.py").exists()}
+    folders = {p.name for p in tests_dir.iterdir() if p.is_dir() and not p.name.startswith((".", "_"))}
+    assert folders == wings
+    for wing in wings:
+        assert list((tests_dir / wing).glob("test_*.py")), f"tests/python/{wing}/ has no test"
+    top = {p.name for p in tests_dir.glob("test_*.py")}
+    assert top == {"test_layers.py", "test_readme_layout.py", "test_version.py",
+                   "test_install.py", "test_eps_sim.py"}

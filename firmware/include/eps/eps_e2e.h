@@ -6,7 +6,7 @@
  * CRC: CRC-8 SAE J1850 (polynomial 0x1D) chained over Data ID low byte, Data ID high byte,
  * bytes 1..7; with Profile 1's chaining the effective start value and final XOR are 0x00.
  * Test vector: eight zero bytes, Data ID 0x123: 0xCC at counter 0, 0x91 at counter 1.
- * Agrees with autosar-e2e's e2e_p01_protect / e2e_p01_check (tests/python/test_e2e.py).
+ * Agrees with autosar-e2e's e2e_p01_protect / e2e_p01_check (tests/python/spec/test_e2e.py).
  */
 #ifndef EPS_E2E_H
 #define EPS_E2E_H

@@ -2,7 +2,7 @@
 a linked firmware image, with the addresses the image carries.
 
 The image holds the map's descriptor, the const object eps_xcp_map of the generated layout
-(firmware/src/generated/eps_xcp_layout.c; its layout: xcp_layout.MAP_WORDS). read_map() finds
+(firmware/src/generated/eps_xcp_layout.c; its layout: xcp_map.MAP_WORDS). read_map() finds
 it by the symbol table and reads its bytes from the section holding it (ELF32 little-endian
 Cortex-M images, ELF64 x86-64 PIE executables, any ELF with a symbol table);
 mismatch() compares it with this source's map (xcp_layout, from data/sat_params.toml);
@@ -28,7 +28,7 @@ import struct
 
 from .. import resources
 from ..model.params import ParamSpec
-from ..spec import xcp_map as xcp_layout
+from ..spec import xcp_map
 
 XCP_EXTRA = "pip install 'sat-tools[xcp]'"
 A2ML = "xcp.aml"  # the A2ML of IF_DATA XCP, package data
@@ -48,13 +48,13 @@ OPTIONAL_CMDS = ("GET_COMM_MODE_INFO", "GET_ID", "GET_SEED", "UNLOCK", "SET_MTA"
 # the wait after a busy slave (never busy)
 TIMEOUTS_MS = (100, 100, 0, 0, 0, 100, 200)
 EVENT_TIME_UNIT_1MS = 6  # GET_DAQ_EVENT_INFO's unit (eps_xcp.c)
-COMMAND_VALUES = {0: "none", xcp_layout.COMMAND_COMMIT: "commit",
-                  xcp_layout.COMMAND_DISCARD: "discard", xcp_layout.COMMAND_LOAD_TABLE: "load table",
-                  xcp_layout.COMMAND_UNLOAD_TABLE: "unload table"}
+COMMAND_VALUES = {0: "none", xcp_map.COMMAND_COMMIT: "commit",
+                  xcp_map.COMMAND_DISCARD: "discard", xcp_map.COMMAND_LOAD_TABLE: "load table",
+                  xcp_map.COMMAND_UNLOAD_TABLE: "unload table"}
 # the flags byte: bit 0 an active set, bit 1 the loaded table
-FLAG_VALUES = {0: "no active set", xcp_layout.FLAG_ACTIVE: "active set",
-               xcp_layout.FLAG_TABLE: "no active set, loaded table",
-               xcp_layout.FLAG_ACTIVE | xcp_layout.FLAG_TABLE: "active set, loaded table"}
+FLAG_VALUES = {0: "no active set", xcp_map.FLAG_ACTIVE: "active set",
+               xcp_map.FLAG_TABLE: "no active set, loaded table",
+               xcp_map.FLAG_ACTIVE | xcp_map.FLAG_TABLE: "active set, loaded table"}
 # RECORD_LAYOUT of each A2L data type of a VALUE or VAL_BLK
 RL_OF = {"UBYTE": "RL_UBYTE", "UWORD": "RL_UWORD", "ULONG": "RL_ULONG", "SLONG": "RL_SLONG"}
 RESULT_SIGNAL = "SAT_PARAM_ACK.result"  # the result byte's values (docs/xcp.md, "Calibration")
@@ -84,8 +84,8 @@ Y_FRAC_BITS, Y_ABS_MAX = 30, 1 << 30  # SAT_LUT_NORM_Y_FRAC_BITS, SAT_LUT_Y_ABS_
 class ImageMap:
     """The descriptor as an image holds it, and where."""
 
-    words: dict[str, int]  # every member of xcp_layout.MAP_WORDS
-    regions: tuple[tuple[int, int], ...]  # (base, size) in xcp_layout.REGION_KEYS order
+    words: dict[str, int]  # every member of xcp_map.MAP_WORDS
+    regions: tuple[tuple[int, int], ...]  # (base, size) in xcp_map.REGION_KEYS order
     params: tuple[int, ...]  # the offset of every parameter in a slot, param_id order
     fields: tuple[tuple[int, int], ...]  # (offset, size | MAP_SIGNED) per measurement field
     strings: tuple[str, str, str]  # id text (GET_ID type 0, the EPK), A2L name, event name
@@ -97,7 +97,7 @@ class ImageMap:
     section: str
 
     def region(self, key: str) -> tuple[int, int]:
-        return self.regions[xcp_layout.REGION_KEYS.index(key)]
+        return self.regions[xcp_map.REGION_KEYS.index(key)]
 
 
 # --- reading the image ----------------------------------------------------------------------
@@ -144,10 +144,10 @@ def read_map(path: pathlib.Path, luts: tuple[str, ...] = ()) -> ImageMap:
         tables = [s for s in elf.iter_sections() if isinstance(s, SymbolTableSection)]
         endian = "<" if elf.little_endian else ">"
         try:
-            found = _symbol_bytes(elf, tables, xcp_layout.MAP_SYMBOL)
+            found = _symbol_bytes(elf, tables, xcp_map.MAP_SYMBOL)
             if found is None:
                 raise ImageError("no symbol table (a stripped image?)" if not tables else
-                                 f"no symbol {xcp_layout.MAP_SYMBOL} (not an image of the "
+                                 f"no symbol {xcp_map.MAP_SYMBOL} (not an image of the "
                                  "firmware's XCP slave)")
             data, where = found
             headers: dict[str, Lut | None] = {}
@@ -172,21 +172,21 @@ def _parse(data: bytes, endian: str, path: str, where: dict) -> ImageMap:
     def take(n: int) -> tuple[int, ...]:
         nonlocal pos
         if pos + 4 * n > len(data):
-            raise ImageError(f"{path}: {xcp_layout.MAP_SYMBOL} has {len(data)} bytes, fewer than "
+            raise ImageError(f"{path}: {xcp_map.MAP_SYMBOL} has {len(data)} bytes, fewer than "
                              "its own counts need")
         out = struct.unpack_from(f"{endian}{n}I", data, pos)
         pos += 4 * n
         return out
 
-    names = [name for name, _, _ in xcp_layout.MAP_WORDS]
+    names = [name for name, _, _ in xcp_map.MAP_WORDS]
     if len(data) < 4:
-        raise ImageError(f"{path}: {xcp_layout.MAP_SYMBOL} has {len(data)} bytes")
+        raise ImageError(f"{path}: {xcp_map.MAP_SYMBOL} has {len(data)} bytes")
     (magic,) = struct.unpack_from(f"{endian}I", data, 0)
-    if magic != xcp_layout.MAP_MAGIC:
-        raise ImageError(f"{path}: {xcp_layout.MAP_SYMBOL} has the magic 0x{magic:08X}, not "
-                         f"0x{xcp_layout.MAP_MAGIC:08X} (not the descriptor of the XCP map)")
+    if magic != xcp_map.MAP_MAGIC:
+        raise ImageError(f"{path}: {xcp_map.MAP_SYMBOL} has the magic 0x{magic:08X}, not "
+                         f"0x{xcp_map.MAP_MAGIC:08X} (not the descriptor of the XCP map)")
     words = dict(zip(names, take(len(names)), strict=True))
-    if words["version"] != xcp_layout.MAP_VERSION:  # another layout: the counts are not known
+    if words["version"] != xcp_map.MAP_VERSION:  # another layout: the counts are not known
         return ImageMap(words, (), (), (), ("", "", ""), **where)
     (n,) = take(1)
     flat = take(2 * min(n, 64))
@@ -199,40 +199,40 @@ def _parse(data: bytes, endian: str, path: str, where: dict) -> ImageMap:
     strings = []
     keys = ("ID_TEXT", "A2L_NAME", "EVENT_NAME")
     for k in keys:
-        i = xcp_layout.REGION_KEYS.index(k)
+        i = xcp_map.REGION_KEYS.index(k)
         size = regions[i][1] + 1 if i < len(regions) and regions[i][1] < 256 else 0
         raw = data[pos:pos + size]
         if size == 0 or len(raw) != size or raw[-1] != 0 or not raw[:-1].isascii():
-            raise ImageError(f"{path}: {xcp_layout.MAP_SYMBOL}: no {k.lower()} string of its "
+            raise ImageError(f"{path}: {xcp_map.MAP_SYMBOL}: no {k.lower()} string of its "
                              "region's length")
         strings.append(raw[:-1].decode("ascii"))
         pos += size
     if words["bytes"] != len(data) or pos > len(data):
-        raise ImageError(f"{path}: {xcp_layout.MAP_SYMBOL} has {len(data)} bytes, its member "
+        raise ImageError(f"{path}: {xcp_map.MAP_SYMBOL} has {len(data)} bytes, its member "
                          f"bytes says {words['bytes']}")
     return ImageMap(words, regions, tuple(params), fields, tuple(strings), **where)
 
 
 def _type_name(t: int) -> str:
-    size, signed = t & 0xFF, bool(t & xcp_layout.MAP_SIGNED)
-    for name, spec in xcp_layout.TYPES.items():
+    size, signed = t & 0xFF, bool(t & xcp_map.MAP_SIGNED)
+    for name, spec in xcp_map.TYPES.items():
         if spec == (size, signed):
             return name
     return f"type 0x{t:X}"
 
 
-def mismatch(m: ImageMap, lay: xcp_layout.Layout, version: str) -> str:
+def mismatch(m: ImageMap, lay: xcp_map.Layout, version: str) -> str:
     """The first difference of the image's descriptor from this source's map at sat.h's
     version, as one phrase; "" when there is none."""
     want = lay.map_expected(version)
-    for name, _, compared in xcp_layout.MAP_WORDS:
+    for name, _, compared in xcp_map.MAP_WORDS:
         if compared and m.words[name] != want[name]:
             return f"{name} {m.words[name]}, this source's {want[name]}"
     for what, have, exp in (("regions", m.regions, want["regions"]), ("parameters", m.params, want["params"]),
                             ("measurement fields", m.fields, want["fields"])):
         if len(have) != len(exp):
             return f"{len(have)} {what}, this source's {len(exp)}"
-    for k, r, (base, size), (wb, ws) in zip(xcp_layout.REGION_KEYS, lay.regions(version), m.regions,
+    for k, r, (base, size), (wb, ws) in zip(xcp_map.REGION_KEYS, lay.regions(version), m.regions,
                                             want["regions"], strict=True):
         if (base, size) != (wb, ws):
             return (f"region {k} ({r.name}) at 0x{base:08X}, {size} bytes; this source's "
@@ -317,7 +317,7 @@ def _dbc_values(signal: str) -> dict[int, str]:
 
 
 def _type_limits(a2l_type: str) -> tuple[int, int]:
-    size, signed = xcp_layout.TYPES[a2l_type]
+    size, signed = xcp_map.TYPES[a2l_type]
     return (-(1 << (8 * size - 1)), (1 << (8 * size - 1)) - 1) if signed else (0, (1 << (8 * size)) - 1)
 
 
@@ -348,7 +348,7 @@ def _char(name: str, doc: str, address: int, layout: str, conv: str, low: str, h
                   body, "    ")
 
 
-def _measurement_conv(f: xcp_layout.Field) -> str:
+def _measurement_conv(f: xcp_map.Field) -> str:
     if f.values:
         return f"CM_{f.name}"
     if f.unit:
@@ -381,7 +381,7 @@ def _segments(m: ImageMap) -> list[str]:
         ("TABLE_LOAD", "table_load", "the table load area: a measured table to load into a slot",
          "DATA RAM", []),
     ]
-    if [r[0] for r in rows] != list(xcp_layout.REGION_KEYS):
+    if [r[0] for r in rows] != list(xcp_map.REGION_KEYS):
         raise AssertionError("gen_a2l: a region without its MEMORY_SEGMENT")
     out: list[str] = []
     for key, name, doc, kind, ifdata in rows:
@@ -426,7 +426,7 @@ def _lut_scales(h: Lut) -> tuple[tuple[str, decimal.Decimal, str], tuple[str, de
                                                    decimal.Decimal(1) / (1 << Y_FRAC_BITS), "")
 
 
-def _tables(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[str], list[str]]:
+def _tables(m: ImageMap, lay: xcp_map.Layout) -> tuple[list[str], list[str], list[str]]:
     """The tables region: (COMPU_METHODs, AXIS_PTS, CURVE CHARACTERISTICs) of every table."""
     base, _ = m.region("TABLES")
     conv: dict[str, list[str]] = {}
@@ -458,13 +458,13 @@ def _table_load(m: ImageMap) -> tuple[list[str], list[str]]:
     w = m.words
     out: list[str] = []
     names: list[str] = []
-    for name, off, a2l_type, doc in xcp_layout.TABLE_LOAD_HEADER:
+    for name, off, a2l_type, doc in xcp_map.TABLE_LOAD_HEADER:
         names.append(f"table_load.{name}")
         low, high = _type_limits(a2l_type)
         out += _char(names[-1], f"the table load area's header: {doc}", base + off, RL_OF[a2l_type],
                      "NO_COMPU_METHOD", str(low), str(high), False)
-    off = xcp_layout.TABLE_LOAD_HEADER_BYTES
-    for name, a2l_type, size, doc in xcp_layout.TABLE_LOAD_ARRAYS:
+    off = xcp_map.TABLE_LOAD_HEADER_BYTES
+    for name, a2l_type, size, doc in xcp_map.TABLE_LOAD_ARRAYS:
         count = w["table_load_buckets"] if name == "bucket" else w["table_load_points"]
         names.append(f"table_load.{name}")
         low, high = _type_limits(a2l_type)
@@ -475,7 +475,7 @@ def _table_load(m: ImageMap) -> tuple[list[str], list[str]]:
     return out, names
 
 
-def _slots(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[list[str]]]:
+def _slots(m: ImageMap, lay: xcp_map.Layout) -> tuple[list[str], list[list[str]]]:
     """The CHARACTERISTICs of the slots and the names of each slot's."""
     w = m.words
     cal_base, _ = m.region("CAL")
@@ -498,7 +498,7 @@ def _slots(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[list[st
                          high, False)
         for key, byte, conv, high, read_only in control:
             names.append(f"set{s}.{key}")
-            out += _char(names[-1], f"slot {s}: " + xcp_layout.CONTROL_BYTES[byte],
+            out += _char(names[-1], f"slot {s}: " + xcp_map.CONTROL_BYTES[byte],
                          ctrl_base + ctrl_stride * s + byte, "RL_UBYTE", conv, "0", high, read_only)
         for p, off in zip(lay.params, m.params, strict=True):
             low, high = _limits(p)
@@ -509,7 +509,7 @@ def _slots(m: ImageMap, lay: xcp_layout.Layout) -> tuple[list[str], list[list[st
     return out, slot_names
 
 
-def _conversions(lay: xcp_layout.Layout) -> list[str]:
+def _conversions(lay: xcp_map.Layout) -> list[str]:
     """COMPU_METHODs of the parameters and measurements, COMPU_VTABs, RECORD_LAYOUTs."""
     out: list[str] = []
     scales: dict[str, _Scale] = {}
@@ -534,7 +534,7 @@ def _conversions(lay: xcp_layout.Layout) -> list[str]:
     return out
 
 
-def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: int = RES_ID,
+def render(m: ImageMap, lay: xcp_map.Layout, cmd_id: int = CMD_ID, res_id: int = RES_ID,
            baudrate: int = BAUDRATE, seed_key_function: str | None = None) -> str:
     """The A2L file of the image m (whose descriptor mismatch() found equal to lay);
     seed_key_function: the name of the tool's seed & key library (SEED_AND_KEY_EXTERNAL_FUNCTION,
@@ -547,7 +547,7 @@ def render(m: ImageMap, lay: xcp_layout.Layout, cmd_id: int = CMD_ID, res_id: in
         "/* GENERATED by `sat-gen a2l` from the firmware image, do not edit: the A2L file (ASAM",
         "   MCD-2 MC 1.7) of the XCP-on-CAN slave of the firmware core (docs/xcp.md, \"The A2L\").",
         f"   image {m.image}, sha256 {m.sha256}",
-        f"   {m.elf}; the map's descriptor {xcp_layout.MAP_SYMBOL} at 0x{m.symbol_address:X} in "
+        f"   {m.elf}; the map's descriptor {xcp_map.MAP_SYMBOL} at 0x{m.symbol_address:X} in "
         f"{m.section}, version {w['version']}",
         "   Every address is an XCP address of the slave's virtual map (extension 0), as the",
         "   descriptor gives it. CAL/PAG and DAQ are protected after CONNECT: GET_SEED and UNLOCK",

@@ -51,7 +51,7 @@ from .. import __version__, resources
 from ..lut import build as lut_build
 from ..lut.build import TABLE_MAX_ERROR, measured_generated
 from ..model import bench_csv, params
-from . import tables_c as lut_render
+from . import tables_c
 
 EXAMPLE_CSV_NAME = "measured_example.csv"  # of data/
 EXAMPLE_NAME = "sat_lut_measured_example"
@@ -145,7 +145,7 @@ def _rel(path: pathlib.Path, root: pathlib.Path | None) -> str:
 
 def render_tables() -> str:
     gens = [lut_build.normalized_table(c, TABLE_MAX_ERROR) for c in lut_build.CURVES]
-    return lut_render.render_normalized(gens, lut_build.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
+    return tables_c.render_normalized(gens, lut_build.CURVES, "sat-gen tables", TABLE_MAX_ERROR)
 
 
 def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
@@ -153,7 +153,7 @@ def render_measured(csv_path: pathlib.Path, name: str, max_error: float | None,
     """A measured table (measured_generated()); source names the CSV in the file's header
     (default: csv_path as given)."""
     g, m, target_Nm, target_text = measured_generated(csv_path, name, max_error, max_error_Nm)
-    return lut_render.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
+    return tables_c.render_measured(g, m, command, source or str(csv_path), target_Nm * 1000.0,
                                       [target_text])
 
 
@@ -169,30 +169,29 @@ def _load_dbc(root: pathlib.Path):
 
 def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]:
     """The files one repository job writes: (path under root, text)."""
-    from . import params_c as gen_params
-    from . import protocol_c as gen_protocol
+    from . import params_c, protocol_c
 
     if job == "protocol":
         db = _load_dbc(root)
-        return [(root / gen_protocol.HEADER, gen_protocol.render_header(db)),
-                (root / gen_protocol.SOURCE_C, gen_protocol.render_source(db))]
+        return [(root / protocol_c.HEADER, protocol_c.render_header(db)),
+                (root / protocol_c.SOURCE_C, protocol_c.render_source(db))]
     if job == "params":
-        mismatches = gen_params.dbc_mismatches(_load_dbc(root))
+        mismatches = params_c.dbc_mismatches(_load_dbc(root))
         if mismatches:
             raise ValueError("; ".join(mismatches))
-        md = root / gen_params.PROTOCOL_MD
+        md = root / params_c.PROTOCOL_MD
         if not md.is_file():
             raise ValueError(f"{md}: missing")
-        return [(root / gen_params.TYPES_H, gen_params.render_types_h()),
-                (root / gen_params.RULES_H, gen_params.render_rules_h()),
-                (md, gen_params.splice_md(md.read_text(encoding="utf-8")))]
+        return [(root / params_c.TYPES_H, params_c.render_types_h()),
+                (root / params_c.RULES_H, params_c.render_rules_h()),
+                (md, params_c.splice_md(md.read_text(encoding="utf-8")))]
     if job == "xcp":
-        md = root / gen_params.XCP_MD
+        md = root / params_c.XCP_MD
         if not md.is_file():
             raise ValueError(f"{md}: missing")
-        return [(root / gen_params.XCP_LAYOUT_H, gen_params.render_xcp_layout_h()),
-                (root / gen_params.XCP_LAYOUT_C, gen_params.render_xcp_layout_c()),
-                (md, gen_params.splice_xcp_md(md.read_text(encoding="utf-8")))]
+        return [(root / params_c.XCP_LAYOUT_H, params_c.render_xcp_layout_h()),
+                (root / params_c.XCP_LAYOUT_C, params_c.render_xcp_layout_c()),
+                (md, params_c.splice_xcp_md(md.read_text(encoding="utf-8")))]
     if job == "builtins":
         return [(root / BUILTINS_REL, render_builtins(params.builtin_tires()))]
     if job == "tables":
@@ -279,10 +278,10 @@ def _can_id(text: str) -> int:
 
 
 def _a2l(args) -> int:
-    from ..spec import xcp_map as xcp_layout
+    from ..spec import xcp_map
     from . import a2l as gen_a2l
 
-    lay = xcp_layout.layout()
+    lay = xcp_map.layout()
     image = gen_a2l.read_map(args.elf, tuple(tb.lut for tb in lay.tables))
     diff = gen_a2l.mismatch(image, lay, __version__)
     if diff:

@@ -82,7 +82,7 @@ def render_normalized(gens: list[Generated], curves: tuple[Curve, ...], command:
             " * The normalized lookup tables of the empirical models (2) and (3)-(5), one for every\n"
             " * tire; sat_empirical.c scales them to a parameter set at init. Each bound is proven\n"
             " * against the double reference and tested exhaustively by\n"
-            " * tests/python/test_lut_vs_reference.py.\n"
+            " * tests/python/lut/test_lut_vs_reference.py.\n"
             f" * size: {total} bytes of const arrays in all\n */\n"
             "#include <stddef.h>\n\n#include \"sat/sat_lut.h\"\n\n" + "\n".join(blocks))
 

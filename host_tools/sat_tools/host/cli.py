@@ -46,7 +46,7 @@ import can.cli
 from .. import __version__, resources
 from ..model.params import PARAM_BY_ID, PARAMS, load_tire
 from ..spec import can as proto
-from . import xcp_master as xcp_host
+from . import xcp_master
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus, signal_range
 from .sweep import engine as sweep_engine
 from .sweep import plan as sweep_plan
@@ -313,16 +313,16 @@ def cmd_config(ecu: Ecu, args) -> int:
 def prepare_xcp(args) -> None:
     """Every input of `xcp` checked before a bus is opened: pyxcp, the A2L, the names, the
     values of write."""
-    xcp_host._pyxcp()
+    xcp_master._pyxcp()
     if args.log:
         raise EcuError("--log records the protocol's frames: not with xcp")
     if args.cmd_id == args.res_id:
         raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
     if args.xcp_action == "table" and not args.a2l:
         raise EcuError("xcp table needs --a2l: a table's length is the image's, the A2L's CURVE")
-    args.secret = xcp_host.read_secret(args.xcp_secret) if args.xcp_secret else None
-    args.symbols, args.curves = (xcp_host.load_a2l(args.a2l) if args.a2l
-                                 else (xcp_host.symbols_from_layout(), {}))
+    args.secret = xcp_master.read_secret(args.xcp_secret) if args.xcp_secret else None
+    args.symbols, args.curves = (xcp_master.load_a2l(args.a2l) if args.a2l
+                                 else (xcp_master.symbols_from_layout(), {}))
     if args.xcp_action == "table":
         if args.name not in args.curves:
             raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
@@ -362,12 +362,12 @@ def _table_of_csv(args):
                                                       args.max_error, args.max_error_Nm)
     except ValueError as exc:  # the table's error bound
         raise EcuError(f"{args.csv}: {exc}") from None
-    xcp_host.table_area(g.table)  # EcuError when it does not fit
+    xcp_master.table_area(g.table)  # EcuError when it does not fit
     return g, target_text
 
 
 def cmd_xcp(bus, args) -> int:
-    with xcp_host.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout,
+    with xcp_master.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout,
                              secret=args.secret) as x:
         print(f"sat-host: XCP slave {x.identifier(0)!r} on 0x{args.cmd_id:03X}/0x{args.res_id:03X}",
               file=sys.stderr, flush=True)
@@ -403,7 +403,7 @@ def cmd_xcp(bus, args) -> int:
                     return 0
                 g, target_text = args.table
                 note = x.load_table(args.set, g.table)
-            except xcp_host.XcpRefused as exc:
+            except xcp_master.XcpRefused as exc:
                 print(f"set {args.set}: {args.xcp_action}: {exc.name}"
                       + (f", slot result {exc.result_text}" if exc.result is not None else
                          f" ({exc})"))
@@ -441,17 +441,18 @@ def cmd_xcp(bus, args) -> int:
             try:
                 x.write_raw(name, raw)
                 print(f"{name} = {raw * spec.si_per_lsb:g}: staged (raw {raw})")
-            except xcp_host.XcpRefused as exc:
+            except xcp_master.XcpRefused as exc:
                 print(f"{name} = {raw}: {exc.name}, slot result "
-                      f"{xcp_host.RESULTS.get(x.read_raw(f'set{args.set}.result'), '?')}")
+                      f"{xcp_master.RESULTS.get(x.read_raw(f'set{args.set}.result'), '?')}")
                 failed += 1
         if args.no_commit:
             return 1 if failed else 0
         try:
             x.commit(args.set)
             print(f"set {args.set}: commit: OK")
-        except xcp_host.XcpRefused as exc:
-            print(f"set {args.set}: commit: {exc.name}, slot result {xcp_host.RESULTS.get(exc.result, '?')}")
+        except xcp_master.XcpRefused as exc:
+            result = xcp_master.RESULTS.get(exc.result, "?")
+            print(f"set {args.set}: commit: {exc.name}, slot result {result}")
             failed += 1
         return 1 if failed else 0
 
@@ -685,7 +686,7 @@ def main(argv: list[str] | None = None) -> int:
     except NoAnswer as exc:
         print(f"sat-host: {exc}", file=sys.stderr)
         return 3
-    except xcp_host.XcpRefused as exc:  # a request the ECU refused
+    except xcp_master.XcpRefused as exc:  # a request the ECU refused
         hint = ("; CAL/PAG and DAQ are locked: give --xcp-secret FILE"
                 if exc.code == 0x25 and getattr(args, "secret", None) is None else "")
         print(f"sat-host: {exc}{hint}", file=sys.stderr)

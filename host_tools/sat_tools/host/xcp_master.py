@@ -38,11 +38,11 @@ import threading
 import time
 
 from ..model.params import PARAMS, TireParams
-from ..spec import xcp_map as xcp_layout
+from ..spec import xcp_map
 from .ecu import EcuError, NoAnswer
 
 XCP_EXTRA = "pip install 'sat-tools[xcp]'"
-SLOTS = xcp_layout.SLOTS
+SLOTS = xcp_map.SLOTS
 SPEC = {p.toml_key: p for p in PARAMS}
 # the slot's result byte: SAT_PARAM_ACK's results (docs/xcp.md)
 RESULTS = {0: "OK", 2: "value out of range", 3: "set inconsistent", 6: "locked"}
@@ -123,7 +123,7 @@ def _unit(p) -> str:
 def symbols_from_layout() -> dict[str, Symbol]:
     """Every name of the map, from sat_tools.spec.xcp_map (the package's own copy of the map the
     firmware is generated from)."""
-    lay = xcp_layout.layout()
+    lay = xcp_map.layout()
     out: dict[str, Symbol] = {}
     for s in range(SLOTS):
         for p in PARAMS:
@@ -132,32 +132,32 @@ def symbols_from_layout() -> dict[str, Symbol]:
             out[f"active{s}.{p.toml_key}"] = Symbol(f"active{s}.{p.toml_key}",
                                                     lay.active_address(s, p.param_id), 4, True, False,
                                                     p.si_per_lsb, _unit(p))
-        for k, name in ((xcp_layout.COMMAND, "command"), (xcp_layout.RESULT, "result"),
-                        (xcp_layout.FLAGS, "flags")):
+        for k, name in ((xcp_map.COMMAND, "command"), (xcp_map.RESULT, "result"),
+                        (xcp_map.FLAGS, "flags")):
             out[f"set{s}.{name}"] = Symbol(f"set{s}.{name}", lay.control_address(s, k), 1, False,
-                                           k == xcp_layout.COMMAND)
+                                           k == xcp_map.COMMAND)
     for f in lay.measurement:
         out[f.name] = Symbol(f.name, f.address, f.size, f.signed, False, None, f.unit)
-    for name, _, a2l_type, _ in xcp_layout.TABLE_LOAD_HEADER:
-        size, signed = xcp_layout.TYPES[a2l_type]
+    for name, _, a2l_type, _ in xcp_map.TABLE_LOAD_HEADER:
+        size, signed = xcp_map.TYPES[a2l_type]
         out[f"table_load.{name}"] = Symbol(f"table_load.{name}", lay.table_load_address(name), size,
                                            signed, True)
-    for name, a2l_type, _, _ in xcp_layout.TABLE_LOAD_ARRAYS:  # an array: its first entry
-        size, signed = xcp_layout.TYPES[a2l_type]
+    for name, a2l_type, _, _ in xcp_map.TABLE_LOAD_ARRAYS:  # an array: its first entry
+        size, signed = xcp_map.TYPES[a2l_type]
         out[f"table_load.{name}"] = Symbol(f"table_load.{name}", lay.table_load_address(name), size,
                                            signed, True)
     return out
 
 
-def table_area(table, lay: xcp_layout.Layout | None = None) -> tuple[list[tuple[int, bytes]], str]:
+def table_area(table, lay: xcp_map.Layout | None = None) -> tuple[list[tuple[int, bytes]], str]:
     """What puts a measured table (lut_model.Table, quantity slip_torque, as `sat-gen measured`
     builds it) into the table load area: [(offset in the area, bytes)] of the header up to its
     last field, rounded up to 4 bytes (the reserved bytes in it read 0: write only the runs of
-    xcp_layout.table_load_header_runs()) and of the arrays the table uses (each a multiple of
+    xcp_map.table_load_header_runs()) and of the arrays the table uses (each a multiple of
     4 bytes, so that BUILD_CHECKSUM can verify it), and a note. A bucket index
     longer than the area's is left out (the ECU then searches: the same values). EcuError when
     the table cannot be loaded."""
-    lay = lay or xcp_layout.layout()
+    lay = lay or xcp_map.layout()
     if table.quantity != "slip_torque" or table.x_frac_bits != 0:
         raise EcuError("only a measured table (x in mdeg, y in mN·m) can be loaded")
     if table.n > lay.table_load_points:
@@ -170,15 +170,15 @@ def table_area(table, lay: xcp_layout.Layout | None = None) -> tuple[list[tuple[
                 f"{lay.table_load_buckets}): the ECU searches, the same values")
         bucket = []
     uniform = table.kind == "uniform"
-    header = bytearray(xcp_layout.TABLE_LOAD_HEADER_BYTES)
+    header = bytearray(xcp_map.TABLE_LOAD_HEADER_BYTES)
     fields = {"kind": 0 if uniform else 1, "slope_shift": 0 if uniform else table.slope_shift,
               "bucket_shift": table.bucket_shift if bucket else 0, "n": table.n,
               "n_buckets": len(bucket), "x_step": table.x_step if uniform else 0,
               "x_end": table.x_end}
-    for name, off, a2l_type, _ in xcp_layout.TABLE_LOAD_HEADER:
-        size, signed = xcp_layout.TYPES[a2l_type]
+    for name, off, a2l_type, _ in xcp_map.TABLE_LOAD_HEADER:
+        size, signed = xcp_map.TYPES[a2l_type]
         header[off:off + size] = struct.pack(_FMT[(size, signed)], int(fields[name]))
-    off, size = xcp_layout.table_load_header_runs()[-1]
+    off, size = xcp_map.table_load_header_runs()[-1]
     writes = [(0, bytes(header[:-(-(off + size) // 4) * 4]))]
     writes.append((lay.table_load_offset("y"), struct.pack(f"<{table.n}i", *(int(v) for v in table.y))))
     if not uniform:
@@ -434,7 +434,7 @@ class XcpSession:
         ticks. XcpRefused (with the slot's result byte) when it is refused: the old set stays."""
         self._key(slot, PARAMS[0].toml_key)
         try:
-            self.write_raw(f"set{slot}.command", xcp_layout.COMMAND_COMMIT)
+            self.write_raw(f"set{slot}.command", xcp_map.COMMAND_COMMIT)
         except XcpRefused as exc:
             raise XcpRefused(f"commit of set {slot}", exc.code, exc.name,
                              self.read_raw(f"set{slot}.result")) from None
@@ -465,7 +465,7 @@ class XcpSession:
         writes, note = table_area(table)
         base = self.symbol("table_load.kind").address
         for off, data in writes:
-            parts = ([(at, data[at:at + size]) for at, size in xcp_layout.table_load_header_runs()]
+            parts = ([(at, data[at:at + size]) for at, size in xcp_map.table_load_header_runs()]
                      if off == 0 else [(off, data)])  # the header: not its reserved bytes
             for at, part in parts:
                 self._download(base + at, part, "table_load")
@@ -476,13 +476,13 @@ class XcpSession:
             if int(got.checksum) != want:
                 raise EcuError(f"table_load at +{off}: the ECU's checksum 0x{int(got.checksum):08X} "
                                f"is not the written bytes' 0x{want:08X}")
-        self._table_command(slot, xcp_layout.COMMAND_LOAD_TABLE, "load")
+        self._table_command(slot, xcp_map.COMMAND_LOAD_TABLE, "load")
         return note
 
     def unload_table(self, slot: int) -> None:
         """set<S>.command = 4: the slot's own table again (if it holds the loaded one)."""
         self._key(slot, PARAMS[0].toml_key)
-        self._table_command(slot, xcp_layout.COMMAND_UNLOAD_TABLE, "unload")
+        self._table_command(slot, xcp_map.COMMAND_UNLOAD_TABLE, "unload")
 
     def _download(self, address: int, data: bytes, what: str) -> None:
         """SET_MTA, then one DOWNLOAD of up to MAX_CTO - 2 bytes at a time, each waiting for its

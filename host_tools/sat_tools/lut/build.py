@@ -3,10 +3,10 @@
 Normalized tables (models 1 and 2, one for every tire) come from the curves of the double
 reference (`model/reference.py`, CURVES); a measured table (model 3) from bench points
 (bench_csv.Measured), its source being the piecewise-linear interpolation of those points.
-For each, the uniform and the non-uniform layout (lut_model) are fitted, each candidate's
+For each, the uniform and the non-uniform layout (table.py) are fitted, each candidate's
 bound is proven (lut_proof), and the one with the fewest bytes that meets the target is
 taken (for measured data a power-of-two step when it costs at most POW2_PREFERENCE more:
-it makes the slip mapping exact). lut_render writes the result as C.
+it makes the slip mapping exact). gen/tables_c.py writes the result as C.
 """
 from __future__ import annotations
 

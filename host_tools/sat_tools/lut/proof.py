@@ -1,12 +1,12 @@
 """The error bound of a lookup table, proven by evaluation of the bit-exact model
-(lut_model.Table.at) rather than estimated.
+(lut.table.Table.at) rather than estimated.
 
 A normalized table (models 1, 2) is evaluated at every table coordinate against its curve of
 the double reference, or, for segments wider than 2^16 coordinates, at 2^16 + 1 evenly
 spaced ones plus a bound for the gaps from |f''| (or the slopes); a measured table (model 3)
 at every integer slip of its range through the coordinate the C mapping computes, against
 the piecewise-linear interpolation of its bench points: exhaustive over the inputs. The
-bound a generated header states (lut_render) is the one proven here.
+bound a generated header states (gen.tables_c) is the one proven here.
 """
 from __future__ import annotations
 

@@ -51,7 +51,7 @@
  *
  * Error bounds (against the double reference, host_tools/sat_tools/model/reference.py; stated and
  * proven by the generator in the header of each generated file, checked exhaustively over
- * every int16 mdeg slip code by tests/python/test_lut_vs_reference.py):
+ * every int16 mdeg slip code by tests/python/lut/test_lut_vs_reference.py):
  *  - model 1: |M_lut - M_(2)| <= E1 * M_tmax + 1 mN·m, E1 <= 1e-4;
  *  - model 2: |M_lut - M_(3)-(5)| <= E2 * 0.12 a phi R_N + 1 mN·m, E2 <= 1e-4;
  *  - model 3: |M_lut - M_data| <= E3 + 1 mN·m, M_data the piecewise-linear interpolation of

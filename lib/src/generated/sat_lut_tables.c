@@ -3,7 +3,7 @@
  * The normalized lookup tables of the empirical models (2) and (3)-(5), one for every
  * tire; sat_empirical.c scales them to a parameter set at init. Each bound is proven
  * against the double reference and tested exhaustively by
- * tests/python/test_lut_vs_reference.py.
+ * tests/python/lut/test_lut_vs_reference.py.
  * size: 903 bytes of const arrays in all
  */
 #include <stddef.h>

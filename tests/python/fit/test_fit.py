@@ -20,7 +20,7 @@ from sat_tools import resources
 from sat_tools.fit import cli as fit
 from sat_tools.model import params, reference
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 EXAMPLE = resources.data_file("measured_example.csv")
 VI3 = next(t for t in params.builtin_tires() if t.slot == 0)
 

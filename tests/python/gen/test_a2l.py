@@ -20,15 +20,15 @@ import sys
 import pytest
 
 from sat_tools.gen import a2l as gen_a2l
-from sat_tools.gen import cli as codegen
+from sat_tools.gen import cli as gen_cli
 from sat_tools.model import params
-from sat_tools.spec import xcp_map as xcp_layout
+from sat_tools.spec import xcp_map
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 EPS_SIM = pathlib.Path(os.environ.get("EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))
 A2LTOOL = pathlib.Path(sys.executable).parent / "a2ltool"
-LAY = xcp_layout.layout()
-VERSION = codegen.__version__
+LAY = xcp_map.layout()
+VERSION = gen_cli.__version__
 
 
 def _image() -> pathlib.Path:
@@ -124,7 +124,7 @@ def test_every_characteristic_of_every_slot(db):
     session, model = db
     chars = {c.name: c for c in session.query(model.Characteristic).all()}
     want = set()
-    for s in range(xcp_layout.SLOTS):
+    for s in range(xcp_map.SLOTS):
         for p in params.PARAMS:
             for kind, address, read_only in (("set", LAY.cal_address(s, p.param_id), False),
                                              ("active", LAY.active_address(s, p.param_id), True)):
@@ -134,17 +134,17 @@ def test_every_characteristic_of_every_slot(db):
                 assert c.deposit == "RL_SLONG"
                 assert c.lowerLimit == pytest.approx(_physical(p, p.minimum), rel=1e-12), c.name
                 assert c.upperLimit == pytest.approx(_physical(p, p.maximum), rel=1e-12), c.name
-        for key, byte, read_only in (("command", xcp_layout.COMMAND, False),
-                                     ("result", xcp_layout.RESULT, True),
-                                     ("flags", xcp_layout.FLAGS, True)):
+        for key, byte, read_only in (("command", xcp_map.COMMAND, False),
+                                     ("result", xcp_map.RESULT, True),
+                                     ("flags", xcp_map.FLAGS, True)):
             c = chars[f"set{s}.{key}"]
             want.add(c.name)
             assert (int(c.address), c.read_only, c.deposit) == (LAY.control_address(s, byte), read_only,
                                                                 "RL_UBYTE"), c.name
     luts = {tb.lut for tb in LAY.tables}
-    load = {f"table_load.{f}" for f, *_ in xcp_layout.TABLE_LOAD_HEADER + xcp_layout.TABLE_LOAD_ARRAYS}
+    load = {f"table_load.{f}" for f, *_ in xcp_map.TABLE_LOAD_HEADER + xcp_map.TABLE_LOAD_ARRAYS}
     assert set(chars) == want | luts | load  # and nothing else
-    assert len(want) == xcp_layout.SLOTS * (2 * len(params.PARAMS) + 3) == 272
+    assert len(want) == xcp_map.SLOTS * (2 * len(params.PARAMS) + 3) == 272
 
 
 def test_the_table_load_area(db):
@@ -232,7 +232,7 @@ def test_every_measurement(db):
     for f in LAY.measurement:
         m = meas[f.name]
         assert (m.datatype, int(m.ecu_address.address)) == (f.a2l_type, f.address), f.name
-        size, signed = xcp_layout.TYPES[f.a2l_type]
+        size, signed = xcp_map.TYPES[f.a2l_type]
         low = -(1 << (8 * size - 1)) if signed else 0
         assert m.lowerLimit >= low and m.upperLimit <= (1 << (8 * size)) - 1, f.name
         assert any("FIXED_EVENT_LIST" in i.raw and "EVENT 0" in i.raw for i in m.if_data), f.name
@@ -295,7 +295,7 @@ def _descriptor_offset(path: pathlib.Path) -> int:
 
     with path.open("rb") as fh:
         elf = ELFFile(fh)
-        sym = elf.get_section_by_name(".symtab").get_symbol_by_name(xcp_layout.MAP_SYMBOL)[0]
+        sym = elf.get_section_by_name(".symtab").get_symbol_by_name(xcp_map.MAP_SYMBOL)[0]
         sec = elf.get_section(sym["st_shndx"])
         return sec["sh_offset"] + sym["st_value"] - sec["sh_addr"]
 
@@ -319,7 +319,7 @@ def _one_line(r, status: int, *words):
         assert w in lines[0], (w, lines[0])
 
 
-NAMES = [name for name, _, _ in xcp_layout.MAP_WORDS]
+NAMES = [name for name, _, _ in xcp_map.MAP_WORDS]
 
 
 @pytest.mark.parametrize("word, value, says", [
@@ -370,11 +370,11 @@ def test_an_elf_without_the_descriptor_exits_2(tmp_path):
     stripped = tmp_path / "stripped"
     r = subprocess.run(["strip", "-o", str(stripped), str(_image())], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    _one_line(sat_gen("a2l", "--elf", stripped), 2, f"no symbol {xcp_layout.MAP_SYMBOL}")
+    _one_line(sat_gen("a2l", "--elf", stripped), 2, f"no symbol {xcp_map.MAP_SYMBOL}")
     # an ELF of the build that does not link the XCP slave
     other = EPS_SIM.parents[1] / "tests" / "unit" / "test_sat_params"
     if other.exists():
-        _one_line(sat_gen("a2l", "--elf", other), 2, f"no symbol {xcp_layout.MAP_SYMBOL}")
+        _one_line(sat_gen("a2l", "--elf", other), 2, f"no symbol {xcp_map.MAP_SYMBOL}")
 
 
 def test_check_mode(a2l, tmp_path):

@@ -55,6 +55,6 @@ def test_main_refuses_arguments(capsys):
 def test_the_verification_document_shows_this_table(rows):
     import pathlib
 
-    root = pathlib.Path(__file__).resolve().parents[2]
+    root = pathlib.Path(__file__).resolve().parents[3]
     doc = (root / "docs" / "verification.md").read_text(encoding="utf-8")
     assert pc.render(rows) in doc

@@ -15,7 +15,7 @@ import pytest
 from eps_ctypes import SIGNALS, EpsLib
 from sat_tools.spec import can as proto
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"
 DOC = ROOT / "docs" / "protocol.md"
 NODES = {"host": "HOST", "ECU": "SAT_ECU"}

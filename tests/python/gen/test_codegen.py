@@ -8,15 +8,14 @@ import subprocess
 
 import pytest
 
-from sat_tools.gen import cli as codegen
-from sat_tools.gen import params_c as gen_params
-from sat_tools.gen import protocol_c as gen_protocol
+from sat_tools.gen import cli as gen_cli
+from sat_tools.gen import params_c, protocol_c
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 
 
 def test_committed_files_are_fresh():
-    assert codegen.main(["--check"]) == 0
+    assert gen_cli.main(["--check"]) == 0
 
 
 def _tree(tmp_path: pathlib.Path, *rel: str) -> pathlib.Path:
@@ -37,13 +36,13 @@ def _move_status_id(root: pathlib.Path, new_id: int) -> None:
 
 
 def test_moving_a_frame_id_breaks_the_check_until_regenerated(tmp_path, capsys):
-    root = _tree(tmp_path, gen_protocol.HEADER, gen_protocol.SOURCE_C)
-    assert codegen.main(["protocol", "--check", "--root", str(root)]) == 0
+    root = _tree(tmp_path, protocol_c.HEADER, protocol_c.SOURCE_C)
+    assert gen_cli.main(["protocol", "--check", "--root", str(root)]) == 0
     _move_status_id(root, 0x113)
-    assert codegen.main(["protocol", "--check", "--root", str(root)]) == 1
+    assert gen_cli.main(["protocol", "--check", "--root", str(root)]) == 1
     assert "eps_protocol.h is stale" in capsys.readouterr().err
-    assert codegen.main(["protocol", "--root", str(root)]) == 0  # regenerates
-    assert codegen.main(["protocol", "--check", "--root", str(root)]) == 0
+    assert gen_cli.main(["protocol", "--root", str(root)]) == 0  # regenerates
+    assert gen_cli.main(["protocol", "--check", "--root", str(root)]) == 0
     # the build follows: the regenerated codec compiles (warnings as errors) with the new id
     main_c = tmp_path / "main.c"
     main_c.write_text('#include "eps/eps_protocol.h"\nint main(void) { return EPS_ID_STATUS == 0x113u '
@@ -51,60 +50,60 @@ def test_moving_a_frame_id_breaks_the_check_until_regenerated(tmp_path, capsys):
     exe = tmp_path / "a.out"
     subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Wconversion", "-Werror",
                     f"-I{root / 'firmware' / 'include'}", str(main_c),
-                    str(root / gen_protocol.SOURCE_C), "-o", str(exe)], check=True)
+                    str(root / protocol_c.SOURCE_C), "-o", str(exe)], check=True)
     assert subprocess.run([str(exe)]).returncode == 0
 
 
 def test_the_dbc_param_ids_must_match_the_parameter_table(tmp_path, capsys):
-    root = _tree(tmp_path, gen_params.TYPES_H, gen_params.RULES_H, gen_params.PROTOCOL_MD)
-    assert codegen.main(["params", "--check", "--root", str(root)]) == 0
+    root = _tree(tmp_path, params_c.TYPES_H, params_c.RULES_H, params_c.PROTOCOL_MD)
+    assert gen_cli.main(["params", "--check", "--root", str(root)]) == 0
     dbc = root / "firmware" / "can" / "sat_ecu.dbc"
     dbc.write_text(dbc.read_text().replace('VAL_ 289 param_id 1 "C_THETA"',
                                            'VAL_ 289 param_id 1 "C_THETA_X"'))
-    assert codegen.main(["params", "--check", "--root", str(root)]) == 2
+    assert gen_cli.main(["params", "--check", "--root", str(root)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "SAT_PARAM_ACK.param_id value table" in err
 
 
 def test_a_hand_edit_of_the_docs_table_is_stale(tmp_path):
-    root = _tree(tmp_path, gen_params.TYPES_H, gen_params.RULES_H, gen_params.PROTOCOL_MD)
-    md = root / gen_params.PROTOCOL_MD
+    root = _tree(tmp_path, params_c.TYPES_H, params_c.RULES_H, params_c.PROTOCOL_MD)
+    md = root / params_c.PROTOCOL_MD
     md.write_text(md.read_text().replace("| 5 000..20 000 |", "| 5 000..20 001 |"))
-    assert codegen.main(["params", "--check", "--root", str(root)]) == 1
-    assert codegen.main(["params", "--root", str(root)]) == 0
-    assert md.read_text() == (ROOT / gen_params.PROTOCOL_MD).read_text()
+    assert gen_cli.main(["params", "--check", "--root", str(root)]) == 1
+    assert gen_cli.main(["params", "--root", str(root)]) == 0
+    assert md.read_text() == (ROOT / params_c.PROTOCOL_MD).read_text()
 
 
 def test_stale_builtins_are_detected(tmp_path):
-    root = _tree(tmp_path, codegen.BUILTINS_REL)
-    assert codegen.main(["builtins", "--check", "--root", str(root)]) == 0
-    stale = root / codegen.BUILTINS_REL
+    root = _tree(tmp_path, gen_cli.BUILTINS_REL)
+    assert gen_cli.main(["builtins", "--check", "--root", str(root)]) == 0
+    stale = root / gen_cli.BUILTINS_REL
     stale.write_text(stale.read_text().replace("267000", "267001"))
-    assert codegen.main(["builtins", "--check", "--root", str(root)]) == 1
+    assert gen_cli.main(["builtins", "--check", "--root", str(root)]) == 1
 
 
 def test_stale_tables_are_detected(tmp_path, monkeypatch):
-    root = _tree(tmp_path, codegen.TABLES_REL, codegen.EXAMPLE_REL)
-    rendered = codegen.render_tables()  # the slow part (proofs), once: the check logic is tested
-    monkeypatch.setattr(codegen, "render_tables", lambda: rendered)
+    root = _tree(tmp_path, gen_cli.TABLES_REL, gen_cli.EXAMPLE_REL)
+    rendered = gen_cli.render_tables()  # the slow part (proofs), once: the check logic is tested
+    monkeypatch.setattr(gen_cli, "render_tables", lambda: rendered)
     args = ["tables", "--check", "--root", str(root)]
-    assert codegen.main(args) == 0
+    assert gen_cli.main(args) == 0
     # a changed table value, then a changed bench point: each makes the check fail
-    tables_c = root / codegen.TABLES_REL
+    tables_c = root / gen_cli.TABLES_REL
     good = tables_c.read_text()
     tables_c.write_text(good.replace("const sat_lut_t sat_lut_parabola_norm = {",
                                      "const sat_lut_t sat_lut_parabola_norm = { "))
-    assert codegen.main(args) == 1
+    assert gen_cli.main(args) == 1
     tables_c.write_text(good)
     csv_copy = tmp_path / "measured_example.csv"
-    lines = codegen.EXAMPLE_CSV.read_text().splitlines()
+    lines = gen_cli.EXAMPLE_CSV.read_text().splitlines()
     i = next(k for k, line in enumerate(lines) if line.startswith("1.000,"))
     lines[i] = "1.000,175.0000"
     csv_copy.write_text("\n".join(lines) + "\n")
-    monkeypatch.setattr(codegen, "example_csv", lambda: csv_copy)
-    assert codegen.main(args) == 1
-    assert codegen.main(["tables", "--root", str(root)]) == 0  # regenerates
-    assert codegen.main(args) == 0
+    monkeypatch.setattr(gen_cli, "example_csv", lambda: csv_copy)
+    assert gen_cli.main(args) == 1
+    assert gen_cli.main(["tables", "--root", str(root)]) == 0  # regenerates
+    assert gen_cli.main(args) == 0
 
 
 @pytest.mark.parametrize("argv, says", [
@@ -119,7 +118,7 @@ def test_stale_tables_are_detected(tmp_path, monkeypatch):
 def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv, says):
     monkeypatch.chdir(tmp_path)
     try:
-        rc = codegen.main(argv)
+        rc = gen_cli.main(argv)
     except SystemExit as exc:  # argparse's own refusals
         rc = exc.code
     err = capsys.readouterr().err
@@ -130,9 +129,9 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, monkeypatch, capsys, argv, s
 
 
 def test_an_unreadable_dbc_is_exit_2(tmp_path, capsys):
-    root = _tree(tmp_path, gen_protocol.HEADER)
+    root = _tree(tmp_path, protocol_c.HEADER)
     (root / "firmware" / "can" / "sat_ecu.dbc").write_text("BO_ this is not a DBC\n")
-    assert codegen.main(["protocol", "--check", "--root", str(root)]) == 2
+    assert gen_cli.main(["protocol", "--check", "--root", str(root)]) == 2
     assert "sat_ecu.dbc" in capsys.readouterr().err
 
 
@@ -150,7 +149,7 @@ def test_the_generator_refuses_what_it_cannot_express(tmp_path):
         assert old in text, old
         db = cantools.database.load_string(text.replace(old, new, 1), strict=False)
         with pytest.raises(ValueError, match=says):
-            gen_protocol.render_header(db)
+            protocol_c.render_header(db)
     extended = re.sub(r"\b272\b", str(0x80000000 | 0x110), text)  # cantools' extended-id flag
     with pytest.raises(ValueError, match="extended identifiers"):
-        gen_protocol.render_header(cantools.database.load_string(extended, strict=False))
+        protocol_c.render_header(cantools.database.load_string(extended, strict=False))

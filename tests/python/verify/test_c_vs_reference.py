@@ -10,7 +10,7 @@ from sat_tools.model import reference as ref
 from sat_tools.model.params import PARAMS, Status, TireParams, check_value
 from sat_tools.verify import compare
 
-REPORT = pathlib.Path(__file__).resolve().parents[2] / "build" / "reports" / "c_vs_reference.md"
+REPORT = pathlib.Path(__file__).resolve().parents[3] / "build" / "reports" / "c_vs_reference.md"
 SEED = 20261214
 
 
@@ -127,7 +127,7 @@ def test_builtin_sets_are_the_catalogue(clib, vi3, rhs):
 # sat-compare's options and its library: out of range, not numbers, a file that is no
 # libsat_py.so (another library of the build: the firmware core's). The C library is $SAT_PY_LIB
 # (or the checkout's) where a case does not name one.
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 EPS_PY_LIB = os.environ.get("EPS_PY_LIB", str(ROOT / "build" / "host" / "firmware" / "libeps_py.so"))
 
 

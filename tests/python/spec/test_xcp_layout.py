@@ -9,21 +9,21 @@ import shutil
 
 import pytest
 
-from sat_tools.gen import cli as codegen
-from sat_tools.gen import params_c as gen_params
+from sat_tools.gen import cli as gen_cli
+from sat_tools.gen import params_c
 from sat_tools.model import params
-from sat_tools.spec import xcp_map as xcp_layout
+from sat_tools.spec import xcp_map
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 
 
 def test_the_map_of_the_docs():
-    lay = xcp_layout.layout()
+    lay = xcp_map.layout()
     # the addresses docs/xcp.md and tests/firmware/test_eps_xcp.c use
     assert lay.cal_address(0, 1) == 0x0001_0000
     assert lay.cal_address(15, 7) == 0x0001_0000 + 32 * 15 + 24
     assert lay.active_address(2, 4) == 0x0003_0000 + 64 + 12
-    assert lay.control_address(3, xcp_layout.COMMAND) == 0x0002_000C
+    assert lay.control_address(3, xcp_map.COMMAND) == 0x0002_000C
     assert lay.field("state").address == 0x0004_0000
     assert lay.field("steer_fl_mNm").address == 0x0004_0004
     assert lay.field("ticks").address == 0x0004_0018
@@ -39,7 +39,7 @@ def test_the_map_of_the_docs():
 
 
 def test_regions_are_apart_and_aligned():
-    lay = xcp_layout.layout()
+    lay = xcp_map.layout()
     regions = sorted(lay.regions("0.2.0"), key=lambda r: r.base)
     assert regions[0].base > 0  # address 0 is no datum
     for a, b in zip(regions, regions[1:], strict=False):
@@ -53,7 +53,7 @@ def test_the_measurement_area_has_every_counter():
     body = header.split("} eps_stats_t;")[0].rsplit("typedef struct {", 1)[1]
     stats = re.findall(r"^\s*uint32_t (\w+);", body, re.M)
     assert len(stats) >= 18
-    sources = {f.source for f in xcp_layout.layout().measurement}
+    sources = {f.source for f in xcp_map.layout().measurement}
     assert {f"l->stats.{s}" for s in stats} <= sources
     assert {"l->state", "l->out.fl_mNm", "l->out.fr_mNm", "l->window_exec_us"} <= sources
 
@@ -70,31 +70,31 @@ def test_a_map_the_firmware_cannot_serve_is_refused(change, says):
     table = copy.deepcopy(params.TABLE)
     change(table["xcp"])
     with pytest.raises(ValueError, match=says):
-        xcp_layout.layout(table)
+        xcp_map.layout(table)
 
 
 def test_a_stale_map_is_detected(tmp_path):
-    files = (gen_params.XCP_LAYOUT_H, gen_params.XCP_LAYOUT_C, gen_params.XCP_MD)
+    files = (params_c.XCP_LAYOUT_H, params_c.XCP_LAYOUT_C, params_c.XCP_MD)
     for r in ("firmware/can/sat_ecu.dbc", *files):
         (tmp_path / r).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / r, tmp_path / r)
     (tmp_path / "lib" / "src").mkdir(parents=True, exist_ok=True)
     args = ["xcp", "--check", "--root", str(tmp_path)]
-    assert codegen.main(args) == 0
-    md = tmp_path / gen_params.XCP_MD
+    assert gen_cli.main(args) == 0
+    md = tmp_path / params_c.XCP_MD
     good = md.read_text(encoding="utf-8")
     md.write_text(good.replace("| 0x00040058 |", "| 0x00040059 |"), encoding="utf-8")
-    assert codegen.main(args) == 1
-    assert codegen.main(["xcp", "--root", str(tmp_path)]) == 0  # regenerates
+    assert gen_cli.main(args) == 1
+    assert gen_cli.main(["xcp", "--root", str(tmp_path)]) == 0  # regenerates
     assert md.read_text(encoding="utf-8") == good
-    header = tmp_path / gen_params.XCP_LAYOUT_H
+    header = tmp_path / params_c.XCP_LAYOUT_H
     header.write_text(header.read_text().replace("0x00040000u", "0x00040004u"))
-    assert codegen.main(args) == 1
+    assert gen_cli.main(args) == 1
 
 
 def test_the_generated_header_follows_the_table():
-    text = (ROOT / gen_params.XCP_LAYOUT_H).read_text(encoding="utf-8")
-    lay = xcp_layout.layout()
+    text = (ROOT / params_c.XCP_LAYOUT_H).read_text(encoding="utf-8")
+    lay = xcp_map.layout()
     macros = dict(re.findall(r"^#define (EPS_XCP_\w+) (0x[0-9A-F]+|\d+)u$", text, re.M))
     assert int(macros["EPS_XCP_CAL_BASE"], 0) == lay.cal_base
     assert int(macros["EPS_XCP_MEAS_SIZE"], 0) == lay.meas_size
@@ -107,8 +107,8 @@ def test_the_generated_header_follows_the_table():
 def test_the_table_load_header_runs_leave_out_the_reserved_bytes():
     """docs/xcp.md's header: kind, slope_shift, bucket_shift at +0..2, byte 3 reserved, n and
     n_buckets at +4..7, x_step and x_end at +8..15: two runs a master writes, around byte 3."""
-    assert xcp_layout.table_load_header_runs() == ((0, 3), (4, 12))
-    fields = {name: (off, xcp_layout.TYPES[t][0]) for name, off, t, _ in xcp_layout.TABLE_LOAD_HEADER}
+    assert xcp_map.table_load_header_runs() == ((0, 3), (4, 12))
+    fields = {name: (off, xcp_map.TYPES[t][0]) for name, off, t, _ in xcp_map.TABLE_LOAD_HEADER}
     covered = {off + k for off, size in fields.values() for k in range(size)}
-    runs = {off + k for off, size in xcp_layout.table_load_header_runs() for k in range(size)}
+    runs = {off + k for off, size in xcp_map.table_load_header_runs() for k in range(size)}
     assert runs == covered

@@ -10,16 +10,16 @@ import pathlib
 import can
 import pytest
 from fake_ecu import XCP_SECRET
+from host_cli import run
 
-from sat_tools.host import xcp_master as xcp_host
+from sat_tools.host import xcp_master
 from sat_tools.host.sweep.rule import TABLE_MAX_ERROR
 from sat_tools.model.params import PARAMS, TireParams, builtin_tires
 from sat_tools.spec import can as proto
-from sat_tools.spec import xcp_map as xcp_layout
-from test_host_tool import run
+from sat_tools.spec import xcp_map
 
 VI3, RHS = (t.params for t in builtin_tires())
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 
 
 SECRET_FILE: pathlib.Path | None = None  # XCP_SECRET in a file, with a trailing newline
@@ -80,9 +80,9 @@ def test_refusals(fake, capsys):
     # the active sets and the measurement area are read only
     bus = __import__("can").Bus(interface="virtual", channel=ch)
     try:
-        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), secret=XCP_SECRET) as x:
+        with xcp_master.XcpSession(bus, xcp_master.symbols_from_layout(), secret=XCP_SECRET) as x:
             for name in ("active0.theta_a_deg", "state"):
-                with pytest.raises(xcp_host.XcpRefused) as exc:
+                with pytest.raises(xcp_master.XcpRefused) as exc:
                     x.write_raw(name, 1)
                 assert exc.value.code == 0x23  # ERR_WRITE_PROTECTED
             assert x.read_set(0) == VI3  # untouched
@@ -116,10 +116,10 @@ def test_the_session_unlocks_both_resources(fake):
     ch = fake()
     bus = can.Bus(interface="virtual", channel=ch)
     try:
-        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout()) as x:  # no secret
+        with xcp_master.XcpSession(bus, xcp_master.symbols_from_layout()) as x:  # no secret
             assert x.protection() == {"calpag": True, "daq": True}
             assert x.identifier(0).startswith("SAT ECU ")  # the identification stays readable
-            with pytest.raises(xcp_host.XcpRefused) as exc:
+            with pytest.raises(xcp_master.XcpRefused) as exc:
                 x.read_raw("state")
             assert exc.value.code == 0x25
             seeds = {bytes(x.master.getSeed(0, 1).seed) for _ in range(3)}
@@ -128,7 +128,7 @@ def test_the_session_unlocks_both_resources(fake):
         bus.shutdown()
     bus = can.Bus(interface="virtual", channel=ch)  # pyxcp's close() ends its bus's use
     try:
-        with xcp_host.XcpSession(bus, xcp_host.symbols_from_layout(), secret=XCP_SECRET) as x:
+        with xcp_master.XcpSession(bus, xcp_master.symbols_from_layout(), secret=XCP_SECRET) as x:
             assert x.protection() == {"calpag": False, "daq": False}
             assert x.read_raw("state") == 0
     finally:
@@ -200,11 +200,11 @@ def test_no_slave_is_no_answer(capsys):
 
 
 def test_layout_names_are_the_map():
-    syms = xcp_host.symbols_from_layout()
-    lay = xcp_layout.layout()
+    syms = xcp_master.symbols_from_layout()
+    lay = xcp_map.layout()
     assert syms["set5.theta_a_deg"].address == lay.cal_address(5, 2)
     assert syms["active1.k_t"].address == lay.active_address(1, 4) and not syms["active1.k_t"].writable
-    assert syms["set3.command"].address == lay.control_address(3, xcp_layout.COMMAND)
+    assert syms["set3.command"].address == lay.control_address(3, xcp_map.COMMAND)
     assert {f.name for f in lay.measurement} <= set(syms)
 
 
@@ -224,7 +224,7 @@ def test_table_dump_is_the_paper_parabola(fake, capsys, tmp_path):
     rows = [r.split(",") for r in out.read_text().splitlines() if r and not r.startswith(("#", "i,"))]
     x = [float(r[2]) for r in rows]
     y = [float(r[4]) for r in rows]
-    assert len(rows) == xcp_host.load_a2l(A2L)[1]["sat_lut_parabola_norm"].n
+    assert len(rows) == xcp_master.load_a2l(A2L)[1]["sat_lut_parabola_norm"].n
     assert x[0] == 0 and x == sorted(x) and x[-1] == pytest.approx(1.2, abs=1e-6)
     for xi, yi in zip(x, y, strict=True):
         assert abs(yi - (2 * xi - xi * xi)) <= TABLE_MAX_ERROR, (xi, yi)
@@ -240,8 +240,8 @@ def test_table_needs_the_a2l(capsys):
 
 def _synthetic_csv(path: pathlib.Path, *args) -> pathlib.Path:
     """A bench CSV of the double reference plus seeded noise (sat-gen synthetic-csv)."""
-    from sat_tools.gen import cli as codegen
-    assert codegen.main(["synthetic-csv", "-o", str(path), *args]) == 0
+    from sat_tools.gen import cli as gen_cli
+    assert gen_cli.main(["synthetic-csv", "-o", str(path), *args]) == 0
     return path
 
 
@@ -323,7 +323,7 @@ def test_table_area_bytes_and_limits():
     t = Table("nonuniform", "slip_torque", 0, np.array([0, 150000, 300000, -20], dtype=np.int64),
               x=x, slope=np.array([9830400, 6553600, -13108906], dtype=np.int64), slope_shift=16,
               bucket=np.array([0, 1, 1, 2, 2], dtype=np.int64), bucket_shift=10)
-    writes, note = xcp_host.table_area(t)
+    writes, note = xcp_master.table_area(t)
     assert note == ""
     got = dict(writes)
     assert got[0] == bytes([1, 16, 10, 0, 4, 0, 5, 0, 0, 0, 0, 0]) + (4000).to_bytes(4, "little")
@@ -335,7 +335,7 @@ def test_table_area_bytes_and_limits():
     assert all(len(d) % 4 == 0 for d in got.values())
     # a bucket index of 65 entries: left out, the same table otherwise
     long = Table(**{**t.__dict__, "bucket": np.zeros(65, dtype=np.int64)})
-    writes, note = xcp_host.table_area(long)
+    writes, note = xcp_master.table_area(long)
     assert 800 not in dict(writes) and dict(writes)[0][2] == 0 and dict(writes)[0][6] == 0
     assert "without its bucket index (65 entries" in note
     for bad, says in ((Table("uniform", "slip_torque", 0, np.zeros(65, dtype=np.int64), x_step=10),
@@ -343,4 +343,4 @@ def test_table_area_bytes_and_limits():
                       (Table("uniform", "normalized", 16, np.zeros(3, dtype=np.int64), x_step=10),
                        "only a measured table")):
         with pytest.raises(EcuError, match=says):
-            xcp_host.table_area(bad)
+            xcp_master.table_area(bad)
