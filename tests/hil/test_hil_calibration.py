@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from hilsim import sat_host
-from sat_tools.fit import cli as fit
+from sat_tools.fit import cli as fit_cli
 from sat_tools.model import reference as ref
 from sat_tools.model.params import TireParams, load_tire
 from sat_tools.spec import can as proto
@@ -58,7 +58,7 @@ def test_fit_config_write_sweep_round_trip(start_sim, tmp_path):
     bench = tmp_path / "bench.csv"
     slip, torque = _bench(bench)
     toml = tmp_path / "fitted.toml"
-    rc = fit.main([str(bench), "--c-theta", "300", "--phi", "0.7", "-o", str(toml),
+    rc = fit_cli.main([str(bench), "--c-theta", "300", "--phi", "0.7", "-o", str(toml),
                    "--slot", str(SET), "--name", "round trip"])
     assert rc == 0
     tire = load_tire(toml)

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from sat_tools import resources
-from sat_tools.fit import cli as fit
+from sat_tools.fit import cli, fits, plot, points
 from sat_tools.model import params, reference
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
@@ -53,7 +53,7 @@ def _synthetic(tmp_path, c_theta, theta_a, theta_b, k_t, seed) -> pathlib.Path:
     return _csv(tmp_path / f"tire{seed}.csv", slip, torque)
 
 
-def _check(p: fit.Param, truth: float, tol: float):
+def _check(p: fits.Param, truth: float, tol: float):
     assert abs(p.value - truth) <= tol, (p.label, p.value, truth)
     assert math.isfinite(p.se) and 0 < p.se and abs(p.value - truth) <= TOL_SE * p.se, (p.label, p.se)
     assert p.lo < p.value < p.hi and not p.at_bound
@@ -61,18 +61,18 @@ def _check(p: fit.Param, truth: float, tol: float):
 
 @pytest.mark.parametrize("c_theta, theta_a, theta_b, k_t, seed", TIRES)
 def test_known_tires_are_recovered(tmp_path, c_theta, theta_a, theta_b, k_t, seed):
-    pts = fit.read_points(_synthetic(tmp_path, c_theta, theta_a, theta_b, k_t, seed))
-    ta, tb, kt = fit.fit_model0(pts, c_theta, None).params
+    pts = points.read_points(_synthetic(tmp_path, c_theta, theta_a, theta_b, k_t, seed))
+    ta, tb, kt = fits.fit_model0(pts, c_theta, None).params
     _check(ta, theta_a, TOL_THETA_DEG)
     _check(tb, theta_b, TOL_THETA_DEG)
     _check(kt, k_t, TOL_REL * k_t)
-    f0 = fit.fit_model0(pts, None, k_t)  # --fit-c-theta --k-t
+    f0 = fits.fit_model0(pts, None, k_t)  # --fit-c-theta --k-t
     _check(f0.params[2], c_theta, TOL_REL * c_theta)
     assert f0.rms < 1.5 * NOISE_NM
 
 
 def _run(capsys, *argv):
-    rc = fit.main([str(a) for a in argv])
+    rc = cli.main([str(a) for a in argv])
     out, err = capsys.readouterr()
     return rc, out, err
 
@@ -102,8 +102,8 @@ def test_example_gives_back_vi3(tmp_path, capsys):
     # C_theta fitted, K_t given
     rc, out, err = _run(capsys, EXAMPLE, "--fit-c-theta", "--k-t", VI3.params.k_t)
     assert rc == 0, err
-    pts = fit.read_points(EXAMPLE)
-    c = fit.fit_model0(pts, None, VI3.params.k_t).params[2]
+    pts = points.read_points(EXAMPLE)
+    c = fits.fit_model0(pts, None, VI3.params.k_t).params[2]
     assert abs(c.value - VI3.params.c_theta) <= TOL_REL * VI3.params.c_theta
     assert "model 2 (3)-(5): skipped: needs phi and R_N" in out
 
@@ -157,7 +157,7 @@ def test_bad_data_exits_2_with_one_line(tmp_path, capsys, rows, expect):
 ])
 def test_bad_options_exit_2(capsys, argv, expect):
     try:
-        rc = fit.main([str(EXAMPLE), *argv])
+        rc = cli.main([str(EXAMPLE), *argv])
     except SystemExit as exc:  # argparse's own errors
         rc = exc.code
     err = capsys.readouterr().err
@@ -170,15 +170,15 @@ def test_missing_file_and_missing_extras(tmp_path, capsys, monkeypatch):
     png = tmp_path / "x.png"
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     rc, _, err = _run(capsys, EXAMPLE, "--c-theta", 267, "--png", png)
-    assert rc == 2 and err.count("\n") == 1 and fit.PLOT_EXTRA in err and not png.exists()
+    assert rc == 2 and err.count("\n") == 1 and plot.PLOT_EXTRA in err and not png.exists()
     monkeypatch.setitem(sys.modules, "scipy", None)
     rc, _, err = _run(capsys, EXAMPLE, "--c-theta", 267)
-    assert rc == 2 and err.count("\n") == 1 and fit.FIT_EXTRA in err
+    assert rc == 2 and err.count("\n") == 1 and fits.FIT_EXTRA in err
 
 
 def test_version_and_entry_point(capsys):
     with pytest.raises(SystemExit) as exc:
-        fit.main(["--version"])
+        cli.main(["--version"])
     assert exc.value.code == 0
     assert capsys.readouterr().out.startswith("sat-fit ")
     scripts = tomllib.loads((ROOT / "host_tools" / "pyproject.toml").read_text())["project"]["scripts"]
@@ -203,7 +203,7 @@ def _grouped_csv(path: pathlib.Path, groups: dict[tuple[str, str], tuple]) -> pa
 def test_one_fit_per_group(tmp_path, capsys):
     groups = {("27000", "dry"): TIRES[0], ("40000", "wet asphalt"): TIRES[1]}
     src = _grouped_csv(tmp_path / "loads.csv", groups)
-    read = fit.read_groups(src)
+    read = points.read_groups(src)
     assert [p.group for p in read] == [(("load_N", k[0]), ("surface", k[1])) for k in groups]
     assert all(len(p.slip) == 56 for p in read)
     toml, png = tmp_path / "fit.toml", tmp_path / "fit.png"
@@ -223,7 +223,7 @@ def test_one_fit_per_group(tmp_path, capsys):
     assert not toml.exists() and not png.exists()
     # each group's fit is the fit of its rows alone (C_theta given, K_t fitted)
     for pts, (_, theta_a, theta_b, _, _) in zip(read, groups.values(), strict=True):
-        ta, tb, _ = fit.fit_model0(pts, 300.0, None).params
+        ta, tb, _ = fits.fit_model0(pts, 300.0, None).params
         assert abs(ta.value - theta_a) <= TOL_THETA_DEG and abs(tb.value - theta_b) <= TOL_THETA_DEG
 
 
