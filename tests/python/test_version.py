@@ -15,7 +15,7 @@ import sat_tools
 from sat_tools import version
 from sat_tools.gen import cli as gen_cli
 from sat_tools.host import cli
-from sat_tools.verify import compare
+from sat_tools.verify import cli as compare_cli
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HEADER = ROOT / "lib" / "include" / "sat" / "sat.h"
@@ -116,7 +116,7 @@ def test_outside_a_checkout_the_version_is_the_metadata(monkeypatch):
 
 
 @pytest.mark.parametrize("prog, main", [
-    ("sat-gen", gen_cli.main), ("sat-compare", compare.main), ("sat-host", cli.main)])
+    ("sat-gen", gen_cli.main), ("sat-compare", compare_cli.main), ("sat-host", cli.main)])
 def test_console_script_version(capsys, prog, main):
     with pytest.raises(SystemExit) as exc:
         main(["--version"])

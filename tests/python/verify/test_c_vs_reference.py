@@ -8,6 +8,7 @@ import pytest
 
 from sat_tools.model import reference as ref
 from sat_tools.model.params import PARAMS, Status, TireParams, check_value
+from sat_tools.verify import cli as compare_cli
 from sat_tools.verify import compare
 
 REPORT = pathlib.Path(__file__).resolve().parents[3] / "build" / "reports" / "c_vs_reference.md"
@@ -145,7 +146,7 @@ def test_sat_compare_refuses_bad_input_in_one_line(tmp_path, monkeypatch, capsys
     monkeypatch.chdir(tmp_path)
     (tmp_path / "text.so").write_text("not a shared library\n" * 8)
     try:
-        code = compare.main(argv)
+        code = compare_cli.main(argv)
     except SystemExit as exc:  # argparse's own refusals
         code = exc.code
     out, err = capsys.readouterr()
