@@ -7,6 +7,11 @@ never depend on the current directory.
     catalogue_file(n)   one of them by name ("vi3" or "vi3.toml")
     data_file(name)     any file of data/ (measured_example.csv, sat_params.toml, sat_ecu.dbc ...)
     native_library()    the copy of libsat_py.so built into the package, or None
+    param_table()       data/sat_params.toml parsed (a dict), read once
+    can_database()      the DBC loaded by cantools (strict), read once
+
+The package's modules read their files through these functions only, never at their own
+import (tests/python/test_layers.py watches every open while the whole package is imported).
 
 The DBC's one source is firmware/can/sat_ecu.dbc. In the checkout data/sat_ecu.dbc is a relative
 symbolic link to it; the package build (host_tools/setup.py) copies the firmware's file into the
@@ -20,8 +25,10 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import functools
 import importlib.resources
 import pathlib
+import tomllib
 from importlib.resources.abc import Traversable
 
 PACKAGE = __package__ or "sat_tools"
@@ -99,3 +106,18 @@ def native_library() -> pathlib.Path | None:
     install, or a build without the C sources): clib.find_library() applies the full rule."""
     item = _root().joinpath(NATIVE_LIBRARY_NAME)
     return _as_path(item) if item.is_file() else None
+
+
+@functools.cache
+def param_table() -> dict:
+    """data/sat_params.toml, parsed: the parameter table and lib/'s result codes (the one source
+    of both; model/params.py builds on it, `sat-gen params` writes the C header from it)."""
+    return tomllib.loads(data_file("sat_params.toml").read_text(encoding="utf-8"))
+
+
+@functools.cache
+def can_database():
+    """The protocol's DBC (dbc()) as a cantools database, loaded with strict checks, once."""
+    import cantools
+
+    return cantools.database.load_file(str(dbc()), strict=True)

@@ -7,13 +7,18 @@ module's layer, one way only:
 
 Nothing imports a layer above its own, a tool wing never imports another one, the module graph
 has no cycle, the layer chain is at most five long and the package's top holds at most six
-modules. The checker is run on a seeded upward import and on synthetic graphs too: it must
-reject them (a checker that accepts everything would pass the first test alone)."""
+modules; and no module but resources.py opens a file while the package is imported
+(import_audit.py). The checkers are run on a seeded upward import, a seeded read at import
+and synthetic graphs too: they must reject them (a checker that accepts everything would pass
+the first tests alone)."""
 from __future__ import annotations
 
 import ast
+import os
 import pathlib
 import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -191,3 +196,30 @@ def test_the_tests_follow_the_wings():
     top = {p.name for p in tests_dir.glob("test_*.py")}
     assert top == {"test_layers.py", "test_readme_layout.py", "test_version.py",
                    "test_install.py", "test_eps_sim.py"}
+
+
+def import_time_reads(package_dir: pathlib.Path) -> list[tuple[str, str]]:
+    """(file, the package module that opened it) for every file of the checkout opened while
+    each module of the package at package_dir is imported (import_audit.py, a new interpreter)."""
+    audit = pathlib.Path(__file__).with_name("import_audit.py")
+    r = subprocess.run([sys.executable, str(audit), str(package_dir)], capture_output=True,
+                       text=True, timeout=120, env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"})
+    assert r.returncode == 0, r.stderr
+    return [tuple(line.split("\t")) for line in r.stdout.splitlines()]
+
+
+def test_no_module_reads_a_file_at_import_but_resources():
+    reads = import_time_reads(PACKAGE_DIR)
+    assert reads, "the DBC and the parameter table are read while importing (by resources.py)"
+    assert {module for _, module in reads} == {"resources.py"}, reads
+
+
+def test_a_seeded_read_at_import_is_found(tmp_path):
+    copy = tmp_path / PACKAGE
+    shutil.copytree(PACKAGE_DIR, copy, ignore=shutil.ignore_patterns("__pycache__", "*.so"))
+    seeded = copy / "spec" / "seeded.py"
+    seeded.write_text('"""Reads a file when imported."""\nimport pathlib\n\n'
+                      'TEXT = (pathlib.Path(__file__).parents[1] / "data" / "xcp.aml").read_text()\n')
+    reads = import_time_reads(copy)
+    assert any(path.endswith(f"{PACKAGE}/data/xcp.aml") and module == "spec/seeded.py"
+               for path, module in reads), reads

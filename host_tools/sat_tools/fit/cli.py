@@ -42,7 +42,7 @@ import math
 import pathlib
 import sys
 
-from .. import __version__
+from ..version import package_version
 from . import job
 from .catalogue import SLOT_MAX
 from .fits import param_bounds
@@ -56,7 +56,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="sat-fit", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     ap.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m")
     which = ap.add_mutually_exclusive_group(required=True)
     which.add_argument("--c-theta", type=float, help="C_theta given, N·m/deg: K_t is fitted")

@@ -47,10 +47,11 @@ import importlib.resources
 import pathlib
 import sys
 
-from .. import __version__, resources
+from .. import resources
 from ..lut import build as lut_build
 from ..lut.build import TABLE_MAX_ERROR, measured_generated
 from ..model import bench_csv, params
+from ..version import package_version
 from . import tables_c
 
 EXAMPLE_CSV_NAME = "measured_example.csv"  # of data/
@@ -219,7 +220,7 @@ def _parser() -> argparse.ArgumentParser:
                            "checkout of this package, else the current directory)")
     ap = _Parser(prog="sat-gen", description=__doc__, parents=[common, repo],
                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     sub = ap.add_subparsers(dest="job", parser_class=_Parser, metavar="JOB")
     helps = {"protocol": "the firmware's protocol header and codec from the DBC",
              "params": "lib/'s parameter table, result codes and the docs' table",
@@ -283,7 +284,7 @@ def _a2l(args) -> int:
 
     lay = xcp_map.layout()
     image = gen_a2l.read_map(args.elf, tuple(tb.lut for tb in lay.tables))
-    diff = gen_a2l.mismatch(image, lay, __version__)
+    diff = gen_a2l.mismatch(image, lay, package_version())
     if diff:
         print(f"sat-gen: {args.elf}: not an image of this source: {diff}", file=sys.stderr)
         return 1

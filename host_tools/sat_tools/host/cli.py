@@ -39,7 +39,7 @@ import sys
 import can
 import can.cli
 
-from .. import __version__
+from ..version import package_version
 from . import xcp_master
 from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus
 from .options import seconds
@@ -75,7 +75,7 @@ def bus_options(args: argparse.Namespace) -> dict:
 def parser() -> argparse.ArgumentParser:
     ap = _Parser(prog="sat-host", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     title = ("bus options (python-can's; default: python-can's config file and CAN_* "
              "environment, else socketcan on vcan0)")
     can.cli.add_bus_arguments(ap, group_title=title)

@@ -17,13 +17,7 @@ from .. import resources
 CATALOGUE_DIR = resources.catalogue_dir()
 
 
-def _load_table() -> dict:
-    """data/sat_params.toml: the parameter table and lib/'s result codes (the one source of
-    both; `sat-gen params` writes the C header and the documentation's table from it)."""
-    return tomllib.loads(resources.data_file("sat_params.toml").read_text(encoding="utf-8"))
-
-
-TABLE = _load_table()
+TABLE = resources.param_table()  # data/sat_params.toml: the parameter table, lib/'s result codes
 
 Status = enum.IntEnum("Status", {s["name"]: s["value"] for s in TABLE["status"]})
 Status.__doc__ = "lib/'s sat_status_t (the same names and values, from data/sat_params.toml)."

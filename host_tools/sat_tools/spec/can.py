@@ -8,22 +8,15 @@ from __future__ import annotations
 import enum
 import math
 
-import cantools
 import e2e.p01
 
 from .. import resources
 
 DBC_PATH = resources.dbc()  # the package's copy of firmware/can/sat_ecu.dbc
 
-_db = None
-
-
 def database():
-    """The protocol's DBC, loaded once."""
-    global _db
-    if _db is None:
-        _db = cantools.database.load_file(str(DBC_PATH), strict=True)
-    return _db
+    """The protocol's DBC, loaded once (resources.can_database)."""
+    return resources.can_database()
 
 
 def _frame_id(name: str) -> int:

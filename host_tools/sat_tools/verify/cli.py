@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .. import __version__
+from ..version import package_version
 from .clib import SatLib
 from .compare import report, run
 
@@ -45,7 +45,7 @@ def _count(what: str):
 def main(argv: list[str] | None = None) -> int:
     ap = _Parser(prog="sat-compare", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     ap.add_argument("--random-sets", type=_count("random-sets"), default=1000,
                     help="random valid sets besides the built-in ones, >= 0 (1000)")
     ap.add_argument("--seed", type=_count("seed"), default=20261214,

@@ -36,10 +36,11 @@ import sys
 
 import numpy as np
 
-from .. import __version__, plotting
+from .. import plotting
 from ..lut.build import TABLE_MAX_ERROR
 from ..model import params, reference
 from ..spec import can as proto
+from ..version import package_version
 
 SLIP_MAX_MDEG = 14_000
 MARKER_STEP_MDEG = 250
@@ -207,7 +208,7 @@ class _Parser(argparse.ArgumentParser):
 def main(argv: list[str] | None = None) -> int:
     ap = _Parser(prog="python -m sat_tools.verify.paper_figures", description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     ap.add_argument("sweep_csv", type=pathlib.Path, help="sweep.csv of sat-host sweep on eps-sim")
     ap.add_argument("--out", type=pathlib.Path, help="folder for the PNGs (default: the CSV's)")
     args = ap.parse_args(argv)

@@ -19,8 +19,8 @@ import sys
 
 import pytest
 
+import sat_tools
 from sat_tools.gen import a2l as gen_a2l
-from sat_tools.gen import cli as gen_cli
 from sat_tools.model import params
 from sat_tools.spec import xcp_map
 
@@ -28,7 +28,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[3]
 EPS_SIM = pathlib.Path(os.environ.get("EPS_SIM", ROOT / "build" / "host" / "firmware" / "eps-sim"))
 A2LTOOL = pathlib.Path(sys.executable).parent / "a2ltool"
 LAY = xcp_map.layout()
-VERSION = gen_cli.__version__
+VERSION = sat_tools.__version__
 
 
 def _image() -> pathlib.Path:
