@@ -49,22 +49,17 @@ def test_a_wrong_torque_is_a_mismatch(fake, capsys, tmp_path):
     assert "mismatches: 1" in out and "slip 2500 mdeg: torque code" in out
 
 
-def test_missing_answers_are_counted(fake, capsys, tmp_path):
-    ch = fake(drop_every=5)
+@pytest.mark.parametrize("fault,to_deg,says", [
+    ({"drop_every": 5}, "9.9", ["answers 40, missing 10"]),        # 50 commands, every 5th answer lost
+    ({"corrupt_every": 4}, "7.9", ["E2E-dropped 10", "bad CRC"]),  # 40 commands, every 4th corrupted
+])
+def test_lost_and_corrupted_answers_are_counted(fake, capsys, tmp_path, fault, to_deg, says):
+    ch = fake(**fault)
     code, out, _ = run(capsys, "--timeout", "1.0", "--interface", "virtual", "--channel", ch,
-                       "sweep", "--set", "0", "--model", "0", "--range", "0", "9.9", "0.1",
+                       "sweep", "--set", "0", "--model", "0", "--range", "0", to_deg, "0.1",
                        "--out", str(tmp_path))
     assert code == 1
-    assert "answers 40, missing 10" in out
-
-
-def test_e2e_failures_are_counted_and_shown(fake, capsys, tmp_path):
-    ch = fake(corrupt_every=4)
-    code, out, _ = run(capsys, "--timeout", "1.0", "--interface", "virtual", "--channel", ch,
-                       "sweep", "--set", "0", "--model", "0", "--range", "0", "7.9", "0.1",
-                       "--out", str(tmp_path))
-    assert code == 1
-    assert "E2E-dropped 10" in out and "bad CRC" in out
+    assert all(s in out for s in says), out
 
 
 def test_no_ecu_answering(capsys):
@@ -583,6 +578,26 @@ def _rewrite(src, dst, edit):
                 w(m)
 
 
+def _check_edited(fake, capsys, tmp_path, seq, change):
+    """A clean sweep's log with its first SAT_TORQUE answer of `seq` put through change(msg,
+    signals) -> msg or None (left out), then `sat-host check` on it: (exit code, stdout)."""
+    log, code, _ = _sweep_log(fake, capsys, tmp_path)
+    assert code == 0
+    changed = []
+
+    def edit(m):
+        if m.arbitration_id == proto.ID_TORQUE and not changed:
+            s = proto.decode(m.arbitration_id, bytes(m.data))
+            if s["seq"] == seq:
+                changed.append(m)
+                return change(m, s)
+        return m
+    _rewrite(log, tmp_path / "edited.log", edit)
+    assert changed
+    code, out, _ = run(capsys, "check", str(tmp_path / "edited.log"))
+    return code, out
+
+
 @pytest.mark.parametrize("suffix", [".log", ".asc", ".blf"])
 def test_check_a_sweep_log_is_clean(fake, capsys, tmp_path, suffix):
     log, code, text = _sweep_log(fake, capsys, tmp_path, suffix)
@@ -598,42 +613,22 @@ def test_check_a_sweep_log_is_clean(fake, capsys, tmp_path, suffix):
 
 
 def test_check_an_altered_torque_is_one_mismatch(fake, capsys, tmp_path):
-    log, code, _ = _sweep_log(fake, capsys, tmp_path)
-    assert code == 0
-    done = []
-
-    def edit(m):
-        if m.arbitration_id == proto.ID_TORQUE and not done:
-            s = proto.decode(m.arbitration_id, bytes(m.data))
-            if s["result"] == 0 and s["seq"] == 10:
-                s["torque_fl"] += 1
-                data = bytearray(proto.database().get_message_by_name("SAT_TORQUE").encode(
-                    s, scaling=False, strict=True))
-                m.data = bytearray(proto.e2e_protect(m.arbitration_id, data, s["counter"]))
-                assert proto.e2e_crc_ok(m.arbitration_id, bytes(m.data))
-                done.append(m)
+    def one_code_more(m, s):
+        assert s["result"] == 0
+        s["torque_fl"] += 1
+        data = bytearray(proto.database().get_message_by_name("SAT_TORQUE").encode(
+            s, scaling=False, strict=True))
+        m.data = bytearray(proto.e2e_protect(m.arbitration_id, data, s["counter"]))
+        assert proto.e2e_crc_ok(m.arbitration_id, bytes(m.data))
         return m
-    _rewrite(log, tmp_path / "altered.log", edit)
-    assert done
-    code, out, _ = run(capsys, "check", str(tmp_path / "altered.log"))
+    code, out = _check_edited(fake, capsys, tmp_path, 10, one_code_more)
     assert code == 1
     assert "1 mismatch," in out and "mismatches: 1" in out and "torque code" in out
     assert "0 missing answers, 0 E2E failures" in out
 
 
 def test_check_a_removed_answer_is_missing(fake, capsys, tmp_path):
-    log, code, _ = _sweep_log(fake, capsys, tmp_path)
-    assert code == 0
-    removed = []
-
-    def edit(m):
-        if m.arbitration_id == proto.ID_TORQUE and not removed:
-            if proto.decode(m.arbitration_id, bytes(m.data))["seq"] == 20:
-                removed.append(m)
-                return None
-        return m
-    _rewrite(log, tmp_path / "removed.log", edit)
-    code, out, _ = run(capsys, "check", str(tmp_path / "removed.log"))
+    code, out = _check_edited(fake, capsys, tmp_path, 20, lambda m, s: None)
     assert code == 1
     assert "1 missing answer," in out and "0 mismatches" in out
     # the ECU counter's gap is a lost frame, not an E2E failure
@@ -641,17 +636,10 @@ def test_check_a_removed_answer_is_missing(fake, capsys, tmp_path):
 
 
 def test_check_a_corrupted_crc_is_an_e2e_failure(fake, capsys, tmp_path):
-    log, code, _ = _sweep_log(fake, capsys, tmp_path)
-    corrupted = []
-
-    def edit(m):
-        if m.arbitration_id == proto.ID_TORQUE and not corrupted:
-            if proto.decode(m.arbitration_id, bytes(m.data))["seq"] == 30:
-                m.data = bytearray([m.data[0] ^ 0x5A]) + m.data[1:]
-                corrupted.append(m)
+    def bad_crc(m, s):
+        m.data = bytearray([m.data[0] ^ 0x5A]) + m.data[1:]
         return m
-    _rewrite(log, tmp_path / "crc.log", edit)
-    code, out, _ = run(capsys, "check", str(tmp_path / "crc.log"))
+    code, out = _check_edited(fake, capsys, tmp_path, 30, bad_crc)
     assert code == 1  # the answer it carried is missing
     assert "1 E2E failure" in out and "E2E-dropped 1 {'bad CRC': 1}" in out
     assert "1 missing answer," in out
