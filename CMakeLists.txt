@@ -13,15 +13,25 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # SAT_IS_TOP_LEVEL, SAT_WARNINGS_AS_ERRORS, sat_target_warnings()
 include(${CMAKE_CURRENT_LIST_DIR}/cmake/sat_warnings.cmake)
 
+# Without a build type a single-configuration generator would compile without -O: the
+# checkout's own build is then Release (the presets keep theirs: RelWithDebInfo, Debug).
+get_property(_sat_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(SAT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT _sat_multi_config)
+  message(STATUS "sat: no CMAKE_BUILD_TYPE given: Release")
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug, Release, RelWithDebInfo or MinSizeRel" FORCE)
+endif()
+
 # As part of another project (FetchContent, add_subdirectory) the checkout builds sat::sat and
 # sat::eps only: no tests, no checks, no eps-sim, no install rules unless asked. Cross builds
-# have no tests by default (the tests and the Python bindings run on the host).
+# have no tests by default; the cortex-* presets turn them on (tests/target, the images that
+# run under QEMU). SAT_BUILD_TESTS=OFF builds no test executable or image at all.
 if(SAT_IS_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING)
   set(_sat_tests_default ON)
 else()
   set(_sat_tests_default OFF)
 endif()
-option(SAT_BUILD_TESTS "Build the unit tests, the Python bindings and the benchmarks"
+option(SAT_BUILD_TESTS
+       "Build the tests: on the host the unit tests, the Python bindings and the benchmarks; in a cross build the target tests (tests/target)"
        ${_sat_tests_default})
 option(SAT_INSTALL "Install sat::sat, sat::eps, their headers and the CMake package sat"
        ${SAT_IS_TOP_LEVEL})
@@ -46,17 +56,18 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(firmware)
+# The tests exercise the XCP slave (the host suites, the fuzzer, the target images).
+if(SAT_BUILD_TESTS AND NOT SAT_WITH_XCP)
+  message(FATAL_ERROR "SAT_WITH_XCP=OFF builds no XCP slave, which the tests exercise: "
+                      "configure it with -DSAT_BUILD_TESTS=OFF")
+endif()
 
-# --- MCU ports and on-target tests (firmware/port/{blank,mps2}, tests/target) ---------------
+# --- MCU ports (firmware/port/{blank,mps2}) --------------------------------------------------
 # Both ports build in this repository's own builds, host and cross (cmake/toolchains/, presets
-# cortex-*); a cross build adds tests/target, the images ctest runs under QEMU.
+# cortex-*).
 if(SAT_IS_TOP_LEVEL)
   add_subdirectory(firmware/port/blank)
   add_subdirectory(firmware/port/mps2)
-  if(CMAKE_CROSSCOMPILING)
-    enable_testing()
-    add_subdirectory(tests/target)
-  endif()
 endif()
 # --- end of the MCU ports block ------------------------------------------------------------
 
@@ -64,8 +75,14 @@ if(SAT_INSTALL)
   include(${CMAKE_CURRENT_LIST_DIR}/cmake/sat_package.cmake)
 endif()
 
+# The tests: a cross build's run on the target (tests/target, the images ctest runs under
+# QEMU), a host build's on the host.
 if(SAT_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(host_tools)
-  add_subdirectory(tests)
+  if(CMAKE_CROSSCOMPILING)
+    add_subdirectory(tests/target)
+  else()
+    add_subdirectory(host_tools)
+    add_subdirectory(tests)
+  endif()
 endif()

@@ -7,17 +7,50 @@ if(NOT TARGET sat)
   add_subdirectory(${CMAKE_CURRENT_LIST_DIR}/../lib ${CMAKE_CURRENT_BINARY_DIR}/sat_lib)
 endif()
 
+# SAT_WITH_XCP=OFF: a loop core without the XCP slave (docs/xcp.md): its sources are left out
+# and the loop's calls into it compiled out (EPS_WITH_XCP 0, eps_loop.c); eps_loop_init() then
+# refuses a cfg.xcp. eps-sim and the tests need the slave: neither is built without it.
+option(SAT_WITH_XCP "Build the XCP-on-CAN slave into the loop core sat::eps" ON)
+
 set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_e2e.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_codec.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_protocol.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_loop.c
+)
+# The XCP slave's sources, the one list of them (docs/integration.md's copy list has the same
+# files in its row of the slave).
+set(EPS_XCP_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_table.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_layout.c
 )
+if(SAT_WITH_XCP)
+  list(APPEND EPS_CORE_SOURCES ${EPS_XCP_SOURCES})
+  set(EPS_CORE_DEFINITIONS "")
+else()
+  set(EPS_CORE_DEFINITIONS EPS_WITH_XCP=0)
+endif()
 set(EPS_CORE_SOURCES ${EPS_CORE_SOURCES} PARENT_SCOPE)
+set(EPS_XCP_SOURCES ${EPS_XCP_SOURCES} PARENT_SCOPE)
+
+# The ABI settings (eps/eps_loop.h: the compile-time settings that change a public struct's
+# layout), empty = the header's default. A value set here is a compile definition of sat::eps
+# for the library and for every consumer of the target (PUBLIC, so also INTERFACE of the
+# installed package): both see the same eps_loop_t and eps_xcp_t. A consumer compiled with
+# other values is refused by eps_loop_init() (EPS_ERR_ABI).
+set(EPS_ABI_DEFINITIONS "")
+foreach(setting EPS_MAX_PER_TICK_LIMIT EPS_XCP_MAX_DAQ EPS_XCP_MAX_ODT EPS_XCP_MAX_ODT_ENTRIES)
+  set(${setting} "" CACHE STRING "ABI setting of the loop core (eps/eps_loop.h); empty: its default")
+  if(NOT "${${setting}}" STREQUAL "")
+    if(NOT "${${setting}}" MATCHES "^[1-9][0-9]*$")
+      message(FATAL_ERROR "${setting}=${${setting}}: a positive decimal number (eps/eps_loop.h)")
+    endif()
+    list(APPEND EPS_ABI_DEFINITIONS ${setting}=${${setting}})
+  endif()
+endforeach()
+set(EPS_ABI_DEFINITIONS ${EPS_ABI_DEFINITIONS} PARENT_SCOPE)
 set(EPS_CORE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(EPS_CORE_INCLUDE_DIRS ${EPS_CORE_INCLUDE_DIRS} PARENT_SCOPE)
 set(EPS_FAKE_PORT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/port/fake/eps_port_fake.c PARENT_SCOPE)
@@ -29,6 +62,7 @@ add_library(eps_core STATIC ${EPS_CORE_SOURCES})
 add_library(sat::eps ALIAS eps_core)
 target_include_directories(eps_core PUBLIC $<BUILD_INTERFACE:${EPS_CORE_INCLUDE_DIRS}>)
 target_link_libraries(eps_core PUBLIC sat)
+target_compile_definitions(eps_core PUBLIC ${EPS_ABI_DEFINITIONS} PRIVATE ${EPS_CORE_DEFINITIONS})
 target_compile_features(eps_core PUBLIC c_std_99)
 set_target_properties(eps_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                                           EXPORT_NAME eps)
@@ -45,15 +79,20 @@ add_library(eps_core_no_os OBJECT ${EPS_CORE_SOURCES})
 target_include_directories(eps_core_no_os PRIVATE ${EPS_CORE_INCLUDE_DIRS}
                                                   ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include)
 target_compile_options(eps_core_no_os PRIVATE -include ${CMAKE_CURRENT_LIST_DIR}/../cmake/eps_no_os.h)
+target_compile_definitions(eps_core_no_os PRIVATE ${EPS_ABI_DEFINITIONS} ${EPS_CORE_DEFINITIONS})
 sat_target_warnings(eps_core_no_os)
 
 # The RAM port of the tests, the fuzzer, the benchmark and the Python bindings.
-add_library(eps_port_fake STATIC port/fake/eps_port_fake.c)
-target_include_directories(eps_port_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
-                                                ${CMAKE_CURRENT_SOURCE_DIR}/include)
-sat_target_warnings(eps_port_fake)
+if(SAT_BUILD_TESTS)
+  add_library(eps_port_fake STATIC port/fake/eps_port_fake.c)
+  target_include_directories(eps_port_fake PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
+                                                  ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  sat_target_warnings(eps_port_fake)
+endif()
 
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT SAT_WITH_XCP)
+  message(STATUS "eps-sim: not built (SAT_WITH_XCP=OFF; eps-sim serves the XCP slave)")
+elseif(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   # eps-sim: the core on SocketCAN (--attach-measured gives a slot lib/'s example table).
   # --xcp-secret's HMAC-SHA-256 (port/linux/eps_sim_key.c) is OpenSSL's libcrypto (Debian
   # libssl-dev, host_tools/setup): a dependency of eps-sim only, never of lib/ or the core.
@@ -74,6 +113,7 @@ if(SAT_BUILD_TESTS)
   # compiled here as position-independent code (sat::sat and sat::eps are not).
   add_library(eps_py SHARED py/eps_py.c ${EPS_CORE_SOURCES} ${SAT_LIB_SOURCES}
                             port/fake/eps_port_fake.c)
+  target_compile_definitions(eps_py PRIVATE ${EPS_ABI_DEFINITIONS})
   target_include_directories(eps_py PRIVATE ${EPS_CORE_INCLUDE_DIRS}
                              ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
                              ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include

@@ -10,6 +10,12 @@
 #include "eps/eps_xcp.h"
 #include "eps_int.h"
 
+/* EPS_WITH_XCP 0 compiles the loop's calls into the XCP slave out, so that a build without
+ * the slave's sources links (CMake SAT_WITH_XCP=OFF); cfg->xcp must then be NULL. */
+#ifndef EPS_WITH_XCP
+#define EPS_WITH_XCP 1
+#endif
+
 static uint8_t saturate_u8(uint32_t v)
 {
     return (v > 255u) ? 255u : (uint8_t)v;
@@ -38,17 +44,28 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->calibration_ctx = NULL;
 }
 
+#if EPS_WITH_XCP
 /* true for an 11-bit identifier that no frame of the protocol uses */
 static bool xcp_id_is_free(uint16_t id)
 {
     return (id <= EPS_XCP_ID_MAX) && (id != EPS_ID_SLIP_CMD) && (id != EPS_ID_TORQUE) &&
            (id != EPS_ID_STATUS) && (id != EPS_ID_PARAM_WRITE) && (id != EPS_ID_PARAM_ACK);
 }
+#endif
 
-eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port)
+eps_result_t eps_loop_init_checked(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port,
+                                   uint32_t loop_bytes, uint32_t per_tick_limit,
+                                   uint32_t xcp_limits)
 {
     if (l == NULL) {
         return EPS_ERR_NULL;
+    }
+    if ((loop_bytes != (uint32_t)sizeof *l) ||
+        (per_tick_limit != (uint32_t)(EPS_MAX_PER_TICK_LIMIT)) ||
+        (xcp_limits != EPS_ABI_XCP_LIMITS)) {
+        /* the caller's eps_loop_t is another one: only the bytes both have are its */
+        (void)memset(l, 0, (loop_bytes < (uint32_t)sizeof *l) ? loop_bytes : sizeof *l);
+        return EPS_ERR_ABI;
     }
     (void)memset(l, 0, sizeof *l);
     if ((cfg == NULL) || (port == NULL) || (port->rx == NULL) || (port->tx == NULL) ||
@@ -64,11 +81,17 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
         (cfg->torque_limit_mNm > EPS_TORQUE_LIMIT_MNM_MAX)) {
         return EPS_ERR_CONFIG;
     }
+#if EPS_WITH_XCP
     if ((cfg->xcp != NULL) &&
         (!xcp_id_is_free(cfg->xcp_cmd_id) || !xcp_id_is_free(cfg->xcp_res_id) ||
          (cfg->xcp_cmd_id == cfg->xcp_res_id))) {
         return EPS_ERR_CONFIG;
     }
+#else
+    if (cfg->xcp != NULL) {
+        return EPS_ERR_CONFIG; /* a build without the XCP slave */
+    }
+#endif
     l->cfg.period_us = cfg->period_us;
     l->cfg.timeout_us = cfg->timeout_us;
     l->cfg.max_per_tick = cfg->max_per_tick;
@@ -90,6 +113,7 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
     l->cfg.track_step_q16 = (((uint64_t)cfg->track_Nm_per_s * cfg->period_us) << 16) / 1000u;
     l->state = (uint8_t)EPS_STATUS_STATE_INIT;
     l->started = 0u;
+#if EPS_WITH_XCP
     eps_xcp_t *const x = cfg->xcp;
     eps_xcp_tables_t *const tables = cfg->xcp_tables;
     eps_xcp_key_check_t key_check = cfg->xcp_key_check;
@@ -98,6 +122,7 @@ eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_por
         eps_xcp_init(x, cfg->xcp_cmd_id, cfg->xcp_res_id, tables, key_check, key_ctx);
         l->xcp = x;
     }
+#endif
     l->calibration_allowed = cfg->calibration_allowed;
     l->calibration_ctx = cfg->calibration_ctx;
     return EPS_OK;
@@ -249,10 +274,12 @@ static void receive(eps_loop_t *l, const eps_can_frame_t *f)
     if ((f->flags & EPS_CAN_FLAG_EXT) != 0u) {
         return; /* 29-bit: not ours, not counted */
     }
+#if EPS_WITH_XCP
     if ((l->xcp != NULL) && (f->id == l->xcp->cmd_id)) {
         eps_xcp_receive(l->xcp, f); /* kept (one per tick) or dropped and counted there */
         return;
     }
+#endif
     const uint8_t is_cmd = (f->id == EPS_ID_SLIP_CMD) ? 1u : 0u;
     if ((is_cmd == 0u) && (f->id != EPS_ID_PARAM_WRITE)) {
         return; /* other identifiers, our own included: not counted */
@@ -542,9 +569,11 @@ void eps_loop_tick(eps_loop_t *l)
     l->tick_start_us = start;
     drain(l);
     answer_kept(l);
+#if EPS_WITH_XCP
     if (l->xcp != NULL) {
         eps_xcp_answer(l->xcp, l); /* the tick's one XCP command, after the loop's answers */
     }
+#endif
     if (l->state == (uint8_t)EPS_STATUS_STATE_NORMAL) {
         if ((uint32_t)(start - l->last_cmd_us) > l->cfg.timeout_us) {
             l->state = (uint8_t)EPS_STATUS_STATE_TIMEOUT;
@@ -558,9 +587,11 @@ void eps_loop_tick(eps_loop_t *l)
     }
     steer(l, periods);
     status_if_due(l, start);
+#if EPS_WITH_XCP
     if (l->xcp != NULL) {
         eps_xcp_event(l->xcp, l, start); /* DAQ of event channel 0, when due */
     }
+#endif
     activate(l); /* the oldest waiting commit or attach, if any (note 12) */
     eps_count_add(&l->stats.ticks, 1u);
     measure(l, start);

@@ -101,6 +101,50 @@ static void test_init_rejects_bad_config(void **state)
     assert_int_equal(eps_loop_init(&loop, &c, &port), EPS_OK);
 }
 
+/* eps_loop_init() is eps_loop_init_checked() with the caller's ABI settings: each of the three
+ * differing is refused, and only the bytes of eps_loop_t both sides have are zero-filled. */
+static void test_init_refuses_other_abi_settings(void **state)
+{
+    (void)state;
+    eps_config_t c;
+    eps_loop_config_default(&c);
+    const uint32_t size = (uint32_t)sizeof(eps_loop_t);
+    const uint32_t limit = (uint32_t)EPS_MAX_PER_TICK_LIMIT;
+    const uint32_t xcp = EPS_ABI_XCP_LIMITS;
+    /* the caller's view as storage: the library's eps_loop_t and 16 bytes after it */
+    static union {
+        eps_loop_t loop;
+        uint8_t bytes[sizeof(eps_loop_t) + 16u];
+    } u;
+    assert_int_equal(eps_loop_init_checked(&u.loop, &c, &port, size, limit, xcp), EPS_OK);
+    assert_int_equal(eps_loop_init_checked(NULL, &c, &port, size + 1u, limit, xcp), EPS_ERR_NULL);
+    const struct {
+        uint32_t size, limit, xcp;
+    } other[] = {
+        {size - 8u, limit, xcp},  /* a smaller eps_loop_t: its bytes only */
+        {size + 16u, limit, xcp}, /* a larger one: the library's bytes only */
+        {size, limit - 1u, xcp},  /* the library's size (as padding could make it), another limit */
+        {size, limit, xcp + 1u},  /* another number of DAQ lists */
+        {size, limit, xcp ^ 0x100u} /* another number of ODTs */
+    };
+    for (size_t i = 0; i < sizeof other / sizeof other[0]; i++) {
+        (void)memset(u.bytes, 0xA5, sizeof u.bytes);
+        assert_int_equal(
+            eps_loop_init_checked(&u.loop, &c, &port, other[i].size, other[i].limit, other[i].xcp),
+            EPS_ERR_ABI);
+        const size_t zeroed = (other[i].size < size) ? other[i].size : size;
+        for (size_t b = 0; b < sizeof u.bytes; b++) {
+            assert_int_equal(u.bytes[b], (b < zeroed) ? 0x00 : 0xA5);
+        }
+        /* a refused loop does nothing */
+        fake.tx_count = 0;
+        eps_loop_tick(&u.loop);
+        assert_int_equal(fake.tx_count, 0);
+    }
+    /* the macro passes this file's own view: accepted */
+    assert_int_equal(eps_loop_init(&u.loop, &c, &port), EPS_OK);
+}
+
 static void test_first_status_at_start(void **state)
 {
     (void)state;
@@ -1034,6 +1078,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_init_rejects_bad_config, setup),
+        cmocka_unit_test_setup(test_init_refuses_other_abi_settings, setup),
         cmocka_unit_test_setup(test_first_status_at_start, setup),
         cmocka_unit_test_setup(test_status_every_100ms, setup),
         cmocka_unit_test_setup(test_status_period_independent_of_tick_period, setup),

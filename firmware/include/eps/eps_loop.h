@@ -95,16 +95,49 @@ typedef bool (*eps_calibration_allowed_t)(void *ctx);
 struct eps_xcp;
 struct eps_xcp_tables;
 
-/* The largest cfg.max_per_tick: sizes the frames a tick keeps for answering
- * (2 * EPS_MAX_PER_TICK_LIMIT * 7 bytes in eps_loop_t). Override with -D, 1..32767, the
- * same for every file that includes this header (it changes eps_loop_t's layout); a
- * 1 Mbit/s bus delivers at most ~8 frames per ms. */
+/*
+ * The ABI settings: the compile-time settings that change the layout of a public struct, so
+ * the library and every file that includes this header must see the same values. Override
+ * with -D; the CMake option of the same name (empty = the default here) makes it a compile
+ * definition of sat::eps that its consumers get as well (the installed package included).
+ * eps_loop_init() refuses a caller compiled with other values (EPS_ERR_ABI).
+ *  - EPS_MAX_PER_TICK_LIMIT, 1..32767, default 32: the largest cfg.max_per_tick; sizes the
+ *    frames a tick keeps for answering (2 * EPS_MAX_PER_TICK_LIMIT * 7 bytes in eps_loop_t);
+ *    a 1 Mbit/s bus delivers at most ~8 frames per ms.
+ *  - EPS_XCP_MAX_DAQ (1..255, default 4), EPS_XCP_MAX_ODT (1..252, default 16) and
+ *    EPS_XCP_MAX_ODT_ENTRIES (1..255, default 64): the XCP slave's static DAQ memory in
+ *    eps_xcp_t (eps/eps_xcp.h), the DAQ lists, ODTs (one DAQ frame each, so also the most DAQ
+ *    frames per tick) and ODT entries that ALLOC_DAQ / ALLOC_ODT / ALLOC_ODT_ENTRY allocate.
+ */
 #ifndef EPS_MAX_PER_TICK_LIMIT
 #define EPS_MAX_PER_TICK_LIMIT 32u
 #endif
 #if (EPS_MAX_PER_TICK_LIMIT < 1) || (EPS_MAX_PER_TICK_LIMIT > 32767)
 #error "EPS_MAX_PER_TICK_LIMIT must be 1..32767"
 #endif
+#ifndef EPS_XCP_MAX_DAQ
+#define EPS_XCP_MAX_DAQ 4u
+#endif
+#ifndef EPS_XCP_MAX_ODT
+#define EPS_XCP_MAX_ODT 16u
+#endif
+#ifndef EPS_XCP_MAX_ODT_ENTRIES
+#define EPS_XCP_MAX_ODT_ENTRIES 64u
+#endif
+#if (EPS_XCP_MAX_DAQ < 1) || (EPS_XCP_MAX_DAQ > 255)
+#error "EPS_XCP_MAX_DAQ must be 1..255"
+#endif
+#if (EPS_XCP_MAX_ODT < 1) || (EPS_XCP_MAX_ODT > 252)
+#error "EPS_XCP_MAX_ODT must be 1..252 (the DAQ packet ids 0x00..0xFB)"
+#endif
+#if (EPS_XCP_MAX_ODT_ENTRIES < 1) || (EPS_XCP_MAX_ODT_ENTRIES > 255)
+#error "EPS_XCP_MAX_ODT_ENTRIES must be 1..255"
+#endif
+/** The three XCP limits in one word, as eps_loop_init() hands them to the library: DAQ lists
+ *  in bits 0..7, ODTs in bits 8..15, ODT entries in bits 16..23. */
+#define EPS_ABI_XCP_LIMITS                                                                         \
+    ((uint32_t)(EPS_XCP_MAX_DAQ) | ((uint32_t)(EPS_XCP_MAX_ODT) << 8) |                            \
+     ((uint32_t)(EPS_XCP_MAX_ODT_ENTRIES) << 16))
 
 /* limits checked by eps_loop_init(); a period above the SAT_STATUS period could not send
  * SAT_STATUS every 100 ms, so it is refused */
@@ -257,16 +290,37 @@ typedef struct {
 void eps_loop_config_default(eps_config_t *cfg);
 
 /**
- * Prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
+ * eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port):
+ * prepares the loop: parameter slots (0, 1 built in, measured tables attached per cfg),
  * state INIT, counters 0, and with cfg->xcp the XCP slave (eps_xcp_init: disconnected, with
  * cfg->xcp_key_check). cfg->calibration_allowed and its context are kept: the ticks ask it.
  * The port's functions (and these callbacks) are first called by the first eps_loop_tick().
- * @retval EPS_OK, EPS_ERR_NULL, EPS_ERR_CONFIG (a value out of range, an XCP identifier above
- *         EPS_XCP_ID_MAX, equal to the other or to one of the protocol's, or a measured table
- *         that sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does
+ * A macro: it calls eps_loop_init_checked() with the caller's view of the ABI settings, its
+ * sizeof(eps_loop_t), EPS_MAX_PER_TICK_LIMIT and EPS_ABI_XCP_LIMITS, which the library
+ * compares with its own before anything else.
+ * @retval EPS_OK, EPS_ERR_NULL (l, cfg, port or one of rx, tx, now_us NULL),
+ *         EPS_ERR_ABI (the caller was compiled with other ABI settings than the library: its
+ *         eps_loop_t is not the library's; only the bytes both agree on are zero-filled),
+ *         EPS_ERR_CONFIG (a value out of range, an XCP identifier above EPS_XCP_ID_MAX, equal
+ *         to the other or to one of the protocol's, cfg->xcp set in a build without the XCP
+ *         slave (CMake SAT_WITH_XCP=OFF, EPS_WITH_XCP 0), or a measured table that
+ *         sat_tire_init() refuses); on an error l is zero-filled and eps_loop_tick() does
  *         nothing
  */
-eps_result_t eps_loop_init(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port);
+#define eps_loop_init(l, cfg, port)                                                                \
+    eps_loop_init_checked((l), (cfg), (port), (uint32_t)sizeof(eps_loop_t),                        \
+                          (uint32_t)(EPS_MAX_PER_TICK_LIMIT), EPS_ABI_XCP_LIMITS)
+
+/**
+ * eps_loop_init() with the caller's ABI settings given: loop_bytes its sizeof(eps_loop_t),
+ * per_tick_limit its EPS_MAX_PER_TICK_LIMIT, xcp_limits its EPS_ABI_XCP_LIMITS. Call it
+ * through the macro eps_loop_init(), which passes them. When one differs from the library's:
+ * EPS_ERR_ABI, with the first min(loop_bytes, the library's sizeof(eps_loop_t)) bytes of *l
+ * zero-filled (l NULL: EPS_ERR_NULL). Otherwise as eps_loop_init().
+ */
+eps_result_t eps_loop_init_checked(eps_loop_t *l, const eps_config_t *cfg, const eps_port_t *port,
+                                   uint32_t loop_bytes, uint32_t per_tick_limit,
+                                   uint32_t xcp_limits);
 
 /** One period of the loop (see the file comment). Does nothing on a loop eps_loop_init refused. */
 void eps_loop_tick(eps_loop_t *l);

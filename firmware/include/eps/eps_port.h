@@ -3,7 +3,9 @@
  * receive and send of one classic CAN frame, a monotonic microsecond clock, and optionally a
  * random source (the seeds of the XCP slave's seed & key, docs/xcp.md "Protection").
  *
- * The core calls these from eps_loop_tick() only, never from an interrupt, and never concurrently.
+ * The core calls these from eps_loop_tick() only, so in the tick's context, whichever that is
+ * (a periodic task or a timer interrupt), and never concurrently; what may run in an interrupt
+ * is one rule, the table "What may run in an interrupt" of docs/integration.md.
  * A port fills an eps_port_t with its three functions (and the optional random source, NULL
  * without one) and a context pointer that is handed back to them unchanged. Nothing else crosses
  * the boundary: no allocation, no OS calls.
@@ -15,6 +17,7 @@
 #ifndef EPS_PORT_H
 #define EPS_PORT_H
 
+#include <stddef.h> /* NULL: eps_port_t.random's "none" */
 #include <stdint.h>
 
 #ifdef __cplusplus

@@ -26,7 +26,10 @@ typedef enum {
     EPS_ERR_NULL = 1,   /**< a required pointer (or one of the port's functions) is NULL */
     EPS_ERR_CONFIG = 2, /**< a configuration value outside its documented range, or a
                              measured table that sat_tire_init() refuses */
-    EPS_ERR_CRC = 3     /**< E2E: byte 0 of the frame is not the CRC of the rest */
+    EPS_ERR_CRC = 3,    /**< E2E: byte 0 of the frame is not the CRC of the rest */
+    EPS_ERR_ABI = 4     /**< eps_loop_init: the caller was compiled with other ABI settings
+                             (eps/eps_loop.h: EPS_MAX_PER_TICK_LIMIT, EPS_XCP_MAX_*) than the
+                             library, so its eps_loop_t is not the library's */
 } eps_result_t;
 
 #ifdef __cplusplus

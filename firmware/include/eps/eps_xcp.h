@@ -49,27 +49,8 @@
 extern "C" {
 #endif
 
-/* The static DAQ memory: lists, ODTs (one DAQ frame each, so also the most DAQ frames per
- * tick) and ODT entries, allocated within these limits by ALLOC_DAQ / ALLOC_ODT /
- * ALLOC_ODT_ENTRY. Override with -D, the same for every file that includes this header. */
-#ifndef EPS_XCP_MAX_DAQ
-#define EPS_XCP_MAX_DAQ 4u
-#endif
-#ifndef EPS_XCP_MAX_ODT
-#define EPS_XCP_MAX_ODT 16u
-#endif
-#ifndef EPS_XCP_MAX_ODT_ENTRIES
-#define EPS_XCP_MAX_ODT_ENTRIES 64u
-#endif
-#if (EPS_XCP_MAX_DAQ < 1) || (EPS_XCP_MAX_DAQ > 255)
-#error "EPS_XCP_MAX_DAQ must be 1..255"
-#endif
-#if (EPS_XCP_MAX_ODT < 1) || (EPS_XCP_MAX_ODT > 252)
-#error "EPS_XCP_MAX_ODT must be 1..252 (the DAQ packet ids 0x00..0xFB)"
-#endif
-#if (EPS_XCP_MAX_ODT_ENTRIES < 1) || (EPS_XCP_MAX_ODT_ENTRIES > 255)
-#error "EPS_XCP_MAX_ODT_ENTRIES must be 1..255"
-#endif
+/* The static DAQ memory's limits EPS_XCP_MAX_DAQ, EPS_XCP_MAX_ODT and EPS_XCP_MAX_ODT_ENTRIES
+ * (the sizes of eps_xcp_t's lists) are ABI settings: eps/eps_loop.h. */
 
 /** The largest block of BUILD_CHECKSUM, bytes (a larger one: ERR_OUT_OF_RANGE with this
  *  value in bytes 4..7 of the answer). Override with -D, a multiple of 4, 4..512. */

@@ -5,7 +5,9 @@
  * and runs the core on a bus that never receives, refuses every frame and a clock at 0.
  *
  * What a port provides (firmware/include/eps/eps_port.h): rx, tx and now_us, called by the
- * core from eps_loop_tick() only, never concurrently, never from an interrupt; none may block.
+ * core from eps_loop_tick() only, in the tick's context (a task or a timer interrupt: the rule
+ * is docs/integration.md's table "What may run in an interrupt"), never concurrently; none
+ * may block.
  * The usual shape on an MCU:
  *  - a CAN receive interrupt copies each frame into a ring buffer (this struct); rx takes the
  *    oldest; a hardware filter may pass 0x110 and 0x120 only;

@@ -30,6 +30,7 @@
 #ifndef SAT_SAT_H
 #define SAT_SAT_H
 
+#include <stddef.h> /* NULL, which the API takes for "none" (sat_tire_init's tables, ...) */
 #include <stdint.h>
 
 #include "sat/sat_types.h"  /* sat_status_t, sat_param_id_t, ranges, sat_params_t (generated) */

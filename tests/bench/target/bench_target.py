@@ -1095,7 +1095,7 @@ def report_footprint(cores: list[str], builds: dict[str, Build], lines: list[str
     lines.append("|---|" + "---|" * len(cores) + "---|")
     stacks = {}
     roots = ["sat_analytic_eval", "sat_lut_model_eval", "sat_tire_eval", "eps_loop_tick",
-             "sat_tire_init", "eps_loop_init"]
+             "sat_tire_init", "eps_loop_init_checked"]
     for c in cores:
         frames, edges = call_graph(builds[c])
         for r in roots:

@@ -247,7 +247,7 @@ def test_the_xcp_settings(db):
     assert ("/begin XCP_ON_CAN 0x0100 CAN_ID_MASTER 0x7F0 CAN_ID_SLAVE 0x7F1 BAUDRATE 500000 "
             "/end XCP_ON_CAN") in text
     assert " 8 8 BYTE_ORDER_MSB_LAST ADDRESS_GRANULARITY_BYTE" in text  # MAX_CTO, MAX_DTO
-    # the limits of eps_xcp.h (EPS_XCP_MAX_DAQ, _ODT, _ODT_ENTRIES), the event channel "10ms"
+    # the limits of eps_loop.h (EPS_XCP_MAX_DAQ, _ODT, _ODT_ENTRIES), the event channel "10ms"
     assert "DYNAMIC 4 1 0 " in text and "MAX_ODT_TOTAL 16" in text and "MAX_ODT_ENTRIES_TOTAL 64" in text
     assert '/begin EVENT "10ms" "10ms" 0 DAQ 4 10 6 0 CONSISTENCY EVENT /end EVENT' in text
     segs = {s.name: s for s in session.query(model.MemorySegment).all()}
