@@ -21,3 +21,9 @@ add_subdirectory(firmware)
 add_subdirectory(fuzz)
 add_subdirectory(lib_checks)
 add_subdirectory(bench)
+# The consumer's view (tests/consumer): headers, the documents' samples, the ABI check, product
+# and cross builds. Once, in the plain host build: the sanitizer and coverage builds' archives
+# need their runtimes, which a consumer's link does not add.
+if(NOT SAT_SANITIZE AND NOT SAT_COVERAGE)
+  add_subdirectory(consumer)
+endif()
