@@ -108,7 +108,7 @@ elseif(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   sat_a2l(eps-sim ${CMAKE_CURRENT_BINARY_DIR}/eps-sim.a2l)
 endif()
 
-if(SAT_BUILD_TESTS)
+if(SAT_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   # libeps_py.so: the core, lib/ and the fake port for pytest (tests/python/eps_ctypes.py),
   # compiled here as position-independent code (sat::sat and sat::eps are not).
   add_library(eps_py SHARED py/eps_py.c ${EPS_CORE_SOURCES} ${SAT_LIB_SOURCES}
