@@ -34,9 +34,10 @@ set_tests_properties(consumer_doc_samples_rejects_a_missing_function PROPERTIES 
 
 # The ABI settings (eps/eps_loop.h): a consumer compiled with the library's (through sat::eps)
 # is accepted; one compiled with another EPS_MAX_PER_TICK_LIMIT or other XCP limits, linked
-# against the same archives as a Makefile project would, is refused by eps_loop_init().
+# against the same archives as a Makefile project would, is refused by eps_loop_init(). Both
+# on the fake port (which knows none of the ABI settings).
 add_executable(consumer_abi_same abi_consumer.c)
-target_link_libraries(consumer_abi_same PRIVATE eps_core)
+target_link_libraries(consumer_abi_same PRIVATE eps_core eps_port_fake)
 target_compile_definitions(consumer_abi_same PRIVATE ABI_EXPECT_REFUSED=0)
 sat_target_warnings(consumer_abi_same)
 add_test(NAME consumer_abi_same_settings_accepted COMMAND consumer_abi_same)
@@ -57,7 +58,8 @@ foreach(other EPS_MAX_PER_TICK_LIMIT=${other_limit} EPS_XCP_MAX_DAQ=${other_daq}
   target_include_directories(consumer_abi_${name} PRIVATE ${root}/lib/include
                                                           ${root}/firmware/include)
   target_compile_definitions(consumer_abi_${name} PRIVATE ABI_EXPECT_REFUSED=1 ${other})
-  target_link_libraries(consumer_abi_${name} PRIVATE $<TARGET_FILE:eps_core> $<TARGET_FILE:sat>)
+  target_link_libraries(consumer_abi_${name} PRIVATE eps_port_fake $<TARGET_FILE:eps_core>
+                                                    $<TARGET_FILE:sat>)
   add_dependencies(consumer_abi_${name} eps_core sat)
   sat_target_warnings(consumer_abi_${name})
   add_test(NAME consumer_abi_other_${name}_refused COMMAND consumer_abi_${name})

@@ -6,8 +6,8 @@
       and checks: the build type is Release and lib/ compiles with its -O3; no target is an
       executable or a shared library (no test, no Python binding, and no eps-sim, which serves
       the XCP slave); then builds sat::sat and sat::eps and checks that neither archive holds
-      an XCP member or symbol, defined or called; and that a consumer linked against them is
-      refused a cfg.xcp and runs without one (no_xcp_consumer.c).
+      an XCP member or symbol, defined or called; and that a consumer linked against them (on the
+      fake port) is refused a cfg.xcp and runs without one (no_xcp_consumer.c).
   check_build.py --nm NM --no-xcp-in ARCHIVE...
       The archive check alone (its negative control: the default build's libeps_core.a).
 About 10 s on 2 cores. Exit 0 when every check holds, 1 with the first that does not.
@@ -55,9 +55,11 @@ def product_build(a) -> None:
     archives = [build / "lib" / "libsat.a", build / "firmware" / "libeps_core.a"]
     no_xcp_in(a.nm, archives)
     exe = work / "no_xcp_consumer"
+    fake = a.root / "firmware" / "port" / "fake"
     run([a.cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic",
-         f"-I{a.root}/lib/include", f"-I{a.root}/firmware/include",
-         HERE / "no_xcp_consumer.c", archives[1], archives[0], "-o", exe])
+         f"-I{a.root}/lib/include", f"-I{a.root}/firmware/include", f"-I{fake}",
+         HERE / "no_xcp_consumer.c", fake / "eps_port_fake.c", archives[1], archives[0],
+         "-o", exe])
     out = run([exe]).stdout.strip()
     print(f"check_build: {out}")
 

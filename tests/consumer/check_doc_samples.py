@@ -12,9 +12,10 @@ Exit 0 when every sample passes; otherwise each failure is printed with its docu
 import argparse
 import pathlib
 import re
-import subprocess
 import sys
 import tempfile
+
+from tally import Tally, failure
 
 FENCE_RE = re.compile(r"^```c\n(.*?)^```$", re.M | re.S)
 FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
@@ -27,12 +28,6 @@ def samples(doc: pathlib.Path) -> list[tuple[int, str]]:
     return [(text.count("\n", 0, m.start()) + 1, m.group(1)) for m in FENCE_RE.finditer(text)]
 
 
-def run(cmd: list[str]) -> str:
-    """"" on success, else the command and its output."""
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    return "" if r.returncode == 0 else " ".join(cmd) + "\n" + r.stdout + r.stderr
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--cc", required=True)
@@ -40,40 +35,31 @@ def main() -> int:
     ap.add_argument("--lib", action="append", default=[])
     ap.add_argument("docs", nargs="+", type=pathlib.Path)
     a = ap.parse_args()
-    failures = total = 0
+    tally = Tally("check_doc_samples")
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
         (work / "main.c").write_text(MAIN, encoding="utf-8")
         main_obj = work / "main.o"
-        error = run([a.cc, *FLAGS, "-c", str(work / "main.c"), "-o", str(main_obj)])
+        error = failure([a.cc, *FLAGS, "-c", work / "main.c", "-o", main_obj])
         if error:
-            print(f"check_doc_samples: the empty main does not compile:\n{error}")
-            return 1
+            tally.fail(f"the empty main does not compile:\n{error}")
+            return tally.status("samples")
         for doc in a.docs:
             found = samples(doc)
             if not found:
-                failures += 1
-                print(f"check_doc_samples: {doc}: no ```c block")
+                tally.fail(f"{doc}: no ```c block")
             for line, code in found:
-                total += 1
-                where = f"{doc}:{line}"
-                src = work / f"sample{total}.c"
+                src = work / f"sample{tally.total + 1}.c"
                 src.write_text(code, encoding="utf-8")
                 obj = src.with_suffix(".o")
-                error = run([a.cc, *FLAGS, *(f"-I{d}" for d in a.include), "-c", str(src),
-                             "-o", str(obj)])
+                error = failure([a.cc, *FLAGS, *(f"-I{d}" for d in a.include), "-c", src,
+                                 "-o", obj])
                 if not error:
                     own_main = re.search(r"\bint\s+main\s*\(", code) is not None
-                    objects = [str(obj)] + ([] if own_main else [str(main_obj)])
-                    error = run([a.cc, *objects, *a.lib, "-o", str(src.with_suffix(""))])
-                if error:
-                    failures += 1
-                    print(f"check_doc_samples: {where}: the sample does not build:\n{error}")
-                else:
-                    print(f"check_doc_samples: {where}: compiles and links")
-    print(f"check_doc_samples: {total} samples, {failures} failed")
-    return 1 if failures else 0
-
+                    error = failure([a.cc, obj, *([] if own_main else [main_obj]), *a.lib,
+                                     "-o", src.with_suffix("")])
+                tally.note(f"{doc}:{line}", error, "compiles and links", "the sample does not build")
+    return tally.status("samples")
 
 if __name__ == "__main__":
     sys.exit(main())

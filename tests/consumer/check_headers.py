@@ -12,9 +12,10 @@ message and the exit status is 1.
 """
 import pathlib
 import re
-import subprocess
 import sys
 import tempfile
+
+from tally import Tally, failure
 
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-fsyntax-only"]
@@ -50,25 +51,18 @@ def main() -> int:
         print(f"check_headers: no header under {' '.join(map(str, dirs))}")
         return 1
     top = entries(found)
-    failures = 0
+    tally = Tally("check_headers")
     with tempfile.TemporaryDirectory() as tmp:
+        c = pathlib.Path(tmp) / "alone.c"
         for name, path in found.items():
             src = f'#include "{name}"\n'
             if name in top:
                 src += "void *check_headers_null(void);\nvoid *check_headers_null(void) { return NULL; }\n"
-            c = pathlib.Path(tmp) / "alone.c"
             c.write_text(src, encoding="utf-8")
-            cmd = [cc, *FLAGS, *flags, *(f"-I{d}" for d in dirs), str(c)]
-            r = subprocess.run(cmd, capture_output=True, text=True)
             what = "alone, and gives NULL" if name in top else "alone"
-            if r.returncode != 0:
-                failures += 1
-                print(f"check_headers: {path} does not compile {what}:\n{r.stdout}{r.stderr}")
-            else:
-                print(f"check_headers: {name}: compiles {what}")
-    print(f"check_headers: {len(found)} headers, {failures} failed")
-    return 1 if failures else 0
-
+            error = failure([cc, *FLAGS, *flags, *(f"-I{d}" for d in dirs), c])
+            tally.note(str(path), error, f"compiles {what}", f"does not compile {what}")
+    return tally.status("headers")
 
 if __name__ == "__main__":
     sys.exit(main())
