@@ -5,12 +5,13 @@
       Configures ROOT into DIR with no build type, -DSAT_BUILD_TESTS=OFF and -DSAT_WITH_XCP=OFF,
       and checks: the build type is Release and lib/ compiles with its -O3; no target is an
       executable or a shared library (no test, no Python binding, and no eps-sim, which serves
-      the XCP slave); then builds sat::sat and sat::eps and checks that neither archive holds
-      an XCP member or symbol, defined or called; and that a consumer linked against them (on the
-      fake port) is refused a cfg.xcp and runs without one (no_xcp_consumer.c).
+      the XCP slave); then builds sat::sat and sat::eps (and the core's no-OS check, with
+      -Werror) and checks that neither archive holds an XCP member or symbol, defined or
+      called; and that a consumer linked against them (on the fake port) is refused a cfg.xcp
+      and runs without one (no_xcp_consumer.c).
   check_build.py --nm NM --no-xcp-in ARCHIVE...
       The archive check alone (its negative control: the default build's libeps_core.a).
-About 10 s on 2 cores. Exit 0 when every check holds, 1 with the first that does not.
+About 5 s on 2 cores. Exit 0 when every check holds, 1 with the first that does not.
 """
 import argparse
 import pathlib
@@ -51,7 +52,8 @@ def product_build(a) -> None:
             raise Failed(f"no static library {need}: {made}")
     print(f"check_build: SAT_BUILD_TESTS=OFF, SAT_WITH_XCP=OFF: {len(made)} targets, no "
           "executable, no shared library (no eps-sim)")
-    run([a.cmake, "--build", build, "--target", "sat", "eps_core"])
+    # eps_core_no_os: the same sources with the OS, float and stdio names poisoned (-Werror)
+    run([a.cmake, "--build", build, "--target", "sat", "eps_core", "eps_core_no_os"])
     archives = [build / "lib" / "libsat.a", build / "firmware" / "libeps_core.a"]
     no_xcp_in(a.nm, archives)
     exe = work / "no_xcp_consumer"
