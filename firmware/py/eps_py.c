@@ -1,8 +1,9 @@
 /*
  * eps_py.c - flat entry points of the firmware core for Python (ctypes), host only:
  * E2E Profile 1, the codec of the five frames with the signals in DBC order, and a loop on
- * the fake port that a test drives frame by frame. Built as build/<preset>/firmware/
- * libeps_py.so; the binding is tests/python/eps_ctypes.py.
+ * the fake port that a test, or sat-ecu-sim, drives frame by frame. Built as
+ * build/<preset>/firmware/libeps_py.so (and into the host package by host_tools/setup.py); the
+ * binding is host_tools/sat_tools/sim/eps_py.py.
  */
 #include <stdbool.h>
 #include <stddef.h>
@@ -14,6 +15,7 @@
 #include "eps/eps_loop.h"
 #include "eps/eps_xcp.h"
 #include "eps_port_fake.h"
+#include "sat/sat_lut.h"
 
 void eps_py_protect(uint8_t *data, uint32_t data_id);
 int32_t eps_py_crc_check(const uint8_t *data, uint32_t data_id);
@@ -24,6 +26,22 @@ int32_t eps_py_trunc_mNm_to_dNm(int32_t trunc_mNm);
 typedef int32_t (*eps_py_key_check_t)(uint32_t resource, const uint8_t *seed, const uint8_t *key,
                                       uint32_t key_len);
 uint32_t eps_py_sim_size(void);
+/* the loop's configuration as eps-sim's options set it, flat for ctypes (all uint32_t) */
+typedef struct {
+    uint32_t period_us;        /* --period-us */
+    uint32_t timeout_us;       /* --timeout-ms, in us */
+    uint32_t max_per_tick;     /* --max-per-tick (max_rx_per_tick follows as eps-sim sets it) */
+    uint32_t ramp_Nm_per_s;    /* --ramp-nm-per-s */
+    uint32_t track_Nm_per_s;   /* --track-nm-per-s */
+    uint32_t torque_limit_mNm; /* --torque-limit-mnm */
+    uint32_t measured_slots;   /* --attach-measured: bit s gives slot s sat_lut_measured_example */
+    uint32_t xcp;              /* 0: no XCP slave (--no-xcp), else one on xcp_cmd_id/xcp_res_id */
+    uint32_t xcp_cmd_id;       /* --xcp-ids CMD,RES */
+    uint32_t xcp_res_id;
+} eps_py_sim_config_t;
+uint32_t eps_py_sim_config_size(void);
+void eps_py_sim_config_default(eps_py_sim_config_t *c);
+int32_t eps_py_sim_start(void *mem, const eps_py_sim_config_t *c, eps_py_key_check_t key_check);
 int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
                         uint32_t ramp_Nm_per_s, eps_py_key_check_t key_check);
 void eps_py_sim_set_calibration_allowed(void *mem, int32_t allowed);
@@ -35,6 +53,7 @@ int32_t eps_py_sim_tx_get(const void *mem, uint32_t i, uint32_t *id, uint8_t *da
 void eps_py_sim_clear_tx(void *mem);
 int32_t eps_py_sim_state(const void *mem);
 void eps_py_sim_torque(const void *mem, int32_t *fl_mNm, int32_t *fr_mNm);
+uint32_t eps_py_sim_stats(const void *mem, uint32_t *out, uint32_t n);
 
 void eps_py_protect(uint8_t *data, uint32_t data_id)
 {
@@ -96,22 +115,58 @@ uint32_t eps_py_sim_size(void)
     return (uint32_t)sizeof(sim_t);
 }
 
-/* the loop on the fake port (its deterministic random source, eps_port_fake.h) with the XCP
- * slave; key_check NULL: no key check, nothing unlocks. The calibration gate allows. */
-int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
-                        uint32_t ramp_Nm_per_s, eps_py_key_check_t key_check)
+uint32_t eps_py_sim_config_size(void)
+{
+    return (uint32_t)sizeof(eps_py_sim_config_t);
+}
+
+/* eps_loop_config_default's values, with an XCP slave on its default identifiers */
+void eps_py_sim_config_default(eps_py_sim_config_t *c)
+{
+    eps_config_t cfg;
+    eps_loop_config_default(&cfg);
+    c->period_us = cfg.period_us;
+    c->timeout_us = cfg.timeout_us;
+    c->max_per_tick = cfg.max_per_tick;
+    c->ramp_Nm_per_s = cfg.ramp_Nm_per_s;
+    c->track_Nm_per_s = cfg.track_Nm_per_s;
+    c->torque_limit_mNm = cfg.torque_limit_mNm;
+    c->measured_slots = 0u;
+    c->xcp = 1u;
+    c->xcp_cmd_id = cfg.xcp_cmd_id;
+    c->xcp_res_id = cfg.xcp_res_id;
+}
+
+/* the loop on the fake port (its deterministic random source, eps_port_fake.h) with the
+ * configuration c, as eps-sim's main() builds it from its options; key_check NULL: no key
+ * check, nothing unlocks. The calibration gate allows. eps_loop_init's result (0 = EPS_OK). */
+int32_t eps_py_sim_start(void *mem, const eps_py_sim_config_t *c, eps_py_key_check_t key_check)
 {
     sim_t *s = mem;
     memset(s, 0, sizeof *s);
     eps_fake_init(&s->fake, &s->port);
     eps_config_t cfg;
     eps_loop_config_default(&cfg);
-    cfg.period_us = period_us;
-    cfg.timeout_us = timeout_us;
-    cfg.max_per_tick = (uint16_t)max_per_tick;
-    cfg.ramp_Nm_per_s = ramp_Nm_per_s;
-    cfg.xcp = &s->xcp;
-    cfg.xcp_tables = &s->xcp_tables;
+    cfg.period_us = c->period_us;
+    cfg.timeout_us = c->timeout_us;
+    cfg.max_per_tick = (uint16_t)c->max_per_tick;
+    if (cfg.max_rx_per_tick < (2u * c->max_per_tick)) { /* as eps_sim_args.c */
+        cfg.max_rx_per_tick = (uint16_t)(2u * c->max_per_tick);
+    }
+    cfg.ramp_Nm_per_s = c->ramp_Nm_per_s;
+    cfg.track_Nm_per_s = c->track_Nm_per_s;
+    cfg.torque_limit_mNm = c->torque_limit_mNm;
+    for (uint32_t slot = 0u; (slot < EPS_PARAM_SLOTS) && (slot < 32u); slot++) {
+        if (((c->measured_slots >> slot) & 1u) != 0u) {
+            cfg.measured[slot] = &sat_lut_measured_example;
+        }
+    }
+    if (c->xcp != 0u) {
+        cfg.xcp = &s->xcp;
+        cfg.xcp_tables = &s->xcp_tables;
+        cfg.xcp_cmd_id = (uint16_t)c->xcp_cmd_id;
+        cfg.xcp_res_id = (uint16_t)c->xcp_res_id;
+    }
     s->key_check = key_check;
     if (key_check != NULL) {
         cfg.xcp_key_check = sim_key_check;
@@ -121,6 +176,19 @@ int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint
     cfg.calibration_allowed = sim_calibration_allowed;
     cfg.calibration_ctx = s;
     return (int32_t)eps_loop_init(&s->loop, &cfg, &s->port);
+}
+
+/* eps_py_sim_start with the defaults but for the four values given */
+int32_t eps_py_sim_init(void *mem, uint32_t period_us, uint32_t timeout_us, uint32_t max_per_tick,
+                        uint32_t ramp_Nm_per_s, eps_py_key_check_t key_check)
+{
+    eps_py_sim_config_t c;
+    eps_py_sim_config_default(&c);
+    c.period_us = period_us;
+    c.timeout_us = timeout_us;
+    c.max_per_tick = max_per_tick;
+    c.ramp_Nm_per_s = ramp_Nm_per_s;
+    return eps_py_sim_start(mem, &c, key_check);
 }
 
 /* the calibration gate from now on: 0 refuses (SAT_PARAM_WRITE result 6, XCP CONNECT and
@@ -182,4 +250,22 @@ void eps_py_sim_torque(const void *mem, int32_t *fl_mNm, int32_t *fr_mNm)
     eps_steer_torque_t t = eps_loop_steering_torque(&((const sim_t *)mem)->loop);
     *fl_mNm = t.fl_mNm;
     *fr_mNm = t.fr_mNm;
+}
+
+/* The loop's counters (eps_loop_stats) in this order: ticks, cmds_answered, acks_answered,
+ * status_sent, e2e_errors, overload_drops, lost_frames, overruns, max_exec_us, rx_errors,
+ * tx_full, tx_errors, clock_faults, activations; the first n of them into out. Returns how many
+ * there are (14). */
+uint32_t eps_py_sim_stats(const void *mem, uint32_t *out, uint32_t n)
+{
+    const eps_stats_t *st = eps_loop_stats(&((const sim_t *)mem)->loop);
+    const uint32_t v[] = {st->ticks,        st->cmds_answered,  st->acks_answered, st->status_sent,
+                          st->e2e_errors,   st->overload_drops, st->lost_frames,   st->overruns,
+                          st->max_exec_us,  st->rx_errors,      st->tx_full,       st->tx_errors,
+                          st->clock_faults, st->activations};
+    const uint32_t count = (uint32_t)(sizeof v / sizeof v[0]);
+    for (uint32_t i = 0u; (i < n) && (i < count); i++) {
+        out[i] = v[i];
+    }
+    return count;
 }

@@ -6,7 +6,7 @@ never depend on the current directory.
     catalogue_files()   the tire catalogue's TOML files (catalogue/*.toml), sorted by name
     catalogue_file(n)   one of them by name ("vi3" or "vi3.toml")
     data_file(name)     any file of data/ (measured_example.csv, sat_params.toml, sat_ecu.dbc ...)
-    native_library()    the copy of libsat_py.so built into the package, or None
+    native_library(n)   a C library built into the package (libsat_py.so, libeps_py.so), or None
     param_table()       data/sat_params.toml parsed (a dict), read once
     can_database()      the DBC loaded by cantools (strict), read once
 
@@ -33,7 +33,8 @@ from importlib.resources.abc import Traversable
 
 PACKAGE = __package__ or "sat_tools"
 DBC_NAME = "sat_ecu.dbc"
-NATIVE_LIBRARY_NAME = "libsat_py.so"
+NATIVE_LIBRARY_NAME = "libsat_py.so"  # lib/ for sat-compare (verify/clib.py)
+EPS_LIBRARY_NAME = "libeps_py.so"  # the firmware core for sat-ecu-sim (sim/eps_py.py)
 
 _extracted = contextlib.ExitStack()
 atexit.register(_extracted.close)
@@ -100,11 +101,12 @@ def catalogue_dir() -> pathlib.Path:
     return folder if isinstance(folder, pathlib.Path) else catalogue_files()[0].parent
 
 
-def native_library() -> pathlib.Path | None:
-    """The copy of libsat_py.so inside the installed package (built by `pip install` from a
-    checkout, see host_tools/setup.py), or None when the package has none (an editable
-    install, or a build without the C sources): clib.find_library() applies the full rule."""
-    item = _root().joinpath(NATIVE_LIBRARY_NAME)
+def native_library(name: str = NATIVE_LIBRARY_NAME) -> pathlib.Path | None:
+    """The copy of the C library `name` (libsat_py.so, libeps_py.so) inside the installed
+    package (built by `pip install` from a checkout, see host_tools/setup.py), or None when the
+    package has none (an editable install, or a build without the C sources):
+    clib.find_library() and eps_py.find_library() apply the full rule."""
+    item = _root().joinpath(name)
     return _as_path(item) if item.is_file() else None
 
 

@@ -3,8 +3,8 @@ import itertools
 import pytest
 from fake_ecu import FakeEcu
 
-from eps_ctypes import EpsLib
 from sat_tools.model.params import builtin_tires
+from sat_tools.sim.eps_py import EpsLib
 from sat_tools.verify.clib import SatLib
 
 
@@ -35,7 +35,8 @@ _channels = itertools.count()
 
 @pytest.fixture(scope="module")
 def eps():
-    """The firmware core as a library (build/host/firmware/libeps_py.so, or $EPS_PY_LIB)."""
+    """The firmware core as a library (sat_tools.sim.eps_py.find_library(): $EPS_PY_LIB, the
+    package's copy, else build/host/firmware/libeps_py.so)."""
     return EpsLib()
 
 

@@ -1,34 +1,26 @@
 """The firmware core on python-can's virtual bus, for the host tool's tests (fixtures `eps`
-and `fake` in conftest.py)."""
+and `fake` in conftest.py): sat-ecu-sim's ECU (sat_tools.sim.ecu.EcuSim, the core of
+libeps_py.so ticking every period as eps-sim does) in a thread, with faults injected between
+the core and the bus."""
 from __future__ import annotations
 
-import hmac
 import threading
-import time
 
 import can
 
-from eps_ctypes import FLAG_EXT, FLAG_FD, FLAG_RTR
-from sat_tools.host import xcp_master
+from sat_tools.sim.ecu import EcuSim
 from sat_tools.spec import can as proto
+from sat_tools.spec.xcp_key import key_check_of
 
 # the secret of the fake's XCP key check (eps-sim's rule: HMAC-SHA-256 of resource || seed)
 XCP_SECRET = b"fake ECU secret"
 
-
-def key_check_of(secret: bytes):
-    """The XCP key check of secret: eps-sim's HMAC rule (xcp_master.key_of), in constant time."""
-    def check(resource: int, seed: bytes, key: bytes) -> bool:
-        return hmac.compare_digest(key, xcp_master.key_of(secret, resource, seed))
-    return check
+__all__ = ["XCP_SECRET", "FakeEcu", "key_check_of"]
 
 
-class FakeEcu(threading.Thread):
-    """The firmware core on a virtual bus. Every frame from the bus goes into the core's
-    receive queue as it arrived (identifier, flags, DLC, bytes), the core ticks (its clock:
-    microseconds since start, so SAT_STATUS and the timeout run as on eps-sim), and every
-    frame the core transmits goes onto the bus. The core does its own E2E checks, counters,
-    codec, parameter sets, models and rounding.
+class FakeEcu(EcuSim, threading.Thread):
+    """sat-ecu-sim's ECU on a virtual bus, in a thread (start(), close()). The core does its
+    own E2E checks, counters, codec, parameter sets, models and rounding.
 
     Faults, injected between the core and the bus:
       wrong_at (slip mdeg): the answer's torque of a wheel commanded with that slip gets
@@ -43,27 +35,21 @@ class FakeEcu(threading.Thread):
 
     def __init__(self, eps, channel, wrong_at=None, wrong_by=2, drop_every=0, corrupt_every=0,
                  xcp_secret=XCP_SECRET, calibration_allowed=True):
-        super().__init__(daemon=True)
+        threading.Thread.__init__(self, daemon=True)
+        core = eps.sim(key_check=key_check_of(xcp_secret) if xcp_secret is not None else None)
+        core.set_calibration_allowed(calibration_allowed)
+        EcuSim.__init__(self, core, can.Bus(interface="virtual", channel=channel))
         self.eps = eps
-        self.core = eps.sim(key_check=key_check_of(xcp_secret) if xcp_secret is not None else None)
-        self.core.set_calibration_allowed(calibration_allowed)
-        self.bus = can.Bus(interface="virtual", channel=channel)
         self.wrong_at, self.wrong_by = wrong_at, wrong_by
         self.drop_every, self.corrupt_every = drop_every, corrupt_every
         self.stop = threading.Event()
         self.n = 0
         self.pending: dict[int, tuple[int, int, int]] = {}  # seq -> (n, slip_fl, slip_fr)
         self.error: BaseException | None = None
-        self.t0 = time.monotonic()
 
     def run(self):
         try:
-            while not self.stop.is_set():
-                msg = self.bus.recv(0.01)
-                if msg is not None:
-                    self.receive(msg)
-                for frame_id, data in self.core.tick(int((time.monotonic() - self.t0) * 1e6)):
-                    self.transmit(frame_id, data)
+            EcuSim.run(self, self.stop)
         except BaseException as exc:  # re-raised by close(): the test fails, not hangs
             self.error = exc
 
@@ -76,9 +62,7 @@ class FakeEcu(threading.Thread):
             if len(data) == 8:
                 c = self.eps.unpack(proto.ID_SLIP_CMD, data)
                 self.pending[c["seq"]] = (self.n, c["slip_fl"], c["slip_fr"])
-        flags = ((FLAG_EXT if msg.is_extended_id else 0) | (FLAG_RTR if msg.is_remote_frame else 0)
-                 | (FLAG_FD if msg.is_fd else 0))
-        self.core.push(msg.arbitration_id, data, flags, msg.dlc)
+        super().receive(msg)
 
     def transmit(self, frame_id: int, data: bytes) -> None:
         if frame_id == proto.ID_TORQUE:
@@ -91,7 +75,7 @@ class FakeEcu(threading.Thread):
                 data = self.eps.protect(self.eps.pack(frame_id, a), frame_id)
             if self.corrupt_every and n and n % self.corrupt_every == 0:
                 data = bytes([data[0] ^ 0xFF]) + data[1:]
-        self.bus.send(can.Message(arbitration_id=frame_id, data=data, is_extended_id=False))
+        super().transmit(frame_id, data)
 
     def close(self):
         self.stop.set()

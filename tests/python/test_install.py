@@ -211,7 +211,7 @@ def logs(tmp_path_factory):
     (sets 0 and 1, models 0-3), and one where the core's answer at 1° carries 2 codes too many."""
     from fake_ecu import FakeEcu
 
-    from eps_ctypes import EpsLib
+    from sat_tools.sim.eps_py import EpsLib
 
     eps = EpsLib()
     d = tmp_path_factory.mktemp("logs")

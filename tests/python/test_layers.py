@@ -2,8 +2,9 @@
 include layers: every module's imports (ast, the ones inside functions too) mapped to the
 module's layer, one way only:
 
-    the package's top (resources, version, plotting)  <  model/  <  spec/  <  lut/  <  the tool
-    wings gen/ (sat-gen), host/ (sat-host), fit/ (sat-fit), verify/ (sat-compare, the paper)
+    the package's top (resources, version, plotting, bus, command_line)  <  model/  <  spec/  <
+    lut/  <  the tool wings gen/ (sat-gen), host/ (sat-host), fit/ (sat-fit), verify/
+    (sat-compare, the paper), sim/ (sat-ecu-sim)
 
 Nothing imports a layer above its own, a tool wing never imports another one, the module graph
 has no cycle, the layer chain is at most five long and the package's top holds at most six
@@ -26,8 +27,9 @@ PACKAGE_DIR = pathlib.Path(__file__).resolve().parents[2] / "host_tools" / "sat_
 PACKAGE = "sat_tools"
 
 # the layer of each folder of the package (the package's own top is "top"), lowest first
-RANKS = {"top": 0, "model": 1, "spec": 2, "lut": 3, "gen": 4, "host": 4, "fit": 4, "verify": 4}
-TOOL_WINGS = {"gen", "host", "fit", "verify"}
+RANKS = {"top": 0, "model": 1, "spec": 2, "lut": 3, "gen": 4, "host": 4, "fit": 4, "verify": 4,
+         "sim": 4}
+TOOL_WINGS = {"gen", "host", "fit", "verify", "sim"}
 MAX_LEVELS = 5
 MAX_TOP_MODULES = 6
 
@@ -147,7 +149,8 @@ def test_each_console_script_is_its_wings_cli():
     pyproject = tomllib.loads((PACKAGE_DIR.parent / "pyproject.toml").read_text(encoding="utf-8"))
     scripts = pyproject["project"]["scripts"]
     assert scripts == {"sat-gen": "sat_tools.gen.cli:main", "sat-host": "sat_tools.host.cli:main",
-                       "sat-fit": "sat_tools.fit.cli:main", "sat-compare": "sat_tools.verify.cli:main"}
+                       "sat-fit": "sat_tools.fit.cli:main", "sat-compare": "sat_tools.verify.cli:main",
+                       "sat-ecu-sim": "sat_tools.sim.cli:main"}
 
 
 def test_a_seeded_upward_import_is_rejected(tmp_path):

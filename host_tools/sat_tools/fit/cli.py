@@ -32,16 +32,19 @@ unknown; phi from --phi, needed with -o; r_n_N from --r-n-N, else 0 = unknown) a
 table (the source CSV, the residuals, each fitted value's SE and interval) that load_tire()
 does not read. Bad input (fewer than 5 points with slip > 0, the torque maximum at the first or
 the last point with slip > 0, a cell that is not a finite number, slips not increasing, any row that
-bench_csv rejects) and bad options: one line on stderr naming the problem (and its line),
-exit 2, no traceback, nothing written.
+bench_csv rejects, a CSV that cannot be read as UTF-8 text: missing, a folder, binary, another
+encoding) and bad options (-o or --png in a folder that does not exist: an output file's folder
+is never made): one line on stderr naming the problem (and its file or line), exit 2, no
+traceback, nothing written. CSV may name a data file of the package (measured_example.csv)
+where no such file is in the current directory, as sat-host does.
 """
 from __future__ import annotations
 
-import argparse
 import math
 import pathlib
 import sys
 
+from ..command_line import ToolParser, input_file, output_file
 from ..version import package_version
 from . import job
 from .catalogue import SLOT_MAX
@@ -49,15 +52,11 @@ from .fits import param_bounds
 from .points import FitError
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2 (argparse's own status)
-        self.exit(2, f"{self.prog}: {message}\n")
-
-
-def _parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="sat-fit", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+def _parser() -> ToolParser:
+    ap = ToolParser(prog="sat-fit", description=__doc__)
     ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
-    ap.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m")
+    ap.add_argument("csv", type=input_file, help="header row, # comments, slip deg, torque N·m "
+                    "(a file, or a data file of the package by name: measured_example.csv)")
     which = ap.add_mutually_exclusive_group(required=True)
     which.add_argument("--c-theta", type=float, help="C_theta given, N·m/deg: K_t is fitted")
     which.add_argument("--fit-c-theta", action="store_true", help="fit C_theta (K_t given: --k-t)")
@@ -97,6 +96,9 @@ def _check_options(args) -> None:
         raise FitError("--name and --slot go with -o")
     if args.slot is not None and not 0 <= args.slot <= SLOT_MAX:
         raise FitError(f"--slot {args.slot} outside the parameter sets 0..{SLOT_MAX}")
+    for option, path in (("-o", args.output), ("--png", args.png)):
+        if path is not None:
+            output_file(path, option)  # before the fit: its folder must exist (InputError)
 
 
 def main(argv: list[str] | None = None) -> int:

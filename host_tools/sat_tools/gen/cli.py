@@ -34,11 +34,13 @@ the checkout this package was installed from (an editable install), else the cur
 directory when it is a checkout. With --check nothing is written; exit status: 0 every file
 is fresh (or was written), 1 a committed file differs from what would be generated now (the
 test suite runs `sat-gen --check`), 2 bad usage or bad input (a CSV with bad rows: every one is
-listed with its line number; an unreadable DBC; a slot that is not in the catalogue), with one
+listed with its line number, or that cannot be read as UTF-8 text; -o into a folder that does
+not exist, which is never made; an unreadable DBC; a slot that is not in the catalogue), with one
 line and no traceback. `a2l`: exit 1 when the image's descriptor differs from this source's
 map (one line naming the first difference: the image is not of this source), 2 when IMAGE is
 missing, not an ELF image, or has no descriptor (symbol eps_xcp_map) or a wrong magic; nothing
-is written then.
+is written then. measured's CSV may be a data file of the package by name
+(measured_example.csv) where no such file is in the current directory, as for sat-host.
 """
 from __future__ import annotations
 
@@ -48,6 +50,7 @@ import pathlib
 import sys
 
 from .. import resources
+from ..command_line import input_file, output_file
 from ..lut import build as lut_build
 from ..lut.build import TABLE_MAX_ERROR, measured_generated
 from ..model import bench_csv, params
@@ -233,7 +236,8 @@ def _parser() -> argparse.ArgumentParser:
     m = sub.add_parser("measured", parents=[common], help="a model-3 table from a bench CSV",
                        description="A measured-data table (model 3) from a CSV of (slip deg, "
                                    "torque N·m) points, with its proven error bound.")
-    m.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m")
+    m.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m "
+                   "(a file, or a data file of the package by name: measured_example.csv)")
     m.add_argument("--name", required=True, help="the C name of the table")
     m.add_argument("-o", "--output", required=True, type=pathlib.Path, help="the .c file")
     bound = m.add_mutually_exclusive_group()
@@ -304,13 +308,16 @@ def main(argv: list[str] | None = None) -> int:
     repo_root = default_root()
     job = args.job or "all"
     try:
+        if job in ("measured", "synthetic-csv", "a2l") and args.output is not None:
+            output_file(args.output, "-o")  # an output file's folder is never made
         if job == "measured":
             if not args.name.isidentifier():
                 raise ValueError(f"--name {args.name!r} is not a C identifier")
             cmd = (f"sat-gen measured {args.csv} --name {args.name} -o {args.output}"
                    + (f" --max-error {args.max_error:g}" if args.max_error is not None else "")
                    + (f" --max-error-Nm {args.max_error_Nm:g}" if args.max_error_Nm is not None else ""))
-            text = render_measured(args.csv, args.name, args.max_error, args.max_error_Nm, cmd)
+            text = render_measured(input_file(str(args.csv)), args.name, args.max_error,
+                                   args.max_error_Nm, cmd, str(args.csv))
             return 0 if _emit(args.output.resolve(), text, args.check, repo_root) else 1
         if job == "a2l":
             return _a2l(args)

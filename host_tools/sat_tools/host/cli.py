@@ -33,54 +33,27 @@ where no such file is in the current directory. The PNG plots of `sweep` need th
 """
 from __future__ import annotations
 
-import argparse
 import sys
 
 import can
-import can.cli
 
+from ..bus import BusError, add_bus_options, bus_config, bus_options, describe_bus, open_configured_bus
+from ..command_line import InputError, ToolParser
 from ..version import package_version
 from . import xcp_master
-from .ecu import Ecu, EcuError, NoAnswer, bus_config, describe_bus, open_configured_bus
-from .options import seconds
+from .ecu import Ecu, EcuError, NoAnswer
+from .options import output_file, seconds
 from .subparsers import SUBCOMMANDS
 from .sweep import plan as sweep_plan
 
-
-class _Parser(argparse.ArgumentParser):
-    """Usage errors in one line on stderr, exit status 2 (its subcommands' parsers too)."""
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+__all__ = ["bus_config", "bus_options", "main", "parser"]  # the bus's two for the tests
 
 
-# the bus options of python-can's own tools (can.logger, can.viewer: can.cli), their dest
-# names; and the keyword each one is for can.Bus
-BUS_OPTIONS = ("interface", "channel", "bitrate", "fd", "data_bitrate", "timing")
-
-
-def bus_options(args: argparse.Namespace) -> dict:
-    """The bus options given on the command line as keywords of ecu.bus_config (--bus-kwargs
-    merged in, the named options winning)."""
-    out = dict(getattr(args, "bus_kwargs", None) or {})
-    out.update({k: getattr(args, k) for k in BUS_OPTIONS if getattr(args, k, None) is not None})
-    for k in ("bitrate", "data_bitrate"):
-        if k in out and not (isinstance(out[k], int) and out[k] > 0):
-            raise EcuError(f"--{k.replace('_', '-')} must be a positive number of bit/s, got {out[k]}")
-    if args.context is not None:
-        out["context"] = args.context
-    return out
-
-
-def parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="sat-host", description=__doc__,
-                 formatter_class=argparse.RawDescriptionHelpFormatter)
+def parser() -> ToolParser:
+    ap = ToolParser(prog="sat-host", description=__doc__)
     ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
-    title = ("bus options (python-can's; default: python-can's config file and CAN_* "
-             "environment, else socketcan on vcan0)")
-    can.cli.add_bus_arguments(ap, group_title=title)
-    ap.add_argument("--context", metavar="SECTION",
-                    help="the section of python-can's config file to read (default: [default])")
+    add_bus_options(ap, "bus options (python-can's; default: python-can's config file and CAN_* "
+                        "environment, else socketcan on vcan0)")
     ap.add_argument("--log", help="write all traffic to FILE (.log candump, .asc Vector)")
     ap.add_argument("--timeout", type=seconds("timeout", zero_ok=False), default=1.0,
                     help="seconds to wait for an answer, > 0 (1)")
@@ -100,6 +73,7 @@ def main(argv: list[str] | None = None) -> int:
             return command.run(args)
         config = bus_config(**bus_options(args))
         if args.log:  # before the bus: a log that cannot be written is refused first
+            output_file(args.log, "--log")
             try:
                 logger = can.Logger(args.log)
             except (ValueError, OSError) as exc:
@@ -117,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
                 if exc.code == 0x25 and getattr(args, "secret", None) is None else "")
         print(f"sat-host: {exc}{hint}", file=sys.stderr)
         return 1
-    except (EcuError, sweep_plan.PlanError) as exc:
+    except (BusError, InputError, sweep_plan.PlanError) as exc:  # EcuError too
         print(f"sat-host: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

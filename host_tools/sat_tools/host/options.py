@@ -9,6 +9,9 @@ import math
 import pathlib
 
 from .. import resources
+from ..command_line import InputError, input_file
+from ..command_line import output_file as _output_file
+from ..command_line import output_folder as _output_folder
 from ..model.params import PARAMS, load_tire
 from .ecu import EcuError, signal_range
 from .sweep import engine as sweep_engine
@@ -17,15 +20,9 @@ from .sweep import rule as sweep_rule
 
 
 def data_path(text: str) -> pathlib.Path:
-    """A file given on the command line; a bare name that is no file here but one of the
-    package's data files (resources.data_file: measured_example.csv) is that file."""
-    path = pathlib.Path(text)
-    if path.exists() or path.name != text:
-        return path
-    try:
-        return resources.data_file(text)
-    except FileNotFoundError:
-        return path  # the reader names the missing file
+    """A file given on the command line, or a packaged data file by its name
+    (command_line.input_file)."""
+    return input_file(text)
 
 
 def tire_path(text: str) -> pathlib.Path:
@@ -64,10 +61,10 @@ def reading_bench_csv(label: str):
     from ..model.bench_csv import CsvError
     try:
         yield
+    except InputError as exc:  # unreadable: its message names the file
+        raise EcuError(f"{label.rsplit(' ', 1)[0]} {exc}" if " " in label else str(exc)) from None
     except OSError as exc:
         raise EcuError(f"{label}: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise EcuError(f"{label}: not a CSV text file ({exc})") from None
     except CsvError as exc:
         raise EcuError(exc.one_line()) from None
 
@@ -81,15 +78,21 @@ def bench(path: str, option: str = "--bench-csv"):
 
 
 def output_folder(path: pathlib.Path, what: str) -> pathlib.Path:
-    """A folder to write into, made now (before any traffic) so that one that cannot be is
-    refused in one line; `what` names the option and its value in the message."""
+    """An output folder (sweep --out), made now with its parents (command_line.output_folder);
+    `what` is the option. EcuError (one line) when it cannot be made."""
     try:
-        path.mkdir(parents=True, exist_ok=True)
-    except FileExistsError:
-        raise EcuError(f"{what}: {path} is not a folder") from None
-    except OSError as exc:
-        raise EcuError(f"{what}: cannot make the folder {path}: {exc.strerror or exc}") from None
-    return path
+        return _output_folder(path, what)
+    except InputError as exc:
+        raise EcuError(str(exc)) from None
+
+
+def output_file(path: str | pathlib.Path, what: str) -> pathlib.Path:
+    """An output file (-o, --csv, --out-csv, --log): its folder must exist, it is never made
+    (command_line.output_file); `what` is the option. EcuError (one line) otherwise."""
+    try:
+        return _output_file(path, what)
+    except InputError as exc:
+        raise EcuError(str(exc)) from None
 
 
 def write_csv(res: sweep_engine.SweepResult, path: pathlib.Path) -> None:

@@ -38,7 +38,7 @@ import threading
 import time
 
 from ..model.params import PARAMS, TireParams
-from ..spec import xcp_map
+from ..spec import xcp_key, xcp_map
 from .ecu import EcuError, NoAnswer
 
 XCP_EXTRA = "pip install 'sat-tools[xcp]'"
@@ -54,33 +54,22 @@ _FMT = {(1, False): "<B", (2, False): "<H", (4, False): "<I", (1, True): "<b", (
         (4, True): "<i"}
 SEED_PART_BYTES = 6  # the seed or key bytes of one GET_SEED answer / UNLOCK (MAX_CTO - 2)
 RESOURCES = (("CAL/PAG", "calpag", 0x01), ("DAQ", "daq", 0x04))  # what the slave protects
-KEY_BYTES = 16
-SECRET_MAX = 4096  # as eps-sim's --xcp-secret
+KEY_BYTES = xcp_key.KEY_BYTES
+SECRET_MAX = xcp_key.SECRET_MAX  # as eps-sim's --xcp-secret
 _DAQ_TYPE = {(1, False): "U8", (2, False): "U16", (4, False): "U32", (1, True): "I8",
              (2, True): "I16", (4, True): "I32"}
 
 
 def read_secret(path) -> bytes:
-    """The secret of --xcp-secret: the bytes of the file, one trailing newline dropped (as
-    eps-sim reads it). EcuError (one line) when it cannot be read or is empty or too long."""
+    """The secret of --xcp-secret (spec/xcp_key.read_secret); EcuError (one line) when it
+    cannot be read or is empty or too long."""
     try:
-        data = pathlib.Path(path).read_bytes()
-    except OSError as exc:
-        raise EcuError(f"cannot read --xcp-secret file {path}: {exc.strerror or exc}") from None
-    if data.endswith(b"\n"):
-        data = data[:-1]
-    if not 1 <= len(data) <= SECRET_MAX:
-        raise EcuError(f"bad --xcp-secret file {path}: the secret must be 1..{SECRET_MAX} bytes "
-                       "(one trailing newline not counted)")
-    return data
+        return xcp_key.read_secret(path)
+    except xcp_key.SecretError as exc:
+        raise EcuError(str(exc)) from None
 
 
-def key_of(secret: bytes, resource: int, seed: bytes) -> bytes:
-    """The key of seed for resource: the first 16 bytes of HMAC-SHA-256(secret, resource byte
-    || seed) (eps-sim's eps_sim_key.c)."""
-    import hashlib
-    import hmac
-    return hmac.new(secret, bytes([resource]) + bytes(seed), hashlib.sha256).digest()[:KEY_BYTES]
+key_of = xcp_key.key_of  # the key of a seed (spec/xcp_key.py), eps-sim's rule
 
 
 class XcpRefused(EcuError):

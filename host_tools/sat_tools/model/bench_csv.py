@@ -15,6 +15,7 @@ import pathlib
 
 import numpy as np
 
+from ..command_line import read_text
 from . import reference
 
 
@@ -72,8 +73,10 @@ def read_measured_csv(path: pathlib.Path, zero_tol_Nm: float) -> Measured:
     ignored; the first other line is the header (two names). Every bad row is reported with
     its line number and the file is rejected; so is a slip that does not increase strictly,
     a slip that is negative or not a multiple of 0.001 deg, fewer than 3 points, and a torque
-    at slip 0 farther than zero_tol_Nm from 0 (odd symmetry makes M(0) = 0)."""
-    header, header_line, rows = _data_rows(pathlib.Path(path).read_text())
+    at slip 0 farther than zero_tol_Nm from 0 (odd symmetry makes M(0) = 0). A file that
+    cannot be read as UTF-8 text (missing, a folder, binary, another encoding) is an
+    InputError (command_line.read_text: one line naming the file)."""
+    header, header_line, rows = _data_rows(read_text(path, "a CSV text file"))
     errors: list[str] = []
     if header is None:
         errors.append("no header row")
@@ -90,7 +93,7 @@ def read_grouped_csv(path: pathlib.Path, zero_tol_Nm: float, min_positive: int =
     rules, its problems named with the group. A two-column CSV is one group with key ().
     min_positive: each group needs that many points with slip > 0 (else a problem naming the
     group's last line)."""
-    header, header_line, rows = _data_rows(pathlib.Path(path).read_text())
+    header, header_line, rows = _data_rows(read_text(path, "a CSV text file"))
     if header is None:
         raise CsvError(path, ["no header row"])
     if len(header) < 2 or _is_number(header[0]) or any(not h for h in header):

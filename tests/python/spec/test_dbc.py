@@ -12,7 +12,7 @@ import re
 import cantools
 import pytest
 
-from eps_ctypes import SIGNALS, EpsLib
+from sat_tools.sim.eps_py import EpsLib, signals
 from sat_tools.spec import can as proto
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
@@ -67,7 +67,7 @@ def test_nodes_and_messages_follow_the_document(db):
         assert m.frame_id == fid and not m.is_extended_frame and m.length == 8
         assert m.senders == [sender]
         assert [s.name for s in m.signals] == list(sigs)
-        assert SIGNALS[fid] == list(sigs)  # the C binding's order is the DBC's
+        assert signals()[fid] == list(sigs)  # the C binding's order is the DBC's
         assert m.comment
         covered = set()
         for s in m.signals:

@@ -6,7 +6,7 @@ import random
 import e2e.p01 as p01
 import pytest
 
-from eps_ctypes import EpsLib
+from sat_tools.sim.eps_py import EpsLib
 from sat_tools.spec import can as proto
 
 IDS = tuple(sorted(proto.ECU_RX_IDS + proto.ECU_TX_IDS))  # the five frames, from the DBC

@@ -2,11 +2,8 @@
 report; no bus."""
 from __future__ import annotations
 
-import pathlib
-
 from .. import check
-from ..ecu import EcuError
-from ..options import int_in, measured_reference, output_folder, write_csv
+from ..options import int_in, measured_reference, output_file, write_csv
 from ..sweep import report as sweep_report
 
 OPENS = None
@@ -40,10 +37,7 @@ def run(args) -> int:
     measured = measured_reference(args)
     out_csv = None
     if args.out_csv:  # before the work: a file that cannot be written is refused in one line
-        out_csv = pathlib.Path(args.out_csv)
-        output_folder(out_csv.parent, f"--out-csv {args.out_csv}")
-        if out_csv.is_dir():
-            raise EcuError(f"--out-csv {args.out_csv}: is a folder")
+        out_csv = output_file(args.out_csv, "--out-csv")
     res = check.check_log(msgs, measured, set(args.measured_set))
     print(sweep_report.report(res))
     if out_csv is not None:

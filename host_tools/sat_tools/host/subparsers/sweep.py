@@ -72,7 +72,7 @@ def prepare(args) -> None:
     args.measured_ref = measured_reference(args)
     sweep_plan.check_plan(args.set, args.model, args.slips_mdeg, args.measured_ref,
                           args.measured_set)
-    args.out_dir = output_folder(pathlib.Path(args.out), f"--out {args.out}")
+    args.out_dir = output_folder(pathlib.Path(args.out), "--out")
     if not args.no_plot:
         from ..sweep import plot as sweep_plot
         sweep_plot.pyplot()

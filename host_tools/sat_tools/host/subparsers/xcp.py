@@ -12,7 +12,7 @@ from ..options import (
     can_id,
     data_path,
     int_in,
-    output_folder,
+    output_file,
     parse_assignments,
     reading_bench_csv,
     seconds,
@@ -82,7 +82,7 @@ def prepare(args) -> None:
         if args.name not in args.curves:
             raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
         if args.output:
-            output_folder(pathlib.Path(args.output).parent, f"-o {args.output}")
+            output_file(args.output, "-o")
     for name in getattr(args, "names", []):
         if name not in args.symbols:
             raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
@@ -92,7 +92,7 @@ def prepare(args) -> None:
         if bad:
             raise EcuError(f"{bad[0]}: DAQ takes measurements only (state, steer_fl_mNm, ...)")
         if args.csv:
-            output_folder(pathlib.Path(args.csv).parent, f"--csv {args.csv}")
+            output_file(args.csv, "--csv")
     if args.xcp_action == "load-table":
         args.table = _table_of_csv(args)
     if args.xcp_action == "write":
