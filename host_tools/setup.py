@@ -1,17 +1,21 @@
 """The package build's steps that pyproject.toml cannot state (`pip install ./host_tools`, or any
 wheel built from the checkout). Everything else is in pyproject.toml.
 
-1. libsat_py.so. When the C sources are next to host_tools/ (building from the checkout),
-   build_py compiles host_tools/native/sat_py.c and lib/'s sources into the package as
-   sat_tools/libsat_py.so, where clib.find_library() finds it. Sources, include folders and
-   warning options are read from the CMake build itself (lib/CMakeLists.txt, host_tools/
-   CMakeLists.txt, SAT_WARNING_FLAGS of cmake/sat_warnings.cmake: -Wall -Wextra ..., and
-   -Werror as in the project's own build), with -std=c99 -O2
-   -DNDEBUG -fPIC -shared (the host preset's flags, without -g). The compiler is $CC, else cc.
-   Such a wheel is tagged py3-none-<platform>: it holds a C library, not a Python extension.
-   An editable install (host_tools/setup) compiles nothing: in the checkout clib uses the
-   CMake build's library. SAT_TOOLS_BUILD_CLIB=0 builds the package without the library (then
-   only sat-compare and the tests, which need it, need $SAT_PY_LIB).
+1. libsat_py.so and libeps_py.so. When the C sources are next to host_tools/ (building from
+   the checkout), build_py compiles host_tools/native/sat_py.c and lib/'s sources into the
+   package as sat_tools/libsat_py.so, where clib.find_library() finds it, and
+   firmware/py/eps_py.c, the firmware core, its fake port and lib/'s sources as
+   sat_tools/libeps_py.so, where sim/eps_py.find_library() finds it (sat-ecu-sim). Sources,
+   include folders and warning options are read from the CMake build itself (the targets
+   sat_py of host_tools/CMakeLists.txt and eps_py of firmware/CMakeLists.txt, the lists
+   SAT_LIB_SOURCES, EPS_CORE_SOURCES and EPS_CORE_INCLUDE_DIRS, SAT_WARNING_FLAGS of
+   cmake/sat_warnings.cmake: -Wall -Wextra ..., and -Werror as in the project's own build),
+   with -std=c99 -O2 -DNDEBUG -fPIC -shared (the host preset's flags, without -g). The
+   compiler is $CC, else cc. Such a wheel is tagged py3-none-<platform>: it holds C libraries,
+   not a Python extension. An editable install (host_tools/setup) compiles nothing: in the
+   checkout clib and eps_py use the CMake build's libraries. SAT_TOOLS_BUILD_CLIB=0 builds the
+   package without them (then sat-compare, sat-ecu-sim and the tests, which need them, need
+   $SAT_PY_LIB and $EPS_PY_LIB).
 2. data/sat_ecu.dbc. In the checkout it is a relative link to firmware/can/sat_ecu.dbc, the
    protocol's one source; the built package gets the firmware's file itself, a regular file
    (a build without the firmware folder, e.g. from an sdist, keeps the copy it has, which must
@@ -49,8 +53,10 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
 FIRMWARE_DBC = ROOT / "firmware" / "can" / "sat_ecu.dbc"
 LIBRARY = "libsat_py.so"
+EPS_LIBRARY = "libeps_py.so"
 SOURCES_PRESENT = all(p.is_file() for p in (ROOT / "lib" / "CMakeLists.txt",
                                              HERE / "CMakeLists.txt",
+                                             ROOT / "firmware" / "CMakeLists.txt",
                                              ROOT / "cmake" / "sat_warnings.cmake"))
 BUILD_CLIB = SOURCES_PRESENT and os.environ.get("SAT_TOOLS_BUILD_CLIB", "1") != "0"
 C_FLAGS = ["-std=c99", "-O2", "-DNDEBUG", "-fPIC", "-shared"]
@@ -77,20 +83,30 @@ def _cmake_words(path: pathlib.Path, command: str, first: str,
     raise BuildError(f"{path}: no {command}({first} ...) to read the C build from")
 
 
-def c_build() -> tuple[list[pathlib.Path], list[pathlib.Path], list[str]]:
-    """(sources, include folders, warning options) of CMake's sat_py target."""
-    lib_dir, tools_dir = ROOT / "lib", HERE
-    lib_sources = _cmake_words(lib_dir / "CMakeLists.txt", "set", "SAT_LIB_SOURCES",
-                               {"CMAKE_CURRENT_SOURCE_DIR": lib_dir, "PROJECT_SOURCE_DIR": ROOT})
-    dirs = {"CMAKE_CURRENT_SOURCE_DIR": tools_dir, "PROJECT_SOURCE_DIR": ROOT}
-    target = _cmake_words(tools_dir / "CMakeLists.txt", "add_library", "sat_py", dirs)
-    if target[:1] != ["SHARED"]:
-        raise BuildError(f"{tools_dir / 'CMakeLists.txt'}: sat_py is not a SHARED library")
-    sources = []
-    for word in target[1:]:
-        sources += lib_sources if word == "${SAT_LIB_SOURCES}" else [word]
-    sources = [pathlib.Path(s) if os.path.isabs(s) else tools_dir / s for s in sources]
-    inc = _cmake_words(tools_dir / "CMakeLists.txt", "target_include_directories", "sat_py", dirs)
+def c_build(target: str = "sat_py") -> tuple[list[pathlib.Path], list[pathlib.Path], list[str]]:
+    """(sources, include folders, warning options) of CMake's target sat_py
+    (host_tools/CMakeLists.txt) or eps_py (firmware/CMakeLists.txt)."""
+    lib_dir, fw_dir = ROOT / "lib", ROOT / "firmware"
+    folder = HERE if target == "sat_py" else fw_dir
+    dirs = {"CMAKE_CURRENT_SOURCE_DIR": folder, "PROJECT_SOURCE_DIR": ROOT}
+    lists = {"SAT_LIB_SOURCES": _cmake_words(lib_dir / "CMakeLists.txt", "set", "SAT_LIB_SOURCES",
+                                             {"CMAKE_CURRENT_SOURCE_DIR": lib_dir,
+                                              "PROJECT_SOURCE_DIR": ROOT})}
+    if target == "eps_py":
+        fw = {"CMAKE_CURRENT_SOURCE_DIR": fw_dir, "PROJECT_SOURCE_DIR": ROOT}
+        for name in ("EPS_CORE_SOURCES", "EPS_CORE_INCLUDE_DIRS"):
+            lists[name] = _cmake_words(fw_dir / "CMakeLists.txt", "set", name, fw)
+    cmake_file = folder / "CMakeLists.txt"
+
+    def expand(words: list[str]) -> list[str]:
+        return [w for word in words for w in (lists.get(word[2:-1], [word]) if word.startswith("${")
+                                              else [word])]
+
+    found = _cmake_words(cmake_file, "add_library", target, dirs)
+    if found[:1] != ["SHARED"]:
+        raise BuildError(f"{cmake_file}: {target} is not a SHARED library")
+    sources = [pathlib.Path(s) if os.path.isabs(s) else folder / s for s in expand(found[1:])]
+    inc = expand(_cmake_words(cmake_file, "target_include_directories", target, dirs))
     includes = [pathlib.Path(w) for w in inc if w not in ("PRIVATE", "PUBLIC", "INTERFACE")]
     warn = _cmake_words(ROOT / "cmake" / "sat_warnings.cmake", "set", "SAT_WARNING_FLAGS", {})
     warnings = [w for w in warn if w.startswith("-W")]
@@ -101,9 +117,10 @@ def c_build() -> tuple[list[pathlib.Path], list[pathlib.Path], list[str]]:
     return sources, includes, warnings + ["-Werror"]
 
 
-def compile_library(out: pathlib.Path) -> None:
-    """libsat_py.so at out, as the CMake target sat_py builds it (see the module docstring)."""
-    sources, includes, warnings = c_build()
+def compile_library(out: pathlib.Path, target: str = "sat_py") -> None:
+    """libsat_py.so (target sat_py) or libeps_py.so (eps_py) at out, as the CMake target
+    builds it (see the module docstring)."""
+    sources, includes, warnings = c_build(target)
     cc = shlex.split(os.environ.get("CC") or "cc")
     cmd = (cc + C_FLAGS + warnings + [f"-I{d}" for d in includes]
            + [str(s) for s in sources] + ["-o", str(out)])
@@ -112,7 +129,7 @@ def compile_library(out: pathlib.Path) -> None:
     try:
         subprocess.run(cmd, check=True)
     except (OSError, subprocess.CalledProcessError) as exc:
-        raise BuildError(f"compiling {LIBRARY} failed ({exc}); SAT_TOOLS_BUILD_CLIB=0 builds "
+        raise BuildError(f"compiling {out.name} failed ({exc}); SAT_TOOLS_BUILD_CLIB=0 builds "
                          "sat-tools without it") from None
 
 
@@ -142,7 +159,7 @@ def package_version() -> str:
 
 
 class BuildPy(build_py):
-    """build_py, plus the DBC's content and libsat_py.so in the built package."""
+    """build_py, plus the DBC's content, libsat_py.so and libeps_py.so in the built package."""
 
     def run(self):
         super().run()
@@ -152,14 +169,15 @@ class BuildPy(build_py):
         try:
             package_dbc(pkg / "data" / "sat_ecu.dbc")
             if BUILD_CLIB:
-                compile_library(pkg / LIBRARY)
+                compile_library(pkg / LIBRARY, "sat_py")
+                compile_library(pkg / EPS_LIBRARY, "eps_py")
         except BuildError as exc:
             raise SystemExit(f"sat-tools build: {exc}") from None
 
     def get_outputs(self, include_bytecode=True):
         out = super().get_outputs(include_bytecode)
         if BUILD_CLIB and not getattr(self, "editable_mode", False):
-            out.append(os.path.join(self.build_lib, "sat_tools", LIBRARY))
+            out += [os.path.join(self.build_lib, "sat_tools", name) for name in (LIBRARY, EPS_LIBRARY)]
         return out
 
 

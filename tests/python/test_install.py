@@ -2,7 +2,7 @@
 checkout, `pip install <checkout>/host_tools` (not editable, with host_tools/constraints.txt,
 no extras), and every console script run from a directory outside the checkout, so that only
 what the wheel carries is there to use: the DBC, the catalogue, the data files and the C
-library compiled into it.
+libraries compiled into it (libsat_py.so for sat-compare, libeps_py.so for sat-ecu-sim).
 
 The install needs pip to reach a package index (its cache makes it quick, about 10 s here):
 when it fails for want of the network the tests are skipped with that reason, and
@@ -24,7 +24,7 @@ from sat_tools.host import cli
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONSTRAINTS = ROOT / "host_tools" / "constraints.txt"
-SCRIPTS = ("sat-gen", "sat-compare", "sat-host", "sat-fit")
+SCRIPTS = ("sat-gen", "sat-compare", "sat-host", "sat-fit", "sat-ecu-sim")
 NO_NETWORK = ("NewConnectionError", "Failed to establish a new connection",
               "Temporary failure in name resolution", "Name or service not known",
               "Network is unreachable", "No route to host", "Connection refused",
@@ -188,6 +188,22 @@ def test_sat_compare_uses_the_packaged_library(venv):
     assert "result: PASS" in r.stdout and "| 0 VI-3 | 489.5 |" in r.stdout
     used = _one_line(r.stderr)
     assert used.startswith("sat-compare: C library ") and str(venv.root) in used
+
+
+def test_sat_ecu_sim_runs_the_packaged_firmware_core(venv):
+    """sat-ecu-sim loads the libeps_py.so the wheel carries, runs and stops (--duration);
+    $EPS_PY_LIB at no file is one line, exit 2."""
+    r = venv.run("sat-ecu-sim", "-i", "virtual", "-c", "nobody", "--duration", "0.3")
+    assert r.returncode == 0, r.stderr
+    start, stop = r.stderr.strip().splitlines()
+    assert start.startswith("sat-ecu-sim: running on interface virtual, channel nobody")
+    lib = pathlib.Path(start.rsplit("the firmware core of ", 1)[1])
+    assert lib.name == "libeps_py.so" and lib.is_relative_to(venv.root / "lib"), start
+    assert stop.startswith("sat-ecu-sim: stopped after ")
+    missing = venv.work / "no" / "libeps_py.so"
+    r = venv.run("sat-ecu-sim", "-i", "virtual", env=_env(EPS_PY_LIB=str(missing)))
+    assert r.returncode == 2 and r.stdout == ""
+    assert _one_line(r.stderr).startswith(f"sat-ecu-sim: EPS_PY_LIB={missing}: no such file")
 
 
 def test_missing_library_is_one_line_exit_2(venv):
