@@ -41,6 +41,10 @@ def read_log(path: str) -> list[can.Message]:
     try:
         with can.LogReader(path) as reader:
             msgs = list(reader)
+    except UnicodeDecodeError as exc:  # a text log (.log, .asc) that is not UTF-8
+        raise EcuError(f"cannot read log {path}: not a text log in UTF-8 (byte 0x"
+                       f"{exc.object[exc.start]:02x} at offset {exc.start}: a binary file, or "
+                       "another encoding)") from None
     except Exception as exc:  # every reader has its own parse errors
         text = str(exc).strip().splitlines()
         raise EcuError(f"cannot read log {path}: {text[0] if text else type(exc).__name__}") from None

@@ -30,6 +30,8 @@ def tire_path(text: str) -> pathlib.Path:
     path = pathlib.Path(text)
     if path.is_file():
         return path
+    if path.is_dir():
+        raise EcuError(f"--tire {text}: is a folder, not a TOML file")
     try:
         return resources.catalogue_file(text)
     except FileNotFoundError as exc:
@@ -136,6 +138,8 @@ def tire_values(text: str) -> dict[int, int]:
     """--tire: every parameter of a tire file or catalogue name, by param_id."""
     try:
         tire = load_tire(tire_path(text))
+    except InputError as exc:  # unreadable: the message names the file
+        raise EcuError(f"--tire {exc}") from None
     except (OSError, ValueError, TypeError) as exc:  # unreadable, bad TOML or values (tomllib's too)
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
         raise EcuError(f"--tire {text}: {reason}") from None

@@ -207,7 +207,15 @@ def load_a2l(path) -> tuple[dict[str, Symbol], dict[str, Curve]]:
     except ImportError:
         raise EcuError(f"--a2l needs pya2ldb, which is not installed: {XCP_EXTRA}") from None
     if not pathlib.Path(path).is_file():
-        raise EcuError(f"cannot read the A2L {path}: no such file")
+        what = "a folder" if pathlib.Path(path).is_dir() else "no such file"
+        raise EcuError(f"cannot read the A2L {path}: {what}")
+    try:  # a text file with a PROJECT: else pya2ldb prints its own errors and finds nothing
+        head = pathlib.Path(path).read_bytes()
+    except OSError as exc:
+        raise EcuError(f"cannot read the A2L {path}: {exc.strerror or exc}") from None
+    if b"\0" in head or b"/begin PROJECT" not in head:
+        raise EcuError(f"cannot read the A2L {path}: not an A2L file (no /begin PROJECT"
+                       + (", a NUL byte: a binary file)" if b"\0" in head else ")"))
     # its progress lines (INFO, to stdout, at a level it sets itself) are not sat-host's output
     quiet = logging.getLogger(f"{pya2l.logger.Logger.LOGGER_BASE_NAME}.A2LDB")
     was, quiet.disabled = quiet.disabled, True

@@ -13,6 +13,7 @@ import pathlib
 import tomllib
 
 from .. import resources
+from ..command_line import read_text
 
 CATALOGUE_DIR = resources.catalogue_dir()
 
@@ -135,8 +136,9 @@ def _to_lsb(value: float, spec: ParamSpec, where: str) -> int:
 
 
 def load_tire(path: pathlib.Path) -> Tire:
-    """One catalogue file -> Tire; raises ValueError naming the file and key on bad content."""
-    data = tomllib.loads(path.read_text())
+    """One catalogue file -> Tire; raises ValueError naming the file and key on bad content
+    (InputError, command_line.read_text, when it cannot be read as UTF-8 text)."""
+    data = tomllib.loads(read_text(path, "a TOML text file"))
     missing = [s.toml_key for s in PARAMS if s.toml_key not in data]
     if missing or "name" not in data or "slot" not in data:
         raise ValueError(f"{path}: missing keys {missing + [k for k in ('name', 'slot') if k not in data]}")

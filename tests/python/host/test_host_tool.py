@@ -165,7 +165,7 @@ _WRITE = ["config", "write", "--set", "3"]
 
 @pytest.mark.parametrize("argv, says", [
     ([*_SWEEP, "--csv", "missing.csv"], "--csv missing.csv: No such file or directory"),
-    ([*_SWEEP, "--csv", "a_folder"], "--csv a_folder: Is a directory"),
+    ([*_SWEEP, "--csv", "a_folder"], "--csv a_folder: is a folder, not a CSV text file"),
     ([*_SWEEP, "--csv", "binary.csv"], "--csv binary.csv: not a CSV text file"),
     ([*_SWEEP, "--csv", "beyond.csv"], "beyond.csv:3: 99 deg is outside the protocol's slip range"),
     ([*_SWEEP, "--csv", "infinite.csv"], "infinite.csv:3: inf is not a slip angle"),
@@ -205,7 +205,8 @@ _WRITE = ["config", "write", "--set", "3"]
     (["monitor", "--duration", "nan"], "duration must be a finite number of seconds >= 0"),
     ([*_WRITE, "--tire", "missing.toml"], "no such file, and no tire 'missing.toml' in the catalogue"),
     ([*_WRITE, "--tire", "listed.toml"], "--tire listed.toml: float() argument must be"),
-    ([*_WRITE, "--tire", "binary.csv"], "--tire binary.csv: 'utf-8' codec can't decode"),
+    ([*_WRITE, "--tire", "binary.csv"], "--tire binary.csv: not a TOML text file in UTF-8 (byte 0xff"),
+    ([*_WRITE, "--tire", "a_folder"], "--tire a_folder: is a folder, not a TOML file"),
     ([*_WRITE, "--param", "k_t=1e12"], "--param k_t=1e12: 10000000000000000 (protocol units) does not fit"),
     ([*_WRITE, "--param", "raw=1:99999999999"], "does not fit SAT_PARAM_WRITE's value"),
     ([*_WRITE, "--param", "raw=999:1"], "--param raw=999:1: param_id must be 0..255"),

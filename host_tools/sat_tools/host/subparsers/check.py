@@ -33,11 +33,11 @@ def count(n: int, what: str) -> str:
 def run(args) -> int:
     """A recorded log re-checked offline (host/check.py): exit 0 all match, 1 a mismatch or a
     missing answer."""
-    msgs = check.read_log(args.file)
-    measured = measured_reference(args)
     out_csv = None
     if args.out_csv:  # before the work: a file that cannot be written is refused in one line
         out_csv = output_file(args.out_csv, "--out-csv")
+    msgs = check.read_log(args.file)
+    measured = measured_reference(args)
     res = check.check_log(msgs, measured, set(args.measured_set))
     print(sweep_report.report(res))
     if out_csv is not None:

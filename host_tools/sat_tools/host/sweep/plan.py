@@ -15,9 +15,11 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
+from ...command_line import InputError, read_text
 from ...model.params import TireParams
 from ..ecu import signal_range
 from . import rule as sweep_rule
@@ -106,20 +108,20 @@ def slips_from_csv(path: str, what: str = "--csv") -> list[int]:
     any other field that is not a slip angle is refused with its line number."""
     out: list[int] = []
     try:
-        with open(path, newline="") as f:
-            for lineno, row in enumerate(csv.reader(f), 1):
-                if not row or row[0].lstrip().startswith("#"):
-                    continue
-                try:
-                    deg = float(row[0])
-                except ValueError:
-                    if lineno == 1 or not out:
-                        continue  # header row
-                    raise PlanError(f"{path}:{lineno}: not a slip angle: {row[0]!r}") from None
-                out.append(slip_mdeg(deg, f"{path}:{lineno}"))
-    except OSError as exc:
-        raise PlanError(f"{what} {path}: {exc.strerror or exc}") from None
-    except (UnicodeDecodeError, csv.Error) as exc:
+        text = read_text(path, "a CSV text file")
+        for lineno, row in enumerate(csv.reader(io.StringIO(text, newline="")), 1):
+            if not row or row[0].lstrip().startswith("#"):
+                continue
+            try:
+                deg = float(row[0])
+            except ValueError:
+                if lineno == 1 or not out:
+                    continue  # header row
+                raise PlanError(f"{path}:{lineno}: not a slip angle: {row[0]!r}") from None
+            out.append(slip_mdeg(deg, f"{path}:{lineno}"))
+    except InputError as exc:  # unreadable: the message names the file
+        raise PlanError(f"{what} {exc}") from None
+    except csv.Error as exc:
         raise PlanError(f"{what} {path}: not a CSV text file ({exc})") from None
     return out
 
