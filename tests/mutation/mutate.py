@@ -462,7 +462,7 @@ def _env() -> dict[str, str]:
 
 def pytest_suites(root: pathlib.Path) -> tuple[list[str], list[str]]:
     """The pytest files that load the C libraries: (those that load libeps_py.so, those that
-    load only libsat_py.so), by what they use: eps_ctypes.EpsLib / $EPS_PY_LIB, the clib
+    load only libsat_py.so), by what they use: sat_tools.sim.eps_py.EpsLib / $EPS_PY_LIB, the clib
     fixture / $SAT_PY_LIB / sat-compare. The install tests (marker install) are left out."""
     eps, sat = [], []
     for p in sorted((root / "tests" / "python").rglob("test_*.py")):

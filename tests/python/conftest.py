@@ -21,6 +21,14 @@ def clib() -> SatLib:
 
 
 @pytest.fixture(scope="session")
+def comparison(clib):
+    """sat-compare's run with its defaults (1000 random sets, seed 20261214): (built-in sets'
+    results, random sets' results) of verify/compare.run, once per session."""
+    from sat_tools.verify import compare
+    return compare.run(clib, 1000, 20261214)
+
+
+@pytest.fixture(scope="session")
 def vi3():
     return builtin_tires()[0].params
 

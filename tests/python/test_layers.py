@@ -188,7 +188,8 @@ def test_the_checker_counts_levels(monkeypatch):
 
 def test_the_tests_follow_the_wings():
     """tests/python/<wing>/ for every folder of the package and no other folder; only the
-    package-wide tests (layers, README, version, install, what every tool does alike) and
+    package-wide tests (layers, README, its numbers, version, install, what every tool does
+    alike) and
     eps-sim's command line stay at tests/python's top."""
     tests_dir = pathlib.Path(__file__).resolve().parent
     wings = {p.name for p in PACKAGE_DIR.iterdir() if (p / "__init__.py").exists()}
@@ -198,7 +199,7 @@ def test_the_tests_follow_the_wings():
         assert list((tests_dir / wing).glob("test_*.py")), f"tests/python/{wing}/ has no test"
     top = {p.name for p in tests_dir.glob("test_*.py")}
     assert top == {"test_layers.py", "test_readme_layout.py", "test_version.py",
-                   "test_install.py", "test_eps_sim.py", "test_tools_alike.py"}
+                   "test_install.py", "test_eps_sim.py", "test_tools_alike.py", "test_readme_numbers.py"}
 
 
 def import_time_reads(package_dir: pathlib.Path) -> list[tuple[str, str]]:

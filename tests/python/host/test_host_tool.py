@@ -1,6 +1,6 @@
 """sat-host against a fake ECU on python-can's in-process `virtual` bus: the tool's matching,
 comparison, reports, logs and error paths (the real ECU on SocketCAN is tested in tests/hil/).
-The fake ECU is the firmware core itself (libeps_py.so through eps_ctypes.py: the loop on its
+The fake ECU is the firmware core itself (libeps_py.so through sat_tools.sim: the loop on its
 fake port), so its answers come from the C code, never from the reference sat-host judges
 with; faults are injected between the core and the bus where a test asks."""
 from __future__ import annotations

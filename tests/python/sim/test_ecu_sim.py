@@ -42,6 +42,8 @@ def _one_line(err: str) -> str:
     return lines[0]
 
 
+@pytest.mark.skipif(not (ROOT / ".venv" / "bin" / "sat-ecu-sim").exists(),
+                    reason="host_tools/verify runs the checkout's .venv/ (host_tools/setup makes it)")
 def test_the_main_job_on_udp_multicast_reduced_range(tmp_path):
     """verify's stage without SocketCAN: sat-ecu-sim on udp_multicast, sat-host's sweep of sets 0
     and 1, models 0..3 from another process, judged by the same acceptance rule; the report

@@ -15,8 +15,8 @@ REPORT = pathlib.Path(__file__).resolve().parents[3] / "build" / "reports" / "c_
 SEED = 20261214
 
 
-def test_exhaustive_builtin_and_random_sets(clib, capsys):
-    builtin, rand = compare.run(clib, 1000, SEED)
+def test_exhaustive_builtin_and_random_sets(comparison, capsys):
+    builtin, rand = comparison  # compare.run(clib, 1000, SEED)
     text = compare.report(builtin, rand, SEED)
     REPORT.parent.mkdir(parents=True, exist_ok=True)
     REPORT.write_text(text + "\n")

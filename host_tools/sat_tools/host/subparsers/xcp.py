@@ -75,14 +75,14 @@ def prepare(args) -> None:
         raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
     if args.xcp_action == "table" and not args.a2l:
         raise EcuError("xcp table needs --a2l: a table's length is the image's, the A2L's CURVE")
+    if args.xcp_action == "table" and args.output:
+        output_file(args.output, "-o")
     args.secret = xcp_master.read_secret(args.xcp_secret) if args.xcp_secret else None
     args.symbols, args.curves = (xcp_master.load_a2l(args.a2l) if args.a2l
                                  else (xcp_master.symbols_from_layout(), {}))
     if args.xcp_action == "table":
         if args.name not in args.curves:
             raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
-        if args.output:
-            output_file(args.output, "-o")
     for name in getattr(args, "names", []):
         if name not in args.symbols:
             raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
