@@ -7,6 +7,8 @@ never depend on the current directory.
     catalogue_file(n)   one of them by name ("vi3" or "vi3.toml")
     data_file(name)     any file of data/ (measured_example.csv, sat_params.toml, sat_ecu.dbc ...)
     native_library(n)   a C library built into the package (libsat_py.so, libeps_py.so), or None
+    find_library(...)   a C library by the tools' one rule (the path given, $ENV, the package's
+                        copy, the checkout's build), else LibraryNotFound saying how to get it
     param_table()       data/sat_params.toml parsed (a dict), read once
     can_database()      the DBC loaded by cantools (strict), read once
 
@@ -27,6 +29,7 @@ import atexit
 import contextlib
 import functools
 import importlib.resources
+import os
 import pathlib
 import tomllib
 from importlib.resources.abc import Traversable
@@ -99,6 +102,44 @@ def catalogue_dir() -> pathlib.Path:
     """The catalogue folder itself (for messages; use catalogue_files() to read it)."""
     folder = _root().joinpath("catalogue")
     return folder if isinstance(folder, pathlib.Path) else catalogue_files()[0].parent
+
+
+class LibraryNotFound(FileNotFoundError):
+    """No C library by find_library()'s rule; the message is one line saying how to get it."""
+
+
+def find_library(name: str, env_var: str, build_rel: str, source_rel: str, what: str,
+                 given=None) -> pathlib.Path:
+    """The C library `name` (what: its role, for the message) by one rule, the first that
+    exists: `given` (a path from the command line) and then $env_var when set (a missing file
+    there is an error, not a reason to look elsewhere); the copy inside the installed package
+    (native_library); build_rel in the checkout the package runs from (an editable install:
+    CMake's build); else LibraryNotFound, one line saying how to get it (the build command in a
+    checkout, which source_rel marks; else how to install a package that has it)."""
+    if given is not None:
+        if not pathlib.Path(given).is_file():
+            raise LibraryNotFound(f"{given}: no such file ({name}: build it with `cmake --preset "
+                                  "host && cmake --build --preset host`)")
+        return pathlib.Path(given)
+    env = os.environ.get(env_var)
+    if env:
+        if not pathlib.Path(env).is_file():
+            raise LibraryNotFound(f"{env_var}={env}: no such file (unset it to use the "
+                                  f"package's copy, or point it at a built {name})")
+        return pathlib.Path(env)
+    packaged = native_library(name)
+    if packaged is not None:
+        return packaged
+    checkout = pathlib.Path(__file__).resolve().parents[2]  # sat_tools/ in host_tools/ in it
+    if (checkout / build_rel).is_file():
+        return checkout / build_rel
+    raise LibraryNotFound(
+        f"{name} ({what}) not found: "
+        + (f"build it with `cmake --preset host && cmake --build --preset host` in {checkout}"
+           if (checkout / source_rel).is_file() else "this installation of sat-tools has none: "
+           "install it from a checkout (`pip install CHECKOUT/host_tools` compiles it into the "
+           "package)")
+        + f", or set {env_var}=PATH")
 
 
 def native_library(name: str = NATIVE_LIBRARY_NAME) -> pathlib.Path | None:

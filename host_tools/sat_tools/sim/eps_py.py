@@ -21,9 +21,8 @@ import pathlib
 from .. import resources
 from ..spec.can import database
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[3]  # the checkout (sat_tools/sim/ in it), editable
-DEFAULT_PATH = REPO_ROOT / "build" / "host" / "firmware" / "libeps_py.so"
 ENV_VAR = "EPS_PY_LIB"
+BUILD_REL = "build/host/firmware/libeps_py.so"  # in the checkout (editable install)
 
 FLAG_EXT, FLAG_RTR, FLAG_FD = 0x01, 0x02, 0x04
 SEED_BYTES = 16  # EPS_XCP_SEED_BYTES
@@ -37,8 +36,7 @@ STATS = ("ticks", "cmds_answered", "acks_answered", "status_sent", "e2e_errors",
          "clock_faults", "activations")
 
 
-class LibraryNotFound(FileNotFoundError):
-    """No libeps_py.so by find_library()'s rule; the message is one line saying how to get it."""
+LibraryNotFound = resources.LibraryNotFound
 
 
 @functools.cache
@@ -49,30 +47,9 @@ def signals() -> dict[int, list[str]]:
 
 
 def find_library(path: str | os.PathLike | None = None) -> pathlib.Path:
-    """libeps_py.so by the rule of the module's docstring."""
-    if path is not None:
-        if not pathlib.Path(path).is_file():
-            raise LibraryNotFound(f"{path}: no such file (libeps_py.so: build it with `cmake "
-                                  "--preset host && cmake --build --preset host`)")
-        return pathlib.Path(path)
-    env = os.environ.get(ENV_VAR)
-    if env:
-        if not pathlib.Path(env).is_file():
-            raise LibraryNotFound(f"{ENV_VAR}={env}: no such file (unset it to use the "
-                                  "package's copy, or point it at a built libeps_py.so)")
-        return pathlib.Path(env)
-    packaged = resources.native_library(resources.EPS_LIBRARY_NAME)
-    if packaged is not None:
-        return packaged
-    if DEFAULT_PATH.is_file():
-        return DEFAULT_PATH
-    checkout = (REPO_ROOT / "firmware" / "py" / "eps_py.c").is_file()
-    raise LibraryNotFound(
-        "libeps_py.so (the firmware core) not found: "
-        + (f"build it with `cmake --preset host && cmake --build --preset host` in {REPO_ROOT}"
-           if checkout else "this installation of sat-tools has none: install it from a "
-           "checkout (`pip install CHECKOUT/host_tools` compiles it into the package)")
-        + f", or set {ENV_VAR}=PATH")
+    """libeps_py.so by the rule of the module's docstring (resources.find_library)."""
+    return resources.find_library(resources.EPS_LIBRARY_NAME, ENV_VAR, BUILD_REL,
+                                  "firmware/py/eps_py.c", "the firmware core", path)
 
 
 class SimConfig(ctypes.Structure):

@@ -20,36 +20,15 @@ import numpy as np
 from .. import resources
 from ..model.params import PARAMS, Status, TireParams
 
-REPO_ROOT = pathlib.Path(__file__).resolve().parents[3]  # the checkout (sat_tools/verify/ in it), editable
-DEFAULT_PATH = REPO_ROOT / "build" / "host" / "host_tools" / "libsat_py.so"
 ENV_VAR = "SAT_PY_LIB"
-
-
-class LibraryNotFound(FileNotFoundError):
-    """No libsat_py.so by find_library()'s rule; the message is one line saying how to get it."""
+BUILD_REL = "build/host/host_tools/libsat_py.so"  # in the checkout (editable install)
+LibraryNotFound = resources.LibraryNotFound
 
 
 def find_library() -> pathlib.Path:
-    """libsat_py.so by the rule of the module's docstring."""
-    env = os.environ.get(ENV_VAR)
-    if env:
-        path = pathlib.Path(env)
-        if not path.is_file():
-            raise LibraryNotFound(f"{ENV_VAR}={env}: no such file (unset it to use the "
-                                  f"package's copy, or point it at a built libsat_py.so)")
-        return path
-    packaged = resources.native_library()
-    if packaged is not None:
-        return packaged
-    if DEFAULT_PATH.is_file():
-        return DEFAULT_PATH
-    checkout = (REPO_ROOT / "host_tools" / "native" / "sat_py.c").is_file()
-    raise LibraryNotFound(
-        "libsat_py.so (the C library) not found: "
-        + (f"build it with `cmake --preset host && cmake --build --preset host` in {REPO_ROOT}"
-           if checkout else "this installation of sat-tools has none: install it from a "
-           "checkout (`pip install CHECKOUT/host_tools` compiles it into the package)")
-        + f", or set {ENV_VAR}=PATH")
+    """libsat_py.so by the rule of the module's docstring (resources.find_library)."""
+    return resources.find_library(resources.NATIVE_LIBRARY_NAME, ENV_VAR, BUILD_REL,
+                                  "host_tools/native/sat_py.c", "the C library")
 
 
 class CParams(ctypes.Structure):

@@ -170,7 +170,7 @@ def test_a_missing_library_says_how_to_get_it(capsys, monkeypatch, tmp_path):
     code, _, err = _sim_main(capsys, "-i", "virtual", "-c", "x")
     assert code == 2 and f"EPS_PY_LIB={tmp_path / 'libeps_py.so'}: no such file" in _one_line(err)
     monkeypatch.delenv("EPS_PY_LIB")
-    monkeypatch.setattr(eps_py, "DEFAULT_PATH", tmp_path / "nothing.so")
+    monkeypatch.setattr(eps_py, "BUILD_REL", "build/nothing/libeps_py.so")
     monkeypatch.setattr(eps_py.resources, "native_library", lambda name: None)
     code, _, err = _sim_main(capsys, "-i", "virtual", "-c", "x")
     line = _one_line(err)
