@@ -3,8 +3,8 @@ import itertools
 import pytest
 from fake_ecu import FakeEcu
 
-from eps_ctypes import EpsLib
 from sat_tools.model.params import builtin_tires
+from sat_tools.sim.eps_py import EpsLib
 from sat_tools.verify.clib import SatLib
 
 
@@ -18,6 +18,14 @@ def clib() -> SatLib:
     """lib/ as a shared library: $SAT_PY_LIB, else build/host/host_tools/libsat_py.so of the
     editable install (clib.find_library())."""
     return SatLib()
+
+
+@pytest.fixture(scope="session")
+def comparison(clib):
+    """sat-compare's run with its defaults (1000 random sets, seed 20261214): (built-in sets'
+    results, random sets' results) of verify/compare.run, once per session."""
+    from sat_tools.verify import compare
+    return compare.run(clib, 1000, 20261214)
 
 
 @pytest.fixture(scope="session")
@@ -35,7 +43,8 @@ _channels = itertools.count()
 
 @pytest.fixture(scope="module")
 def eps():
-    """The firmware core as a library (build/host/firmware/libeps_py.so, or $EPS_PY_LIB)."""
+    """The firmware core as a library (sat_tools.sim.eps_py.find_library(): $EPS_PY_LIB, the
+    package's copy, else build/host/firmware/libeps_py.so)."""
     return EpsLib()
 
 

@@ -2,8 +2,9 @@
 include layers: every module's imports (ast, the ones inside functions too) mapped to the
 module's layer, one way only:
 
-    the package's top (resources, version, plotting)  <  model/  <  spec/  <  lut/  <  the tool
-    wings gen/ (sat-gen), host/ (sat-host), fit/ (sat-fit), verify/ (sat-compare, the paper)
+    the package's top (resources, version, plotting, bus, command_line)  <  model/  <  spec/  <
+    lut/  <  the tool wings gen/ (sat-gen), host/ (sat-host), fit/ (sat-fit), verify/
+    (sat-compare, the paper), sim/ (sat-ecu-sim)
 
 Nothing imports a layer above its own, a tool wing never imports another one, the module graph
 has no cycle, the layer chain is at most five long and the package's top holds at most six
@@ -26,8 +27,9 @@ PACKAGE_DIR = pathlib.Path(__file__).resolve().parents[2] / "host_tools" / "sat_
 PACKAGE = "sat_tools"
 
 # the layer of each folder of the package (the package's own top is "top"), lowest first
-RANKS = {"top": 0, "model": 1, "spec": 2, "lut": 3, "gen": 4, "host": 4, "fit": 4, "verify": 4}
-TOOL_WINGS = {"gen", "host", "fit", "verify"}
+RANKS = {"top": 0, "model": 1, "spec": 2, "lut": 3, "gen": 4, "host": 4, "fit": 4, "verify": 4,
+         "sim": 4}
+TOOL_WINGS = {"gen", "host", "fit", "verify", "sim"}
 MAX_LEVELS = 5
 MAX_TOP_MODULES = 6
 
@@ -147,7 +149,8 @@ def test_each_console_script_is_its_wings_cli():
     pyproject = tomllib.loads((PACKAGE_DIR.parent / "pyproject.toml").read_text(encoding="utf-8"))
     scripts = pyproject["project"]["scripts"]
     assert scripts == {"sat-gen": "sat_tools.gen.cli:main", "sat-host": "sat_tools.host.cli:main",
-                       "sat-fit": "sat_tools.fit.cli:main", "sat-compare": "sat_tools.verify.cli:main"}
+                       "sat-fit": "sat_tools.fit.cli:main", "sat-compare": "sat_tools.verify.cli:main",
+                       "sat-ecu-sim": "sat_tools.sim.cli:main"}
 
 
 def test_a_seeded_upward_import_is_rejected(tmp_path):
@@ -185,8 +188,9 @@ def test_the_checker_counts_levels(monkeypatch):
 
 def test_the_tests_follow_the_wings():
     """tests/python/<wing>/ for every folder of the package and no other folder; only the
-    package-wide tests (layers, README, version, install) and eps-sim's command line stay at
-    tests/python's top."""
+    package-wide tests (layers, README, its numbers, version, install, what every tool does
+    alike) and
+    eps-sim's command line stay at tests/python's top."""
     tests_dir = pathlib.Path(__file__).resolve().parent
     wings = {p.name for p in PACKAGE_DIR.iterdir() if (p / "__init__.py").exists()}
     folders = {p.name for p in tests_dir.iterdir() if p.is_dir() and not p.name.startswith((".", "_"))}
@@ -195,7 +199,7 @@ def test_the_tests_follow_the_wings():
         assert list((tests_dir / wing).glob("test_*.py")), f"tests/python/{wing}/ has no test"
     top = {p.name for p in tests_dir.glob("test_*.py")}
     assert top == {"test_layers.py", "test_readme_layout.py", "test_version.py",
-                   "test_install.py", "test_eps_sim.py"}
+                   "test_install.py", "test_eps_sim.py", "test_tools_alike.py", "test_readme_numbers.py"}
 
 
 def import_time_reads(package_dir: pathlib.Path) -> list[tuple[str, str]]:

@@ -1,6 +1,6 @@
 """sat-host against a fake ECU on python-can's in-process `virtual` bus: the tool's matching,
 comparison, reports, logs and error paths (the real ECU on SocketCAN is tested in tests/hil/).
-The fake ECU is the firmware core itself (libeps_py.so through eps_ctypes.py: the loop on its
+The fake ECU is the firmware core itself (libeps_py.so through sat_tools.sim: the loop on its
 fake port), so its answers come from the C code, never from the reference sat-host judges
 with; faults are injected between the core and the bus where a test asks."""
 from __future__ import annotations
@@ -160,7 +160,7 @@ _WRITE = ["config", "write", "--set", "3"]
 
 @pytest.mark.parametrize("argv, says", [
     ([*_SWEEP, "--csv", "missing.csv"], "--csv missing.csv: No such file or directory"),
-    ([*_SWEEP, "--csv", "a_folder"], "--csv a_folder: Is a directory"),
+    ([*_SWEEP, "--csv", "a_folder"], "--csv a_folder: is a folder, not a CSV text file"),
     ([*_SWEEP, "--csv", "binary.csv"], "--csv binary.csv: not a CSV text file"),
     ([*_SWEEP, "--csv", "beyond.csv"], "beyond.csv:3: 99 deg is outside the protocol's slip range"),
     ([*_SWEEP, "--csv", "infinite.csv"], "infinite.csv:3: inf is not a slip angle"),
@@ -190,7 +190,9 @@ _WRITE = ["config", "write", "--set", "3"]
     (["--timeout", "-1", "config", "read", "--set", "0"], "timeout must be a finite number of seconds > 0"),
     (["--timeout", "0", "config", "read", "--set", "0"], "timeout must be a finite number of seconds > 0"),
     (["--timeout", "nan", *_SWEEP, "--slips", "1"], "timeout must be a finite number of seconds > 0"),
-    (["--log", "a_file/x.log", "monitor", "--duration", "0.1"], "cannot write log a_file/x.log"),
+    (["--log", "a_file/x.log", "monitor", "--duration", "0.1"], "--log a_file/x.log: a_file is not a folder"),
+    (["--log", "nowhere/x.log", "monitor", "--duration", "0.1"],
+     "--log nowhere/x.log: no such folder nowhere"),
     (["--log", "traffic.xyz", "monitor", "--duration", "0.1"], "cannot write log traffic.xyz"),
     (["--bitrate", "-5", "monitor", "--duration", "0.1"], "--bitrate must be a positive number of bit/s"),
     (["--context", "nosuch", "monitor", "--duration", "0.1"], "no section [nosuch] in python-can's config"),
@@ -198,7 +200,8 @@ _WRITE = ["config", "write", "--set", "3"]
     (["monitor", "--duration", "nan"], "duration must be a finite number of seconds >= 0"),
     ([*_WRITE, "--tire", "missing.toml"], "no such file, and no tire 'missing.toml' in the catalogue"),
     ([*_WRITE, "--tire", "listed.toml"], "--tire listed.toml: float() argument must be"),
-    ([*_WRITE, "--tire", "binary.csv"], "--tire binary.csv: 'utf-8' codec can't decode"),
+    ([*_WRITE, "--tire", "binary.csv"], "--tire binary.csv: not a TOML text file in UTF-8 (byte 0xff"),
+    ([*_WRITE, "--tire", "a_folder"], "--tire a_folder: is a folder, not a TOML file"),
     ([*_WRITE, "--param", "k_t=1e12"], "--param k_t=1e12: 10000000000000000 (protocol units) does not fit"),
     ([*_WRITE, "--param", "raw=1:99999999999"], "does not fit SAT_PARAM_WRITE's value"),
     ([*_WRITE, "--param", "raw=999:1"], "--param raw=999:1: param_id must be 0..255"),

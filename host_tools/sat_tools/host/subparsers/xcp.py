@@ -12,7 +12,7 @@ from ..options import (
     can_id,
     data_path,
     int_in,
-    output_folder,
+    output_file,
     parse_assignments,
     reading_bench_csv,
     seconds,
@@ -75,14 +75,14 @@ def prepare(args) -> None:
         raise EcuError(f"--cmd-id and --res-id are both 0x{args.cmd_id:03X}")
     if args.xcp_action == "table" and not args.a2l:
         raise EcuError("xcp table needs --a2l: a table's length is the image's, the A2L's CURVE")
+    if args.xcp_action == "table" and args.output:
+        output_file(args.output, "-o")
     args.secret = xcp_master.read_secret(args.xcp_secret) if args.xcp_secret else None
     args.symbols, args.curves = (xcp_master.load_a2l(args.a2l) if args.a2l
                                  else (xcp_master.symbols_from_layout(), {}))
     if args.xcp_action == "table":
         if args.name not in args.curves:
             raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
-        if args.output:
-            output_folder(pathlib.Path(args.output).parent, f"-o {args.output}")
     for name in getattr(args, "names", []):
         if name not in args.symbols:
             raise EcuError(f"no XCP object {name!r} (e.g. set0.theta_a_deg, active1.k_t, "
@@ -92,7 +92,7 @@ def prepare(args) -> None:
         if bad:
             raise EcuError(f"{bad[0]}: DAQ takes measurements only (state, steer_fl_mNm, ...)")
         if args.csv:
-            output_folder(pathlib.Path(args.csv).parent, f"--csv {args.csv}")
+            output_file(args.csv, "--csv")
     if args.xcp_action == "load-table":
         args.table = _table_of_csv(args)
     if args.xcp_action == "write":
