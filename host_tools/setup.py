@@ -94,8 +94,10 @@ def c_build(target: str = "sat_py") -> tuple[list[pathlib.Path], list[pathlib.Pa
                                               "PROJECT_SOURCE_DIR": ROOT})}
     if target == "eps_py":
         fw = {"CMAKE_CURRENT_SOURCE_DIR": fw_dir, "PROJECT_SOURCE_DIR": ROOT}
-        for name in ("EPS_CORE_SOURCES", "EPS_CORE_INCLUDE_DIRS"):
+        for name in ("EPS_CORE_SOURCES", "EPS_XCP_SOURCES", "EPS_CORE_INCLUDE_DIRS"):
             lists[name] = _cmake_words(fw_dir / "CMakeLists.txt", "set", name, fw)
+        # the package's core is eps-sim's: with the XCP slave (SAT_WITH_XCP's default)
+        lists["EPS_CORE_SOURCES"] += lists.pop("EPS_XCP_SOURCES")
     cmake_file = folder / "CMakeLists.txt"
 
     def expand(words: list[str]) -> list[str]:
