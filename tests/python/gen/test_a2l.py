@@ -101,6 +101,23 @@ def test_a2ltool_finds_no_problem(a2l, tmp_path):
     assert "CAN baudrate: 500 kbps" in out
 
 
+def test_an_elf_address_update_would_empty_it_and_the_document_says_so(a2l, tmp_path):
+    """The map is virtual (docs/xcp.md, "Address map"): a tool's update of the addresses from
+    the ELF image (a2ltool --update) finds no symbol for any parameter or measurement and
+    removes them, keeping only the CURVEs of lib/'s tables; docs/xcp.md warns against it."""
+    count = lambda text, kind: text.count(f"/begin {kind} ")
+    updated = tmp_path / "updated.a2l"
+    a2ltool(a2l, "--elffile", _image(), "--update", "ADDRESSES", "--output", updated)
+    before, after = a2l.read_text(), updated.read_text()
+    assert count(before, "CHARACTERISTIC") > 200 and count(before, "MEASUREMENT") > 20
+    assert count(after, "MEASUREMENT") == 0
+    assert re.findall(r"/begin CHARACTERISTIC (\S+)", after) == [
+        "sat_lut_parabola_norm", "sat_lut_smiley_horne_norm"]
+    doc = (ROOT / "docs" / "xcp.md").read_text(encoding="utf-8")
+    assert "**Do not run a tool's \"update addresses from ELF\" on this A2L**" in doc
+    assert "sat-gen a2l --elf IMAGE" in doc
+
+
 def test_seed_and_key_in_the_protocol_layer(a2l, tmp_path):
     """GET_SEED and UNLOCK are optional commands of the protocol layer (docs/xcp.md,
     "Protection"); --seed-key-function names the tool's seed & key library in it, which
