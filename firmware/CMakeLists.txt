@@ -14,6 +14,8 @@ set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_params.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_loop.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_mem.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_daq.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_table.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_layout.c
 )

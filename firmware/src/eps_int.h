@@ -1,7 +1,7 @@
 /*
- * eps_int.h - the integer helpers that the loop (eps_loop.c) and the XCP slave (eps_xcp.c)
- * share, private to firmware/src: counters that saturate, and the comparison of times of the
- * modular µs clock.
+ * eps_int.h - the integer helpers that the loop (eps_loop.c) and the XCP slave (eps_xcp.c,
+ * eps_xcp_daq.c) share, private to firmware/src: counters that saturate, and the comparison of
+ * times of the modular µs clock.
  */
 #ifndef EPS_INT_H
 #define EPS_INT_H

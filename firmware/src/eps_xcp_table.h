@@ -1,6 +1,6 @@
 /*
- * eps_xcp_table.h - the table load area of the XCP slave (private to eps_xcp.c): the bytes a
- * master writes, their decoding into a measured table and its attachment to a parameter slot
+ * eps_xcp_table.h - the table load area of the XCP slave (private to eps_xcp_mem.c): the bytes
+ * a master writes, their decoding into a measured table and its attachment to a parameter slot
  * as the slot's model 3 table (docs/xcp.md, "Loading a table").
  */
 #ifndef EPS_XCP_TABLE_H

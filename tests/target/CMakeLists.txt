@@ -38,7 +38,7 @@ add_test(NAME target_tick_calls_no_division
   COMMAND ${SAT_DIVISION_CHECK}
           "eps_loop_tick|eps_e2e_[a-z0-9_]+|eps_(pack|unpack)_[a-z0-9_]+|eps_params_(write|switch|attach|table|tire|active|staged)|eps_torque_trunc_mNm_to_dNm|eps_xcp_[a-z0-9_]+"
           ${tick_division} $<TARGET_FILE:eps_core>)
-# Every function of the XCP slave runs in a tick (eps_xcp.c and its generated layout): none
+# Every function of the XCP slave runs in a tick (eps_xcp*.c and its generated files): none
 # divides either.
 add_test(NAME target_xcp_calls_no_division
   COMMAND ${SAT_DIVISION_CHECK} "[a-z_0-9]+" ${tick_division}

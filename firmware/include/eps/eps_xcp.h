@@ -162,7 +162,7 @@ typedef struct {
 typedef struct {
     uint8_t first_odt; /**< index of its first ODT in eps_xcp_t.odt: its first packet id */
     uint8_t odt_count; /**< 0 until ALLOC_ODT */
-    uint8_t flags;     /**< EPS_XCP_LIST_* of eps_xcp.c */
+    uint8_t flags;     /**< EPS_XCP_LIST_* of eps_xcp_daq.c */
     uint8_t prescaler; /**< 1..255: sent every prescaler-th event */
     uint8_t priority;  /**< as set, not used (one event channel) */
     uint8_t events;    /**< events since its last transmission, < prescaler */
@@ -219,7 +219,7 @@ typedef struct eps_xcp {
     uint8_t cmd_len;   /**< its DLC, 1..8 */
     uint8_t cmd[EPS_XCP_MAX_CTO];
     uint32_t mta;       /**< memory transfer address: checked at each access, not when set */
-    uint8_t daq_state;  /**< the allocation sequence (eps_xcp.c) */
+    uint8_t daq_state;  /**< the allocation sequence (eps_xcp_daq.c) */
     uint8_t daq_count;  /**< DAQ lists allocated */
     uint8_t odt_used;   /**< ODTs allocated */
     uint8_t entry_used; /**< ODT entries allocated */

@@ -4,7 +4,7 @@
  * eps/eps_xcp_layout.h - the address map of the XCP slave (docs/xcp.md): XCP addresses
  * (address extension 0, byte granularity, Intel byte order) of the calibration segment, the
  * slots' control bytes, the active sets, the measurement area and the identification strings.
- * They are virtual addresses: eps_xcp.c maps each to its datum, nothing else is reachable.
+ * They are virtual addresses: eps_xcp_mem.c maps each to its datum, nothing else is reachable.
  * Included by eps/eps_xcp.h.
  */
 #ifndef EPS_XCP_LAYOUT_H

@@ -47,7 +47,7 @@ OPTIONAL_CMDS = ("GET_COMM_MODE_INFO", "GET_ID", "GET_SEED", "UNLOCK", "SET_MTA"
 # it (T1, T2 for BUILD_CHECKSUM, T6 for CONNECT); T3..T5 are flash programming's (none); T7
 # the wait after a busy slave (never busy)
 TIMEOUTS_MS = (100, 100, 0, 0, 0, 100, 200)
-EVENT_TIME_UNIT_1MS = 6  # GET_DAQ_EVENT_INFO's unit (eps_xcp.c)
+EVENT_TIME_UNIT_1MS = 6  # GET_DAQ_EVENT_INFO's unit (eps_xcp_daq.c)
 COMMAND_VALUES = {0: "none", xcp_layout.COMMAND_COMMIT: "commit",
                   xcp_layout.COMMAND_DISCARD: "discard", xcp_layout.COMMAND_LOAD_TABLE: "load table",
                   xcp_layout.COMMAND_UNLOAD_TABLE: "unload table"}

@@ -1,0 +1,91 @@
+/*
+ * eps_xcp_int.h - what the three files of the XCP slave share, private to firmware/src: the
+ * session and the command dispatch (eps_xcp.c), the access to the virtual address map
+ * (eps_xcp_mem.c) and DAQ (eps_xcp_daq.c). docs/xcp.md describes the slave; eps/eps_xcp.h
+ * is its interface.
+ */
+#ifndef EPS_XCP_INT_H
+#define EPS_XCP_INT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "eps/eps_loop.h"
+#include "eps/eps_port.h"
+#include "eps/eps_xcp.h"
+
+/* A handler's result when it succeeded (0x00 is ERR_CMD_SYNCH, so not 0) */
+#define XCP_NO_ERROR 0xFFu
+
+/* --- eps_xcp.c: Intel byte order, the answer frame, the calibration gate ------------------ */
+
+uint16_t eps_xcp_get_u16(const uint8_t *p);
+uint32_t eps_xcp_get_u32(const uint8_t *p);
+void eps_xcp_put_u16(uint8_t *p, uint32_t v);
+void eps_xcp_put_u32(uint8_t *p, uint32_t v);
+
+/* One frame f (its data bytes filled in, the rest zero) on the answer identifier, DLC 8; a
+ * refusal is counted, never retried. */
+void eps_xcp_transmit(eps_xcp_t *x, const eps_loop_t *l, eps_can_frame_t *f);
+
+/* The calibration gate of l (eps_config_t.calibration_allowed): true without one. */
+bool eps_xcp_calibration_allowed(const eps_loop_t *l);
+
+/* --- eps_xcp_mem.c: the address map ------------------------------------------------------ */
+
+/* The region (EPS_XCP_REGION_*) holding all of [addr, addr + n), n >= 1, and the offset of
+ * addr in it (written only then); else a value that is no region. */
+uint8_t eps_xcp_find_region(const eps_xcp_t *x, uint32_t addr, uint32_t n, uint32_t *off);
+
+/* --- eps_xcp_daq.c: DAQ ------------------------------------------------------------------ */
+
+/* true while a DAQ list runs */
+bool eps_xcp_daq_is_running(const eps_xcp_t *x);
+
+/* FREE_DAQ: every list stopped and freed, the allocation sequence from its start. */
+void eps_xcp_daq_free(eps_xcp_t *x);
+
+/* --- the command handlers ---------------------------------------------------------------- */
+
+/* The handlers of the commands of the other files (eps_xcp.c dispatches): c the command frame
+ * (x->cmd_len bytes, at least the command's shortest frame, then 0 up to 8), ans the answer,
+ * zero-filled. XCP_NO_ERROR with the positive response in ans->data[1..7], or the error code
+ * (ans->data[2..7] 0 but BUILD_CHECKSUM's largest block). Every handler checks everything
+ * before it changes anything. */
+
+/* eps_xcp_mem.c */
+uint8_t eps_xcp_cmd_set_mta(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_short_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                 eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_build_checksum(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                   eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_download(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_set_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                 eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_get_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                 eps_can_frame_t *ans);
+
+/* eps_xcp_daq.c */
+uint8_t eps_xcp_cmd_free_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_alloc_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_alloc_odt(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_alloc_odt_entry(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                    eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_set_daq_ptr(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_write_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_set_daq_list_mode(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                      eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_start_stop_daq_list(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                        eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_start_stop_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                     eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_get_daq_processor_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                           eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_get_daq_resolution_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                            eps_can_frame_t *ans);
+uint8_t eps_xcp_cmd_get_daq_event_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                       eps_can_frame_t *ans);
+
+#endif /* EPS_XCP_INT_H */
