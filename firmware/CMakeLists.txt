@@ -18,6 +18,7 @@ set(EPS_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_daq.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_table.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_layout.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_commands.c
 )
 set(EPS_CORE_SOURCES ${EPS_CORE_SOURCES} PARENT_SCOPE)
 set(EPS_CORE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -93,7 +93,7 @@ static void seed_reset(eps_xcp_t *x)
 /* --- the session ------------------------------------------------------------------------ */
 
 /* The end of a session (DISCONNECT, a wrong key): no DAQ list runs without a master, no
- * seed or key stays (the next session starts locked: cmd_connect). */
+ * seed or key stays (the next session starts locked: eps_xcp_cmd_connect). */
 static void session_end(eps_xcp_t *x)
 {
     eps_xcp_daq_free(x);
@@ -101,7 +101,7 @@ static void session_end(eps_xcp_t *x)
     x->connected = 0u;
 }
 
-static uint8_t cmd_connect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_connect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
     if (c[1] != 0u) {
@@ -129,7 +129,7 @@ static uint8_t cmd_connect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
     return XCP_NO_ERROR;
 }
 
-static uint8_t cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     uint8_t *res = ans->data;
@@ -153,7 +153,7 @@ static uint8_t cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can
 
 /* GET_SEED: mode 0 a new seed for one locked resource (its first part), mode 1 its next part;
  * each answer: the seed bytes not yet answered (this part included), then up to 6 of them. */
-static uint8_t cmd_get_seed(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_get_seed(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
     const uint8_t mode = c[1];
@@ -194,7 +194,7 @@ static uint8_t cmd_get_seed(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_c
 
 /* UNLOCK: the key in parts, each with the number of its bytes not yet sent (the first: the
  * whole length), after the whole seed; the last part has the integrator's check decide. */
-static uint8_t cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     uint8_t *res = ans->data;
@@ -237,7 +237,7 @@ static uint8_t cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can
     return XCP_NO_ERROR;
 }
 
-static uint8_t cmd_disconnect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_disconnect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     (void)c;
@@ -246,7 +246,7 @@ static uint8_t cmd_disconnect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     return XCP_NO_ERROR;
 }
 
-static uint8_t cmd_get_status(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_get_status(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     (void)c;
@@ -256,7 +256,7 @@ static uint8_t cmd_get_status(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     return XCP_NO_ERROR; /* state 0, session configuration id 0 */
 }
 
-static uint8_t cmd_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)x;
     (void)l;
@@ -266,8 +266,8 @@ static uint8_t cmd_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_
 }
 
 /* no master block mode, no interleaved mode; the driver version: sat.h's */
-static uint8_t cmd_get_comm_mode_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                      eps_can_frame_t *ans)
+uint8_t eps_xcp_cmd_get_comm_mode_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
+                                       eps_can_frame_t *ans)
 {
     (void)x;
     (void)l;
@@ -279,71 +279,15 @@ static uint8_t cmd_get_comm_mode_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t
 
 /* --- the dispatch ------------------------------------------------------------------------ */
 
-/* The shortest frame of each command of this slave, by its code; 0: not one of them. */
-static uint8_t min_len(uint8_t code)
+/* The entry of the command table for code; NULL: not a command of this slave. */
+static const eps_xcp_command_t *command_of(uint8_t code)
 {
-    switch (code) {
-    case EPS_XCP_CMD_DISCONNECT:
-    case EPS_XCP_CMD_GET_STATUS:
-    case EPS_XCP_CMD_SYNCH:
-    case EPS_XCP_CMD_GET_COMM_MODE_INFO:
-    case EPS_XCP_CMD_FREE_DAQ:
-    case EPS_XCP_CMD_GET_DAQ_PROCESSOR_INFO:
-    case EPS_XCP_CMD_GET_DAQ_RESOLUTION_INFO:
-        return 1u;
-    case EPS_XCP_CMD_CONNECT:
-    case EPS_XCP_CMD_GET_ID:
-    case EPS_XCP_CMD_UNLOCK: /* then 2 + the part's bytes, checked by cmd_unlock */
-    case EPS_XCP_CMD_UPLOAD:
-    case EPS_XCP_CMD_DOWNLOAD: /* then 2 + n, checked by cmd_download */
-    case EPS_XCP_CMD_START_STOP_SYNCH:
-        return 2u;
-    case EPS_XCP_CMD_GET_CAL_PAGE:
-    case EPS_XCP_CMD_GET_SEED:
-        return 3u;
-    case EPS_XCP_CMD_SET_CAL_PAGE:
-    case EPS_XCP_CMD_ALLOC_DAQ:
-    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
-    case EPS_XCP_CMD_GET_DAQ_EVENT_INFO:
-        return 4u;
-    case EPS_XCP_CMD_ALLOC_ODT:
-        return 5u;
-    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
-    case EPS_XCP_CMD_SET_DAQ_PTR:
-        return 6u;
-    case EPS_XCP_CMD_SET_MTA:
-    case EPS_XCP_CMD_SHORT_UPLOAD:
-    case EPS_XCP_CMD_BUILD_CHECKSUM:
-    case EPS_XCP_CMD_WRITE_DAQ:
-    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
-        return 8u;
-    default:
-        return 0u;
+    for (uint32_t i = 0u; i < EPS_XCP_COMMAND_COUNT; i++) {
+        if (eps_xcp_commands[i].code == code) {
+            return &eps_xcp_commands[i];
+        }
     }
-}
-
-/* The resource a command needs unlocked (docs/xcp.md, "Protection"), 0 for none; the reads
- * (UPLOAD, SHORT_UPLOAD, BUILD_CHECKSUM) need CAL/PAG by their region (read_region_of). */
-static uint8_t resource_of(uint8_t code)
-{
-    switch (code) {
-    case EPS_XCP_CMD_DOWNLOAD:
-    case EPS_XCP_CMD_SET_CAL_PAGE:
-    case EPS_XCP_CMD_GET_CAL_PAGE:
-        return EPS_XCP_RESOURCE_CAL_PAG;
-    case EPS_XCP_CMD_FREE_DAQ:
-    case EPS_XCP_CMD_ALLOC_DAQ:
-    case EPS_XCP_CMD_ALLOC_ODT:
-    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
-    case EPS_XCP_CMD_SET_DAQ_PTR:
-    case EPS_XCP_CMD_WRITE_DAQ:
-    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
-    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
-    case EPS_XCP_CMD_START_STOP_SYNCH:
-        return EPS_XCP_RESOURCE_DAQ;
-    default:
-        return 0u;
-    }
+    return NULL;
 }
 
 /* The command kept in this tick (connected, or CONNECT), into the zero-filled answer ans:
@@ -352,72 +296,17 @@ static uint8_t resource_of(uint8_t code)
 static uint8_t execute(eps_xcp_t *x, eps_loop_t *l, eps_can_frame_t *ans)
 {
     const uint8_t *c = x->cmd;
-    const uint8_t need = min_len(c[0]);
-    if (need == 0u) {
+    const eps_xcp_command_t *cmd = command_of(c[0]);
+    if (cmd == NULL) {
         return EPS_XCP_ERR_CMD_UNKNOWN;
     }
-    if (x->cmd_len < need) {
+    if (x->cmd_len < cmd->min_len) {
         return EPS_XCP_ERR_CMD_SYNTAX;
     }
-    if ((x->locked & resource_of(c[0])) != 0u) {
+    if ((x->locked & cmd->resource) != 0u) {
         return EPS_XCP_ERR_ACCESS_LOCKED; /* GET_SEED and UNLOCK first */
     }
-    switch (c[0]) {
-    case EPS_XCP_CMD_CONNECT:
-        return cmd_connect(x, l, c, ans);
-    case EPS_XCP_CMD_GET_ID:
-        return cmd_get_id(x, l, c, ans);
-    case EPS_XCP_CMD_GET_SEED:
-        return cmd_get_seed(x, l, c, ans);
-    case EPS_XCP_CMD_UNLOCK:
-        return cmd_unlock(x, l, c, ans);
-    case EPS_XCP_CMD_SET_MTA:
-        return eps_xcp_cmd_set_mta(x, l, c, ans);
-    case EPS_XCP_CMD_UPLOAD:
-        return eps_xcp_cmd_upload(x, l, c, ans);
-    case EPS_XCP_CMD_SHORT_UPLOAD:
-        return eps_xcp_cmd_short_upload(x, l, c, ans);
-    case EPS_XCP_CMD_BUILD_CHECKSUM:
-        return eps_xcp_cmd_build_checksum(x, l, c, ans);
-    case EPS_XCP_CMD_DOWNLOAD:
-        return eps_xcp_cmd_download(x, l, c, ans);
-    case EPS_XCP_CMD_SET_CAL_PAGE:
-        return eps_xcp_cmd_set_cal_page(x, l, c, ans);
-    case EPS_XCP_CMD_GET_CAL_PAGE:
-        return eps_xcp_cmd_get_cal_page(x, l, c, ans);
-    case EPS_XCP_CMD_ALLOC_DAQ:
-        return eps_xcp_cmd_alloc_daq(x, l, c, ans);
-    case EPS_XCP_CMD_ALLOC_ODT:
-        return eps_xcp_cmd_alloc_odt(x, l, c, ans);
-    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
-        return eps_xcp_cmd_alloc_odt_entry(x, l, c, ans);
-    case EPS_XCP_CMD_SET_DAQ_PTR:
-        return eps_xcp_cmd_set_daq_ptr(x, l, c, ans);
-    case EPS_XCP_CMD_WRITE_DAQ:
-        return eps_xcp_cmd_write_daq(x, l, c, ans);
-    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
-        return eps_xcp_cmd_set_daq_list_mode(x, l, c, ans);
-    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
-        return eps_xcp_cmd_start_stop_daq_list(x, l, c, ans);
-    case EPS_XCP_CMD_START_STOP_SYNCH:
-        return eps_xcp_cmd_start_stop_synch(x, l, c, ans);
-    case EPS_XCP_CMD_GET_DAQ_EVENT_INFO:
-        return eps_xcp_cmd_get_daq_event_info(x, l, c, ans);
-    case EPS_XCP_CMD_DISCONNECT:
-        return cmd_disconnect(x, l, c, ans);
-    case EPS_XCP_CMD_GET_STATUS:
-        return cmd_get_status(x, l, c, ans);
-    case EPS_XCP_CMD_SYNCH:
-        return cmd_synch(x, l, c, ans);
-    case EPS_XCP_CMD_GET_COMM_MODE_INFO:
-        return cmd_get_comm_mode_info(x, l, c, ans);
-    case EPS_XCP_CMD_FREE_DAQ:
-        return eps_xcp_cmd_free_daq(x, l, c, ans);
-    case EPS_XCP_CMD_GET_DAQ_PROCESSOR_INFO:
-        return eps_xcp_cmd_get_daq_processor_info(x, l, c, ans);
-    default: /* EPS_XCP_CMD_GET_DAQ_RESOLUTION_INFO */
-        return eps_xcp_cmd_get_daq_resolution_info(x, l, c, ans);
-    }
+    return cmd->handler(x, l, c, ans);
 }
 
 /* --- the interface of eps_xcp.h ---------------------------------------------------------- */

@@ -13,6 +13,10 @@
 #include "eps/eps_loop.h"
 #include "eps/eps_port.h"
 #include "eps/eps_xcp.h"
+/* the command table (generated from the [[xcp.command]] rows of the parameter table): the
+ * commands' codes, shortest frames, resources and handlers, eps_xcp_cmd_<command> of the
+ * three files */
+#include "generated/eps_xcp_commands.h"
 
 /* A handler's result when it succeeded (0x00 is ERR_CMD_SYNCH, so not 0) */
 #define XCP_NO_ERROR 0xFFu
@@ -44,48 +48,5 @@ bool eps_xcp_daq_is_running(const eps_xcp_t *x);
 
 /* FREE_DAQ: every list stopped and freed, the allocation sequence from its start. */
 void eps_xcp_daq_free(eps_xcp_t *x);
-
-/* --- the command handlers ---------------------------------------------------------------- */
-
-/* The handlers of the commands of the other files (eps_xcp.c dispatches): c the command frame
- * (x->cmd_len bytes, at least the command's shortest frame, then 0 up to 8), ans the answer,
- * zero-filled. XCP_NO_ERROR with the positive response in ans->data[1..7], or the error code
- * (ans->data[2..7] 0 but BUILD_CHECKSUM's largest block). Every handler checks everything
- * before it changes anything. */
-
-/* eps_xcp_mem.c */
-uint8_t eps_xcp_cmd_set_mta(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_short_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                 eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_build_checksum(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                   eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_download(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_set_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                 eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_get_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                 eps_can_frame_t *ans);
-
-/* eps_xcp_daq.c */
-uint8_t eps_xcp_cmd_free_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_alloc_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_alloc_odt(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_alloc_odt_entry(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                    eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_set_daq_ptr(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_write_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_set_daq_list_mode(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                      eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_start_stop_daq_list(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                        eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_start_stop_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                     eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_get_daq_processor_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                           eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_get_daq_resolution_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                            eps_can_frame_t *ans);
-uint8_t eps_xcp_cmd_get_daq_event_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
-                                       eps_can_frame_t *ans);
 
 #endif /* EPS_XCP_INT_H */

@@ -5,8 +5,11 @@
 #    compiled with coverage, ASan and UBSan. tests/fuzz/run builds and runs it.
 option(SAT_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
+# firmware/src: the XCP slave's generated command table (generated/eps_xcp_commands.h), the
+# command list the model of the slave takes from it
 set(_fuzz_inc ${EPS_CORE_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/lib/include
-              ${PROJECT_SOURCE_DIR}/firmware/port/fake ${PROJECT_SOURCE_DIR}/tests/firmware)
+              ${PROJECT_SOURCE_DIR}/firmware/port/fake ${PROJECT_SOURCE_DIR}/tests/firmware
+              ${PROJECT_SOURCE_DIR}/firmware/src)
 
 add_executable(fuzz_rx_replay fuzz_replay.c fuzz_rx.c)
 target_include_directories(fuzz_rx_replay PRIVATE ${_fuzz_inc})

@@ -118,6 +118,7 @@
 
 #include "eps/eps_xcp.h"
 #include "eps_envelope_model.h"
+#include "generated/eps_xcp_commands.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -478,27 +479,25 @@ static void xm_session_end(void)
     XM.locked = 0x05u;
 }
 
+/* The command set of docs/xcp.md (Commands: each command's code and length; Protection: the
+ * resource it needs) is the slave's generated command table (firmware/src/generated/
+ * eps_xcp_commands.c, from the [[xcp.command]] rows of the parameter table, which a test
+ * compares with docs/xcp.md): the model takes that list from it, never a handler, and restates
+ * the rest. The row of code, NULL for a code that is no command. */
+static const eps_xcp_command_t *xm_command(uint8_t code)
+{
+    const eps_xcp_command_t *found = NULL;
+    for (uint32_t i = 0u; i < EPS_XCP_COMMAND_COUNT; i++) {
+        found = (eps_xcp_commands[i].code == code) ? &eps_xcp_commands[i] : found;
+    }
+    return found;
+}
+
 /* the resource a command needs unlocked (docs/xcp.md, "Protection"); the reads by region */
 static uint8_t xm_resource_of(uint8_t code)
 {
-    switch (code) {
-    case EPS_XCP_CMD_DOWNLOAD:
-    case EPS_XCP_CMD_SET_CAL_PAGE:
-    case EPS_XCP_CMD_GET_CAL_PAGE:
-        return 0x01u;
-    case EPS_XCP_CMD_FREE_DAQ:
-    case EPS_XCP_CMD_ALLOC_DAQ:
-    case EPS_XCP_CMD_ALLOC_ODT:
-    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
-    case EPS_XCP_CMD_SET_DAQ_PTR:
-    case EPS_XCP_CMD_WRITE_DAQ:
-    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
-    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
-    case EPS_XCP_CMD_START_STOP_SYNCH:
-        return 0x04u;
-    default:
-        return 0u;
-    }
+    const eps_xcp_command_t *k = xm_command(code);
+    return (k == NULL) ? 0u : k->resource;
 }
 
 /* a read of [addr, addr + n): 0, ERR_ACCESS_DENIED outside the map, ERR_ACCESS_LOCKED for a
@@ -613,44 +612,8 @@ static uint64_t xm_download(const uint8_t *data, uint32_t n)
 /* The shortest frame of each command of docs/xcp.md ("length"); 0: not one of them */
 static uint8_t xm_min_len(uint8_t code)
 {
-    switch (code) {
-    case EPS_XCP_CMD_DISCONNECT:
-    case EPS_XCP_CMD_GET_STATUS:
-    case EPS_XCP_CMD_SYNCH:
-    case EPS_XCP_CMD_GET_COMM_MODE_INFO:
-    case EPS_XCP_CMD_FREE_DAQ:
-    case EPS_XCP_CMD_GET_DAQ_PROCESSOR_INFO:
-    case EPS_XCP_CMD_GET_DAQ_RESOLUTION_INFO:
-        return 1u;
-    case EPS_XCP_CMD_CONNECT:
-    case EPS_XCP_CMD_GET_ID:
-    case EPS_XCP_CMD_UNLOCK:
-    case EPS_XCP_CMD_UPLOAD:
-    case EPS_XCP_CMD_DOWNLOAD:
-    case EPS_XCP_CMD_START_STOP_SYNCH:
-        return 2u;
-    case EPS_XCP_CMD_GET_CAL_PAGE:
-    case EPS_XCP_CMD_GET_SEED:
-        return 3u;
-    case EPS_XCP_CMD_SET_CAL_PAGE:
-    case EPS_XCP_CMD_ALLOC_DAQ:
-    case EPS_XCP_CMD_START_STOP_DAQ_LIST:
-    case EPS_XCP_CMD_GET_DAQ_EVENT_INFO:
-        return 4u;
-    case EPS_XCP_CMD_ALLOC_ODT:
-        return 5u;
-    case EPS_XCP_CMD_ALLOC_ODT_ENTRY:
-    case EPS_XCP_CMD_SET_DAQ_PTR:
-        return 6u;
-    case EPS_XCP_CMD_SET_MTA:
-    case EPS_XCP_CMD_SHORT_UPLOAD:
-    case EPS_XCP_CMD_BUILD_CHECKSUM:
-    case EPS_XCP_CMD_WRITE_DAQ:
-    case EPS_XCP_CMD_SET_DAQ_LIST_MODE:
-        return 8u;
-    default:
-        return 0u;
-    }
+    const eps_xcp_command_t *k = xm_command(code);
+    return (k == NULL) ? 0u : k->min_len;
 }
 
 /* the positive answer must be exactly want */

@@ -14,6 +14,9 @@ ones are fresh. One subcommand per job, each with its own --help:
                                           generated/eps_xcp_layout.c and the address map of
                                           docs/xcp.md from data/sat_params.toml ([xcp], the
                                           XCP slave's memory map, and the parameter rows)
+    sat-gen xcp-commands [--check]        firmware/src/generated/eps_xcp_commands.h and .c, the
+                                          XCP slave's command table, from the [[xcp.command]]
+                                          rows of data/sat_params.toml
     sat-gen builtins [--check]            lib/src/generated/sat_builtin_params.c from the tire
                                           catalogue (catalogue/*.toml)
     sat-gen tables [--check]              lib/src/generated/sat_lut_tables.c (models 1, 2, from
@@ -193,6 +196,11 @@ def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]
         return [(root / gen_params.XCP_LAYOUT_H, gen_params.render_xcp_layout_h()),
                 (root / gen_params.XCP_LAYOUT_C, gen_params.render_xcp_layout_c()),
                 (md, gen_params.splice_xcp_md(md.read_text(encoding="utf-8")))]
+    if job == "xcp-commands":
+        from . import xcp_commands_c as gen_commands
+
+        return [(root / gen_commands.HEADER, gen_commands.render_header()),
+                (root / gen_commands.SOURCE_C, gen_commands.render_source())]
     if job == "builtins":
         return [(root / BUILTINS_REL, render_builtins(params.builtin_tires()))]
     if job == "tables":
@@ -202,7 +210,7 @@ def repo_outputs(job: str, root: pathlib.Path) -> list[tuple[pathlib.Path, str]]
     raise AssertionError(job)
 
 
-REPO_JOBS = ("protocol", "params", "xcp", "builtins", "tables")
+REPO_JOBS = ("protocol", "params", "xcp", "xcp-commands", "builtins", "tables")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -225,6 +233,7 @@ def _parser() -> argparse.ArgumentParser:
     helps = {"protocol": "the firmware's protocol header and codec from the DBC",
              "params": "lib/'s parameter table, result codes and the docs' table",
              "xcp": "the XCP slave's address map: its C layout and the docs' table",
+             "xcp-commands": "the XCP slave's command table (codes, lengths, resources, handlers)",
              "builtins": "the built-in parameter sets from the tire catalogue",
              "tables": "the lookup tables of models 1, 2 and the measured example",
              "all": "every job above (the default)"}
