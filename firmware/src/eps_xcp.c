@@ -33,6 +33,14 @@
 /* the data bytes of one GET_SEED answer and of one UNLOCK command (after the length byte) */
 #define XCP_SEED_PART_BYTES (EPS_XCP_MAX_CTO - 2u)
 
+/* The bytes every frame has: a command's code, an answer's packet identifier (EPS_XCP_PID_*),
+ * and a negative answer's error code. Each command's own bytes are named above its handler,
+ * with the standard's field names: XCP_CMD_<command>_<field> of the command frame,
+ * XCP_RES_<command>_<field> of the positive answer. */
+#define XCP_CMD_CODE 0u
+#define XCP_RES_PID 0u
+#define XCP_ERR_CODE 1u
+
 #if (EPS_XCP_SEED_BYTES > 255u) || (EPS_XCP_KEY_MAX_BYTES > 255u)
 #error "the seed and key lengths must fit the length byte of GET_SEED and UNLOCK"
 #endif
@@ -101,10 +109,20 @@ static void session_end(eps_xcp_t *x)
     x->connected = 0u;
 }
 
+/* CONNECT: the mode; the answer's RESOURCE, COMM_MODE_BASIC, MAX_CTO, MAX_DTO (WORD) and the
+ * protocol layer and transport layer versions */
+#define XCP_CMD_CONNECT_MODE 1u
+#define XCP_RES_CONNECT_RESOURCE 1u
+#define XCP_RES_CONNECT_COMM_MODE 2u
+#define XCP_RES_CONNECT_MAX_CTO 3u
+#define XCP_RES_CONNECT_MAX_DTO 4u
+#define XCP_RES_CONNECT_PROTOCOL_VERSION 6u
+#define XCP_RES_CONNECT_TRANSPORT_VERSION 7u
+
 uint8_t eps_xcp_cmd_connect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
-    if (c[1] != 0u) {
+    if (c[XCP_CMD_CONNECT_MODE] != 0u) {
         return EPS_XCP_ERR_OUT_OF_RANGE; /* normal mode only */
     }
     if (!eps_xcp_calibration_allowed(l)) {
@@ -120,14 +138,18 @@ uint8_t eps_xcp_cmd_connect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_c
         x->locked = XCP_RESOURCE;
         x->connected = 1u;
     }
-    res[1] = XCP_RESOURCE;
-    res[2] = XCP_COMM_MODE_BASIC;
-    res[3] = EPS_XCP_MAX_CTO;
-    eps_xcp_put_u16(&res[4], EPS_XCP_MAX_DTO);
-    res[6] = XCP_LAYER_VERSION;
-    res[7] = XCP_LAYER_VERSION;
+    res[XCP_RES_CONNECT_RESOURCE] = XCP_RESOURCE;
+    res[XCP_RES_CONNECT_COMM_MODE] = XCP_COMM_MODE_BASIC;
+    res[XCP_RES_CONNECT_MAX_CTO] = EPS_XCP_MAX_CTO;
+    eps_xcp_put_u16(&res[XCP_RES_CONNECT_MAX_DTO], EPS_XCP_MAX_DTO);
+    res[XCP_RES_CONNECT_PROTOCOL_VERSION] = XCP_LAYER_VERSION;
+    res[XCP_RES_CONNECT_TRANSPORT_VERSION] = XCP_LAYER_VERSION;
     return XCP_NO_ERROR;
 }
+
+/* GET_ID: the requested identification type; the answer's LENGTH (DWORD) */
+#define XCP_CMD_GET_ID_TYPE 1u
+#define XCP_RES_GET_ID_LENGTH 4u
 
 uint8_t eps_xcp_cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
@@ -135,10 +157,10 @@ uint8_t eps_xcp_cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
     uint8_t *res = ans->data;
     uint32_t addr = 0u;
     uint32_t len = 0u;
-    if (c[1] == 0u) {
+    if (c[XCP_CMD_GET_ID_TYPE] == 0u) {
         addr = eps_xcp_map.region[EPS_XCP_REGION_ID_TEXT].base;
         len = eps_xcp_map.region[EPS_XCP_REGION_ID_TEXT].size;
-    } else if (c[1] == 1u) {
+    } else if (c[XCP_CMD_GET_ID_TYPE] == 1u) {
         addr = eps_xcp_map.region[EPS_XCP_REGION_A2L_NAME].base;
         len = eps_xcp_map.region[EPS_XCP_REGION_A2L_NAME].size;
     } else {
@@ -147,21 +169,28 @@ uint8_t eps_xcp_cmd_get_id(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
     if (len != 0u) {
         x->mta = addr; /* mode 0: the master uploads it from the MTA */
     }
-    eps_xcp_put_u32(&res[4], len);
+    eps_xcp_put_u32(&res[XCP_RES_GET_ID_LENGTH], len);
     return XCP_NO_ERROR;
 }
+
+/* GET_SEED: the mode and the resource; the answer's length (the seed bytes not yet answered)
+ * and its part of the seed */
+#define XCP_CMD_GET_SEED_MODE 1u
+#define XCP_CMD_GET_SEED_RESOURCE 2u
+#define XCP_RES_GET_SEED_LENGTH 1u
+#define XCP_RES_GET_SEED_SEED 2u
 
 /* GET_SEED: mode 0 a new seed for one locked resource (its first part), mode 1 its next part;
  * each answer: the seed bytes not yet answered (this part included), then up to 6 of them. */
 uint8_t eps_xcp_cmd_get_seed(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
-    const uint8_t mode = c[1];
+    const uint8_t mode = c[XCP_CMD_GET_SEED_MODE];
     if (mode > 1u) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
     if (mode == 0u) {
-        const uint8_t resource = c[2];
+        const uint8_t resource = c[XCP_CMD_GET_SEED_RESOURCE];
         if ((resource != EPS_XCP_RESOURCE_CAL_PAG) && (resource != EPS_XCP_RESOURCE_DAQ)) {
             return EPS_XCP_ERR_OUT_OF_RANGE; /* one resource, and one this slave has */
         }
@@ -183,14 +212,20 @@ uint8_t eps_xcp_cmd_get_seed(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_
     }
     const uint32_t left = EPS_XCP_SEED_BYTES - (uint32_t)x->seed_sent;
     const uint32_t k = (left < XCP_SEED_PART_BYTES) ? left : XCP_SEED_PART_BYTES;
-    res[1] = (uint8_t)left;
-    (void)memcpy(&res[2], &x->seed[x->seed_sent], k);
+    res[XCP_RES_GET_SEED_LENGTH] = (uint8_t)left;
+    (void)memcpy(&res[XCP_RES_GET_SEED_SEED], &x->seed[x->seed_sent], k);
     x->seed_sent = (uint8_t)((uint32_t)x->seed_sent + k);
     if (x->seed_sent == EPS_XCP_SEED_BYTES) {
         x->seed_state = XCP_SEED_SENT;
     }
     return XCP_NO_ERROR;
 }
+
+/* UNLOCK: the length (the key bytes not yet sent) and its part of the key; the answer's
+ * CURRENT_RESOURCE_PROTECTION */
+#define XCP_CMD_UNLOCK_LENGTH 1u
+#define XCP_CMD_UNLOCK_KEY 2u
+#define XCP_RES_UNLOCK_PROTECTION 1u
 
 /* UNLOCK: the key in parts, each with the number of its bytes not yet sent (the first: the
  * whole length), after the whole seed; the last part has the integrator's check decide. */
@@ -201,7 +236,7 @@ uint8_t eps_xcp_cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
     if (x->seed_state != XCP_SEED_SENT) {
         return EPS_XCP_ERR_SEQUENCE; /* no GET_SEED, or not all of its seed answered */
     }
-    const uint32_t n = c[1];
+    const uint32_t n = c[XCP_CMD_UNLOCK_LENGTH];
     if (x->key_got == 0u) {
         if ((n == 0u) || (n > EPS_XCP_KEY_MAX_BYTES)) {
             return EPS_XCP_ERR_OUT_OF_RANGE;
@@ -212,16 +247,16 @@ uint8_t eps_xcp_cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
         /* the next part of the key */
     }
     const uint32_t k = (n < XCP_SEED_PART_BYTES) ? n : XCP_SEED_PART_BYTES;
-    if ((uint32_t)x->cmd_len < (2u + k)) {
+    if ((uint32_t)x->cmd_len < (XCP_CMD_UNLOCK_KEY + k)) {
         return EPS_XCP_ERR_CMD_SYNTAX; /* fewer key bytes than the part has */
     }
     if (x->key_got == 0u) {
         x->key_len = (uint8_t)n;
     }
-    (void)memcpy(&x->key[x->key_got], &c[2], k);
+    (void)memcpy(&x->key[x->key_got], &c[XCP_CMD_UNLOCK_KEY], k);
     x->key_got = (uint8_t)((uint32_t)x->key_got + k);
     if (x->key_got < x->key_len) {
-        res[1] = x->locked; /* more parts to come */
+        res[XCP_RES_UNLOCK_PROTECTION] = x->locked; /* more parts to come */
         return XCP_NO_ERROR;
     }
     /* key_check is not NULL: without it GET_SEED gives no seed */
@@ -233,7 +268,7 @@ uint8_t eps_xcp_cmd_unlock(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_ca
         return EPS_XCP_ERR_ACCESS_LOCKED;
     }
     x->locked = (uint8_t)(x->locked & (uint8_t)~resource);
-    res[1] = x->locked;
+    res[XCP_RES_UNLOCK_PROTECTION] = x->locked;
     return XCP_NO_ERROR;
 }
 
@@ -246,14 +281,18 @@ uint8_t eps_xcp_cmd_disconnect(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, ep
     return XCP_NO_ERROR;
 }
 
+/* GET_STATUS: the answer's CURRENT_SESSION_STATUS and CURRENT_RESOURCE_PROTECTION */
+#define XCP_RES_GET_STATUS_SESSION 1u
+#define XCP_RES_GET_STATUS_PROTECTION 2u
+
 uint8_t eps_xcp_cmd_get_status(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     (void)c;
     uint8_t *res = ans->data;
-    res[1] = eps_xcp_daq_is_running(x) ? XCP_SESSION_DAQ_RUNNING : 0u;
-    res[2] = x->locked;  /* the resources still protected */
-    return XCP_NO_ERROR; /* state 0, session configuration id 0 */
+    res[XCP_RES_GET_STATUS_SESSION] = eps_xcp_daq_is_running(x) ? XCP_SESSION_DAQ_RUNNING : 0u;
+    res[XCP_RES_GET_STATUS_PROTECTION] = x->locked; /* the resources still protected */
+    return XCP_NO_ERROR;                            /* state 0, session configuration id 0 */
 }
 
 uint8_t eps_xcp_cmd_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
@@ -265,6 +304,9 @@ uint8_t eps_xcp_cmd_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can
     return EPS_XCP_ERR_CMD_SYNCH;
 }
 
+/* GET_COMM_MODE_INFO: the answer's XCP_DRIVER_VERSION_NUMBER */
+#define XCP_RES_GET_COMM_MODE_INFO_DRIVER_VERSION 7u
+
 /* no master block mode, no interleaved mode; the driver version: sat.h's */
 uint8_t eps_xcp_cmd_get_comm_mode_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                        eps_can_frame_t *ans)
@@ -273,7 +315,8 @@ uint8_t eps_xcp_cmd_get_comm_mode_info(eps_xcp_t *x, eps_loop_t *l, const uint8_
     (void)l;
     (void)c;
     uint8_t *res = ans->data;
-    res[7] = (uint8_t)(((uint32_t)SAT_VERSION_MAJOR * 16u) + (uint32_t)SAT_VERSION_MINOR);
+    res[XCP_RES_GET_COMM_MODE_INFO_DRIVER_VERSION] =
+        (uint8_t)(((uint32_t)SAT_VERSION_MAJOR * 16u) + (uint32_t)SAT_VERSION_MINOR);
     return XCP_NO_ERROR;
 }
 
@@ -296,7 +339,7 @@ static const eps_xcp_command_t *command_of(uint8_t code)
 static uint8_t execute(eps_xcp_t *x, eps_loop_t *l, eps_can_frame_t *ans)
 {
     const uint8_t *c = x->cmd;
-    const eps_xcp_command_t *cmd = command_of(c[0]);
+    const eps_xcp_command_t *cmd = command_of(c[XCP_CMD_CODE]);
     if (cmd == NULL) {
         return EPS_XCP_ERR_CMD_UNKNOWN;
     }
@@ -355,17 +398,17 @@ void eps_xcp_answer(eps_xcp_t *x, eps_loop_t *l)
         return;
     }
     x->have_cmd = 0u;
-    if ((x->connected == 0u) && (x->cmd[0] != EPS_XCP_CMD_CONNECT)) {
+    if ((x->connected == 0u) && (x->cmd[XCP_CMD_CODE] != EPS_XCP_CMD_CONNECT)) {
         eps_count_add(&x->stats.ignored, 1u); /* the standard: nothing but CONNECT before CONNECT */
         return;
     }
     eps_can_frame_t f;
     (void)memset(&f, 0, sizeof f);
-    f.data[0] = EPS_XCP_PID_RES;
+    f.data[XCP_RES_PID] = EPS_XCP_PID_RES;
     const uint8_t err = execute(x, l, &f);
     if (err != XCP_NO_ERROR) {
-        f.data[0] = EPS_XCP_PID_ERR;
-        f.data[1] = err;
+        f.data[XCP_RES_PID] = EPS_XCP_PID_ERR;
+        f.data[XCP_ERR_CODE] = err;
         eps_count_add(&x->stats.errors, 1u);
     }
     eps_count_add(&x->stats.cmds, 1u);

@@ -33,6 +33,9 @@
 #define XCP_EVENT_PERIOD_US (EPS_XCP_EVENT_PERIOD_MS * 1000u)
 /* WRITE_DAQ: bit offset "not used" */
 #define XCP_BIT_OFFSET_NONE 0xFFu
+/* A DAQ frame: its packet identifier (the ODT's absolute number), then the ODT's bytes */
+#define XCP_DTO_PID 0u
+#define XCP_DTO_DATA 1u
 /* The most data bytes of one DAQ frame (after its packet id) */
 #define XCP_DTO_DATA_BYTES (EPS_XCP_MAX_DTO - 1u)
 
@@ -109,16 +112,19 @@ static void send_dto(eps_xcp_t *x, const eps_loop_t *l, uint32_t odt)
 {
     eps_can_frame_t f;
     (void)memset(&f, 0, sizeof f);
-    f.data[0] = (uint8_t)odt;
+    f.data[XCP_DTO_PID] = (uint8_t)odt;
     const eps_xcp_odt_t *o = &x->odt[odt];
     for (uint32_t i = 0u; i < o->bytes; i++) { /* bytes <= 7 (WRITE_DAQ) */
-        f.data[1u + i] = x->meas[o->src[i]];
+        f.data[XCP_DTO_DATA + i] = x->meas[o->src[i]];
     }
     eps_xcp_transmit(x, l, &f);
     eps_count_add(&x->stats.daq_frames, 1u);
 }
 
 /* --- the DAQ commands ------------------------------------------------------------------- */
+
+/* ALLOC_DAQ: the number of lists (WORD) */
+#define XCP_CMD_ALLOC_DAQ_COUNT 2u
 
 uint8_t eps_xcp_cmd_alloc_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
@@ -127,7 +133,7 @@ uint8_t eps_xcp_cmd_alloc_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     if (x->daq_state != XCP_DAQ_FREE) {
         return EPS_XCP_ERR_SEQUENCE;
     }
-    const uint16_t count = eps_xcp_get_u16(&c[2]);
+    const uint16_t count = eps_xcp_get_u16(&c[XCP_CMD_ALLOC_DAQ_COUNT]);
     if (count > EPS_XCP_MAX_DAQ) {
         return EPS_XCP_ERR_MEMORY_OVERFLOW;
     }
@@ -136,6 +142,10 @@ uint8_t eps_xcp_cmd_alloc_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     return XCP_NO_ERROR;
 }
 
+/* ALLOC_ODT: the list (WORD) and its number of ODTs */
+#define XCP_CMD_ALLOC_ODT_DAQ 2u
+#define XCP_CMD_ALLOC_ODT_COUNT 4u
+
 uint8_t eps_xcp_cmd_alloc_odt(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
@@ -143,8 +153,8 @@ uint8_t eps_xcp_cmd_alloc_odt(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     if ((x->daq_state != XCP_DAQ_LISTS) && (x->daq_state != XCP_DAQ_ODTS)) {
         return EPS_XCP_ERR_SEQUENCE;
     }
-    const uint16_t daq = eps_xcp_get_u16(&c[2]);
-    const uint32_t count = c[4];
+    const uint16_t daq = eps_xcp_get_u16(&c[XCP_CMD_ALLOC_ODT_DAQ]);
+    const uint32_t count = c[XCP_CMD_ALLOC_ODT_COUNT];
     if ((daq >= x->daq_count) || (count == 0u)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
@@ -162,6 +172,11 @@ uint8_t eps_xcp_cmd_alloc_odt(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     return XCP_NO_ERROR;
 }
 
+/* ALLOC_ODT_ENTRY: the list (WORD), the ODT of it and its number of entries */
+#define XCP_CMD_ALLOC_ODT_ENTRY_DAQ 2u
+#define XCP_CMD_ALLOC_ODT_ENTRY_ODT 4u
+#define XCP_CMD_ALLOC_ODT_ENTRY_COUNT 5u
+
 uint8_t eps_xcp_cmd_alloc_odt_entry(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                     eps_can_frame_t *ans)
 {
@@ -170,13 +185,13 @@ uint8_t eps_xcp_cmd_alloc_odt_entry(eps_xcp_t *x, eps_loop_t *l, const uint8_t *
     if ((x->daq_state != XCP_DAQ_ODTS) && (x->daq_state != XCP_DAQ_ENTRIES)) {
         return EPS_XCP_ERR_SEQUENCE;
     }
-    const uint16_t daq = eps_xcp_get_u16(&c[2]);
-    const uint32_t count = c[5];
-    if ((daq >= x->daq_count) || (c[4] >= x->list[daq].odt_count) || (count == 0u) ||
-        (count > XCP_DTO_DATA_BYTES)) {
+    const uint16_t daq = eps_xcp_get_u16(&c[XCP_CMD_ALLOC_ODT_ENTRY_DAQ]);
+    const uint32_t count = c[XCP_CMD_ALLOC_ODT_ENTRY_COUNT];
+    if ((daq >= x->daq_count) || (c[XCP_CMD_ALLOC_ODT_ENTRY_ODT] >= x->list[daq].odt_count) ||
+        (count == 0u) || (count > XCP_DTO_DATA_BYTES)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
-    eps_xcp_odt_t *o = &x->odt[(uint32_t)x->list[daq].first_odt + c[4]];
+    eps_xcp_odt_t *o = &x->odt[(uint32_t)x->list[daq].first_odt + c[XCP_CMD_ALLOC_ODT_ENTRY_ODT]];
     if (o->entry_count != 0u) {
         return EPS_XCP_ERR_SEQUENCE; /* an ODT gets its entries once */
     }
@@ -190,24 +205,36 @@ uint8_t eps_xcp_cmd_alloc_odt_entry(eps_xcp_t *x, eps_loop_t *l, const uint8_t *
     return XCP_NO_ERROR;
 }
 
+/* SET_DAQ_PTR: the list (WORD), the ODT of it and the entry of that */
+#define XCP_CMD_SET_DAQ_PTR_DAQ 2u
+#define XCP_CMD_SET_DAQ_PTR_ODT 4u
+#define XCP_CMD_SET_DAQ_PTR_ENTRY 5u
+
 uint8_t eps_xcp_cmd_set_daq_ptr(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     (void)ans;
-    const uint16_t daq = eps_xcp_get_u16(&c[2]);
-    if ((daq >= x->daq_count) || (c[4] >= x->list[daq].odt_count) ||
-        (c[5] >= x->odt[(uint32_t)x->list[daq].first_odt + c[4]].entry_count)) {
+    const uint16_t daq = eps_xcp_get_u16(&c[XCP_CMD_SET_DAQ_PTR_DAQ]);
+    if ((daq >= x->daq_count) || (c[XCP_CMD_SET_DAQ_PTR_ODT] >= x->list[daq].odt_count) ||
+        (c[XCP_CMD_SET_DAQ_PTR_ENTRY] >=
+         x->odt[(uint32_t)x->list[daq].first_odt + c[XCP_CMD_SET_DAQ_PTR_ODT]].entry_count)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
     if ((x->list[daq].flags & XCP_LIST_RUNNING) != 0u) {
         return EPS_XCP_ERR_DAQ_ACTIVE;
     }
     x->ptr_daq = (uint8_t)daq;
-    x->ptr_odt = c[4];
-    x->ptr_entry = c[5];
+    x->ptr_odt = c[XCP_CMD_SET_DAQ_PTR_ODT];
+    x->ptr_entry = c[XCP_CMD_SET_DAQ_PTR_ENTRY];
     x->ptr_valid = 1u;
     return XCP_NO_ERROR;
 }
+
+/* WRITE_DAQ: the bit offset, the size, the address extension and the address (DWORD) */
+#define XCP_CMD_WRITE_DAQ_BIT_OFFSET 1u
+#define XCP_CMD_WRITE_DAQ_SIZE 2u
+#define XCP_CMD_WRITE_DAQ_ADDR_EXT 3u
+#define XCP_CMD_WRITE_DAQ_ADDR 4u
 
 uint8_t eps_xcp_cmd_write_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
@@ -220,13 +247,14 @@ uint8_t eps_xcp_cmd_write_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     if ((d->flags & XCP_LIST_RUNNING) != 0u) {
         return EPS_XCP_ERR_DAQ_ACTIVE;
     }
-    const uint32_t size = c[2];
-    if ((c[1] != XCP_BIT_OFFSET_NONE) || (size == 0u) || (size > XCP_DTO_DATA_BYTES) ||
-        (c[3] != 0u)) {
+    const uint32_t size = c[XCP_CMD_WRITE_DAQ_SIZE];
+    if ((c[XCP_CMD_WRITE_DAQ_BIT_OFFSET] != XCP_BIT_OFFSET_NONE) || (size == 0u) ||
+        (size > XCP_DTO_DATA_BYTES) || (c[XCP_CMD_WRITE_DAQ_ADDR_EXT] != 0u)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
     uint32_t off = 0u;
-    if (eps_xcp_find_region(x, eps_xcp_get_u32(&c[4]), size, &off) != EPS_XCP_REGION_MEAS) {
+    if (eps_xcp_find_region(x, eps_xcp_get_u32(&c[XCP_CMD_WRITE_DAQ_ADDR]), size, &off) !=
+        EPS_XCP_REGION_MEAS) {
         return EPS_XCP_ERR_ACCESS_DENIED; /* DAQ samples the measurement area only */
     }
     eps_xcp_odt_t *o = &x->odt[(uint32_t)d->first_odt + x->ptr_odt];
@@ -250,12 +278,20 @@ uint8_t eps_xcp_cmd_write_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps
     return XCP_NO_ERROR;
 }
 
+/* SET_DAQ_LIST_MODE: the mode, the list (WORD), the event channel (WORD), the prescaler and
+ * the priority */
+#define XCP_CMD_SET_DAQ_LIST_MODE_MODE 1u
+#define XCP_CMD_SET_DAQ_LIST_MODE_DAQ 2u
+#define XCP_CMD_SET_DAQ_LIST_MODE_EVENT 4u
+#define XCP_CMD_SET_DAQ_LIST_MODE_PRESCALER 6u
+#define XCP_CMD_SET_DAQ_LIST_MODE_PRIORITY 7u
+
 uint8_t eps_xcp_cmd_set_daq_list_mode(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                       eps_can_frame_t *ans)
 {
     (void)l;
     (void)ans;
-    const uint16_t daq = eps_xcp_get_u16(&c[2]);
+    const uint16_t daq = eps_xcp_get_u16(&c[XCP_CMD_SET_DAQ_LIST_MODE_DAQ]);
     if (daq >= x->daq_count) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
@@ -263,25 +299,31 @@ uint8_t eps_xcp_cmd_set_daq_list_mode(eps_xcp_t *x, eps_loop_t *l, const uint8_t
     if ((d->flags & XCP_LIST_RUNNING) != 0u) {
         return EPS_XCP_ERR_DAQ_ACTIVE;
     }
-    if (c[1] != 0u) {
+    if (c[XCP_CMD_SET_DAQ_LIST_MODE_MODE] != 0u) {
         return EPS_XCP_ERR_MODE_NOT_VALID; /* no alternating, STIM, timestamp or PID_OFF */
     }
-    if ((eps_xcp_get_u16(&c[4]) != 0u) || (c[6] == 0u)) {
+    if ((eps_xcp_get_u16(&c[XCP_CMD_SET_DAQ_LIST_MODE_EVENT]) != 0u) ||
+        (c[XCP_CMD_SET_DAQ_LIST_MODE_PRESCALER] == 0u)) {
         return EPS_XCP_ERR_OUT_OF_RANGE; /* event channel 0 only; prescaler >= 1 */
     }
-    d->prescaler = c[6];
-    d->priority = c[7];
+    d->prescaler = c[XCP_CMD_SET_DAQ_LIST_MODE_PRESCALER];
+    d->priority = c[XCP_CMD_SET_DAQ_LIST_MODE_PRIORITY];
     d->flags |= XCP_LIST_MODE_SET;
     return XCP_NO_ERROR;
 }
+
+/* START_STOP_DAQ_LIST: the mode and the list (WORD); the answer's FIRST_PID */
+#define XCP_CMD_START_STOP_DAQ_LIST_MODE 1u
+#define XCP_CMD_START_STOP_DAQ_LIST_DAQ 2u
+#define XCP_RES_START_STOP_DAQ_LIST_FIRST_PID 1u
 
 uint8_t eps_xcp_cmd_start_stop_daq_list(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                         eps_can_frame_t *ans)
 {
     (void)l;
     uint8_t *res = ans->data;
-    const uint8_t mode = c[1];
-    const uint16_t daq = eps_xcp_get_u16(&c[2]);
+    const uint8_t mode = c[XCP_CMD_START_STOP_DAQ_LIST_MODE];
+    const uint16_t daq = eps_xcp_get_u16(&c[XCP_CMD_START_STOP_DAQ_LIST_DAQ]);
     if (mode > 2u) {
         return EPS_XCP_ERR_MODE_NOT_VALID;
     }
@@ -299,16 +341,19 @@ uint8_t eps_xcp_cmd_start_stop_daq_list(eps_xcp_t *x, eps_loop_t *l, const uint8
     } else {
         d->flags |= XCP_LIST_SELECTED;
     }
-    res[1] = d->first_odt; /* FIRST_PID */
+    res[XCP_RES_START_STOP_DAQ_LIST_FIRST_PID] = d->first_odt; /* FIRST_PID */
     return XCP_NO_ERROR;
 }
+
+/* START_STOP_SYNCH: the mode */
+#define XCP_CMD_START_STOP_SYNCH_MODE 1u
 
 uint8_t eps_xcp_cmd_start_stop_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                      eps_can_frame_t *ans)
 {
     (void)l;
     (void)ans;
-    const uint8_t mode = c[1];
+    const uint8_t mode = c[XCP_CMD_START_STOP_SYNCH_MODE];
     if (mode > 2u) {
         return EPS_XCP_ERR_MODE_NOT_VALID;
     }
@@ -326,20 +371,32 @@ uint8_t eps_xcp_cmd_start_stop_synch(eps_xcp_t *x, eps_loop_t *l, const uint8_t 
     return XCP_NO_ERROR;
 }
 
+/* GET_DAQ_EVENT_INFO: the event channel (WORD); the answer's DAQ_EVENT_PROPERTIES,
+ * MAX_DAQ_LIST, EVENT_CHANNEL_NAME_LENGTH, EVENT_CHANNEL_TIME_CYCLE, EVENT_CHANNEL_TIME_UNIT and
+ * EVENT_CHANNEL_PRIORITY */
+#define XCP_CMD_GET_DAQ_EVENT_INFO_EVENT 2u
+#define XCP_RES_GET_DAQ_EVENT_INFO_PROPERTIES 1u
+#define XCP_RES_GET_DAQ_EVENT_INFO_MAX_DAQ_LIST 2u
+#define XCP_RES_GET_DAQ_EVENT_INFO_NAME_LENGTH 3u
+#define XCP_RES_GET_DAQ_EVENT_INFO_TIME_CYCLE 4u
+#define XCP_RES_GET_DAQ_EVENT_INFO_TIME_UNIT 5u
+#define XCP_RES_GET_DAQ_EVENT_INFO_PRIORITY 6u
+
 uint8_t eps_xcp_cmd_get_daq_event_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                        eps_can_frame_t *ans)
 {
     (void)l;
     uint8_t *res = ans->data;
-    if (eps_xcp_get_u16(&c[2]) != 0u) {
+    if (eps_xcp_get_u16(&c[XCP_CMD_GET_DAQ_EVENT_INFO_EVENT]) != 0u) {
         return EPS_XCP_ERR_OUT_OF_RANGE; /* event channel 0 only */
     }
-    res[1] = XCP_EVENT_PROPERTIES;
-    res[2] = EPS_XCP_MAX_DAQ; /* MAX_DAQ_LIST */
-    res[3] = (uint8_t)eps_xcp_map.region[EPS_XCP_REGION_EVENT_NAME].size;
-    res[4] = EPS_XCP_EVENT_PERIOD_MS; /* EVENT_CHANNEL_TIME_CYCLE */
-    res[5] = XCP_EVENT_TIME_UNIT_1MS;
-    res[6] = 0u;                                                 /* EVENT_CHANNEL_PRIORITY */
+    res[XCP_RES_GET_DAQ_EVENT_INFO_PROPERTIES] = XCP_EVENT_PROPERTIES;
+    res[XCP_RES_GET_DAQ_EVENT_INFO_MAX_DAQ_LIST] = EPS_XCP_MAX_DAQ;
+    res[XCP_RES_GET_DAQ_EVENT_INFO_NAME_LENGTH] =
+        (uint8_t)eps_xcp_map.region[EPS_XCP_REGION_EVENT_NAME].size;
+    res[XCP_RES_GET_DAQ_EVENT_INFO_TIME_CYCLE] = EPS_XCP_EVENT_PERIOD_MS;
+    res[XCP_RES_GET_DAQ_EVENT_INFO_TIME_UNIT] = XCP_EVENT_TIME_UNIT_1MS;
+    res[XCP_RES_GET_DAQ_EVENT_INFO_PRIORITY] = 0u;
     x->mta = eps_xcp_map.region[EPS_XCP_REGION_EVENT_NAME].base; /* the master uploads the name */
     return XCP_NO_ERROR;
 }
@@ -353,19 +410,34 @@ uint8_t eps_xcp_cmd_free_daq(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_
     return XCP_NO_ERROR;
 }
 
+/* GET_DAQ_PROCESSOR_INFO: the answer's DAQ_PROPERTIES, MAX_DAQ (WORD), MAX_EVENT_CHANNEL
+ * (WORD), MIN_DAQ and DAQ_KEY_BYTE */
+#define XCP_RES_GET_DAQ_PROCESSOR_INFO_PROPERTIES 1u
+#define XCP_RES_GET_DAQ_PROCESSOR_INFO_MAX_DAQ 2u
+#define XCP_RES_GET_DAQ_PROCESSOR_INFO_MAX_EVENT_CHANNEL 4u
+#define XCP_RES_GET_DAQ_PROCESSOR_INFO_MIN_DAQ 6u
+#define XCP_RES_GET_DAQ_PROCESSOR_INFO_DAQ_KEY_BYTE 7u
+
 uint8_t eps_xcp_cmd_get_daq_processor_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                            eps_can_frame_t *ans)
 {
     (void)l;
     (void)c;
     uint8_t *res = ans->data;
-    res[1] = XCP_DAQ_PROPERTIES;
-    eps_xcp_put_u16(&res[2], x->daq_count); /* MAX_DAQ = MIN_DAQ + DAQ_COUNT */
-    eps_xcp_put_u16(&res[4], 1u);           /* MAX_EVENT_CHANNEL */
-    res[6] = 0u;                            /* MIN_DAQ: no predefined list */
-    res[7] = XCP_DAQ_KEY_BYTE;
+    res[XCP_RES_GET_DAQ_PROCESSOR_INFO_PROPERTIES] = XCP_DAQ_PROPERTIES;
+    /* MAX_DAQ = MIN_DAQ + DAQ_COUNT: the lists allocated */
+    eps_xcp_put_u16(&res[XCP_RES_GET_DAQ_PROCESSOR_INFO_MAX_DAQ], x->daq_count);
+    eps_xcp_put_u16(&res[XCP_RES_GET_DAQ_PROCESSOR_INFO_MAX_EVENT_CHANNEL], 1u);
+    res[XCP_RES_GET_DAQ_PROCESSOR_INFO_MIN_DAQ] = 0u; /* no predefined list */
+    res[XCP_RES_GET_DAQ_PROCESSOR_INFO_DAQ_KEY_BYTE] = XCP_DAQ_KEY_BYTE;
     return XCP_NO_ERROR;
 }
+
+/* GET_DAQ_RESOLUTION_INFO: the answer's GRANULARITY_ODT_ENTRY_SIZE_DAQ,
+ * MAX_ODT_ENTRY_SIZE_DAQ and GRANULARITY_ODT_ENTRY_SIZE_STIM */
+#define XCP_RES_GET_DAQ_RESOLUTION_INFO_GRANULARITY_DAQ 1u
+#define XCP_RES_GET_DAQ_RESOLUTION_INFO_MAX_ENTRY_DAQ 2u
+#define XCP_RES_GET_DAQ_RESOLUTION_INFO_GRANULARITY_STIM 3u
 
 /* byte granularity, entries up to 7 bytes, no STIM, no timestamp */
 uint8_t eps_xcp_cmd_get_daq_resolution_info(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
@@ -375,9 +447,9 @@ uint8_t eps_xcp_cmd_get_daq_resolution_info(eps_xcp_t *x, eps_loop_t *l, const u
     (void)l;
     (void)c;
     uint8_t *res = ans->data;
-    res[1] = 1u;
-    res[2] = (uint8_t)XCP_DTO_DATA_BYTES;
-    res[3] = 1u;
+    res[XCP_RES_GET_DAQ_RESOLUTION_INFO_GRANULARITY_DAQ] = 1u;
+    res[XCP_RES_GET_DAQ_RESOLUTION_INFO_MAX_ENTRY_DAQ] = (uint8_t)XCP_DTO_DATA_BYTES;
+    res[XCP_RES_GET_DAQ_RESOLUTION_INFO_GRANULARITY_STIM] = 1u;
     return XCP_NO_ERROR;
 }
 

@@ -294,55 +294,77 @@ static uint8_t write_mem(eps_xcp_t *x, eps_loop_t *l, uint32_t addr, uint32_t n,
 
 /* --- the commands of the address map ------------------------------------------------------ */
 
+/* SET_MTA: the address extension and the address (DWORD) */
+#define XCP_CMD_SET_MTA_ADDR_EXT 3u
+#define XCP_CMD_SET_MTA_ADDR 4u
+
 uint8_t eps_xcp_cmd_set_mta(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)l;
     (void)ans;
-    if (c[3] != 0u) {
+    if (c[XCP_CMD_SET_MTA_ADDR_EXT] != 0u) {
         return EPS_XCP_ERR_OUT_OF_RANGE; /* address extension 0 only */
     }
-    x->mta = eps_xcp_get_u32(&c[4]);
+    x->mta = eps_xcp_get_u32(&c[XCP_CMD_SET_MTA_ADDR]);
     return XCP_NO_ERROR;
 }
+
+/* UPLOAD: the number of bytes; the answer's data */
+#define XCP_CMD_UPLOAD_SIZE 1u
+#define XCP_RES_UPLOAD_DATA 1u
 
 uint8_t eps_xcp_cmd_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
-    const uint32_t n = c[1];
+    const uint32_t n = c[XCP_CMD_UPLOAD_SIZE];
     if ((n == 0u) || (n > XCP_UPLOAD_BYTES)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
-    const uint8_t err = read_mem(x, l, x->mta, n, &res[1]);
+    const uint8_t err = read_mem(x, l, x->mta, n, &res[XCP_RES_UPLOAD_DATA]);
     if (err == XCP_NO_ERROR) {
         x->mta += n;
     }
     return err;
 }
 
+/* SHORT_UPLOAD: the number of bytes, the address extension and the address (DWORD); the
+ * answer's data */
+#define XCP_CMD_SHORT_UPLOAD_SIZE 1u
+#define XCP_CMD_SHORT_UPLOAD_ADDR_EXT 3u
+#define XCP_CMD_SHORT_UPLOAD_ADDR 4u
+#define XCP_RES_SHORT_UPLOAD_DATA 1u
+
 uint8_t eps_xcp_cmd_short_upload(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                  eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
-    const uint32_t n = c[1];
-    if ((n == 0u) || (n > XCP_UPLOAD_BYTES) || (c[3] != 0u)) {
+    const uint32_t n = c[XCP_CMD_SHORT_UPLOAD_SIZE];
+    if ((n == 0u) || (n > XCP_UPLOAD_BYTES) || (c[XCP_CMD_SHORT_UPLOAD_ADDR_EXT] != 0u)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
-    const uint32_t addr = eps_xcp_get_u32(&c[4]);
-    const uint8_t err = read_mem(x, l, addr, n, &res[1]);
+    const uint32_t addr = eps_xcp_get_u32(&c[XCP_CMD_SHORT_UPLOAD_ADDR]);
+    const uint8_t err = read_mem(x, l, addr, n, &res[XCP_RES_SHORT_UPLOAD_DATA]);
     if (err == XCP_NO_ERROR) {
         x->mta = addr + n;
     }
     return err;
 }
 
+/* BUILD_CHECKSUM: the block size (DWORD); the answer's checksum type and checksum (DWORD),
+ * and the largest block in the same bytes of the negative answer */
+#define XCP_CMD_BUILD_CHECKSUM_SIZE 4u
+#define XCP_RES_BUILD_CHECKSUM_TYPE 1u
+#define XCP_RES_BUILD_CHECKSUM_SUM 4u
+#define XCP_ERR_BUILD_CHECKSUM_MAX_SIZE 4u
+
 /* XCP_ADD_44 over the block at the MTA: the sum of its 32-bit words, Intel order. */
 uint8_t eps_xcp_cmd_build_checksum(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                    eps_can_frame_t *ans)
 {
     uint8_t *res = ans->data;
-    const uint32_t size = eps_xcp_get_u32(&c[4]);
+    const uint32_t size = eps_xcp_get_u32(&c[XCP_CMD_BUILD_CHECKSUM_SIZE]);
     if (size > EPS_XCP_CHECKSUM_MAX_BYTES) {
-        eps_xcp_put_u32(&res[4],
+        eps_xcp_put_u32(&res[XCP_ERR_BUILD_CHECKSUM_MAX_SIZE],
                         EPS_XCP_CHECKSUM_MAX_BYTES); /* the largest block, as the standard has */
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
@@ -379,44 +401,53 @@ uint8_t eps_xcp_cmd_build_checksum(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c
         }
         done += k;
     }
-    res[1] = EPS_XCP_CHECKSUM_ADD_44;
-    eps_xcp_put_u32(&res[4], sum);
+    res[XCP_RES_BUILD_CHECKSUM_TYPE] = EPS_XCP_CHECKSUM_ADD_44;
+    eps_xcp_put_u32(&res[XCP_RES_BUILD_CHECKSUM_SUM], sum);
     x->mta += size;
     return XCP_NO_ERROR;
 }
 
+/* DOWNLOAD: the number of bytes and the data */
+#define XCP_CMD_DOWNLOAD_SIZE 1u
+#define XCP_CMD_DOWNLOAD_DATA 2u
+
 uint8_t eps_xcp_cmd_download(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c, eps_can_frame_t *ans)
 {
     (void)ans;
-    const uint32_t n = c[1];
+    const uint32_t n = c[XCP_CMD_DOWNLOAD_SIZE];
     if ((n == 0u) || (n > XCP_DOWNLOAD_BYTES)) {
         return EPS_XCP_ERR_OUT_OF_RANGE;
     }
-    if ((uint32_t)x->cmd_len < (2u + n)) {
+    if ((uint32_t)x->cmd_len < (XCP_CMD_DOWNLOAD_DATA + n)) {
         return EPS_XCP_ERR_CMD_SYNTAX; /* fewer data bytes than announced */
     }
     if (!eps_xcp_calibration_allowed(l)) {
         return EPS_XCP_ERR_RESOURCE_TEMPORARY_NOT_ACCESSIBLE; /* no write while the gate says no */
     }
-    const uint8_t err = write_mem(x, l, x->mta, n, &c[2]);
+    const uint8_t err = write_mem(x, l, x->mta, n, &c[XCP_CMD_DOWNLOAD_DATA]);
     if (err == XCP_NO_ERROR) {
         x->mta += n;
     }
     return err;
 }
 
+/* SET_CAL_PAGE: the mode, the logical data segment and the logical data page */
+#define XCP_CMD_SET_CAL_PAGE_MODE 1u
+#define XCP_CMD_SET_CAL_PAGE_SEGMENT 2u
+#define XCP_CMD_SET_CAL_PAGE_PAGE 3u
+
 uint8_t eps_xcp_cmd_set_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                  eps_can_frame_t *ans)
 {
     (void)l;
     (void)ans;
-    const uint8_t mode = c[1];
-    const uint8_t page = c[3];
+    const uint8_t mode = c[XCP_CMD_SET_CAL_PAGE_MODE];
+    const uint8_t page = c[XCP_CMD_SET_CAL_PAGE_PAGE];
     if (((mode & (uint8_t) ~(XCP_PAGE_MODE_ECU | XCP_PAGE_MODE_XCP | XCP_PAGE_MODE_ALL)) != 0u) ||
         ((mode & (XCP_PAGE_MODE_ECU | XCP_PAGE_MODE_XCP)) == 0u)) {
         return EPS_XCP_ERR_MODE_NOT_VALID;
     }
-    if (((mode & XCP_PAGE_MODE_ALL) == 0u) && (c[2] != 0u)) {
+    if (((mode & XCP_PAGE_MODE_ALL) == 0u) && (c[XCP_CMD_SET_CAL_PAGE_SEGMENT] != 0u)) {
         return EPS_XCP_ERR_SEGMENT_NOT_VALID;
     }
     if (page > 1u) {
@@ -431,17 +462,24 @@ uint8_t eps_xcp_cmd_set_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
     return XCP_NO_ERROR;
 }
 
+/* GET_CAL_PAGE: the access mode and the logical data segment; the answer's logical data page */
+#define XCP_CMD_GET_CAL_PAGE_MODE 1u
+#define XCP_CMD_GET_CAL_PAGE_SEGMENT 2u
+#define XCP_RES_GET_CAL_PAGE_PAGE 3u
+
 uint8_t eps_xcp_cmd_get_cal_page(eps_xcp_t *x, eps_loop_t *l, const uint8_t *c,
                                  eps_can_frame_t *ans)
 {
     (void)l;
     uint8_t *res = ans->data;
-    if ((c[1] != XCP_PAGE_MODE_ECU) && (c[1] != XCP_PAGE_MODE_XCP)) {
+    if ((c[XCP_CMD_GET_CAL_PAGE_MODE] != XCP_PAGE_MODE_ECU) &&
+        (c[XCP_CMD_GET_CAL_PAGE_MODE] != XCP_PAGE_MODE_XCP)) {
         return EPS_XCP_ERR_MODE_NOT_VALID;
     }
-    if (c[2] != 0u) {
+    if (c[XCP_CMD_GET_CAL_PAGE_SEGMENT] != 0u) {
         return EPS_XCP_ERR_SEGMENT_NOT_VALID;
     }
-    res[3] = (c[1] == XCP_PAGE_MODE_XCP) ? x->xcp_page : 0u;
+    res[XCP_RES_GET_CAL_PAGE_PAGE] =
+        (c[XCP_CMD_GET_CAL_PAGE_MODE] == XCP_PAGE_MODE_XCP) ? x->xcp_page : 0u;
     return XCP_NO_ERROR;
 }
