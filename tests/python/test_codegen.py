@@ -11,6 +11,7 @@ import pytest
 from sat_tools.gen import cli as codegen
 from sat_tools.gen import params_c as gen_params
 from sat_tools.gen import protocol_c as gen_protocol
+from sat_tools.gen import xcp_commands_c as gen_commands
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -81,6 +82,18 @@ def test_stale_builtins_are_detected(tmp_path):
     stale = root / codegen.BUILTINS_REL
     stale.write_text(stale.read_text().replace("267000", "267001"))
     assert codegen.main(["builtins", "--check", "--root", str(root)]) == 1
+
+
+def test_a_stale_xcp_command_table_is_detected(tmp_path):
+    root = _tree(tmp_path, gen_commands.HEADER, gen_commands.SOURCE_C)
+    args = ["xcp-commands", "--check", "--root", str(root)]
+    assert codegen.main(args) == 0
+    table = root / gen_commands.SOURCE_C
+    good = table.read_text(encoding="utf-8")
+    table.write_text(good.replace("{EPS_XCP_CMD_SET_MTA, 8u,", "{EPS_XCP_CMD_SET_MTA, 7u,"), encoding="utf-8")
+    assert codegen.main(args) == 1
+    assert codegen.main(["xcp-commands", "--root", str(root)]) == 0  # regenerates
+    assert table.read_text(encoding="utf-8") == good
 
 
 def test_stale_tables_are_detected(tmp_path, monkeypatch):

@@ -1,16 +1,14 @@
 """The XCP slave's command set (sat_tools.spec.xcp_commands, the [[xcp.command]] rows of
 data/sat_params.toml): the rows against what docs/xcp.md documents (the Commands table's codes
 and lengths, in its order; the Protection table's resources) and against the codes of
-eps/eps_xcp.h; the generated command table (`sat-gen xcp-commands`) holding one row per command
-and detected when stale; a set the slave cannot dispatch refused."""
+eps/eps_xcp.h; the generated command table (`sat-gen xcp-commands`, its staleness in
+test_codegen.py) holding one row per command; a set the slave cannot dispatch refused."""
 import copy
 import pathlib
 import re
-import shutil
 
 import pytest
 
-from sat_tools.gen import cli as codegen
 from sat_tools.gen import xcp_commands_c as gen_commands
 from sat_tools.model import params
 from sat_tools.spec import xcp_commands
@@ -69,21 +67,6 @@ def test_the_generated_table_has_one_row_per_command():
     assert f"#define EPS_XCP_COMMAND_COUNT {len(rows)}u" in header
     for c in xcp_commands.commands():  # every handler declared for the files that define it
         assert re.search(rf"^uint8_t {c.handler}\(eps_xcp_t \*x,", header, re.M), c.handler
-
-
-def test_a_stale_command_table_is_detected(tmp_path):
-    for r in ("firmware/can/sat_ecu.dbc", gen_commands.HEADER, gen_commands.SOURCE_C):
-        (tmp_path / r).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / r, tmp_path / r)
-    (tmp_path / "lib" / "src").mkdir(parents=True, exist_ok=True)
-    args = ["xcp-commands", "--check", "--root", str(tmp_path)]
-    assert codegen.main(args) == 0
-    table = tmp_path / gen_commands.SOURCE_C
-    good = table.read_text(encoding="utf-8")
-    table.write_text(good.replace("{EPS_XCP_CMD_SET_MTA, 8u,", "{EPS_XCP_CMD_SET_MTA, 7u,"), encoding="utf-8")
-    assert codegen.main(args) == 1
-    assert codegen.main(["xcp-commands", "--root", str(tmp_path)]) == 0  # regenerates
-    assert table.read_text(encoding="utf-8") == good
 
 
 @pytest.mark.parametrize("change, says", [
