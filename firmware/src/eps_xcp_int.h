@@ -23,6 +23,7 @@
 
 /* --- eps_xcp.c: Intel byte order, the answer frame, the calibration gate ------------------ */
 
+/* The WORD and DWORD at p, Intel byte order (the get: read; the put: the low bytes of v) */
 uint16_t eps_xcp_get_u16(const uint8_t *p);
 uint32_t eps_xcp_get_u32(const uint8_t *p);
 void eps_xcp_put_u16(uint8_t *p, uint32_t v);
