@@ -23,8 +23,11 @@ set(EPS_CORE_SOURCES
 # files in its row of the slave).
 set(EPS_XCP_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_mem.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_daq.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/eps_xcp_table.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_layout.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_commands.c
 )
 if(SAT_WITH_XCP)
   list(APPEND EPS_CORE_SOURCES ${EPS_XCP_SOURCES})
@@ -109,7 +112,7 @@ elseif(CMAKE_SYSTEM_NAME STREQUAL "Linux")
 endif()
 
 if(SAT_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
-  # libeps_py.so: the core, lib/ and the fake port for pytest (tests/python/eps_ctypes.py),
+  # libeps_py.so: the core, lib/ and the fake port for pytest (sat_tools/sim/eps_py.py),
   # compiled here as position-independent code (sat::sat and sat::eps are not).
   add_library(eps_py SHARED py/eps_py.c ${EPS_CORE_SOURCES} ${SAT_LIB_SOURCES}
                             port/fake/eps_port_fake.c)

@@ -55,7 +55,7 @@ class Signal:
         key = (sig.unit or "", scale)
         if key not in UNIT_SUFFIX:
             raise ValueError(f"{where}: no field suffix for unit {sig.unit!r} at scale {sig.scale}"
-                             " (add a rule to gen_protocol.UNIT_SUFFIX)")
+                             " (add a rule to protocol_c.UNIT_SUFFIX)")
         suffix = UNIT_SUFFIX[key]
         self.name = sig.name
         self.field = sig.name if sig.name.endswith(suffix) else sig.name + suffix

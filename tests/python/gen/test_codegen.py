@@ -9,7 +9,7 @@ import subprocess
 import pytest
 
 from sat_tools.gen import cli as gen_cli
-from sat_tools.gen import params_c, protocol_c
+from sat_tools.gen import params_c, protocol_c, xcp_commands_c
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
@@ -80,6 +80,18 @@ def test_stale_builtins_are_detected(tmp_path):
     stale = root / gen_cli.BUILTINS_REL
     stale.write_text(stale.read_text().replace("267000", "267001"))
     assert gen_cli.main(["builtins", "--check", "--root", str(root)]) == 1
+
+
+def test_a_stale_xcp_command_table_is_detected(tmp_path):
+    root = _tree(tmp_path, xcp_commands_c.HEADER, xcp_commands_c.SOURCE_C)
+    args = ["xcp-commands", "--check", "--root", str(root)]
+    assert gen_cli.main(args) == 0
+    table = root / xcp_commands_c.SOURCE_C
+    good = table.read_text(encoding="utf-8")
+    table.write_text(good.replace("{EPS_XCP_CMD_SET_MTA, 8u,", "{EPS_XCP_CMD_SET_MTA, 7u,"), encoding="utf-8")
+    assert gen_cli.main(args) == 1
+    assert gen_cli.main(["xcp-commands", "--root", str(root)]) == 0  # regenerates
+    assert table.read_text(encoding="utf-8") == good
 
 
 def test_stale_tables_are_detected(tmp_path, monkeypatch):
