@@ -40,7 +40,8 @@ function(sat_a2l target output)
     COMMAND "${SAT_A2L_PYTHON}" -m sat_tools.gen.cli a2l --elf $<TARGET_FILE:${target}> -o "${output}"
     COMMAND "${CMAKE_COMMAND}" -E touch "${output}"
     DEPENDS ${target} "${tools}/gen/a2l.py" "${tools}/spec/xcp_map.py" "${tools}/model/params.py"
-            "${tools}/gen/cli.py" "${tools}/data/sat_params.toml" "${tools}/data/xcp.aml"
+            "${tools}/gen/cli.py" "${tools}/gen/jobs.py" "${tools}/data/sat_params.toml"
+            "${tools}/data/xcp.aml"
             "${root}/firmware/can/sat_ecu.dbc" "${root}/lib/include/sat/sat.h"
     COMMENT "sat-gen a2l: ${output} from ${target}"
     VERBATIM)

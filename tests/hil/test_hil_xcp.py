@@ -20,6 +20,7 @@ from sat_tools.host import xcp_master
 from sat_tools.host.ecu import open_bus
 from sat_tools.host.sweep import plan as sweep_plan
 from sat_tools.host.sweep import report as sweep_report
+from sat_tools.lut import build as lut_build
 from sat_tools.model.params import PARAMS, TireParams, builtin_tires
 from test_hil import sweep
 
@@ -145,7 +146,7 @@ def test_load_a_table_from_a_bench_csv_and_sweep_it(sim, xcp, tmp_path):
     csv = tmp_path / "rhs.csv"
     assert gen_cli.main(["synthetic-csv", "-o", str(csv), "--tire", "1", "--to-deg", "13",
                          "--step-deg", "0.5", "--noise-Nm", "2", "--seed", "7"]) == 0
-    g, _, _, _ = gen_cli.measured_generated(csv, "hil_loaded", None, None)
+    g, _, _, _ = lut_build.measured_generated(csv, "hil_loaded", None, None)
     measured = sweep_rule.measured_reference(read_measured_csv(csv, zero_tol_Nm=float("inf")),
                                              g.bound_rel)
     slips = sweep_plan.slip_range_mdeg(-16, 16, 0.1)  # beyond the data at both ends

@@ -8,8 +8,9 @@ import subprocess
 
 import pytest
 
+from sat_tools.gen import builtins_c, params_c, protocol_c, tables_c, xcp_commands_c
 from sat_tools.gen import cli as gen_cli
-from sat_tools.gen import params_c, protocol_c, xcp_commands_c
+from sat_tools.gen import repo as gen_repo
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
@@ -75,9 +76,9 @@ def test_a_hand_edit_of_the_docs_table_is_stale(tmp_path):
 
 
 def test_stale_builtins_are_detected(tmp_path):
-    root = _tree(tmp_path, gen_cli.BUILTINS_REL)
+    root = _tree(tmp_path, builtins_c.SOURCE_C)
     assert gen_cli.main(["builtins", "--check", "--root", str(root)]) == 0
-    stale = root / gen_cli.BUILTINS_REL
+    stale = root / builtins_c.SOURCE_C
     stale.write_text(stale.read_text().replace("267000", "267001"))
     assert gen_cli.main(["builtins", "--check", "--root", str(root)]) == 1
 
@@ -95,24 +96,24 @@ def test_a_stale_xcp_command_table_is_detected(tmp_path):
 
 
 def test_stale_tables_are_detected(tmp_path, monkeypatch):
-    root = _tree(tmp_path, gen_cli.TABLES_REL, gen_cli.EXAMPLE_REL)
-    rendered = gen_cli.render_tables()  # the slow part (proofs), once: the check logic is tested
-    monkeypatch.setattr(gen_cli, "render_tables", lambda: rendered)
+    root = _tree(tmp_path, gen_repo.TABLES_REL, gen_repo.EXAMPLE_REL)
+    rendered = tables_c.render_tables()  # the slow part (proofs), once: the check logic is tested
+    monkeypatch.setattr(tables_c, "render_tables", lambda: rendered)
     args = ["tables", "--check", "--root", str(root)]
     assert gen_cli.main(args) == 0
     # a changed table value, then a changed bench point: each makes the check fail
-    tables_c = root / gen_cli.TABLES_REL
-    good = tables_c.read_text()
-    tables_c.write_text(good.replace("const sat_lut_t sat_lut_parabola_norm = {",
-                                     "const sat_lut_t sat_lut_parabola_norm = { "))
+    tables_file = root / gen_repo.TABLES_REL
+    good = tables_file.read_text()
+    tables_file.write_text(good.replace("const sat_lut_t sat_lut_parabola_norm = {",
+                                        "const sat_lut_t sat_lut_parabola_norm = { "))
     assert gen_cli.main(args) == 1
-    tables_c.write_text(good)
+    tables_file.write_text(good)
     csv_copy = tmp_path / "measured_example.csv"
-    lines = gen_cli.EXAMPLE_CSV.read_text().splitlines()
+    lines = gen_repo.EXAMPLE_CSV.read_text().splitlines()
     i = next(k for k, line in enumerate(lines) if line.startswith("1.000,"))
     lines[i] = "1.000,175.0000"
     csv_copy.write_text("\n".join(lines) + "\n")
-    monkeypatch.setattr(gen_cli, "example_csv", lambda: csv_copy)
+    monkeypatch.setattr(gen_repo, "example_csv", lambda: csv_copy)
     assert gen_cli.main(args) == 1
     assert gen_cli.main(["tables", "--root", str(root)]) == 0  # regenerates
     assert gen_cli.main(args) == 0

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from host_cli import run
 
-from sat_tools.gen import cli as gen_cli
+from sat_tools.gen import repo as gen_repo
 from sat_tools.host import cli
 from sat_tools.host.sweep import engine as sweep_engine
 from sat_tools.host.sweep import plan as sweep_plan
@@ -372,7 +372,7 @@ def test_table_tolerance_includes_the_1_mNm_term():
     assert sweep_rule.tolerance_mNm(VI3, 2) == pytest.approx(1e-4 * 510_300 + 1)   # 52.03 mN·m
     assert sweep_rule.tolerance_mNm(RHS, 1) == pytest.approx(1e-4 * 979_000 + 1)   # 98.9 mN·m
     assert sweep_rule.tolerance_mNm(VI3, 0) == 0.0  # model 0: the nearest code, no tolerance
-    m = bench_csv.read_measured_csv(gen_cli.EXAMPLE_CSV, zero_tol_Nm=float("inf"))
+    m = bench_csv.read_measured_csv(gen_repo.EXAMPLE_CSV, zero_tol_Nm=float("inf"))
     assert sweep_rule.tolerance_mNm(VI3, 3, sweep_rule.measured_reference(m, 2.954)) == pytest.approx(3.954)
     # without E3: the generator's default target, 1e-4 of the largest |torque| of the data
     assert sweep_rule.measured_reference(m).e3_mNm == pytest.approx(1e-4 * np.max(np.abs(m.torque_mNm)))
@@ -383,13 +383,13 @@ def test_table_tolerance_includes_the_1_mNm_term():
 def test_the_tool_uses_the_bounds_sat_lut_h_and_the_tables_document():
     """The bound terms of the tool are the ones lib/include/sat/sat_lut.h documents and the
     generator (lut.build, gen.tables_c) states in every generated header."""
-    doc = (gen_cli.REPO_ROOT / "lib" / "include" / "sat" / "sat_lut.h").read_text()
+    doc = (gen_repo.REPO_ROOT / "lib" / "include" / "sat" / "sat_lut.h").read_text()
     assert re.search(r"model 1: \|M_lut - M_\(2\)\| <= E1 \* M_tmax \+ 1 mN·m, E1 <= 1e-4", doc)
     assert re.search(r"model 2: \|M_lut - M_\(3\)-\(5\)\| <= E2 \* 0\.12 a phi R_N \+ 1 mN·m, "
                      r"E2 <= 1e-4", doc)
     assert re.search(r"model 3: \|M_lut - M_data\| <= E3 \+ 1 mN·m", doc)
     assert sweep_rule.TABLE_MAX_ERROR == 1e-4 and sweep_rule.TABLE_ROUNDING_MNM == 1.0
-    gen = gen_cli.TABLES_C.read_text()
+    gen = gen_repo.TABLES_C.read_text()
     for name, scale in (("sat_lut_parabola_norm", "M_tmax"),
                         ("sat_lut_smiley_horne_norm", r"0\.12 a phi R_N \(6\)")):
         e = float(re.search(rf"bound {name}: \|error\| <= ([0-9.e+-]+) \* {scale} \+ 1 mN·m",
@@ -435,7 +435,7 @@ def test_measured_e3_option(fake, capsys, tmp_path):
                        "--model", "3", "--slips", "1", "--measured-e3-mNm", "3", "--out", str(tmp_path))
     assert code == 2 and "--measured-e3-mNm needs --measured-csv" in err
     code, _, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
-                       "--model", "3", "--slips", "1", "--measured-csv", str(gen_cli.EXAMPLE_CSV),
+                       "--model", "3", "--slips", "1", "--measured-csv", str(gen_repo.EXAMPLE_CSV),
                        "--measured-set", "0", "--measured-e3-mNm", "-1", "--out", str(tmp_path))
     assert code == 2 and "E3 must be" in err and "Traceback" not in err
 
@@ -785,7 +785,7 @@ def test_bench_csv_sweep_prints_the_residuals_against_the_bench(fake, capsys, tm
     bench) - RMS(reference - bench)| <= max |answer - reference| (the triangle inequality of
     the RMS norm), for the example (VI-3 plus noise) against set 0 (VI-3)."""
     ch = fake()
-    example = gen_cli.EXAMPLE_CSV
+    example = gen_repo.EXAMPLE_CSV
     code, out, err = run(capsys, "--interface", "virtual", "--channel", ch, "sweep", "--set", "0",
                          "--model", "0", "--bench-csv", str(example), "--out", str(tmp_path), "--no-plot")
     assert code == 0, out + err

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from sat_tools.gen import cli as gen_cli
+from sat_tools.gen import repo as gen_repo
 from sat_tools.lut import build as lut_build
 from sat_tools.lut import table
 from sat_tools.model import bench_csv
@@ -22,7 +23,7 @@ from sat_tools.verify import compare
 CODES = np.arange(-32768, 32768, dtype=np.int64)
 N_RANDOM = 300
 SEED = 20261215
-GENERATED = pathlib.Path(gen_cli.TABLES_C).parent
+GENERATED = pathlib.Path(gen_repo.TABLES_C).parent
 
 
 def claimed(name: str) -> float:
@@ -131,7 +132,7 @@ def test_bit_exact_model_matches_c_and_the_index(clib):
     bucket index it emits; the index finds the segments a binary search finds."""
     rng = np.random.default_rng(7)
     for curve in lut_build.CURVES:
-        g = lut_build.normalized_table(curve, gen_cli.TABLE_MAX_ERROR)
+        g = lut_build.normalized_table(curve, lut_build.TABLE_MAX_ERROR)
         t = g.table
         c = np.concatenate([rng.integers(0, t.last_coord + 2, 2**18), t.breakpoints(),
                             t.breakpoints()[1:] - 1, [t.last_coord + 1, 2**32 - 1]])
@@ -142,7 +143,7 @@ def test_bit_exact_model_matches_c_and_the_index(clib):
             assert table.buckets_ok(t.x, t.bucket, t.bucket_shift)
             bisect = dataclasses.replace(t, bucket=None, bucket_shift=0)
             assert np.array_equal(t.at(c), bisect.at(c)), curve.c_name
-    sh = lut_build.normalized_table(lut_build.CURVES[1], gen_cli.TABLE_MAX_ERROR).table
+    sh = lut_build.normalized_table(lut_build.CURVES[1], lut_build.TABLE_MAX_ERROR).table
     assert sh.kind == "nonuniform" and sh.bucket is not None  # model 2: one compare, no bisection
 
 
@@ -181,7 +182,7 @@ def test_slopes_within_points_is_sat_lut_check(clib):
         del keep
     assert 0.2 < np.mean(verdicts) < 0.8
     for curve in lut_build.CURVES:
-        assert lut_build.normalized_table(curve, gen_cli.TABLE_MAX_ERROR).table.slopes_within_points()
+        assert lut_build.normalized_table(curve, lut_build.TABLE_MAX_ERROR).table.slopes_within_points()
 
 
 def test_every_table_at_most_1KiB():
@@ -195,7 +196,7 @@ def test_every_table_at_most_1KiB():
             seen += 1
     assert seen >= 3
     for curve in lut_build.CURVES:
-        g = lut_build.normalized_table(curve, gen_cli.TABLE_MAX_ERROR)
+        g = lut_build.normalized_table(curve, lut_build.TABLE_MAX_ERROR)
         assert g.table.nbytes + 56 <= 1024, curve.c_name
 
 
@@ -219,7 +220,7 @@ def test_paper_smiley_horne_vi3_through_c(clib, vi3):
 
 
 def test_measured_example_every_code(clib, vi3, rhs):
-    m = bench_csv.read_measured_csv(gen_cli.EXAMPLE_CSV, zero_tol_Nm=0.0)
+    m = bench_csv.read_measured_csv(gen_repo.EXAMPLE_CSV, zero_tol_Nm=0.0)
     want = np.sign(CODES) * np.interp(np.abs(CODES), m.slip_mdeg, m.torque_mNm)
     end = int(m.slip_mdeg[-1])
     bound = claimed("sat_lut_measured_example") + 1.0
@@ -320,6 +321,6 @@ def test_ctypes_mirrors_match_the_c_structs(clib):
     assert any("sizeof(sat_lut_t)" in b for b in bad) and any("bucket_shift" in b for b in bad)
     # the mirror reads the index the generator emitted into the model 2 table
     t = clib.table_struct("sat_lut_smiley_horne_norm")
-    sh = lut_build.normalized_table(lut_build.CURVES[1], gen_cli.TABLE_MAX_ERROR).table
+    sh = lut_build.normalized_table(lut_build.CURVES[1], lut_build.TABLE_MAX_ERROR).table
     assert (t.n_buckets, t.bucket_shift) == (len(sh.bucket), sh.bucket_shift)
     assert [t.bucket[i] for i in range(t.n_buckets)] == list(sh.bucket)

@@ -10,7 +10,7 @@ import shutil
 import pytest
 
 from sat_tools.gen import cli as gen_cli
-from sat_tools.gen import params_c
+from sat_tools.gen import xcp_map_c
 from sat_tools.model import params
 from sat_tools.spec import xcp_map
 
@@ -74,26 +74,26 @@ def test_a_map_the_firmware_cannot_serve_is_refused(change, says):
 
 
 def test_a_stale_map_is_detected(tmp_path):
-    files = (params_c.XCP_LAYOUT_H, params_c.XCP_LAYOUT_C, params_c.XCP_MD)
+    files = (xcp_map_c.XCP_LAYOUT_H, xcp_map_c.XCP_LAYOUT_C, xcp_map_c.XCP_MD)
     for r in ("firmware/can/sat_ecu.dbc", *files):
         (tmp_path / r).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / r, tmp_path / r)
     (tmp_path / "lib" / "src").mkdir(parents=True, exist_ok=True)
     args = ["xcp", "--check", "--root", str(tmp_path)]
     assert gen_cli.main(args) == 0
-    md = tmp_path / params_c.XCP_MD
+    md = tmp_path / xcp_map_c.XCP_MD
     good = md.read_text(encoding="utf-8")
     md.write_text(good.replace("| 0x00040058 |", "| 0x00040059 |"), encoding="utf-8")
     assert gen_cli.main(args) == 1
     assert gen_cli.main(["xcp", "--root", str(tmp_path)]) == 0  # regenerates
     assert md.read_text(encoding="utf-8") == good
-    header = tmp_path / params_c.XCP_LAYOUT_H
+    header = tmp_path / xcp_map_c.XCP_LAYOUT_H
     header.write_text(header.read_text().replace("0x00040000u", "0x00040004u"))
     assert gen_cli.main(args) == 1
 
 
 def test_the_generated_header_follows_the_table():
-    text = (ROOT / params_c.XCP_LAYOUT_H).read_text(encoding="utf-8")
+    text = (ROOT / xcp_map_c.XCP_LAYOUT_H).read_text(encoding="utf-8")
     lay = xcp_map.layout()
     macros = dict(re.findall(r"^#define (EPS_XCP_\w+) (0x[0-9A-F]+|\d+)u$", text, re.M))
     assert int(macros["EPS_XCP_CAL_BASE"], 0) == lay.cal_base
