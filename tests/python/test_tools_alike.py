@@ -138,6 +138,8 @@ def test_an_output_folder_is_made(work, capsys):
     ("sat-host", ["config", "--bogus"]),
     ("sat-host", ["check", "--bogus"]),
     ("sat-gen", ["--bogus"]),
+    ("sat-gen", ["measured", "--bogus"]),
+    ("sat-gen", ["a2l", "--check", "--bogus"]),
     ("sat-fit", ["--bogus"]),
     ("sat-fit", ["measured_example.csv", "--bogus"]),
     ("sat-compare", ["--bogus"]),
@@ -153,6 +155,8 @@ def test_a_missing_argument_is_still_reported(capsys):
     nothing else)."""
     assert "the following arguments are required: command" in refused(capsys, "sat-host")
     assert "the following arguments are required: csv" in refused(capsys, "sat-fit")
+    assert "the following arguments are required: csv, --name" in refused(
+        capsys, "sat-gen", "measured", "--check")  # its own options are no unknown ones
     assert "one of the arguments --c-theta --fit-c-theta is required" in refused(
         capsys, "sat-fit", "x.csv")
     # a negative number and an abbreviated option are no unknown options

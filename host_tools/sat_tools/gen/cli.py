@@ -51,27 +51,28 @@ import argparse
 import pathlib
 import sys
 
+from ..command_line import ToolParser
 from ..version import package_version
 from . import jobs
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2 (argparse's own status)
-        self.exit(2, f"{self.prog}: {message}\n")
+def _check_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--check", action="store_true",
+                   help="write nothing; exit 1 when a file differs from what would be written")
+
+
+def _root_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--root", type=pathlib.Path,
+                   help="the repository to read the DBC from and write into (default: the "
+                        "checkout of this package, else the current directory)")
 
 
 def _parser() -> argparse.ArgumentParser:
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--check", action="store_true",
-                        help="write nothing; exit 1 when a file differs from what would be written")
-    repo = argparse.ArgumentParser(add_help=False)
-    repo.add_argument("--root", type=pathlib.Path,
-                      help="the repository to read the DBC from and write into (default: the "
-                           "checkout of this package, else the current directory)")
-    ap = _Parser(prog="sat-gen", description=__doc__, parents=[common, repo],
-                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = ToolParser(prog="sat-gen", description=__doc__)
+    _check_option(ap)
+    _root_option(ap)
     ap.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
-    sub = ap.add_subparsers(dest="job", parser_class=_Parser, metavar="JOB")
+    sub = ap.add_subparsers(dest="job", parser_class=ToolParser, metavar="JOB")
     helps = {"protocol": "the firmware's protocol header and codec from the DBC",
              "params": "lib/'s parameter table, result codes and the docs' table",
              "xcp": "the XCP slave's address map: its C layout and the docs' table",
@@ -80,10 +81,13 @@ def _parser() -> argparse.ArgumentParser:
              "tables": "the lookup tables of models 1, 2 and the measured example",
              "all": "every job above (the default)"}
     for job, text in helps.items():
-        sub.add_parser(job, help=text, description=text, parents=[common, repo])
-    m = sub.add_parser("measured", parents=[common], help="a model-3 table from a bench CSV",
+        p = sub.add_parser(job, help=text, description=text)
+        _check_option(p)
+        _root_option(p)
+    m = sub.add_parser("measured", help="a model-3 table from a bench CSV",
                        description="A measured-data table (model 3) from a CSV of (slip deg, "
                                    "torque N·m) points, with its proven error bound.")
+    _check_option(m)
     m.add_argument("csv", type=pathlib.Path, help="header row, # comments, slip deg, torque N·m "
                    "(a file, or a data file of the package by name: measured_example.csv)")
     m.add_argument("--name", required=True, help="the C name of the table")
@@ -91,9 +95,10 @@ def _parser() -> argparse.ArgumentParser:
     bound = m.add_mutually_exclusive_group()
     bound.add_argument("--max-error", type=float, help="bound as a fraction of max |torque|")
     bound.add_argument("--max-error-Nm", type=float, help="bound in N·m")
-    c = sub.add_parser("synthetic-csv", parents=[common], help="synthetic bench points",
+    c = sub.add_parser("synthetic-csv", help="synthetic bench points",
                        description="Synthetic bench points: model 0 of a built-in set plus "
                                    "seeded Gaussian noise, in the format `measured` reads.")
+    _check_option(c)
     c.add_argument("-o", "--output", required=True, type=pathlib.Path)
     c.add_argument("--tire", type=int, default=0, help="built-in slot (default 0)")
     c.add_argument("--to-deg", type=float, default=13.0)
@@ -102,11 +107,12 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--seed", type=int, default=20261214)
     from . import a2l as gen_a2l
 
-    a = sub.add_parser("a2l", parents=[common], help="the A2L file of a linked firmware image",
+    a = sub.add_parser("a2l", help="the A2L file of a linked firmware image",
                        description="The A2L file (ASAM MCD-2 MC 1.7) of the XCP-on-CAN slave of "
                                    "a linked firmware image (ELF), with the addresses of the map "
                                    "descriptor the image carries (eps_xcp_map), checked against "
                                    "this source's map (docs/xcp.md, \"The A2L\").")
+    _check_option(a)
     a.add_argument("--elf", required=True, type=pathlib.Path, metavar="IMAGE",
                    help="the linked image: eps-sim, a Cortex-M image of the firmware core")
     a.add_argument("-o", "--output", type=pathlib.Path, metavar="FILE.a2l",
