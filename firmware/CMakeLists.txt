@@ -71,6 +71,27 @@ set_target_properties(eps_core PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C
                                           EXPORT_NAME eps)
 sat_target_warnings(eps_core)
 
+# The build's identity in the XCP slave's EPK (GET_ID type 0): a hash of the core's and lib/'s
+# sources and headers and of the build's settings, written into a header at build time
+# (cmake/sat_build_id.cmake) that eps_xcp_layout.c alone includes, in every target of this
+# folder that compiles it. Other builds of the file get EPS_BUILD_ID "00000000".
+if(SAT_WITH_XCP)
+  include(${CMAKE_CURRENT_LIST_DIR}/../cmake/sat_build_id.cmake)
+  file(GLOB_RECURSE eps_id_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/*.h ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/../lib/src/*.h)
+  list(SORT eps_id_headers)
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" eps_id_config)
+  set(EPS_BUILD_ID_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/eps_build_id.h)
+  sat_build_id(OUTPUT ${EPS_BUILD_ID_HEADER}
+    SETTINGS "${CMAKE_C_COMPILER_ID} ${CMAKE_C_COMPILER_VERSION} ${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_${eps_id_config}} ${EPS_ABI_DEFINITIONS} ${EPS_CORE_DEFINITIONS}"
+    FILES ${SAT_LIB_SOURCES} ${EPS_CORE_SOURCES} ${eps_id_headers})
+  add_custom_target(eps_build_id DEPENDS ${EPS_BUILD_ID_HEADER})
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/generated/eps_xcp_layout.c PROPERTIES
+    COMPILE_OPTIONS "-include;${EPS_BUILD_ID_HEADER}" OBJECT_DEPENDS ${EPS_BUILD_ID_HEADER})
+  add_dependencies(eps_core eps_build_id)
+endif()
+
 # The rest is for this repository's own build and tests, not for a project that adds it.
 if(NOT (SAT_IS_TOP_LEVEL OR SAT_BUILD_TESTS))
   return()
@@ -84,6 +105,9 @@ target_include_directories(eps_core_no_os PRIVATE ${EPS_CORE_INCLUDE_DIRS}
 target_compile_options(eps_core_no_os PRIVATE -include ${CMAKE_CURRENT_LIST_DIR}/../cmake/eps_no_os.h)
 target_compile_definitions(eps_core_no_os PRIVATE ${EPS_ABI_DEFINITIONS} ${EPS_CORE_DEFINITIONS})
 sat_target_warnings(eps_core_no_os)
+if(SAT_WITH_XCP)
+  add_dependencies(eps_core_no_os eps_build_id)
+endif()
 
 # The RAM port of the tests, the fuzzer, the benchmark and the Python bindings.
 if(SAT_BUILD_TESTS)
@@ -117,6 +141,7 @@ if(SAT_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   add_library(eps_py SHARED py/eps_py.c ${EPS_CORE_SOURCES} ${SAT_LIB_SOURCES}
                             port/fake/eps_port_fake.c)
   target_compile_definitions(eps_py PRIVATE ${EPS_ABI_DEFINITIONS})
+  add_dependencies(eps_py eps_build_id)
   target_include_directories(eps_py PRIVATE ${EPS_CORE_INCLUDE_DIRS}
                              ${CMAKE_CURRENT_SOURCE_DIR}/port/fake
                              ${CMAKE_CURRENT_SOURCE_DIR}/../lib/include

@@ -500,14 +500,21 @@ static void test_get_id(void **state)
 {
     (void)state;
     connect();
-    const char text[] = "SAT ECU " SAT_VERSION_STRING;
-    const uint8_t n = (uint8_t)(sizeof text - 1u);
+    /* the EPK: "SAT ECU <version>+" and the build's identity, 8 hex digits (docs/xcp.md) */
+    const char prefix[] = "SAT ECU " SAT_VERSION_STRING "+";
+    const uint8_t n = (uint8_t)(sizeof prefix - 1u + 8u);
     /* type 0, ASCII: mode 0 (to be uploaded from the MTA), LENGTH (DWORD) */
     check(CMD(0xFA, 0x00), WANT(PID_RES, 0, 0, 0, n, 0, 0, 0));
-    const uint8_t *r = upload(7u);
-    assert_memory_equal(&r[1], text, 7);
-    r = upload((uint8_t)(n - 7u));
-    assert_memory_equal(&r[1], &text[7], n - 7u);
+    char got[40] = {0};
+    for (uint8_t k = 0u; k < n; k = (uint8_t)(k + 7u)) {
+        const uint8_t m = (uint8_t)(((uint8_t)(n - k) < 7u) ? (uint8_t)(n - k) : 7u);
+        (void)memcpy(&got[k], &upload(m)[1], m);
+    }
+    assert_memory_equal(got, prefix, sizeof prefix - 1u);
+    for (uint8_t k = (uint8_t)(sizeof prefix - 1u); k < n; k++) {
+        assert_true(((got[k] >= '0') && (got[k] <= '9')) || ((got[k] >= 'a') && (got[k] <= 'f')));
+    }
+    const uint8_t *r;
     /* past its end: denied */
     check_err(CMD(0xF5, 1), ERR_ACCESS_DENIED);
     /* type 1: the A2L file's name */

@@ -166,7 +166,7 @@ static void test_the_descriptor_is_the_map(void **state)
         {0x00020000u, 64u},
         {0x00030000u, 512u},
         {0x00040000u, 124u},
-        {0x00050000u, 8u + (uint32_t)strlen(SAT_VERSION_STRING)},
+        {0x00050000u, 8u + (uint32_t)strlen(SAT_VERSION_STRING) + 9u}, /* "+" and the build id */
         {0x00050040u, 7u},
         {0x00050080u, 4u},
         {TABLES, 2u * TABLE_STRIDE},
@@ -193,8 +193,15 @@ static void test_the_descriptor_is_the_map(void **state)
     assert_int_equal(m->field[30].offset, 112);
     assert_int_equal(m->field[32].offset, 120);
     assert_int_equal(m->field[32].type, 4);
-    assert_memory_equal(m->id_text, "SAT ECU " SAT_VERSION_STRING,
-                        sizeof("SAT ECU " SAT_VERSION_STRING));
+    /* the EPK: the version, "+" and the build's identity, 8 hex digits, NUL-terminated */
+    assert_int_equal(sizeof m->id_text, sizeof("SAT ECU " SAT_VERSION_STRING "+") + 8u);
+    assert_memory_equal(m->id_text, "SAT ECU " SAT_VERSION_STRING "+",
+                        sizeof("SAT ECU " SAT_VERSION_STRING "+") - 1u);
+    for (size_t k = sizeof("SAT ECU " SAT_VERSION_STRING "+") - 1u; k < sizeof m->id_text - 1u; k++) {
+        const char c = m->id_text[k];
+        assert_true(((c >= '0') && (c <= '9')) || ((c >= 'a') && (c <= 'f')));
+    }
+    assert_int_equal(m->id_text[sizeof m->id_text - 1u], '\0');
     assert_memory_equal(m->a2l_name, "sat_ecu", 8);
     assert_memory_equal(m->event_name, "10ms", 5);
     assert_ptr_equal(eps_xcp_tables[0], &sat_lut_parabola_norm);

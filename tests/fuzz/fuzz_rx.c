@@ -153,7 +153,9 @@ static eps_port_t xcp_port; /* the loop's port: XCP's frames to xm_tx(), the res
 #define XR_EVENT_NAME 7u
 #define XR_TABLES 8u
 
-static const char xm_id_text[] = EPS_XCP_ID_TEXT;
+/* GET_ID type 0, the EPK, ends with the build's identity, which only the image knows: the
+ * model takes that text from the image's map descriptor (its other strings it states itself) */
+#define xm_id_text (eps_xcp_map.id_text)
 static const char xm_a2l_name[] = EPS_XCP_A2L_NAME;
 static const char xm_event_name[] = EPS_XCP_EVENT_NAME;
 

@@ -135,9 +135,17 @@ extern "C" {
 /* ULONG: eps_stats_t.clock_faults: entries into CLOCK_FAULT */
 #define EPS_XCP_MEAS_CLOCK_FAULTS 120u
 
-/* The identification strings (not terminated; an upload reads exactly their length) */
+/* The build's identity in the EPK: 8 lower-case hex digits. The CMake build passes the first 8
+ * of the SHA-256 of the core's sources and the build's settings (cmake/sat_build_id.cmake, for
+ * eps_xcp_layout.c alone); a build without it has 00000000. */
+#ifndef EPS_BUILD_ID
+#define EPS_BUILD_ID "00000000"
+#endif
+
+/* The identification strings (not terminated; an upload reads exactly their length). GET_ID
+ * type 0, the EPK: the text, the version of sat.h, "+" and the build's identity. */
 #define EPS_XCP_ID_TEXT_ADDR 0x00050000u
-#define EPS_XCP_ID_TEXT "SAT ECU " SAT_VERSION_STRING
+#define EPS_XCP_ID_TEXT "SAT ECU " SAT_VERSION_STRING "+" EPS_BUILD_ID
 #define EPS_XCP_A2L_NAME_ADDR 0x00050040u
 #define EPS_XCP_A2L_NAME "sat_ecu"
 #define EPS_XCP_EVENT_NAME_ADDR 0x00050080u

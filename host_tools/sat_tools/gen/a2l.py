@@ -244,8 +244,12 @@ def mismatch(m: ImageMap, lay: xcp_map.Layout, version: str) -> str:
         if have != exp:
             return (f"measurement field {f.name} at +{have[0]} ({_type_name(have[1])}), this "
                     f"source's +{exp[0]} ({_type_name(exp[1])})")
-    for what, have, exp in zip(("GET_ID type 0 text", "A2L name", "event name"), m.strings,
-                               want["strings"], strict=True):
+    epk = lay.split_id(m.strings[0])
+    if epk is None or epk[0] != version:
+        return (f"GET_ID type 0 text {m.strings[0]!r}, this source's "
+                f"{lay.id_string(version, 'x' * xcp_map.BUILD_ID_DIGITS)!r} (x: the build's identity)")
+    for what, have, exp in zip(("A2L name", "event name"), m.strings[1:], want["strings"][1:],
+                               strict=True):
         if have != exp:
             return f"{what} {have!r}, this source's {exp!r}"
     for tb in lay.tables:
@@ -540,7 +544,7 @@ def render(m: ImageMap, lay: xcp_map.Layout, cmd_id: int = CMD_ID, res_id: int =
     seed_key_function: the name of the tool's seed & key library (SEED_AND_KEY_EXTERNAL_FUNCTION,
     the integrator's; None: not named)."""
     w = m.words
-    version = m.strings[0].removeprefix(lay.id_text).strip()
+    version = lay.split_id(m.strings[0])[0]  # mismatch() has checked the EPK's form
     name = lay.a2l_name
     aml = resources.data_file(A2ML).read_text(encoding="ascii").splitlines()
     out: list[str] = [

@@ -105,9 +105,17 @@ extern "C" {{
 #define EPS_XCP_MEAS_SIZE {lay.meas_size}u
 {meas}
 
-/* The identification strings (not terminated; an upload reads exactly their length) */
+/* The build's identity in the EPK: 8 lower-case hex digits. The CMake build passes the first 8
+ * of the SHA-256 of the core's sources and the build's settings (cmake/sat_build_id.cmake, for
+ * eps_xcp_layout.c alone); a build without it has {xcp_map.BUILD_ID_NONE}. */
+#ifndef EPS_BUILD_ID
+#define EPS_BUILD_ID "{xcp_map.BUILD_ID_NONE}"
+#endif
+
+/* The identification strings (not terminated; an upload reads exactly their length). GET_ID
+ * type 0, the EPK: the text, the version of sat.h, "+" and the build's identity. */
 #define EPS_XCP_ID_TEXT_ADDR 0x{lay.ident_address(0):08X}u
-#define EPS_XCP_ID_TEXT "{lay.id_text} " SAT_VERSION_STRING
+#define EPS_XCP_ID_TEXT "{lay.id_text} " SAT_VERSION_STRING "+" EPS_BUILD_ID
 #define EPS_XCP_A2L_NAME_ADDR 0x{lay.ident_address(1):08X}u
 #define EPS_XCP_A2L_NAME "{lay.a2l_name}"
 #define EPS_XCP_EVENT_NAME_ADDR 0x{lay.ident_address(2):08X}u
@@ -298,7 +306,8 @@ def render_xcp_md_table() -> str:
     lay = xcp_map.layout()
     rows = []
     for r in lay.regions(None):
-        size = r.size if r.size >= 0 else f"{len(lay.id_text) + 1} + the version's length"
+        size = (r.size if r.size >= 0 else
+                f"{len(lay.id_text) + 2 + xcp_map.BUILD_ID_DIGITS} + the version's length")
         rows.append(f"| 0x{r.base:08X} | {size} | {r.name} | {r.access} | {r.what} |")
     cal = [f"| +{lay.param_offset(p.param_id)} | int32 (SLONG) | {p.name}: {p.symbol}, "
            f"{p.description} | {p.lsb} | {grouped(p.minimum)}..{grouped(p.maximum)} |"

@@ -199,8 +199,8 @@ def symbols_from_a2l(path) -> dict[str, Symbol]:
     return load_a2l(path)[0]
 
 
-def load_a2l(path) -> tuple[dict[str, Symbol], dict[str, Curve]]:
-    """(symbols_from_a2l(path), the A2L's CURVEs by name)."""
+def load_a2l(path) -> tuple[dict[str, Symbol], dict[str, Curve], str | None]:
+    """(symbols_from_a2l(path), the A2L's CURVEs by name, its EPK or None when it has none)."""
     try:
         import pya2l
         from pya2l import model
@@ -249,7 +249,9 @@ def load_a2l(path) -> tuple[dict[str, Symbol], dict[str, Curve]]:
             raise EcuError(f"the A2L {path} has no {name}")
         address, writable = found[name]
         out[name] = dataclasses.replace(sym, address=address, writable=writable and sym.writable)
-    return out, curves
+    mod_par = session.query(model.ModPar).first()
+    epk = mod_par.epk.identifier if mod_par is not None and mod_par.epk is not None else None
+    return out, curves, epk
 
 
 def _pyxcp():

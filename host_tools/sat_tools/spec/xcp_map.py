@@ -22,6 +22,7 @@ BUILD_CHECKSUM) lies inside one region or is refused.
 from __future__ import annotations
 
 import dataclasses
+import re
 
 from ..model.params import PARAMS, TABLE, ParamSpec
 
@@ -47,6 +48,10 @@ CONTROL_BYTES = {COMMAND: "command: write 1 = commit the slot's staged set, 2 = 
                  RESERVED: "reads 0; read only"}
 COMMAND_COMMIT, COMMAND_DISCARD, COMMAND_LOAD_TABLE, COMMAND_UNLOAD_TABLE = 1, 2, 3, 4
 FLAG_ACTIVE, FLAG_TABLE = 0x01, 0x02
+# the build's identity in the EPK (eps_xcp_layout.h: EPS_BUILD_ID): hex digits, and the value of a
+# build that has none
+BUILD_ID_DIGITS = 8
+BUILD_ID_NONE = "0" * BUILD_ID_DIGITS
 
 # The table load area: a header, then the arrays of a measured table (sat_lut_t of
 # sat/sat_lut.h, quantity SAT_LUT_QTY_SLIP_TORQUE: x in mdeg, y in mN·m), every multi-byte
@@ -281,7 +286,7 @@ class Layout:
             Region("measurement", self.meas_base, self.meas_size, "read only, DAQ",
                    "loop state, steering torque, statistics, XCP counters"),
             Region("GET_ID type 0", self.ident_address(0), id_size, "read only",
-                   f'"{self.id_string(version or "<version of sat.h>")}"'),
+                   f'"{self.id_string(version or "<version of sat.h>", "<build identity>")}"'),
             Region("GET_ID type 1", self.ident_address(1), len(self.a2l_name), "read only",
                    f'"{self.a2l_name}": the A2L file name without extension'),
             Region("event channel 0 name", self.ident_address(2), len(self.event_name),
@@ -293,8 +298,15 @@ class Layout:
                    "a measured table to load into a slot: header, x, y, slope, bucket"),
         )
 
-    def id_string(self, version: str) -> str:
-        return f"{self.id_text} {version}"
+    def id_string(self, version: str, build_id: str = BUILD_ID_NONE) -> str:
+        """GET_ID type 0, the EPK: the text, sat.h's version, "+" and the build's identity
+        (BUILD_ID_DIGITS hex digits; the image's own, which only the image knows)."""
+        return f"{self.id_text} {version}+{build_id}"
+
+    def split_id(self, text: str) -> tuple[str, str] | None:
+        """(version, build identity) of an EPK of this map's form, else None."""
+        m = re.fullmatch(re.escape(self.id_text) + rf" (\S+)\+([0-9a-f]{{{BUILD_ID_DIGITS}}})", text)
+        return (m.group(1), m.group(2)) if m else None
 
     def map_expected(self, version: str) -> dict:
         """The descriptor eps_xcp_map of an image built from this source at sat.h's version:

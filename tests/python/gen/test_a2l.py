@@ -273,7 +273,7 @@ def test_the_xcp_settings(db):
     seg = " ".join(" ".join(i.raw.split()) for i in cal.if_data)
     assert "/begin SEGMENT 0 2 0 0 0" in seg and "/begin PAGE 1 ECU_ACCESS_NOT_ALLOWED" in seg
     mod_par = session.query(model.ModPar).one()
-    assert mod_par.epk.identifier == f"SAT ECU {VERSION}"
+    assert re.fullmatch(rf"SAT ECU {re.escape(VERSION)}\+[0-9a-f]{{8}}", mod_par.epk.identifier)
     assert int(mod_par.addr_epk[0].address) == LAY.ident_address(0)
 
 
@@ -296,9 +296,12 @@ def test_a_cortex_m_image_gives_the_same_a2l(a2l, tmp_path):
     text = out.read_text()
     assert "ELF32 little-endian ARM" in text
     _check_with_a2ltool(out, tmp_path)
-    # the same map: every line but the header comment (image, hash, descriptor address)
-    body = lambda t: t.split("*/", 1)[1]
+    # the same map: every line but the header comment (image, hash, descriptor address) and
+    # the EPK's build identity (another compiler and flags: another build)
+    epk = re.compile(r'(EPK "SAT ECU [^"+]+\+)[0-9a-f]{8}"')
+    body = lambda t: epk.sub(r'\1<build>"', t.split("*/", 1)[1])
     assert body(text) == body(a2l.read_text())
+    assert epk.search(text) and epk.search(text).group(0) != epk.search(a2l.read_text()).group(0)
     built = image.with_suffix(".a2l")
     if built.exists():  # the cross build's own (cmake/sat_a2l.cmake)
         assert built.read_text() == text
@@ -357,10 +360,12 @@ def test_an_image_of_another_version_exits_1(tmp_path):
     shutil.copyfile(_image(), copy)
     blob = copy.read_bytes()
     at = _descriptor_offset(copy)
-    text = f"SAT ECU {VERSION}\0".encode()
+    text = f"SAT ECU {VERSION}+".encode()  # the EPK's version, its build identity after it
+    other = b"SAT ECU 9.9.9+"
+    assert len(other) == len(text)
     i = blob.index(text, at)
-    copy.write_bytes(blob[:i] + b"SAT ECU 9.9.9\0" + blob[i + len(text):])
-    _one_line(sat_gen("a2l", "--elf", copy), 1, "GET_ID type 0 text 'SAT ECU 9.9.9'")
+    copy.write_bytes(blob[:i] + other + blob[i + len(text):])
+    _one_line(sat_gen("a2l", "--elf", copy), 1, "GET_ID type 0 text 'SAT ECU 9.9.9+")
 
 
 def test_an_image_without_a_table_of_the_map_exits_1(tmp_path):

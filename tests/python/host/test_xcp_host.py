@@ -6,6 +6,7 @@ tests/hil/test_hil_xcp.py."""
 from __future__ import annotations
 
 import pathlib
+import re
 
 import can
 import pytest
@@ -236,6 +237,24 @@ def test_table_needs_the_a2l(capsys):
     code, _, err = run(capsys, "--interface", "virtual", "--channel", "nobody", "xcp", "--a2l",
                        str(A2L), "table", "nonsense")
     assert code == 2 and "no CURVE 'nonsense'" in err, err
+
+
+def test_an_a2l_of_another_build_is_refused(fake, capsys, tmp_path):
+    """The A2L's EPK is its image's (the version and the build's identity): the ECU's GET_ID
+    type 0 must be that text, else the A2L's addresses may not be the ECU's: one line, exit 2,
+    nothing read. The A2L of this build passes (the table test above)."""
+    ch = fake()
+    text = A2L.read_text()
+    epk = re.search(r'EPK "(SAT ECU [^"+]+\+[0-9a-f]{8})"', text).group(1)
+    other = epk[:-8] + ("0" * 8 if epk[-8:] != "0" * 8 else "1" * 8)
+    a2l = tmp_path / "other.a2l"
+    a2l.write_text(text.replace(f'EPK "{epk}"', f'EPK "{other}"'))
+    code, out, err = _xcp(capsys, ch, "--a2l", str(a2l), "read", "state")
+    assert code == 2, out + err
+    line = err.strip().splitlines()[-1]
+    assert line == (f"sat-host: the ECU's EPK {epk!r} is not the A2L's {other!r}: {a2l} is of "
+                    "another build (make it from the ECU's image: sat-gen a2l --elf IMAGE)"), err
+    assert out == ""
 
 
 def _synthetic_csv(path: pathlib.Path, *args) -> pathlib.Path:

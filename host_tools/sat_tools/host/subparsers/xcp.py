@@ -78,8 +78,8 @@ def prepare(args) -> None:
     if args.xcp_action == "table" and args.output:
         output_file(args.output, "-o")
     args.secret = xcp_master.read_secret(args.xcp_secret) if args.xcp_secret else None
-    args.symbols, args.curves = (xcp_master.load_a2l(args.a2l) if args.a2l
-                                 else (xcp_master.symbols_from_layout(), {}))
+    args.symbols, args.curves, args.epk = (xcp_master.load_a2l(args.a2l) if args.a2l
+                                           else (xcp_master.symbols_from_layout(), {}, None))
     if args.xcp_action == "table":
         if args.name not in args.curves:
             raise EcuError(f"no CURVE {args.name!r} in {args.a2l} (one of {', '.join(args.curves)})")
@@ -124,8 +124,12 @@ def _table_of_csv(args):
 def run(bus, args) -> int:
     with xcp_master.XcpSession(bus, args.symbols, args.cmd_id, args.res_id, args.timeout,
                              secret=args.secret) as x:
-        print(f"sat-host: XCP slave {x.identifier(0)!r} on 0x{args.cmd_id:03X}/0x{args.res_id:03X}",
+        epk = x.identifier(0)
+        print(f"sat-host: XCP slave {epk!r} on 0x{args.cmd_id:03X}/0x{args.res_id:03X}",
               file=sys.stderr, flush=True)
+        if args.epk is not None and epk != args.epk:  # the A2L's EPK is its image's
+            raise EcuError(f"the ECU's EPK {epk!r} is not the A2L's {args.epk!r}: {args.a2l} is "
+                           "of another build (make it from the ECU's image: sat-gen a2l --elf IMAGE)")
         if args.xcp_action == "read":
             for name in args.names:
                 sym = args.symbols[name]
