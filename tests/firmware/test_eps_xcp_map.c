@@ -197,7 +197,8 @@ static void test_the_descriptor_is_the_map(void **state)
     assert_int_equal(sizeof m->id_text, sizeof("SAT ECU " SAT_VERSION_STRING "+") + 8u);
     assert_memory_equal(m->id_text, "SAT ECU " SAT_VERSION_STRING "+",
                         sizeof("SAT ECU " SAT_VERSION_STRING "+") - 1u);
-    for (size_t k = sizeof("SAT ECU " SAT_VERSION_STRING "+") - 1u; k < sizeof m->id_text - 1u; k++) {
+    for (size_t k = sizeof("SAT ECU " SAT_VERSION_STRING "+") - 1u; k < sizeof m->id_text - 1u;
+         k++) {
         const char c = m->id_text[k];
         assert_true(((c >= '0') && (c <= '9')) || ((c >= 'a') && (c <= 'f')));
     }
