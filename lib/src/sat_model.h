@@ -146,11 +146,13 @@ static inline sat_torque_t sat_analytic_short(const sat_analytic_t *m, uint32_t 
     const uint32_t u = z->len2 - (e * e); /* <= L^2 < 2^31 */
     /* floor(P / 2^(s - 1)) < 2^31 */
     const uint32_t halves = sat_mulhi_u32_u64(u, z->gain_lo, z->gain_hi) >> z->shift;
-    const int32_t mag = (int32_t)((halves + 1u) >> 1);
+    const uint32_t away = halves & 1u;
+    const uint32_t half_up = (halves >> 1) + away; /* (halves + 1) >> 1 */
+    const int32_t mag = (int32_t)half_up;
     sat_torque_t out;
     out.torque_mNm = (slip_mdeg < 0) ? -mag : mag;
     out.flags = 0u;
-    out.rounded_away = (uint8_t)(halves & 1u);
+    out.rounded_away = (uint8_t)away;
     return out;
 }
 
@@ -171,11 +173,13 @@ static inline sat_torque_t sat_lut_model_scale(const sat_lut_model_t *m, int32_t
 {
     const uint32_t ay = (y < 0) ? (0u - (uint32_t)y) : (uint32_t)y;
     const uint32_t h = sat_mulhi_u32(ay << m->out_pre, m->out_gain) >> m->out_post;
-    const int32_t mag = (int32_t)((h + 1u) >> 1);
+    const uint32_t away = h & 1u;
+    const uint32_t half_up = (h >> 1) + away; /* (h + 1) >> 1 */
+    const int32_t mag = (int32_t)half_up;
     sat_torque_t out;
     out.torque_mNm = ((y < 0) != (slip_mdeg < 0)) ? -mag : mag;
     out.flags = flags;
-    out.rounded_away = (uint8_t)(h & 1u);
+    out.rounded_away = (uint8_t)away;
     return out;
 }
 
