@@ -41,6 +41,8 @@ typedef struct {
     uint32_t xcp;              /* 0: no XCP slave (--no-xcp), else one on xcp_cmd_id/xcp_res_id */
     uint32_t xcp_cmd_id;       /* --xcp-ids CMD,RES */
     uint32_t xcp_res_id;
+    uint32_t background_activation; /* --background-activation: eps_loop_background() after
+                                       every tick, as eps-sim's main loop runs it */
 } eps_py_sim_config_t;
 uint32_t eps_py_sim_config_size(void);
 void eps_py_sim_config_default(eps_py_sim_config_t *c);
@@ -144,6 +146,7 @@ void eps_py_sim_config_default(eps_py_sim_config_t *c)
     c->xcp = 1u;
     c->xcp_cmd_id = cfg.xcp_cmd_id;
     c->xcp_res_id = cfg.xcp_res_id;
+    c->background_activation = cfg.background_activation ? 1u : 0u;
 }
 
 /* the loop on the fake port (its deterministic random source, eps_port_fake.h) with the
@@ -165,6 +168,7 @@ int32_t eps_py_sim_start(void *mem, const eps_py_sim_config_t *c, eps_py_key_che
     cfg.ramp_Nm_per_s = c->ramp_Nm_per_s;
     cfg.track_Nm_per_s = c->track_Nm_per_s;
     cfg.torque_limit_mNm = c->torque_limit_mNm;
+    cfg.background_activation = c->background_activation != 0u;
     for (uint32_t slot = 0u; (slot < EPS_PARAM_SLOTS) && (slot < 32u); slot++) {
         if (((c->measured_slots >> slot) & 1u) != 0u) {
             cfg.measured[slot] = &sat_lut_measured_example;
@@ -226,6 +230,9 @@ void eps_py_sim_set_time(void *mem, uint32_t now_us)
 void eps_py_sim_tick(void *mem)
 {
     eps_loop_tick(&((sim_t *)mem)->loop);
+    /* the background loop between two ticks, as eps-sim's (nothing without
+     * --background-activation) */
+    (void)eps_loop_background(&((sim_t *)mem)->loop);
 }
 
 uint32_t eps_py_sim_tx_count(const void *mem)

@@ -43,6 +43,7 @@ void eps_loop_config_default(eps_config_t *cfg)
     cfg->xcp_key_ctx = NULL;
     cfg->calibration_allowed = NULL;
     cfg->calibration_ctx = NULL;
+    cfg->background_activation = false;
 }
 
 #if EPS_WITH_XCP
@@ -108,6 +109,7 @@ eps_result_t eps_loop_init_checked(eps_loop_t *l, const eps_config_t *cfg, const
         (void)memset(l, 0, sizeof *l);
         return EPS_ERR_CONFIG;
     }
+    eps_params_set_background(&l->params, cfg->background_activation);
     /* N·m/s = mN·m/ms; per period rate * period_us / 1000 mN·m, in 2^-16 mN·m rounded down
      * so the configured rate is an upper bound: >= 1 * 50 * 65536 / 1000 = 3276 (never 0, so
      * a ramp always reaches its target), <= 1e7 * 1e5 * 65536 / 1000 < 2^46 */
@@ -746,18 +748,40 @@ static uint32_t tick_periods(eps_loop_t *l, uint32_t start)
     return (periods != UINT32_MAX) ? periods : grid_periods(l, start);
 }
 
-/* The end of a tick: the oldest waiting activation (one slot at most per tick, note 12); an
- * activation of the slot the output follows ends tracking (note 18). */
-static void activate(eps_loop_t *l)
+/* An activation of slot rebuilt (EPS_PARAM_SLOTS: none): counted; an activation of the slot
+ * the output follows ends tracking (note 18). */
+static void activated(eps_loop_t *l, uint32_t rebuilt)
 {
-    uint32_t rebuilt = EPS_PARAM_SLOTS;
-    eps_count_add(&l->stats.switch_errors, eps_params_switch(&l->params, &rebuilt));
     if (rebuilt < EPS_PARAM_SLOTS) {
         eps_count_add(&l->stats.activations, 1u);
         if ((l->have_valid != 0u) && (rebuilt == l->valid_set)) {
             end_tracking(l);
         }
     }
+}
+
+/* The end of a tick: the oldest waiting activation (one slot at most per tick, note 12), or
+ * with background activation its hand-over to eps_loop_background(). */
+static void activate(eps_loop_t *l)
+{
+    uint32_t rebuilt = EPS_PARAM_SLOTS;
+    eps_count_add(&l->stats.switch_errors, eps_params_switch(&l->params, &rebuilt));
+    activated(l, rebuilt);
+}
+
+/* The start of a tick with background activation: the models eps_loop_background() has built
+ * since the previous tick become the slot's (between two ticks, as an activation at a tick's
+ * end would be). */
+static void collect(eps_loop_t *l)
+{
+    uint32_t rebuilt = EPS_PARAM_SLOTS;
+    eps_count_add(&l->stats.switch_errors, eps_params_collect(&l->params, &rebuilt));
+    activated(l, rebuilt);
+}
+
+uint32_t eps_loop_background(eps_loop_t *l)
+{
+    return (l != NULL) ? eps_params_background(&l->params) : 0u;
 }
 
 void eps_loop_tick(eps_loop_t *l)
@@ -768,6 +792,9 @@ void eps_loop_tick(eps_loop_t *l)
     const uint32_t start = l->port.now_us(l->port.ctx);
     const uint32_t periods = tick_periods(l, start);
     l->tick_start_us = start;
+    if (l->params.build_slot < EPS_PARAM_SLOTS) {
+        collect(l); /* a set handed over to eps_loop_background(), built or not */
+    }
     drain(l);
     answer_kept(l);
     answer_grips(l);

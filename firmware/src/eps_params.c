@@ -96,10 +96,36 @@ static uint32_t slot_bit(uint32_t i)
     return (uint32_t)1u << (i & 0x0Fu);
 }
 
-/* staging := the latest committed values (next while pending, else active) */
+/* the target of compiler_barrier(): nothing */
+static void barrier_target(void)
+{
+}
+
+/*
+ * A compiler barrier in C99, for the hand-over of background activation: a call through a
+ * volatile function pointer (ps->barrier, set by eps_params_init), whose target the compiler
+ * cannot know, so that no access to an object the caller can reach (the slots, spare, the
+ * build set) moves across it. The core orders its own accesses as the program does, so
+ * nothing more is needed on one core.
+ */
+static void compiler_barrier(const eps_params_t *ps)
+{
+    void (*const call)(void) = ps->barrier;
+    if (call != NULL) { /* NULL only in a ps that eps_params_init has not set up */
+        call();
+    }
+}
+
+/* the bit of the slot a background build holds (0: none) */
+static uint32_t building_bit(const eps_params_t *ps)
+{
+    return (ps->build_slot < EPS_PARAM_SLOTS) ? slot_bit(ps->build_slot) : 0u;
+}
+
+/* staging := the latest committed values (next while pending or being built, else active) */
 static void reset_staging(const eps_params_t *ps, eps_param_slot_t *s, uint32_t i)
 {
-    if ((ps->pending & slot_bit(i)) != 0u) {
+    if (((ps->pending | building_bit(ps)) & slot_bit(i)) != 0u) {
         s->staging = s->next;
     } else {
         pack(&s->active, &s->staging);
@@ -118,6 +144,8 @@ eps_result_t eps_params_init(eps_params_t *ps, const sat_lut_t *const measured[E
 {
     eps_result_t result = EPS_OK;
     (void)memset(ps, 0, sizeof *ps);
+    ps->build_slot = (uint8_t)EPS_PARAM_SLOTS;
+    ps->barrier = barrier_target;
     for (uint32_t i = 0u; i < EPS_PARAM_SLOTS; i++) {
         eps_param_slot_t *s = &ps->slot[i];
         s->measured = (measured != NULL) ? measured[i] : NULL;
@@ -216,46 +244,81 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, bool write_a
     }
 }
 
+/*
+ * The oldest waiting slot, taken off the queue, when a switch may activate one (something
+ * waits, fewer than two commits since the previous switch, no set handed over to the
+ * background and not yet collected): its index, or EPS_PARAM_SLOTS when there is none or its
+ * latest committed set equals its active one with its table unchanged (nothing to rebuild).
+ * Resets the count of commits.
+ */
+static uint32_t take_waiting(eps_params_t *ps)
+{
+    const uint8_t commits = ps->commits;
+    ps->commits = 0u;
+    if ((ps->n_waiting == 0u) || (commits >= 2u) || (ps->build_slot < EPS_PARAM_SLOTS)) {
+        return EPS_PARAM_SLOTS;
+    }
+    const uint32_t i = (uint32_t)ps->queue[ps->head] & 0x0Fu;
+    const uint32_t bit = slot_bit(i);
+    const eps_param_slot_t *s = &ps->slot[i];
+    ps->head = (uint8_t)((ps->head + 1u) & 0x0Fu);
+    ps->n_waiting--;
+    ps->pending &= ~bit;
+    eps_params_packed_t now;
+    pack(&s->active, &now);
+    const bool same =
+        ((ps->valid & bit) != 0u) && ((ps->rebuild & bit) == 0u) && packed_equal(&now, &s->next);
+    if (same) {
+        return EPS_PARAM_SLOTS; /* staging already holds next plus whatever was staged since */
+    }
+    ps->rebuild &= ~bit;
+    return i;
+}
+
+/* a failed activation of slot i: staging was based on the set that did not become active */
+static void activation_failed(eps_params_t *ps, uint32_t i)
+{
+    eps_param_slot_t *s = &ps->slot[i];
+    pack(&s->active, &s->staging);
+}
+
 uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt)
 {
     uint32_t failed = 0u;
     uint32_t built = EPS_PARAM_SLOTS;
-    const uint8_t commits = ps->commits;
-    ps->commits = 0u;
-    if ((ps->n_waiting != 0u) && (commits < 2u)) {
-        const uint32_t i = (uint32_t)ps->queue[ps->head] & 0x0Fu;
-        const uint32_t bit = slot_bit(i);
-        eps_param_slot_t *s = &ps->slot[i];
-        ps->head = (uint8_t)((ps->head + 1u) & 0x0Fu);
-        ps->n_waiting--;
-        ps->pending &= ~bit;
-        eps_params_packed_t now;
-        pack(&s->active, &now);
-        const bool same = ((ps->valid & bit) != 0u) && ((ps->rebuild & bit) == 0u) &&
-                          packed_equal(&now, &s->next);
-        if (!same) {
-            ps->rebuild &= ~bit;
-            sat_params_t next;
-            unpack(&s->next, &next);
-            /* the models in place, no second tire: a committed set passed
-             * sat_params_validate() and the table sat_tire_init() at eps_params_init or
-             * sat_measured_init() at eps_params_attach, so this cannot fail */
-            if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
-                s->active = next;
-                ps->valid |= bit;
-                built = i;
-            } else {
-                failed = 1u;
-                /* the previous models again, as they were (a function of the same set and
-                 * table) */
-                if ((ps->valid & bit) != 0u) {
-                    (void)sat_tire_init(&s->tire, &s->active, s->measured);
-                }
-                pack(&s->active, &s->staging); /* it was based on the set that did not
-                                                  become active */
-            }
+    if (rebuilt != NULL) {
+        *rebuilt = EPS_PARAM_SLOTS;
+    }
+    const uint32_t i = take_waiting(ps);
+    if (i >= EPS_PARAM_SLOTS) {
+        return 0u;
+    }
+    eps_param_slot_t *s = &ps->slot[i];
+    sat_params_t next;
+    unpack(&s->next, &next);
+    if (ps->background != 0u) {
+        /* hand it over: everything the build reads first, then the post */
+        ps->build_set = next;
+        ps->build_table = s->measured;
+        ps->build_slot = (uint8_t)i;
+        compiler_barrier(ps);
+        ps->build_posted = ps->build_posted + 1u;
+        return 0u;
+    }
+    /* the models in place, no second tire: a committed set passed sat_params_validate() and
+     * the table sat_tire_init() at eps_params_init or sat_measured_init() at
+     * eps_params_attach, so this cannot fail */
+    if (sat_tire_init(&s->tire, &next, s->measured) == SAT_OK) {
+        s->active = next;
+        ps->valid |= slot_bit(i);
+        built = i;
+    } else {
+        failed = 1u;
+        /* the previous models again, as they were (a function of the same set and table) */
+        if ((ps->valid & slot_bit(i)) != 0u) {
+            (void)sat_tire_init(&s->tire, &s->active, s->measured);
         }
-        /* else staging already holds next plus whatever was staged after the commit */
+        activation_failed(ps, i);
     }
     if (rebuilt != NULL) {
         *rebuilt = built;
@@ -263,9 +326,59 @@ uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt)
     return failed;
 }
 
+void eps_params_set_background(eps_params_t *ps, bool on)
+{
+    ps->background = on ? 1u : 0u;
+}
+
+uint32_t eps_params_background(eps_params_t *ps)
+{
+    const uint32_t posted = ps->build_posted;
+    if (posted == ps->build_done) {
+        return 0u;
+    }
+    /* the tick side leaves build_set, build_table and spare alone until build_done says so */
+    compiler_barrier(ps);
+    const sat_status_t st = sat_tire_init(&ps->spare, &ps->build_set, ps->build_table);
+    ps->build_ok = (st == SAT_OK) ? 1u : 0u;
+    compiler_barrier(ps);
+    ps->build_done = posted;
+    return 1u;
+}
+
+uint32_t eps_params_collect(eps_params_t *ps, uint32_t *rebuilt)
+{
+    if (rebuilt != NULL) {
+        *rebuilt = EPS_PARAM_SLOTS;
+    }
+    if ((ps->build_slot >= EPS_PARAM_SLOTS) || (ps->build_done != ps->build_posted)) {
+        return 0u;
+    }
+    compiler_barrier(ps); /* the build is over: spare and the build set are the tick's again */
+    const uint32_t i = (uint32_t)ps->build_slot;
+    eps_param_slot_t *s = &ps->slot[i];
+    uint32_t failed = 0u;
+    ps->build_slot = (uint8_t)EPS_PARAM_SLOTS;
+    if (ps->build_ok != 0u) {
+        s->tire = ps->spare;
+        s->active = ps->build_set;
+        ps->valid |= slot_bit(i);
+        if (rebuilt != NULL) {
+            *rebuilt = i;
+        }
+    } else {
+        failed = 1u; /* the slot's models were never touched */
+        if ((ps->pending & slot_bit(i)) == 0u) {
+            activation_failed(ps, i);
+        }
+    }
+    return failed;
+}
+
 bool eps_params_waiting(const eps_params_t *ps, uint32_t index)
 {
-    return (index < EPS_PARAM_SLOTS) && ((ps->pending & slot_bit(index)) != 0u);
+    return (index < EPS_PARAM_SLOTS) &&
+           (((ps->pending | building_bit(ps)) & slot_bit(index)) != 0u);
 }
 
 eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t *table)
@@ -286,9 +399,16 @@ eps_result_t eps_params_attach(eps_params_t *ps, uint32_t index, const sat_lut_t
     }
     s->measured = table; /* read by the next sat_tire_init(); the models keep the old one */
     ps->rebuild |= bit;
-    if (((ps->valid & bit) != 0u) && ((ps->pending & bit) == 0u)) {
+    if ((ps->pending & bit) != 0u) {
+        return EPS_OK; /* its activation builds the latest committed set with the table */
+    }
+    if ((building_bit(ps) & bit) != 0u) {
+        enqueue(ps, index); /* next is the set being built (with the old table): once more */
+    } else if ((ps->valid & bit) != 0u) {
         pack(&s->active, &s->next); /* the activation re-inits the active set with the table */
         enqueue(ps, index);
+    } else {
+        /* an empty slot: the table serves its first commit */
     }
     return EPS_OK;
 }

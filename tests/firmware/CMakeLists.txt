@@ -1,6 +1,6 @@
 # Firmware core tests: cmocka suites through the fake port (one executable each), and the
 # link-level proof that the core needs nothing from an OS.
-foreach(suite e2e codec params loop loop_rules loop_limits measured rounding envelope faults xcp xcp_map
+foreach(suite e2e codec params background loop loop_rules loop_limits measured rounding envelope faults xcp xcp_map
               grip)
   sat_unit_test(test_eps_${suite} test_eps_${suite}.c)
   target_link_libraries(test_eps_${suite} PRIVATE eps_core eps_port_fake)

@@ -22,8 +22,7 @@
 #include "sat/sat_grip.h"
 
 #include "eps_loop_harness.h"
-#define SAT_GRIP_FIXTURES_CAR_ONLY
-#include "../unit/sat_grip_fixtures.h"
+#include "../unit/sat_grip_car.h"
 
 #define ID_DYN 0x140u
 #define ID_GRIP 0x141u

@@ -770,6 +770,10 @@ static void test_commit_of_the_active_set_rebuilds_nothing(void **state)
     assert_int_equal(rebuilt, 0u);
     assert_int_equal(model3(0), SAT_OK);
     expect_set(eps_params_active(&ps, 0), vi3);
+    /* that activation used the table up: the same set once more rebuilds nothing */
+    expect(op(0, 0, EPS_PARAM_WRITE_OP_COMMIT, 0), EPS_PARAM_ACK_RESULT_OK, 0);
+    assert_int_equal(eps_params_switch(&ps, &rebuilt), 0);
+    assert_int_equal(rebuilt, EPS_PARAM_SLOTS);
 }
 
 /* eps_params_table() beyond the slots: NULL, without reading past them (the bytes after the

@@ -19,8 +19,7 @@
 #include "eps_sim_args.h"
 #include "sat/sat.h"
 #include "sat/sat_lut.h"
-#define SAT_GRIP_FIXTURES_CAR_ONLY
-#include "../unit/sat_grip_fixtures.h"
+#include "../unit/sat_grip_car.h"
 
 static eps_config_t cfg;
 static eps_xcp_t slave; /* cfg.xcp before each parse, as main() has it */
@@ -108,7 +107,16 @@ static void test_defaults_and_every_option(void **state)
     assert_int_equal(cfg.torque_limit_mNm, 3276700u);
     assert_ptr_equal(cfg.measured[15], &sat_lut_measured_example);
     assert_null(cfg.measured[0]);
+    assert_false(cfg.background_activation);
     assert_string_equal(err_text, "");
+
+    /* --background-activation: on; it takes no value */
+    assert_int_equal(PARSE("--background-activation", "--can", "vcan0"), EPS_SIM_ARGS_RUN);
+    assert_true(cfg.background_activation);
+    d.background_activation = true;
+    assert_memory_equal(&cfg, &d, sizeof cfg); /* and nothing else */
+    expect_bad_line(PARSE("--can", "vcan0", "--background-activation=1"),
+                    "--background-activation takes no value", NULL);
 
     /* the last --can wins; "--" ends the options */
     assert_int_equal(PARSE("--can", "a", "--can", "b", "--"), EPS_SIM_ARGS_RUN);

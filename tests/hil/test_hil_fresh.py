@@ -14,7 +14,7 @@ from sat_tools.host.ecu import Ecu, EcuError
 from sat_tools.model import reference as ref
 from sat_tools.model.params import TireParams
 from sat_tools.spec import can as proto
-from test_hil import VI3, _slip_cmd
+from test_hil import VI3, _slip_cmd, sweep
 
 
 def _raw(sim, frame_id, data, dlc=None, **kw):
@@ -219,3 +219,20 @@ def test_sat_host_command_line_runs_back_to_back(start_sim, tmp_path):
     # each later run's synchronising frames may cost the ECU an E2E error; never an answer
     st = sim.status()
     assert st["overload_drops"] == 0
+
+
+def test_background_activation_over_the_bus(start_sim):
+    """eps-sim --background-activation (eps_loop_background in its main loop, between two
+    ticks): a committed set reads back at once and every answer of a sweep of it is the
+    reference's, as without the option."""
+    from sat_tools.host.sweep import plan as sweep_plan
+    from sat_tools.host.sweep import report as sweep_report
+
+    s = start_sim("--background-activation")
+    new = TireParams(**{**VI3.__dict__, "k_t_e4": 12500, "theta_a_mdeg": 4500})
+    s.ecu.write_set(6, new)
+    assert s.ecu.read_set(6) == new
+    res, _ = sweep(s, [6], [0, 2], sweep_plan.slip_range_mdeg(-16, 16, 1))
+    assert res.missing == 0 and res.mismatches == [], sweep_report.report(res)
+    s.ecu.write_set(6, VI3)  # committed again: the new set replaces it just as well
+    assert s.ecu.read_set(6) == VI3

@@ -190,7 +190,11 @@ typedef struct {
     void *xcp_key_ctx;                 /**< handed to xcp_key_check, default NULL */
     eps_calibration_allowed_t calibration_allowed; /**< the calibration gate, NULL (default)
                                                         = calibration always allowed */
-    void *calibration_ctx; /**< handed to calibration_allowed, default NULL */
+    void *calibration_ctx;      /**< handed to calibration_allowed, default NULL */
+    bool background_activation; /**< false (default): a tick builds the models of an
+                                     activation at its end (sat_tire_init in the tick); true:
+                                     eps_loop_background() builds them outside the ticks
+                                     (docs/integration.md, "Background activation") */
 } eps_config_t;
 
 /**
@@ -364,6 +368,21 @@ eps_result_t eps_loop_init_checked(eps_loop_t *l, const eps_config_t *cfg, const
 
 /** One period of the loop (see the file comment). Does nothing on a loop eps_loop_init refused. */
 void eps_loop_tick(eps_loop_t *l);
+
+/**
+ * With cfg.background_activation: builds the models of the set a tick has handed over for its
+ * activation (sat_tire_init of a committed set or of a set with a newly attached table), so
+ * that no tick runs sat_tire_init. Call it from the background loop, outside eps_loop_tick(),
+ * which may preempt it (docs/integration.md, "Background activation": the two stacks, what
+ * the two share). A tick hands over the slot it would have activated at its end (note 12's
+ * choice and rules, one slot at a time); the first tick that starts after this call has built
+ * it makes the set active before it reads a frame, so with a call between two ticks a commit
+ * is active at the same tick as without background activation. Until then every answer uses the
+ * old set, and further slots wait in their order.
+ * @return 1 if it built a set, 0 if none was waiting (l NULL, background activation off or
+ *         nothing handed over)
+ */
+uint32_t eps_loop_background(eps_loop_t *l);
 
 /** Current state (EPS_STATUS_STATE_INIT / NORMAL / TIMEOUT / CLOCK_FAULT). */
 eps_status_state_t eps_loop_state(const eps_loop_t *l);

@@ -11,6 +11,19 @@
  * validation was that tick's work; docs/protocol.md, note 12), so that a tick builds the
  * models of one slot at most and never in a tick that validated several sets. Slots 0 and 1 start
  * as sat_builtin_params[], 2..15 empty (all 0).
+ *
+ * Background activation (eps_params_set_background): the switch then only hands the oldest
+ * waiting slot's set to eps_params_background(), which builds its models into a spare
+ * sat_tire_t outside the ticks, and eps_params_collect(), at the start of the next tick after
+ * that build, puts them in the slot (a copy) and makes the set active. No tick then runs
+ * sat_tire_init(). The tick side (switch, collect, write, attach) and the background side
+ * hand over through build_posted (the tick's), build_done and build_ok (the background's),
+ * each written by one side only (volatile): the tick
+ * writes build_set, build_table and build_slot before it posts, and touches neither them nor
+ * spare until eps_params_background() has written build_done; eps_params_background() writes
+ * only spare, build_ok and (last) build_done. On one core whose tick preempts the background
+ * loop (an interrupt, a higher-priority task) that is all the synchronisation needed; with the
+ * two on different cores the integrator adds the memory barriers of that machine.
  */
 #ifndef EPS_PARAMS_H
 #define EPS_PARAMS_H
@@ -49,7 +62,17 @@ typedef struct {
 
 typedef struct {
     eps_param_slot_t slot[EPS_PARAM_SLOTS];
-    uint32_t valid;   /**< bit i set: slot i has an active set (clear = empty slot) */
+    sat_tire_t spare;               /**< background activation: the models being built */
+    sat_params_t build_set;         /**< background activation: the set being built */
+    const sat_lut_t *build_table;   /**< background activation: its model 3 table */
+    volatile uint32_t build_posted; /**< tick side: sets handed to the background, modulo 2^32 */
+    volatile uint32_t build_done;   /**< background side: sets built (build_posted when idle) */
+    volatile uint8_t build_ok;      /**< background side: 1 = spare holds build_set's models */
+    void (*volatile barrier)(void); /**< a compiler barrier of the hand-over: a call the
+                                         compiler cannot see through (eps_params_init) */
+    uint8_t build_slot;             /**< the slot being built, EPS_PARAM_SLOTS = none */
+    uint8_t background;             /**< 1 = background activation */
+    uint32_t valid;                 /**< bit i set: slot i has an active set (clear = empty slot) */
     uint32_t pending; /**< bit i set: slot i's next waits for its activation (0: none) */
     uint32_t rebuild; /**< bit i set: slot i's table changed since its models were built */
     uint8_t queue[EPS_PARAM_SLOTS]; /**< the waiting slots, oldest first from queue[head] */
@@ -100,6 +123,40 @@ void eps_params_write(eps_params_t *ps, const eps_param_write_t *w, bool write_a
  *         sat_measured_init(), counted all the same), else 0
  */
 uint32_t eps_params_switch(eps_params_t *ps, uint32_t *rebuilt);
+
+/**
+ * Turns background activation on (true) or off. Call it between eps_params_init() and the
+ * first switch (eps_loop_init does, from eps_config_t.background_activation). With it on,
+ * eps_params_switch() builds no models: it hands the slot it would activate (the same choice,
+ * the same rules) to eps_params_background() and returns 0 with *rebuilt = EPS_PARAM_SLOTS
+ * (an equal set still activates nothing), and only one slot is handed over at a time: the
+ * others wait in their order until eps_params_collect() has taken that one.
+ */
+void eps_params_set_background(eps_params_t *ps, bool on);
+
+/**
+ * The background side of background activation: builds the models of the set the last switch
+ * handed over (sat_tire_init into ps->spare), if one waits for that. Call it from the
+ * integrator's background loop (never from inside a tick; it may be preempted by one), as
+ * often as convenient: a commit is active from the start of the first tick after the call that
+ * built it. Its stack is sat_tire_init's (docs/integration.md).
+ * @return 1 if it built a set (or found it refused), 0 if none was waiting (background
+ *         activation off included)
+ */
+uint32_t eps_params_background(eps_params_t *ps);
+
+/**
+ * The tick side's end of background activation, at the start of a tick: when the background has
+ * built the handed-over set, copies its models into the slot and makes the set active (the
+ * slot's waiting ends unless it was committed or given a table again meanwhile: then it waits
+ * once more, in the queue's order). Does nothing with background activation off, or while the
+ * build has not finished.
+ * @param rebuilt  may be NULL; else the index of the slot whose models changed, or
+ *                 EPS_PARAM_SLOTS when none did
+ * @return 1 if sat_tire_init() refused the set (as eps_params_switch(): the slot keeps its
+ *         previous set; cannot happen for a validated set), else 0
+ */
+uint32_t eps_params_collect(eps_params_t *ps, uint32_t *rebuilt);
 
 /** true while slot index (0..15) has a commit or attach waiting for its activation. */
 bool eps_params_waiting(const eps_params_t *ps, uint32_t index);

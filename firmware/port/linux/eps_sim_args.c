@@ -33,6 +33,7 @@
 #define OPT_XCP_SECRET 265
 #define OPT_TIRE 272
 #define OPT_VEHICLE 273
+#define OPT_BACKGROUND_ACTIVATION 274 /* no value */
 
 static const struct option long_options[] = {
     {"can", required_argument, NULL, OPT_CAN},
@@ -48,6 +49,7 @@ static const struct option long_options[] = {
     {"xcp-secret", required_argument, NULL, OPT_XCP_SECRET},
     {"tire", required_argument, NULL, OPT_TIRE},
     {"vehicle", required_argument, NULL, OPT_VEHICLE},
+    {"background-activation", no_argument, NULL, OPT_BACKGROUND_ACTIVATION},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, OPT_VERSION},
     {NULL, 0, NULL, 0},
@@ -60,6 +62,7 @@ static void usage(FILE *out)
         "usage: eps-sim --can IFNAME [--period-us N] [--timeout-ms N] [--max-per-tick N]\n"
         "               [--ramp-nm-per-s N] [--track-nm-per-s N] [--torque-limit-mnm N]\n"
         "               [--attach-measured SLOT] [--tire FILE --vehicle FILE]\n"
+        "               [--background-activation]\n"
         "               [--xcp-ids CMD,RES] [--xcp-secret FILE] | [--no-xcp]\n\n"
         "The SAT ECU (CAN protocol v2, firmware/can/sat_ecu.dbc) on a SocketCAN interface:\n"
         "answers SAT_SLIP_CMD (0x110) with SAT_TORQUE (0x111), SAT_PARAM_WRITE (0x120) with\n"
@@ -94,6 +97,9 @@ static void usage(FILE *out)
         "                       rear_cornering_stiffness_N_per_rad (SI units). The\n"
         "                       estimator needs both files; without them every\n"
         "                       SAT_GRIP says no_estimate (confidence 0)\n"
+        "  --background-activation  build the models of a committed set between two\n"
+        "                       ticks, in the main loop (eps_loop_background), not at the\n"
+        "                       end of the tick that activates it\n"
         "  --xcp-ids CMD,RES    the XCP slave's identifiers, CMD host -> ECU and RES\n"
         "                       ECU -> host: 11-bit, 0x000..0x7FF (hex with 0x, or\n"
         "                       decimal), different, none of the protocol's 0x110\n"
@@ -338,8 +344,8 @@ static eps_sim_args_result_t apply_xcp_option(int c, const char *name, const cha
     return apply_xcp_ids(name, val, cfg, err);
 }
 
-/* Applies the value val (NULL for --no-xcp) of the option with getopt_long code c (one of
- * long_options); *xcp_seen: apply_xcp_option()'s. */
+/* Applies the value val (NULL for --no-xcp and --background-activation) of the option with
+ * getopt_long code c (one of long_options); *xcp_seen: apply_xcp_option()'s. */
 static eps_sim_args_result_t apply_option(int c, const char *name, const char *val,
                                           eps_config_t *cfg, const char **ifname,
                                           unsigned *xcp_seen, eps_sim_secret_t *secret,
@@ -354,6 +360,9 @@ static eps_sim_args_result_t apply_option(int c, const char *name, const char *v
     case OPT_TIRE:
     case OPT_VEHICLE:
         return apply_grip_file(c, name, val, grip, err);
+    case OPT_BACKGROUND_ACTIVATION:
+        cfg->background_activation = true;
+        break;
     case OPT_CAN:
         if ((*val == '\0') || (strlen(val) >= 16u)) {
             return bad_value(err, name, val, "an interface name of 1..15 characters");

@@ -112,10 +112,12 @@ int main(int argc, char **argv)
     }
     (void)fprintf(stderr,
                   "eps-sim: running on %s, period %u us, timeout %u ms, max %u per tick, "
-                  "torque limit %u mN*m, ramp %u N*m/s, tracking %u N*m/s, %s, %s\n",
+                  "torque limit %u mN*m, ramp %u N*m/s, tracking %u N*m/s, %s, %s, %s\n",
                   ifname, (unsigned)cfg.period_us, (unsigned)(cfg.timeout_us / 1000u),
                   (unsigned)cfg.max_per_tick, (unsigned)cfg.torque_limit_mNm,
                   (unsigned)cfg.ramp_Nm_per_s, (unsigned)cfg.track_Nm_per_s,
+                  cfg.background_activation ? "activation in the background"
+                                            : "activation at the tick's end",
                   (grip.tire_path != NULL) ? "grip estimator on (--tire, --vehicle)"
                                            : "no grip estimator (SAT_GRIP: no_estimate)",
                   xcp_text);
@@ -125,6 +127,8 @@ int main(int argc, char **argv)
     (void)clock_gettime(CLOCK_MONOTONIC, &next);
     while (!stop_requested) {
         eps_loop_tick(&loop);
+        /* the background loop's work (--background-activation; nothing without it) */
+        (void)eps_loop_background(&loop);
         ts_add_ns(&next, period_ns);
         struct timespec now;
         (void)clock_gettime(CLOCK_MONOTONIC, &now);

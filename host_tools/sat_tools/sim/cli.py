@@ -7,6 +7,7 @@ python-can.
     sat-ecu-sim [bus options] [--period-us N] [--timeout-ms N] [--max-per-tick N]
                 [--ramp-nm-per-s N] [--track-nm-per-s N] [--torque-limit-mnm N]
                 [--attach-measured SLOT ...] [--tire FILE --vehicle FILE]
+                [--background-activation]
                 [--xcp-ids CMD,RES] [--xcp-secret FILE] | [--no-xcp]
                 [--duration S] [--lib PATH]
 
@@ -129,6 +130,9 @@ def parser() -> ToolParser:
                         "track_m, cog_height_m, rear_cornering_stiffness_N_per_rad; SI units); "
                         "the estimator needs both files, without them every SAT_GRIP says "
                         "no_estimate")
+    o.add_argument("--background-activation", action="store_true",
+                   help="build the models of a committed set between two ticks "
+                        "(eps_loop_background), not at the end of the tick that activates it")
     o.add_argument("--xcp-ids", type=_xcp_ids, metavar="CMD,RES",
                    help="the XCP slave's identifiers (default 0x7F0,0x7F1)")
     o.add_argument("--xcp-secret", metavar="FILE",
@@ -155,6 +159,8 @@ def configure(eps: eps_py.EpsLib, args) -> eps_py.SimConfig:
             setattr(cfg, field, value * scale)
     for slot in args.attach_measured:
         cfg.measured_slots |= 1 << slot
+    if args.background_activation:
+        cfg.background_activation = 1
     if args.no_xcp:
         cfg.xcp = 0
     elif args.xcp_ids is not None:
@@ -187,6 +193,8 @@ def _start_line(where: str, cfg: eps_py.SimConfig, secret: bytes | None, lib,
             f"{cfg.timeout_us // 1000} ms, max {cfg.max_per_tick} per tick, torque limit "
             f"{cfg.torque_limit_mNm} mN*m, ramp {cfg.ramp_Nm_per_s} N*m/s, tracking "
             f"{cfg.track_Nm_per_s} N*m/s, "
+            + ("activation in the background, " if cfg.background_activation
+               else "activation at the tick's end, ")
             + ("grip estimator on (--tire, --vehicle)" if grip
                else "no grip estimator (SAT_GRIP: no_estimate)")
             + f", {xcp}"

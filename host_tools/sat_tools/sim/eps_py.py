@@ -59,7 +59,8 @@ class SimConfig(ctypes.Structure):
 
     _fields_ = [(name, ctypes.c_uint32) for name in (
         "period_us", "timeout_us", "max_per_tick", "ramp_Nm_per_s", "track_Nm_per_s",
-        "torque_limit_mNm", "measured_slots", "xcp", "xcp_cmd_id", "xcp_res_id")]
+        "torque_limit_mNm", "measured_slots", "xcp", "xcp_cmd_id", "xcp_res_id",
+        "background_activation")]
 
 
 class TireSet(ctypes.Structure):

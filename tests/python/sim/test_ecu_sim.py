@@ -119,6 +119,42 @@ def test_sat_host_sweeps_the_ecu_on_the_virtual_bus(eps, capsys, tmp_path):
     assert stats["cmds_answered"] == 4 * 14 + 1 and stats["e2e_errors"] == 0, stats
 
 
+def test_background_activation_in_the_sim(eps, capsys, tmp_path):
+    """--background-activation: eps_loop_background() after every tick, as eps-sim's main loop
+    runs it; a set committed over the bus reads back at once and a sweep of it is the
+    reference's, one activation counted."""
+    from sat_tools.host.ecu import Ecu
+    from sat_tools.model.params import TireParams, builtin_tires
+
+    assert cli.configure(eps, cli.parser().parse_args([])).background_activation == 0
+    cfg = cli.configure(eps, cli.parser().parse_args(["--background-activation"]))
+    assert cfg.background_activation == 1
+    core = eps.sim(cfg)
+    bus = can.Bus(interface="virtual", channel="sat-sim-background")
+    host_bus = can.Bus(interface="virtual", channel="sat-sim-background")
+    ecu, stop = EcuSim(core, bus), threading.Event()
+    t = threading.Thread(target=ecu.run, args=(stop,), daemon=True)
+    t.start()
+    try:
+        vi3 = builtin_tires()[0].params
+        new = TireParams(**{**vi3.__dict__, "k_t_e4": 12500, "theta_a_mdeg": 4500})
+        host = Ecu(host_bus)
+        host.write_set(6, new)
+        assert host.read_set(6) == new
+        code = host_cli.main(["-i", "virtual", "-c", "sat-sim-background", "sweep", "--set", "6",
+                              "--model", "0", "1", "--range", "-16", "16", "1", "--no-plot",
+                              "--out", str(tmp_path)])
+    finally:
+        stop.set()
+        t.join()
+        host_bus.shutdown()
+        bus.shutdown()
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "mismatches: 0" in out
+    assert core.stats()["activations"] == 1
+
+
 def test_options_reach_the_core(eps):
     """eps-sim's options as eps_loop_init gets them (eps_py_sim_start); the kernel filter's
     identifiers follow --xcp-ids and --no-xcp."""
