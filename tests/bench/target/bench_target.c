@@ -12,6 +12,7 @@
  * measured function.
  */
 #include <stddef.h>
+#include <stdbool.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -77,6 +78,8 @@ void bench_tick(int32_t slip_mdeg, int32_t with_cmd);
 void bench_push_cmds(int32_t n, int32_t model, int32_t set_even, int32_t set_odd);
 void bench_push_param(int32_t slot, int32_t op, int32_t param_id, int32_t value);
 int32_t bench_attach(int32_t slot);
+int32_t bench_setup_background(void);
+uint32_t bench_background(void);
 void bench_step(int32_t advance_us);
 int32_t bench_grip_setup(void);
 void bench_grip_update(void);
@@ -139,6 +142,17 @@ int32_t bench_double_mNm(const bench_model_double_t *m, int32_t slip_mdeg)
     return (int32_t)((t < 0.0) ? (t - 0.5) : (t + 0.5));
 }
 
+/* The loop from its start on the fake port, at the defaults but background activation (on
+ * when background is true); 0 when eps_loop_init accepts it, else 2. */
+static int32_t start_loop(bool background)
+{
+    eps_fake_init(&bench_fake, &bench_port);
+    eps_config_t cfg;
+    eps_loop_config_default(&cfg);
+    cfg.background_activation = background;
+    return (eps_loop_init(&bench_loop, &cfg, &bench_port) == EPS_OK) ? 0 : 2;
+}
+
 int32_t bench_setup(void)
 {
     const sat_params_t *p = &sat_builtin_params[SAT_BUILTIN_VI3];
@@ -146,10 +160,20 @@ int32_t bench_setup(void)
         (sat_tire_init(&bench_tire, p, &sat_lut_measured_example) != SAT_OK)) {
         return 1;
     }
-    eps_fake_init(&bench_fake, &bench_port);
-    eps_config_t cfg;
-    eps_loop_config_default(&cfg);
-    return (eps_loop_init(&bench_loop, &cfg, &bench_port) == EPS_OK) ? 0 : 2;
+    return start_loop(false);
+}
+
+/* The loop again from its start, with background activation (eps_loop_background); 0 when
+ * eps_loop_init accepts it. */
+int32_t bench_setup_background(void)
+{
+    return start_loop(true);
+}
+
+/* The background loop's step: eps_loop_background()'s result (1: it built a set). */
+uint32_t bench_background(void)
+{
+    return eps_loop_background(&bench_loop);
 }
 
 void bench_analytic(int32_t slip_mdeg)

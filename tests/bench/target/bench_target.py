@@ -713,14 +713,68 @@ def measure_worst(emu: Emu, build: Build) -> dict:
             die(f"{core}: {case}: {what} is {info(what)}, not {value}")
 
     out: dict[str, list[dict]] = {}
-    # settle: NORMAL, tracking the answers of 16 commands, the tick after a SAT_STATUS
-    for _ in range(2000):
-        tick(measure=False)
-        if info("tracking") and since[0] == 0:
-            break
-    else:
-        die(f"{core}: the loop does not settle into tracking")
-    expect("state", NORMAL, "settle")
+    builds: list[dict] = []  # background activation: the eps_loop_background calls that built
+
+    def settle() -> None:
+        # NORMAL, tracking the answers of 16 commands, the tick after a SAT_STATUS
+        for _ in range(2000):
+            tick(measure=False)
+            if info("tracking") and since[0] == 0:
+                break
+        else:
+            die(f"{core}: the loop does not settle into tracking")
+        expect("state", NORMAL, "settle")
+
+    def background() -> None:
+        # the integrator's background loop between two ticks: measured when it builds
+        r = emu.call("bench_background", target="eps_loop_background", inner="sat_tire_init")
+        if r["r0"]:
+            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"]}
+            if cycle:
+                d["cycles"] = emu.mix(r["trace"], -1)["cycles"]
+            builds.append(d)
+
+    def activations(prefix: str, bg: bool) -> None:
+        # (b) 16 commits of 16 slots, sets unlike the active ones, then 40 ticks: none
+        # activated at the end of the commits' tick, then one per tick, oldest first
+        # (docs/protocol.md, note 12); every tick answers 16 commands. With bg the background
+        # runs between every two ticks.
+        def t(**kw) -> dict:
+            d = tick(**kw)
+            if bg:
+                background()
+            return d
+
+        staged = [p for slot in range(16) for p in stage(slot, bench_set(slot + (20 if bg else 0)))]
+        for i in range(0, len(staged), PER_TICK):
+            t(params=staged[i:i + PER_TICK], measure=False)
+        act = info("activations")
+        seq = [t(params=[commit(slot) for slot in range(16)], prof=True)]
+        expect("waiting", 16, "16 commits")
+        seq += [t(prof=True) for _ in range(AFTER_COMMITS)]
+        expect("activations", act + 16, "16 commits")
+        expect("waiting", 0, "16 commits")
+        out[prefix + "commit16"] = seq
+        # (c) one commit (slot 2, a set it does not hold) and (c') one of the active set (slot
+        # 0: rebuilds nothing); with bg, (c) is the tick that hands it over and the next
+        t(params=stage(2, bench_set(16 + (20 if bg else 0))), measure=False)
+        act = info("activations")
+        out[prefix + "commit1"] = [t(params=[commit(2)], prof=True)]
+        if bg:
+            out[prefix + "commit1"].append(t(prof=True))
+        expect("activations", act + 1, "one commit")
+        out[prefix + "commit_same"] = [t(params=[commit(0)])]
+        expect("activations", act + 1, "a commit of the active set")
+        # (f) a measured table attached to slot 0 (the one the commands use), active at the
+        # end of the next tick (with bg: from the start of the one after it)
+        if emu.run_plain("bench_attach", 0) != 0:
+            die(f"{core}: bench_attach refused the example table")
+        out[prefix + "attach"] = [t(prof=True)]
+        if bg:
+            out[prefix + "attach"].append(t(prof=True))
+        expect("activations", act + 2, "an attach")
+
+    settle()
     # (a) the reference: 16 SAT_SLIP_CMD, tracking
     out["cmd16"] = [tick() for _ in range(5)]
     # (d) the output ramps: the commands alternate between sets 0 and 1 (the built-in VI-3 and
@@ -730,33 +784,7 @@ def measure_worst(emu: Emu, build: Build) -> dict:
     for _ in range(10):
         out["ramp"].append(tick(sets=(0, 1)))
         expect("tracking", 0, "alternating sets")
-    # (b) 16 commits of 16 slots, sets unlike the active ones, then 40 ticks: none activated at
-    # the end of the commits' tick, then one per tick, oldest first (docs/protocol.md, note
-    # 12); every tick answers 16 commands
-    staged = [p for slot in range(16) for p in stage(slot, bench_set(slot))]
-    for i in range(0, len(staged), PER_TICK):
-        tick(params=staged[i:i + PER_TICK], measure=False)
-    act = info("activations")
-    seq = [tick(params=[commit(slot) for slot in range(16)], prof=True)]
-    expect("waiting", 16, "16 commits")
-    seq += [tick(prof=True) for _ in range(AFTER_COMMITS)]
-    expect("activations", act + 16, "16 commits")
-    expect("waiting", 0, "16 commits")
-    out["commit16"] = seq
-    # (c) one commit (slot 2, a set it does not hold) and (c') one of the active set (slot 0:
-    # rebuilds nothing)
-    tick(params=stage(2, bench_set(16)), measure=False)
-    act = info("activations")
-    out["commit1"] = [tick(params=[commit(2)], prof=True)]
-    expect("activations", act + 1, "one commit")
-    out["commit_same"] = [tick(params=[commit(0)])]
-    expect("activations", act + 1, "a commit of the active set")
-    # (f) a measured table attached to slot 0 (the one the commands use), active at the end
-    # of the next tick
-    if emu.run_plain("bench_attach", 0) != 0:
-        die(f"{core}: bench_attach refused the example table")
-    out["attach"] = [tick(prof=True)]
-    expect("activations", act + 2, "an attach")
+    activations("", False)
     # (a') 16 SAT_SLIP_CMD and SAT_STATUS
     while since[0] < 99:
         tick(measure=False)
@@ -781,6 +809,20 @@ def measure_worst(emu: Emu, build: Build) -> dict:
     expect("state", CLOCK_FAULT, "stopped clock")
     out["clock_fault"] = cf
     expect("switch_errors", 0, "the worst-case ticks")
+    # background activation: the loop again from its start, eps_loop_background() between
+    # every two ticks; no tick of it may run sat_tire_init
+    if emu.run_plain("bench_setup_background") != 0:
+        die(f"{core}: bench_setup_background failed")
+    since[0] = 0
+    settle()
+    activations("bg_", True)
+    for key in ("bg_commit16", "bg_commit1", "bg_attach"):
+        if any(t["init"] for t in out[key]):
+            die(f"{core}: a tick with background activation ran sat_tire_init")
+    if len(builds) != 18:
+        die(f"{core}: {len(builds)} background builds, not 18")
+    out["bg_build"] = builds
+    expect("switch_errors", 0, "background activation")
     return out
 
 
@@ -1016,6 +1058,13 @@ WORST_ROWS = [
                     "tick count: the worst"),
     ("attach", "(f) the activation of a measured table attached to slot 0 "
                "(`eps_params_attach`, `sat_lut_measured_example`) and 16 SAT_SLIP_CMD"),
+    ("bg_commit16", "(b-bg) (b) with background activation (`eps_loop_background()` between "
+                    "every two ticks): the worst of the 41"),
+    ("bg_commit1", "(c-bg) (c) with background activation: the tick that hands the set over "
+                   "and the next one, which makes it active: the worst"),
+    ("bg_commit_same", "(c'-bg) (c') with background activation"),
+    ("bg_attach", "(f-bg) (f) with background activation: the hand-over tick and the next: the "
+                  "worst"),
 ]
 CLOCK_MHZ = 100
 
@@ -1054,6 +1103,15 @@ def report_worst(cores: list[str], speed: dict[str, dict], lines: list[str]) -> 
             if c == CYCLE_CORE:
                 row += f" {w['cycles']:,} | {w['cycles'] / CLOCK_MHZ:.1f} |"
         lines.append(row)
+    row = ("| `eps_loop_background()`, a call that builds (outside the ticks; the 18 of (b-bg), "
+           "(c-bg), (f-bg)): the worst |")
+    for c in cores:
+        b = speed[c]["worst"]["bg_build"]
+        w = worst_of(b, c == CYCLE_CORE)
+        row += f" {w['n']:,} ({w['init']:,}) | {max(t['stack'] for t in b)} |"
+        if c == CYCLE_CORE:
+            row += f" {w['cycles']:,} | {w['cycles'] / CLOCK_MHZ:.1f} |"
+    lines.append(row)
     lines.append("")
     for c in cores:
         cyc = c == CYCLE_CORE
@@ -1102,12 +1160,13 @@ def report_speed(cores: list[str], speed: dict[str, dict], lines: list[str],
     hdr = "| function |"
     sep = "|---|"
     for c in cores:
-        hdr += f" {CORES[c][2]}: instructions | stack B |"
-        sep += "---|---|"
+        # every core's count also with the instructions of failed IT conditions (ARMv6-M has no
+        # IT: the same there)
+        hdr += f" {CORES[c][2]}: instructions | stack B | with those of failed IT conditions |"
+        sep += "---|---|---|"
         if c == CYCLE_CORE:
-            hdr += (" instructions with those of failed IT conditions | M4 loads+stores / mul / "
-                    "div / taken branches | M4 cycles (estimate) |")
-            sep += "---|---|---|"
+            hdr += " M4 loads+stores / mul / div / taken branches | M4 cycles (estimate) |"
+            sep += "---|---|"
     lines += [hdr, sep]
     for key, label in ROWS:
         if not any(key in speed[c]["res"] for c in cores):
@@ -1116,13 +1175,13 @@ def report_speed(cores: list[str], speed: dict[str, dict], lines: list[str],
         for c in cores:
             d = speed[c]["res"].get(key)
             if d is None:
-                row += " - | - |" + (" - | - | - |" if c == CYCLE_CORE else "")
+                row += " - | - | - |" + (" - | - |" if c == CYCLE_CORE else "")
                 continue
-            row += f" {fmt(mean(d['n']))} ({min(d['n'])}-{max(d['n'])}) | {d['stack']} |"
+            row += (f" {fmt(mean(d['n']))} ({min(d['n'])}-{max(d['n'])}) | {d['stack']} |"
+                    f" {fmt(mean(d['n_it']))} |")
             if c == CYCLE_CORE:
                 k = len(d["n"])
                 mx = d["mix"]
-                row += f" {fmt(mean(d['n_it']))} |"
                 row += (f" {mx['ls'] / k:.1f} / {mx['mul'] / k:.1f} / {mx['div'] / k:.1f} / "
                         f"{mx['taken'] / k:.1f} | {fmt(mx['cycles'] / k)} |")
         lines.append(row)
@@ -1277,9 +1336,20 @@ def report_footprint(cores: list[str], builds: dict[str, Build], lines: list[str
         stacks[(c, "activation")] = worst_stack(
             frames, edges, "eps_loop_tick", {"fake_rx", "fake_tx", "fake_now_us"},
             builds[c].tail_only, via="eps_params_switch")
-    for r in roots + ["activation"]:
-        label = (f"`{r}`" if r != "activation" else
-                 "`eps_loop_tick` through an activation (`eps_params_switch`)")
+        # background activation: its ticks never call sat_tire_init (eps_params_switch hands
+        # the set over before; the speed section's ticks check it), so the paths into it go
+        no_init = {f: {t for t in e if t != "sat_tire_init"} for f, e in edges.items()}
+        stacks[(c, "tick_bg")] = worst_stack(frames, no_init, "eps_loop_tick",
+                                             {"fake_rx", "fake_tx", "fake_now_us"},
+                                             builds[c].tail_only)
+        stacks[(c, "eps_loop_background")] = worst_stack(
+            frames, edges, "eps_loop_background", set(), builds[c].tail_only)
+    labels = {"activation": "`eps_loop_tick` through an activation (`eps_params_switch`)",
+              "tick_bg": "`eps_loop_tick` with background activation (no path into "
+                         "`sat_tire_init`)",
+              "eps_loop_background": "`eps_loop_background` (the background loop's stack)"}
+    for r in roots + list(labels):
+        label = labels.get(r, f"`{r}`")
         row = f"| {label} |" + "".join(f" {stacks[(c, r)][0]} |" for c in cores)
         row += " " + " > ".join(stacks[(cores[-1], r)][1]) + " |"
         lines.append(row)
@@ -1381,9 +1451,14 @@ def report_goals(cores: list[str], speed: dict | None, foot: dict | None, lines:
         lines.append(f"| M4F: eval stack <= {g['eval_stack']} B (worst of the evals) | {ev} B | "
                      f"{met(ev <= g['eval_stack'])} |")
         tks = {c: foot["stacks"][(c, "eps_loop_tick")][0] for c in cores}
-        lines.append(f"| worst-case tick stack <= {g['tick_stack']} B on every core | "
+        tbg = {c: foot["stacks"][(c, "tick_bg")][0] for c in cores}
+        lines.append(f"| worst-case tick stack <= {g['tick_stack']} B on every core (call graph) | "
+                     "with background activation: "
+                     + ", ".join(f"{c} {v} B" for c, v in tbg.items())
+                     + "; activating in the tick (the default): "
                      + ", ".join(f"{c} {v} B" for c, v in tks.items())
-                     + f" | {met(max(tks.values()) <= g['tick_stack'])} |")
+                     + f" | {met(max(tbg.values()) <= g['tick_stack'])} with background "
+                     f"activation; {met(max(tks.values()) <= g['tick_stack'])} in the tick |")
         lb = max(foot["structs"][c]["eps_loop_t"] for c in cores)
         lines.append(f"| `eps_loop_t` <= 4 KiB (every core measured) | {lb:,} B | "
                      f"{met(lb <= g['loop_bytes'])} |")
