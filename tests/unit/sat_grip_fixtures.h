@@ -1,5 +1,5 @@
-/* sat_grip_fixtures.h - the grip estimator's test vehicle, test tire and the ranges of the
- * configuration, shared by the unit and firmware suites. */
+/* sat_grip_fixtures.h - the unit suites' grip fixtures: the test vehicle (sat_grip_car.h, which
+ * the firmware suites include alone), the test tire and the ranges of the configuration. */
 #ifndef SAT_GRIP_FIXTURES_H
 #define SAT_GRIP_FIXTURES_H
 
@@ -8,17 +8,8 @@
 
 #include "sat/sat_grip.h"
 
-/* The catalogue's passenger car (host_tools/sat_tools/catalogue/vehicles/passenger.toml in the
- * units of sat_grip_config_t): 1500 kg, l_f 1.2 m, l_r 1.5 m, I_z 2500 kg m^2, t_w 1.55 m,
- * h 0.55 m, C_r 160 kN/rad; the estimator's default settings. The initialiser alone serves the
- * suites that need nothing else of this header (tests/firmware). */
-#define SAT_GRIP_PASSENGER_CAR                                                                     \
-    {                                                                                              \
-        1500, 1200, 1500, 2500, 1550, 550, 160000, SAT_GRIP_WARN_DEFAULT_E3,                       \
-            SAT_GRIP_CONF_LO_DEFAULT_E3, SAT_GRIP_CONF_HI_DEFAULT_E3                               \
-    }
+#include "sat_grip_car.h"
 
-#ifndef SAT_GRIP_FIXTURES_CAR_ONLY
 /* The test tire of the host reference's tests (tests/python/model/test_grip.py): a passenger
  * car's set at R_N = 4000 N, phi = 1.0, e_theta = 0.2, e_C = 1.3, sigma = 0.5 m. */
 static const sat_params_t passenger_tire = {55000, 4000, 10000, 11000, 750,
@@ -47,6 +38,5 @@ static const sat_grip_config_range_t sat_grip_config_ranges[] = {
     {offsetof(sat_grip_config_t, conf_deficit_hi_e3), SAT_GRIP_CONF_LO_DEFAULT_E3 + 1, 1000},
 };
 #define SAT_GRIP_CONFIG_RANGES (sizeof sat_grip_config_ranges / sizeof sat_grip_config_ranges[0])
-#endif
 
 #endif

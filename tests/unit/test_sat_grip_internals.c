@@ -25,6 +25,15 @@ __extension__ typedef unsigned __int128 u128;
 /* mant 2^-shift against num / den: mant in [2^31, 2^32) and num / den rounded to it, to the
  * nearest (ties up): |mant den - num 2^shift| <= den / 2 (shift >= 0), |mant 2^k den - num| <=
  * 2^k den / 2 (shift = -k), exactly in 128 bits */
+/* xorshift64: one step of the tests' seeded streams (the state is the value) */
+static uint64_t next_random(uint64_t *x)
+{
+    *x ^= *x << 13;
+    *x ^= *x >> 7;
+    *x ^= *x << 17;
+    return *x;
+}
+
 static void check_gain(uint64_t num, uint64_t den)
 {
     const sat_grip_gain_t g = sat_grip_gain_ratio(num, den);
@@ -80,9 +89,7 @@ static void test_gain_ratio_at_its_ends(void **state)
     check_gain(((uint64_t)1u << 32) + 1u, 2u);     /* 2^31 + 1/2: a tie in the long division */
     uint64_t x = 0x9E3779B97F4A7C15u;
     for (int i = 0; i < 20000; i++) {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
+        (void)next_random(&x);
         const uint64_t num = x >> (1u + (uint32_t)(i % 63));
         const uint64_t den = (((x * 0x2545F4914F6CDD1Du) >> 2) >> (uint32_t)(i % 61)) | 1u;
         check_gain(num | 1u, den);
@@ -230,9 +237,7 @@ static void test_mul_ge_is_the_exact_comparison(void **state)
     (void)state;
     uint64_t r = 0x0123456789ABCDEFu;
     for (int i = 0; i < 50000; i++) {
-        r ^= r << 13;
-        r ^= r >> 7;
-        r ^= r << 17;
+        (void)next_random(&r);
         const uint64_t a = r >> (1u + (uint32_t)(i % 40));
         const uint32_t x = (uint32_t)(r >> 17) >> (uint32_t)(i % 31);
         const uint32_t y = (uint32_t)(r * 0x9E3779B97F4A7C15u >> 32) | 1u;
@@ -285,9 +290,7 @@ static void test_wide_log_top_rounds_exactly(void **state)
     uint64_t r = 0xD1B54A32D192ED03u;
     for (uint32_t bits = 1u; bits <= 63u; bits++) {
         for (int i = 0; i < 400; i++) {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
+            (void)next_random(&r);
             const uint64_t low = (uint64_t)1u << (bits - 1u);
             const uint64_t x = low | (r & (low - 1u));
             uint32_t top = 0u;
@@ -351,9 +354,7 @@ static void test_mu_step_rounds_exactly(void **state)
     assert_int_equal(sat_grip_mu_step(1000, 1004u, 0x10000u), 1000);
     uint64_t r = 0xA0761D6478BD642Fu;
     for (int i = 0; i < 100000; i++) {
-        r ^= r << 13;
-        r ^= r >> 7;
-        r ^= r << 17;
+        (void)next_random(&r);
         const int32_t mu_hat = (int32_t)(SAT_MU_LO + (uint32_t)(r % (SAT_MU_HI - SAT_MU_LO)));
         const uint32_t mu_raw = SAT_MU_LO + (uint32_t)((r >> 31) % (SAT_MU_HI - SAT_MU_LO));
         const uint32_t c = (uint32_t)(r >> 47) % 0x10001u;
@@ -386,9 +387,7 @@ static void test_slip_times_speed_rounds_exactly(void **state)
     }
     uint64_t r = 0x94D049BB133111EBu;
     for (int i = 0; i < 20000; i++) {
-        r ^= r << 13;
-        r ^= r >> 7;
-        r ^= r << 17;
+        (void)next_random(&r);
         const uint64_t slip = (r >> 33) & 0x7FFFFFFFu;
         const int32_t v = (int32_t)((r >> 7) % 10001u);
         const u128 vs125 = (u128)slip * (uint32_t)v * 125u;
@@ -453,6 +452,114 @@ static void test_grip_used_warns_at_its_threshold(void **state)
             assert_int_equal(sat_grip_used(&g, &a), num >= den);
         }
     }
+}
+
+/* lin_per_slip is 2 K_t C_theta / 3 in 2^-16 0.1 N·m per udeg (sat/sat_grip.h): K_t C_theta
+ * = k_t_e4 c / 10^7 N·m/deg = k_t_e4 c / 10^12 0.1 N·m per udeg, so the gain of
+ * 2^17 k_t_e4 c / (3 10^12), rounded as sat_grip_gain_ratio() rounds every ratio (its own
+ * test above), over a seeded stream of K_t and C_theta */
+static void test_lin_per_slip_from_its_units(void **state)
+{
+    (void)state;
+    sat_grip_t g;
+    assert_int_equal(sat_grip_init(&g, &passenger_tire, &passenger_car), SAT_OK);
+    uint64_t r = 0x9FB21C651E98DF25u;
+    for (int i = 0; i < 50000; i++) {
+        g.tire.nominal.k_t_e4 = (int32_t)(SAT_PARAM_K_T_MIN + (int32_t)(next_random(&r) % 15001u));
+        g.tire.nominal.c_theta_mNm_per_deg =
+            (int32_t)(1u + (uint32_t)(next_random(&r) % 100000000u));
+        sat_grip_tire_gains(&g);
+        const uint64_t kc = (uint64_t)(uint32_t)g.tire.nominal.k_t_e4 *
+                            (uint64_t)(uint32_t)g.tire.nominal.c_theta_mNm_per_deg;
+        const sat_grip_gain_t want = sat_grip_gain_ratio(kc << 17, 3000000000000u);
+        assert_int_equal(g.lin_per_slip.mant, want.mant);
+        assert_int_equal(g.lin_per_slip.shift, want.shift);
+    }
+}
+
+/* sat_scaled_c_theta() at the smallest shift that still computes: c = 1 at the scale 2^30
+ * (mant 2^31, exp 30) is 2^30, not saturated; from exp 31 on it saturates */
+static void test_scaled_c_theta_at_its_last_shift(void **state)
+{
+    (void)state;
+    const sat_pow2_t p30 = {0x80000000u, 30};
+    const sat_pow2_t p31 = {0x80000000u, 31};
+    assert_int_equal(sat_scaled_c_theta(1, p30), 1 << 30);
+    assert_int_equal(sat_scaled_c_theta(1, p31), INT32_MAX);
+    assert_int_equal(sat_scaled_c_theta(2, p30), INT32_MAX); /* 2^31: saturated */
+}
+
+/* Step 2: r_dot_f moves by (target - r_dot_f) / 6 rounded half away from zero, floor((2 |d|
+ * + 6) / 12) with the sign of d, exactly, ties (|d| = 6 k + 3) included */
+static void test_yaw_acc_step_rounds_half_away(void **state)
+{
+    (void)state;
+    sat_grip_t g;
+    memset(&g, 0, sizeof g);
+    uint64_t r = 0x2545F4914F6CDD1Du;
+    uint32_t ties = 0u;
+    for (int i = 0; i < 100000; i++) {
+        /* the ranges of its comment: |r - r_prev| <= 36000 (3.6e6 after the 100), |r_dot_f| <=
+         * 9.2e8 */
+        const int32_t prev = (int32_t)(next_random(&r) % 72001u) - 36000;
+        const int32_t now = prev + ((int32_t)(next_random(&r) % 72001u) - 36000);
+        int32_t acc = (int32_t)(next_random(&r) % 1840000001u) - 920000000;
+        if ((i & 3) == 0) {
+            /* a tie: target - acc = 6 k + 3 */
+            const int64_t target = (int64_t)(now - prev) * 25600;
+            const int64_t d = target - acc;
+            acc = (int32_t)(acc + ((d % 6) + 6) % 6 - 3);
+        }
+        g.yaw_rate_prev_cdegps = prev;
+        g.yaw_acc_q8 = acc;
+        sat_grip_yaw_acc(&g, now);
+        const int64_t d = ((int64_t)(now - prev) * 25600) - acc;
+        const int64_t mag = (d < 0) ? -d : d;
+        const int64_t step = ((2 * mag) + 6) / 12;
+        ties += ((mag % 6) == 3) ? 1u : 0u;
+        assert_true((int64_t)g.yaw_acc_q8 == (int64_t)acc + ((d < 0) ? -step : step));
+        assert_int_equal(g.yaw_rate_prev_cdegps, now);
+    }
+    assert_true(ties > 20000u);
+}
+
+/* Step 5 on a sliding rear axle (|F_yr| >= 0.99 mu_hat F_zr: 1 - c = SAT_REAR_SLIDE_Q31, no
+ * logarithm of the rest): sat_grip_rear_slip() is round(G' (1 - c) m / 2^(32 + t)) with G' the
+ * grip's top bits (sat_grip_log2_wide) and m the set's gain mantissa, half up, the sign of F_yr,
+ * here in 128-bit arithmetic: exactly, at every load and mu_hat of a seeded stream */
+static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
+{
+    (void)state;
+    sat_grip_t g;
+    assert_int_equal(sat_grip_init(&g, &passenger_tire, &passenger_car), SAT_OK);
+    uint64_t r = 0x5851F42D4C957F2Du;
+    uint32_t checked = 0u;
+    for (int i = 0; i < 20000; i++) {
+        g.mu_hat_mu = (int32_t)(SAT_MU_LO + (uint32_t)(next_random(&r) % (SAT_MU_HI - SAT_MU_LO)));
+        const int32_t fzr_q4 = (int32_t)(16u * (500u + (uint32_t)(next_random(&r) % 20000u)));
+        const uint64_t grip = (uint64_t)(uint32_t)g.mu_hat_mu * (uint32_t)fzr_q4;
+        /* the smallest |F_yr| (1/256 N) with 100 force >= 99 grip, and up to 2x that */
+        const uint64_t unit = SAT_MU_SCALE >> 4;
+        const uint64_t fmin = ((99u * grip) + (100u * unit) - 1u) / (100u * unit);
+        const uint64_t f = fmin + (next_random(&r) % (fmin + 1u));
+        if (f > (uint64_t)INT32_MAX) {
+            continue;
+        }
+        const int32_t fyr_q8 = ((i & 1) != 0) ? -(int32_t)f : (int32_t)f;
+        uint32_t top;
+        uint32_t shift;
+        (void)sat_grip_log2_wide(grip, &top, &shift);
+        const u128 prod = (u128)((uint64_t)top * SAT_REAR_SLIDE_Q31) * g.rear_slip_per_grip.mant;
+        const uint64_t hi = (uint64_t)(prod >> 32);
+        const int32_t t = (g.rear_slip_per_grip.shift + 31) - 32 - (int32_t)shift;
+        assert_true((t > 0) && (t < 64)); /* the passenger car's: within round_shift's range */
+        uint64_t mag = ((hi >> (uint32_t)(t - 1)) + 1u) >> 1;
+        mag = (mag < INT32_MAX) ? mag : INT32_MAX;
+        const int64_t want = (fyr_q8 < 0) ? -(int64_t)mag : (int64_t)mag;
+        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) == want);
+        checked++;
+    }
+    assert_true(checked > 19000u);
 }
 
 /* steps 9-10: where the measured torque is at or above (1 - d_0) of the linear one the
@@ -521,6 +628,10 @@ int main(void)
         cmocka_unit_test(test_share_down_at_every_gap),
         cmocka_unit_test(test_observer_pull),
         cmocka_unit_test(test_grip_used_warns_at_its_threshold),
+        cmocka_unit_test(test_lin_per_slip_from_its_units),
+        cmocka_unit_test(test_scaled_c_theta_at_its_last_shift),
+        cmocka_unit_test(test_yaw_acc_step_rounds_half_away),
+        cmocka_unit_test(test_rear_slip_on_a_sliding_axle_is_exact),
         cmocka_unit_test(test_no_confidence_holds_mu_and_reports_no_peak),
         cmocka_unit_test(test_answer_conversions_round_exactly),
     };
