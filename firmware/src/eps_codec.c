@@ -1,5 +1,5 @@
 /*
- * eps_codec.c - the torque code of SAT_TORQUE (pack/unpack are generated: eps_protocol.c).
+ * eps_codec.c - SAT_TORQUE's torque code, SAT_GRIP's confidence code (packing: eps_protocol.c).
  */
 #include "eps/eps_codec.h"
 
@@ -36,4 +36,20 @@ int16_t eps_torque_trunc_mNm_to_dNm(int32_t trunc_mNm)
     uint32_t q = div100(mag + 50u);
     q = (q > (uint32_t)INT16_MAX) ? (uint32_t)INT16_MAX : q; /* symmetric: never -32768 */
     return (int16_t)((trunc_mNm < 0) ? -(int32_t)q : (int32_t)q);
+}
+
+uint8_t eps_confidence_e3_to_half_pct(int32_t confidence_e3)
+{
+    uint32_t c = 0u;
+    if (confidence_e3 > 1000) {
+        c = 1000u;
+    } else if (confidence_e3 > 0) {
+        c = (uint32_t)confidence_e3;
+    } else {
+        /* 0 and below: 0 */
+    }
+    /* floor((c + 2) / 5) as (c + 2) 52429 / 2^18, 52429 = (2^18 + 1) / 5: the product is
+     * (c + 2) / 5 + (c + 2) / (5 2^18), whose second term stays below 1/5 for c + 2 < 2^18,
+     * so the floor is that of (c + 2) / 5; (c + 2) 52429 < 2^26 */
+    return (uint8_t)(((c + 2u) * 52429u) >> 18);
 }

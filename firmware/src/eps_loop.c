@@ -393,7 +393,7 @@ static void grip_pair(eps_loop_t *l, const uint8_t dyn[8], const uint8_t steer[8
         if ((out.flags & SAT_GRIP_NO_ESTIMATE) == 0u) {
             flags = out.flags & (SAT_GRIP_WARNING | SAT_GRIP_PAST_PEAK);
             /* 0..1000 in 0.5 % steps (5 of 0.001), to nearest */
-            confidence = (clamp_u(out.confidence_e3, 1000u) + 2u) / 5u;
+            confidence = eps_confidence_e3_to_half_pct(out.confidence_e3);
         }
         /* else no_estimate alone: confidence 0, neither warning nor past_peak */
         l->grip_mu_hat_e3 = (uint16_t)clamp_u(out.mu_hat_e3, UINT16_MAX);
@@ -531,7 +531,9 @@ static void steer(eps_loop_t *l, uint32_t periods)
     } else if (l->clock_bad != 0u) {
         earned = l->cfg.ramp_step_q16; /* by tick count */
     } else {
-        earned = (periods > 1u) ? (2u * l->cfg.ramp_step_q16) : (periods * l->cfg.ramp_step_q16);
+        /* periods 0, 1 or more; no 64-bit multiply (a libgcc call on ARMv6-M) */
+        earned = (periods > 1u) ? (2u * l->cfg.ramp_step_q16)
+                                : ((periods != 0u) ? l->cfg.ramp_step_q16 : 0u);
     }
     l->out.fl_mNm = approach(l->out.fl_mNm, l->target.fl_mNm, earned, &l->ramp_rem_q16[0]);
     l->out.fr_mNm = approach(l->out.fr_mNm, l->target.fr_mNm, earned, &l->ramp_rem_q16[1]);

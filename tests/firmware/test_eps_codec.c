@@ -480,6 +480,27 @@ static void test_torque_rounding(void **state)
     }
 }
 
+/* SAT_GRIP's confidence: 0.001 to 0.5 % (5 of 0.001), to nearest, 0..1000 clamped */
+static void test_confidence_rounding(void **state)
+{
+    (void)state;
+    const struct {
+        int32_t e3;
+        uint8_t half_pct;
+    } v[] = {
+        {0, 0},     {2, 0},      {3, 1},      {7, 1},  {8, 2},     {500, 100},     {997, 199},
+        {998, 200}, {1000, 200}, {1001, 200}, {-1, 0}, {-1000, 0}, {INT32_MIN, 0}, {INT32_MAX, 200},
+    };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        assert_int_equal(eps_confidence_e3_to_half_pct(v[i].e3), v[i].half_pct);
+    }
+    /* every value of the range and around it: the nearest code, floor(c / 5 + 1 / 2) */
+    for (int32_t c = -100; c <= 1100; c++) {
+        const int32_t in = (c < 0) ? 0 : ((c > 1000) ? 1000 : c);
+        assert_int_equal(eps_confidence_e3_to_half_pct(c), ((2 * in) + 5) / 10);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -495,6 +516,7 @@ int main(void)
         cmocka_unit_test(test_by_id_equals_the_typed_codec),
         cmocka_unit_test(test_by_id_masks_and_refuses_unknown_ids),
         cmocka_unit_test(test_torque_rounding),
+        cmocka_unit_test(test_confidence_rounding),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,7 +1,8 @@
 /*
  * eps_codec.h - the frames of CAN protocol v1 (eps/eps_protocol.h, generated from the DBC
- * firmware/can/sat_ecu.dbc: structs, enums, pack/unpack) and the one conversion the DBC cannot
- * express: a torque in mN·m to the 0.1 N·m code of SAT_TORQUE.
+ * firmware/can/sat_ecu.dbc: structs, enums, pack/unpack) and the conversions the DBC cannot
+ * express, its rounding: a torque in mN·m to the 0.1 N·m code of SAT_TORQUE, and the grip
+ * estimator's confidence to the 0.5 % code of SAT_GRIP.
  */
 #ifndef EPS_CODEC_H
 #define EPS_CODEC_H
@@ -23,6 +24,14 @@ extern "C" {
  * Defined for every int32.
  */
 int16_t eps_torque_trunc_mNm_to_dNm(int32_t trunc_mNm);
+
+/**
+ * The SAT_GRIP confidence code (0.5 %, 0..200) of the estimator's confidence (0.001,
+ * sat_grip_output_t.confidence_e3): the confidence clamped to 0..1000 and rounded to the
+ * nearest 0.5 % (5 of 0.001; no value is half-way), floor((2 c + 5) / 10). Defined for every
+ * int32; no division (a libgcc call on a core without a divide instruction).
+ */
+uint8_t eps_confidence_e3_to_half_pct(int32_t confidence_e3);
 
 #ifdef __cplusplus
 }

@@ -74,7 +74,7 @@ void bench_float(int32_t slip_mdeg);
 void bench_double(int32_t slip_mdeg);
 void bench_float_drop_in(int32_t slip_mdeg);
 void bench_double_drop_in(int32_t slip_mdeg);
-void bench_tick(int32_t slip_mdeg, int32_t with_cmd);
+void bench_tick(int32_t slip_mdeg, int32_t with_cmd, int32_t set);
 void bench_push_cmds(int32_t n, int32_t model, int32_t set_even, int32_t set_odd);
 void bench_push_param(int32_t slot, int32_t op, int32_t param_id, int32_t value);
 int32_t bench_attach(int32_t slot);
@@ -236,12 +236,12 @@ static void push_cmd(int32_t model, int32_t set, int32_t slip_mdeg)
     (void)eps_fake_push8(&bench_fake, EPS_ID_SLIP_CMD, data);
 }
 
-/* One period: with_cmd != 0 queues one SAT_SLIP_CMD (model 0, set 0, slip on the left wheel,
- * its negative on the right) first; the clock advances by the default period. */
-void bench_tick(int32_t slip_mdeg, int32_t with_cmd)
+/* One period: with_cmd != 0 queues one SAT_SLIP_CMD (model 0, parameter set set, slip on the
+ * left wheel, its negative on the right) first; the clock advances by the default period. */
+void bench_tick(int32_t slip_mdeg, int32_t with_cmd, int32_t set)
 {
     if (with_cmd != 0) {
-        push_cmd(0, 0, slip_mdeg);
+        push_cmd(0, set, slip_mdeg);
     }
     bench_step((int32_t)EPS_DEFAULT_PERIOD_US);
 }

@@ -177,13 +177,16 @@ class Build:
 
 
 def symbols(elf: pathlib.Path) -> dict[str, tuple[int, int]]:
-    """name -> (address, size), functions with the Thumb bit cleared."""
+    """name -> (address, size), functions with the Thumb bit cleared; a global code symbol
+    without a size (libgcc's assembly entries, e.g. __aeabi_uldivmod) has size 0."""
     out = {}
     for line in run([TOOL + "nm", "-S", "--defined-only", str(elf)]).splitlines():
         f = line.split()
         if len(f) == 4:
             addr, size = int(f[0], 16), int(f[1], 16)
             out[f[3]] = (addr & ~1 if f[2] in "tTwW" else addr, size)
+        elif len(f) == 3 and f[1] in "TW":
+            out.setdefault(f[2], (int(f[0], 16) & ~1, 0))
     return out
 
 
@@ -329,6 +332,19 @@ def expand_trace(insns: dict[int, tuple[str, str, int]],
 # the emulator
 
 
+# the C library's functions the library and the core may call (memset, memcpy: the struct
+# zero-fills and copies); any other name with a leading "__" is the compiler's runtime (libgcc:
+# the AEABI helpers, __udivmoddi4, __muldi3, ...), reserved to the implementation in C
+C_LIBRARY = {"memset", "memcpy", "memmove", "memcmp"}
+
+
+def runtime_kind(name: str) -> str:
+    """'libgcc', 'libc' or '' (a function of the sources or the harness)."""
+    if name.startswith("__"):
+        return "libgcc"
+    return "libc" if name in C_LIBRARY else ""
+
+
 class Emu:
     def __init__(self, build: Build):
         import unicorn
@@ -337,8 +353,10 @@ class Emu:
         self.uc_mod, self.arm = unicorn, arm_const
         self.syms = symbols(build.bench_elf)
         self.insns = disassemble(build.bench_elf)
-        self.func_starts = sorted((a, n) for n, (a, s) in self.syms.items()
-                                  if a < FLASH + FLASH_SIZE and s > 0 and a in self.insns)
+        # every function's start, those without a size included (an address belongs to the
+        # last start at or below it)
+        self.func_starts = sorted((a, n) for n, (a, _size) in self.syms.items()
+                                  if a < FLASH + FLASH_SIZE and a in self.insns)
         uc = unicorn.Uc(unicorn.UC_ARCH_ARM, unicorn.UC_MODE_THUMB | unicorn.UC_MODE_MCLASS)
         uc.ctl_set_cpu_model(getattr(arm_const, CORES[build.core][1]))
         uc.mem_map(FLASH, FLASH_SIZE)
@@ -434,6 +452,10 @@ class Emu:
                 hi = mid
         return self.func_starts[lo][1]
 
+    def runtime_calls(self, trace: list[int]) -> set[str]:
+        """The functions of the compiler's and the C library's runtime the trace executes."""
+        return {f for f in {self.function_of(a) for a in set(trace)} if runtime_kind(f)}
+
     def expand(self, trace: list[int]) -> list[tuple[int, bool]]:
         return expand_trace(self.insns, trace)
 
@@ -508,7 +530,9 @@ def measure_speed(build: Build) -> dict:
 
     def record(key: str, result: dict, out: int | None = None):
         d = res.setdefault(key, {"n": [], "stack": 0, "mix": collections.Counter(), "inner": [],
-                                 "n_it": []})
+                                 "n_it": [], "runtime": set()})
+        if key.startswith("tick"):
+            d["runtime"] |= emu.runtime_calls(result["trace"])
         d["n"].append(len(result["trace"]))
         d["n_it"].append(len(result["trace"]) + emu.it_skipped(result["trace"]))
         d["stack"] = max(d["stack"], result["stack"])
@@ -535,16 +559,32 @@ def measure_speed(build: Build) -> dict:
                 record(f"lut{model}", r, out=emu.read_u32("bench_sink"))
     # the loop: settle (first tick sends SAT_STATUS; tracking starts at the first answer of 0)
     for _ in range(3):
-        emu.call("bench_tick", 0, 1, target="eps_loop_tick")
+        emu.call("bench_tick", 0, 1, 0, target="eps_loop_tick")
     for s in SLIPS:
         for with_cmd in (1, 0):
-            r = emu.call("bench_tick", s, with_cmd, target="eps_loop_tick", inner="sat_tire_eval")
+            r = emu.call("bench_tick", s, with_cmd, 0, target="eps_loop_tick",
+                         inner="sat_tire_eval")
             frames = emu.read_u32("bench_tx_frames")
             if with_cmd and frames == 0:
                 die(f"{build.core}: a command tick sent nothing")
             key = ("tick_cmd" if frames == 1 else "tick_cmd_status") if with_cmd else (
                 "tick_idle" if frames == 0 else "tick_idle_status")
             record(key, r)
+    # one command a tick whose output ramps: the commands alternate between sets 0 and 1
+    # (the built-in VI-3 and RHS) over the sweep; the ticks whose answer is tracking all the
+    # same (where the two sets' torques lie within one step of each other: near 0 and
+    # theta_B) are left out, and most must ramp
+    ramped = 0
+    for i, s in enumerate(SLIPS):
+        r = emu.call("bench_tick", s, 1, i & 1, target="eps_loop_tick", inner="sat_tire_eval")
+        frames = emu.read_u32("bench_tx_frames")
+        if frames == 0:
+            die(f"{build.core}: a ramping command tick sent nothing")
+        if frames == 1 and emu.run_plain("bench_info", INFO["tracking"]) == 0:
+            record("tick_ramp", r)
+            ramped += 1
+    if 2 * ramped < len(SLIPS):
+        die(f"{build.core}: {ramped} of {len(SLIPS)} command ticks alternating sets 0 and 1 ramp")
     measure_grip(emu, build, record)
     # every int16 slip of four sets, all models: the hash of the outputs (see bench_hash)
     hashes = [emu.run_plain("bench_hash", k) for k in range(4)]
@@ -687,7 +727,8 @@ def measure_worst(emu: Emu, build: Build) -> dict:
         d: dict = {}
         if measure:
             r = emu.call("bench_step", advance, target="eps_loop_tick", inner="sat_tire_init")
-            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"]}
+            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"],
+                 "runtime": emu.runtime_calls(r["trace"])}
             if cycle:
                 per: dict | None = {} if prof else None
                 d["cycles"] = emu.mix(r["trace"], -1, per)["cycles"]
@@ -729,7 +770,8 @@ def measure_worst(emu: Emu, build: Build) -> dict:
         # the integrator's background loop between two ticks: measured when it builds
         r = emu.call("bench_background", target="eps_loop_background", inner="sat_tire_init")
         if r["r0"]:
-            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"]}
+            d = {"n": len(r["trace"]), "stack": r["stack"], "init": r["inner"],
+                 "runtime": emu.runtime_calls(r["trace"])}
             if cycle:
                 d["cycles"] = emu.mix(r["trace"], -1)["cycles"]
             builds.append(d)
@@ -1030,6 +1072,8 @@ ROWS = [
     ("tire2", "`sat_tire_eval` model 2 (table, (3)-(5))"),
     ("tire3", "`sat_tire_eval` model 3 (measured table)"),
     ("tick_cmd", "`eps_loop_tick`, 1 SAT_SLIP_CMD in, 1 SAT_TORQUE out"),
+    ("tick_ramp", "`eps_loop_tick`, 1 SAT_SLIP_CMD in, 1 SAT_TORQUE out, the output ramping "
+                  "(sets 0 and 1 alternating: the ticks of the sweep that ramp)"),
     ("tick_idle", "`eps_loop_tick`, idle (nothing in, nothing out)"),
     ("tick_cmd_status", "`eps_loop_tick`, command tick that also sends SAT_STATUS"),
     ("tick_idle_status", "`eps_loop_tick`, idle tick that sends SAT_STATUS"),
@@ -1067,6 +1111,53 @@ WORST_ROWS = [
                   "worst"),
 ]
 CLOCK_MHZ = 100
+
+
+# the worst-case cases whose ticks run an activation (sat_tire_init) in the tick
+ACTIVATING = ("commit16", "commit1", "attach")
+
+
+def tick_runtime(sp: dict) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
+    """The runtime functions (runtime_kind) one core's ticks execute: (the ticks that run no
+    activation, those that do), each case key -> names; every tick of the speed and
+    worst-case measurements."""
+    plain = {k: set(v["runtime"]) for k, v in sp["res"].items() if k.startswith("tick")}
+    active: dict[str, set[str]] = {}
+    for key, ticks in sp["worst"].items():
+        if key == "bg_build":
+            continue
+        names = set().union(*(t["runtime"] for t in ticks))
+        (active if key in ACTIVATING else plain)[key] = names
+    return plain, active
+
+
+# the speed table's ticks by a short name (the worst-case ones by their letter)
+TICK_NAMES = {"tick_cmd": "a command tick, tracking", "tick_ramp": "a command tick, ramping",
+              "tick_idle": "an idle tick", "tick_cmd_status": "a command tick with SAT_STATUS",
+              "tick_idle_status": "an idle tick with SAT_STATUS",
+              "tick_grip": "a tick with a grip pair", "tick_grip16": "a tick with 16 grip pairs"}
+
+
+def case_name(key: str) -> str:
+    worst = dict(WORST_ROWS)
+    if key in worst:
+        return worst[key].split(" ", 1)[0]
+    return TICK_NAMES.get(key, key)
+
+
+def runtime_text(names: set[str]) -> str:
+    gcc = sorted(n for n in names if runtime_kind(n) == "libgcc")
+    libc = sorted(n for n in names if runtime_kind(n) == "libc")
+    parts = []
+    if gcc:
+        parts.append("libgcc " + ", ".join(f"`{n}`" for n in gcc))
+    if libc:
+        parts.append("C library " + ", ".join(f"`{n}`" for n in libc))
+    return "; ".join(parts) if parts else "none"
+
+
+def libgcc_of(cases: dict[str, set[str]]) -> set[str]:
+    return {n for v in cases.values() for n in v if runtime_kind(n) == "libgcc"}
 
 
 def worst_of(ticks: list[dict], cycle: bool) -> dict:
@@ -1127,6 +1218,20 @@ def report_worst(cores: list[str], speed: dict[str, dict], lines: list[str]) -> 
         if cyc:
             line += f", {seq[i]['cycles'] / ref['cycles']:.2f} x in M4 cycles"
         lines.append(line + ".")
+    lines.append("")
+    lines.append("Functions of the compiler's runtime (libgcc) and the C library executed in the "
+                 "ticks (every tick measured above and in the speed table, per case; "
+                 "`eps_loop_background()` apart):")
+    lines.append("")
+    for c in cores:
+        plain, active = tick_runtime(speed[c])
+        cases = {**plain, **active}
+        text = "; ".join(f"{case_name(k)}: {runtime_text(v)}" for k, v in cases.items() if v)
+        none = [k for k, v in cases.items() if not v]
+        bg = set().union(*(t["runtime"] for t in speed[c]["worst"]["bg_build"]))
+        others = f"; none in the other {len(none)} cases" if text else ""
+        lines.append(f"- {CORES[c][2]}: {text or 'none in any tick'}{others}; "
+                     f"`eps_loop_background()` building: {runtime_text(bg)}.")
     lines.append("")
     if CYCLE_CORE in cores:
         w = speed[CYCLE_CORE]["worst"]
@@ -1459,6 +1564,18 @@ def report_goals(cores: list[str], speed: dict | None, foot: dict | None, lines:
                      + ", ".join(f"{c} {v} B" for c, v in tks.items())
                      + f" | {met(max(tbg.values()) <= g['tick_stack'])} with background "
                      f"activation; {met(max(tks.values()) <= g['tick_stack'])} in the tick |")
+        if speed and all(c in speed for c in cores):
+            plain = {c: libgcc_of(tick_runtime(speed[c])[0]) for c in cores}
+            active = {c: libgcc_of(tick_runtime(speed[c])[1]) for c in cores}
+            lines.append("| no libgcc helper in any tick on any core (executed in the emulator) | "
+                         "ticks without an activation (commands tracking and ramping, idle, "
+                         "SAT_STATUS, CLOCK_FAULT, the grip frames, every tick with background "
+                         "activation): "
+                         + ", ".join(f"{c} {runtime_text(v)}" for c, v in plain.items())
+                         + "; ticks that activate (the default): "
+                         + ", ".join(f"{c} {runtime_text(v)}" for c, v in active.items())
+                         + f" | {met(not any(plain.values()))} without an activation; "
+                         f"{met(not any(active.values()))} in a tick that activates |")
         lb = max(foot["structs"][c]["eps_loop_t"] for c in cores)
         lines.append(f"| `eps_loop_t` <= 4 KiB (every core measured) | {lb:,} B | "
                      f"{met(lb <= g['loop_bytes'])} |")
