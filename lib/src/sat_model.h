@@ -104,14 +104,16 @@ static inline uint32_t sat_mulhi_round_u32(uint32_t a, uint32_t b)
 #endif
 }
 
-/* floor((a * f + 2^15) / 2^16) for a < 2^31 and f < 2^16 */
-static inline uint32_t sat_mul_round16(uint32_t a, uint32_t f)
+/* floor((a * f + 2^15) / 2^16) for a < 2^31 and f = c mod 2^16 (the low half of c: a table
+ * coordinate's fraction) */
+static inline uint32_t sat_mul_round16(uint32_t a, uint32_t c)
 {
 #ifdef SAT_MUL_16X16
     /* a * f = (a >> 16) * f * 2^16 + (a & 0xFFFF) * f: the first term is whole */
+    const uint32_t f = c & 0xFFFFu;
     return ((a >> 16) * f) + ((((a & 0xFFFFu) * f) + 0x8000u) >> 16);
 #else
-    return sat_mulhi_round_u32(a, f << 16);
+    return sat_mulhi_round_u32(a, c << 16); /* f 2^16, the high half dropped */
 #endif
 }
 
@@ -204,13 +206,15 @@ static inline sat_torque_t sat_lut_model_short(const sat_lut_model_t *m, uint32_
         /* c < c_end <= (n - 1) << 16: y[i + 1] exists */
         const uint32_t i = c >> 16;
         const int32_t y0 = lut->y[i];
-        const int32_t dy = lut->y[i + 1u] - y0; /* |dy| < 2^31: checked at init */
-        const uint32_t ady = (dy < 0) ? (0u - (uint32_t)dy) : (uint32_t)dy;
-        const int32_t r = (int32_t)sat_mul_round16(ady, c & 0xFFFFu); /* <= |dy| */
-        if (dy < 0) {
-            y = y0 - r;
+        const int32_t y1 = lut->y[i + 1u];
+        /* y1 - y0 mod 2^32, |y1 - y0| < 2^31: checked at init; the branch on y1 < y0, not
+         * on the sign of a difference, lets GCC multiply the magnitude as unsigned (one
+         * UMLAL) */
+        const uint32_t up = (uint32_t)y1 - (uint32_t)y0;
+        if (y1 < y0) {
+            y = y0 - (int32_t)sat_mul_round16(0u - up, c); /* <= |y1 - y0| */
         } else {
-            y = y0 + r;
+            y = y0 + (int32_t)sat_mul_round16(up, c);
         }
     } else {
         /* c < c_end <= x_end: the bucket's segment, then at most one breakpoint further */

@@ -1505,7 +1505,7 @@ def report_goals(cores: list[str], speed: dict | None, foot: dict | None, lines:
         lut = max(max(own[k] / a, own_it[k] / a_it) for k in (1, 2, 3))
         lines.append(f"| M4F: every table model <= {g['lut_ratio']:g} x the analytic eval "
                      f"(`sat_lut_model_eval` / `sat_analytic_eval`) | "
-                     + ", ".join(f"model {k}: {own[k] / a:.2f} x ({own_it[k] / a_it:.2f} x)"
+                     + ", ".join(f"model {k}: {own[k] / a:.3f} x ({own_it[k] / a_it:.3f} x)"
                                  for k in (1, 2, 3))
                      + f" | {met(lut <= g['lut_ratio'])} |")
         k = len(r["tick_cmd"]["n"])
