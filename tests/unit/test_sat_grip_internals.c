@@ -562,6 +562,57 @@ static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
     assert_true(checked > 19000u);
 }
 
+/* Step 5 below sliding (|F_yr| < 0.99 mu_hat F_zr): 1 - c = 1 - ((G - F) / G)^(1/3) in Q31,
+ * taken from c = mant 2^-31 2^exp exactly as 2^31 - (mant >> -exp) (0 where c rounds to 1),
+ * then round(G' (1 - c) m / 2^(32 + t)) as on a sliding axle, here in 128-bit arithmetic;
+ * c's logarithms and power are those of the estimator (their own tests check them) */
+static void test_rear_slip_below_sliding_is_exact(void **state)
+{
+    (void)state;
+    sat_grip_t g;
+    assert_int_equal(sat_grip_init(&g, &passenger_tire, &passenger_car), SAT_OK);
+    uint64_t r = 0x2545F4914F6CDD1Du;
+    uint32_t checked = 0u;
+    uint32_t partial = 0u;
+    for (int i = 0; i < 20000; i++) {
+        g.mu_hat_mu = (int32_t)(SAT_MU_LO + (uint32_t)(next_random(&r) % (SAT_MU_HI - SAT_MU_LO)));
+        const int32_t fzr_q4 = (int32_t)(16u * (500u + (uint32_t)(next_random(&r) % 20000u)));
+        const uint64_t grip = (uint64_t)(uint32_t)g.mu_hat_mu * (uint32_t)fzr_q4;
+        const uint64_t unit = SAT_MU_SCALE >> 4;
+        /* below the smallest |F_yr| with 100 force >= 99 grip */
+        const uint64_t fmin = ((99u * grip) + (100u * unit) - 1u) / (100u * unit);
+        const uint64_t f = next_random(&r) % fmin;
+        if ((f > (uint64_t)INT32_MAX) || ((100u * f * unit) >= (99u * grip))) {
+            continue;
+        }
+        const int32_t fyr_q8 = ((i & 1) != 0) ? -(int32_t)f : (int32_t)f;
+        uint32_t top;
+        uint32_t shift;
+        const int64_t log_grip = sat_grip_log2_wide(grip, &top, &shift);
+        uint32_t rest_top;
+        uint32_t rest_shift;
+        const int64_t log_rest = sat_grip_log2_wide(grip - (f * unit), &rest_top, &rest_shift);
+        const sat_pow2_t c = sat_pow2_of(
+            sat_pow_exponent_fast_q28(SAT_THIRD_Q28, sat_grip_q26(log_rest - log_grip), false));
+        uint64_t one_minus_c = 0u;
+        if ((c.exp < 0) && (c.exp > -32)) {
+            one_minus_c = (1ULL << 31) - ((uint64_t)c.mant >> (uint32_t)-c.exp);
+            partial++;
+        }
+        const u128 prod = (u128)((uint64_t)top * one_minus_c) * g.rear_slip_per_grip.mant;
+        const uint64_t hi = (uint64_t)(prod >> 32);
+        const int32_t t = (g.rear_slip_per_grip.shift + 31) - 32 - (int32_t)shift;
+        assert_true((t > 0) && (t < 64));
+        uint64_t mag = ((hi >> (uint32_t)(t - 1)) + 1u) >> 1;
+        mag = (mag < INT32_MAX) ? mag : INT32_MAX;
+        const int64_t want = (fyr_q8 < 0) ? -(int64_t)mag : (int64_t)mag;
+        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) == want);
+        checked++;
+    }
+    assert_true(checked > 19000u);
+    assert_true(partial > 18000u); /* 0 < 1 - c: the branch of the subtraction */
+}
+
 /* steps 9-10: where the measured torque is at or above (1 - d_0) of the linear one the
  * confidence is 0, mu_hat holds exactly and no past-the-peak is reported, even beyond theta_A */
 static void test_no_confidence_holds_mu_and_reports_no_peak(void **state)
@@ -632,6 +683,7 @@ int main(void)
         cmocka_unit_test(test_scaled_c_theta_at_its_last_shift),
         cmocka_unit_test(test_yaw_acc_step_rounds_half_away),
         cmocka_unit_test(test_rear_slip_on_a_sliding_axle_is_exact),
+        cmocka_unit_test(test_rear_slip_below_sliding_is_exact),
         cmocka_unit_test(test_no_confidence_holds_mu_and_reports_no_peak),
         cmocka_unit_test(test_answer_conversions_round_exactly),
     };
