@@ -523,10 +523,35 @@ static void test_yaw_acc_step_rounds_half_away(void **state)
     assert_true(ties > 20000u);
 }
 
+/* A rear axle of a seeded stream: mu_hat in g, the load F_zr (1/16 N) in *fzr_q4; returns the
+ * grip mu_hat F_zr in the units of sat_grip_rear_slip() */
+static uint64_t draw_rear_axle(sat_grip_t *g, uint64_t *r, int32_t *fzr_q4)
+{
+    g->mu_hat_mu = (int32_t)(SAT_MU_LO + (uint32_t)(next_random(r) % (SAT_MU_HI - SAT_MU_LO)));
+    *fzr_q4 = (int32_t)(16u * (500u + (uint32_t)(next_random(r) % 20000u)));
+    return (uint64_t)(uint32_t)g->mu_hat_mu * (uint32_t)*fzr_q4;
+}
+
+/* round(G' (1 - c) m / 2^(32 + t)) half up with the sign of F_yr, in 128-bit arithmetic: G' the
+ * grip's top bits (sat_grip_log2_wide), m the set's gain mantissa, 1 - c in Q31 */
+static int64_t rear_slip_want(const sat_grip_t *g, uint64_t grip, uint64_t one_minus_c,
+                              int32_t fyr_q8)
+{
+    uint32_t top;
+    uint32_t shift;
+    (void)sat_grip_log2_wide(grip, &top, &shift);
+    const u128 prod = (u128)((uint64_t)top * one_minus_c) * g->rear_slip_per_grip.mant;
+    const uint64_t hi = (uint64_t)(prod >> 32);
+    const int32_t t = (g->rear_slip_per_grip.shift + 31) - 32 - (int32_t)shift;
+    assert_true((t > 0) && (t < 64)); /* the passenger car's: within round_shift's range */
+    uint64_t mag = ((hi >> (uint32_t)(t - 1)) + 1u) >> 1;
+    mag = (mag < INT32_MAX) ? mag : INT32_MAX;
+    return (fyr_q8 < 0) ? -(int64_t)mag : (int64_t)mag;
+}
+
 /* Step 5 on a sliding rear axle (|F_yr| >= 0.99 mu_hat F_zr: 1 - c = SAT_REAR_SLIDE_Q31, no
- * logarithm of the rest): sat_grip_rear_slip() is round(G' (1 - c) m / 2^(32 + t)) with G' the
- * grip's top bits (sat_grip_log2_wide) and m the set's gain mantissa, half up, the sign of F_yr,
- * here in 128-bit arithmetic: exactly, at every load and mu_hat of a seeded stream */
+ * logarithm of the rest): sat_grip_rear_slip() is rear_slip_want(), exactly, at every load and
+ * mu_hat of a seeded stream */
 static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
 {
     (void)state;
@@ -535,9 +560,8 @@ static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
     uint64_t r = 0x5851F42D4C957F2Du;
     uint32_t checked = 0u;
     for (int i = 0; i < 20000; i++) {
-        g.mu_hat_mu = (int32_t)(SAT_MU_LO + (uint32_t)(next_random(&r) % (SAT_MU_HI - SAT_MU_LO)));
-        const int32_t fzr_q4 = (int32_t)(16u * (500u + (uint32_t)(next_random(&r) % 20000u)));
-        const uint64_t grip = (uint64_t)(uint32_t)g.mu_hat_mu * (uint32_t)fzr_q4;
+        int32_t fzr_q4;
+        const uint64_t grip = draw_rear_axle(&g, &r, &fzr_q4);
         /* the smallest |F_yr| (1/256 N) with 100 force >= 99 grip, and up to 2x that */
         const uint64_t unit = SAT_MU_SCALE >> 4;
         const uint64_t fmin = ((99u * grip) + (100u * unit) - 1u) / (100u * unit);
@@ -546,17 +570,8 @@ static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
             continue;
         }
         const int32_t fyr_q8 = ((i & 1) != 0) ? -(int32_t)f : (int32_t)f;
-        uint32_t top;
-        uint32_t shift;
-        (void)sat_grip_log2_wide(grip, &top, &shift);
-        const u128 prod = (u128)((uint64_t)top * SAT_REAR_SLIDE_Q31) * g.rear_slip_per_grip.mant;
-        const uint64_t hi = (uint64_t)(prod >> 32);
-        const int32_t t = (g.rear_slip_per_grip.shift + 31) - 32 - (int32_t)shift;
-        assert_true((t > 0) && (t < 64)); /* the passenger car's: within round_shift's range */
-        uint64_t mag = ((hi >> (uint32_t)(t - 1)) + 1u) >> 1;
-        mag = (mag < INT32_MAX) ? mag : INT32_MAX;
-        const int64_t want = (fyr_q8 < 0) ? -(int64_t)mag : (int64_t)mag;
-        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) == want);
+        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) ==
+                    rear_slip_want(&g, grip, SAT_REAR_SLIDE_Q31, fyr_q8));
         checked++;
     }
     assert_true(checked > 19000u);
@@ -564,8 +579,8 @@ static void test_rear_slip_on_a_sliding_axle_is_exact(void **state)
 
 /* Step 5 below sliding (|F_yr| < 0.99 mu_hat F_zr): 1 - c = 1 - ((G - F) / G)^(1/3) in Q31,
  * taken from c = mant 2^-31 2^exp exactly as 2^31 - (mant >> -exp) (0 where c rounds to 1),
- * then round(G' (1 - c) m / 2^(32 + t)) as on a sliding axle, here in 128-bit arithmetic;
- * c's logarithms and power are those of the estimator (their own tests check them) */
+ * then rear_slip_want(); c's logarithms and power are those of the estimator (their own tests
+ * check them) */
 static void test_rear_slip_below_sliding_is_exact(void **state)
 {
     (void)state;
@@ -575,9 +590,8 @@ static void test_rear_slip_below_sliding_is_exact(void **state)
     uint32_t checked = 0u;
     uint32_t partial = 0u;
     for (int i = 0; i < 20000; i++) {
-        g.mu_hat_mu = (int32_t)(SAT_MU_LO + (uint32_t)(next_random(&r) % (SAT_MU_HI - SAT_MU_LO)));
-        const int32_t fzr_q4 = (int32_t)(16u * (500u + (uint32_t)(next_random(&r) % 20000u)));
-        const uint64_t grip = (uint64_t)(uint32_t)g.mu_hat_mu * (uint32_t)fzr_q4;
+        int32_t fzr_q4;
+        const uint64_t grip = draw_rear_axle(&g, &r, &fzr_q4);
         const uint64_t unit = SAT_MU_SCALE >> 4;
         /* below the smallest |F_yr| with 100 force >= 99 grip */
         const uint64_t fmin = ((99u * grip) + (100u * unit) - 1u) / (100u * unit);
@@ -589,9 +603,7 @@ static void test_rear_slip_below_sliding_is_exact(void **state)
         uint32_t top;
         uint32_t shift;
         const int64_t log_grip = sat_grip_log2_wide(grip, &top, &shift);
-        uint32_t rest_top;
-        uint32_t rest_shift;
-        const int64_t log_rest = sat_grip_log2_wide(grip - (f * unit), &rest_top, &rest_shift);
+        const int64_t log_rest = sat_grip_log2_wide(grip - (f * unit), &top, &shift);
         const sat_pow2_t c = sat_pow2_of(
             sat_pow_exponent_fast_q28(SAT_THIRD_Q28, sat_grip_q26(log_rest - log_grip), false));
         uint64_t one_minus_c = 0u;
@@ -599,14 +611,8 @@ static void test_rear_slip_below_sliding_is_exact(void **state)
             one_minus_c = (1ULL << 31) - ((uint64_t)c.mant >> (uint32_t)-c.exp);
             partial++;
         }
-        const u128 prod = (u128)((uint64_t)top * one_minus_c) * g.rear_slip_per_grip.mant;
-        const uint64_t hi = (uint64_t)(prod >> 32);
-        const int32_t t = (g.rear_slip_per_grip.shift + 31) - 32 - (int32_t)shift;
-        assert_true((t > 0) && (t < 64));
-        uint64_t mag = ((hi >> (uint32_t)(t - 1)) + 1u) >> 1;
-        mag = (mag < INT32_MAX) ? mag : INT32_MAX;
-        const int64_t want = (fyr_q8 < 0) ? -(int64_t)mag : (int64_t)mag;
-        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) == want);
+        assert_true(sat_grip_rear_slip(&g, fyr_q8, fzr_q4) ==
+                    rear_slip_want(&g, grip, one_minus_c, fyr_q8));
         checked++;
     }
     assert_true(checked > 19000u);
